@@ -1,0 +1,3 @@
+//! Time integration of particle motion.
+
+pub mod crank_nicolson;

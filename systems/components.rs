@@ -1,0 +1,64 @@
+//! Per-particle components. Units are SI; every vector is in the world frame.
+
+use crate::fluid::FluidSample;
+use crate::forces::drag::DragLaw;
+use crate::math::Vec3;
+use bevy_ecs::prelude::Component;
+
+/// Stable particle number, used in the output and in error messages.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ParticleId(pub u32);
+
+/// Centre position [m].
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct Position(pub Vec3);
+
+/// Translational velocity [m/s].
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct Velocity(pub Vec3);
+
+/// Angular velocity [rad/s].
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct Spin(pub Vec3);
+
+/// A spherical grain.
+#[derive(Component, Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// Diameter [m].
+    pub diameter: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+    /// Mass [kg], derived from the two above at spawn.
+    pub mass: f64,
+}
+
+/// Sum of the explicit forces on the particle this step [N]; cleared at the start of each step.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct Force(pub Vec3);
+
+/// Sum of the torques on the particle this step [N m]; cleared at the start of each step.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct Torque(pub Vec3);
+
+/// The fluid at the particle, sampled once per step. Present only when a fluid force is on.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct FluidAtParticle(pub FluidSample);
+
+/// Drag, treated implicitly by the Crank–Nicolson update. Present only when drag is on.
+#[derive(Component, Clone, Copy, Debug, PartialEq)]
+pub struct Drag {
+    pub law: DragLaw,
+    /// Linear drag coefficient [kg/s]: `F_d = beta (U_f - u_p)`. The drag system sets it from the
+    /// slip at the start of the step; the integrator refines it at the step's averaged slip.
+    pub beta: f64,
+}
+
+/// Added-mass inertia `C_m rho_f V_p` [kg] (supplement eq. 16), carried on the left-hand side of
+/// the equation of motion. Present only when added mass is on.
+#[derive(Component, Clone, Copy, Debug, PartialEq)]
+pub struct AddedMass {
+    /// Added-mass coefficient C_m (dimensionless).
+    pub coefficient: f64,
+    /// `C_m rho_f V_p` [kg].
+    pub mass: f64,
+}

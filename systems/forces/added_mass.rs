@@ -1,0 +1,15 @@
+use crate::forces::added_mass::added_mass_fluid_force;
+use crate::systems::components::{AddedMass, FluidAtParticle, Force, Sphere};
+use crate::systems::resources::FluidProperties;
+use bevy_ecs::prelude::*;
+
+/// The fluid-acceleration part of added mass (supplement eq. 16); the particle-acceleration part
+/// is the [`AddedMass`] inertia the integrator adds to the particle's mass.
+pub fn added_mass_force(
+    fluid: Res<FluidProperties>,
+    mut q: Query<(&Sphere, &AddedMass, &FluidAtParticle, &mut Force)>,
+) {
+    for (sphere, am, sample, mut f) in &mut q {
+        f.0 += added_mass_fluid_force(am.coefficient, fluid.density, sphere.diameter, sample.0.material_derivative);
+    }
+}

@@ -1,0 +1,13 @@
+//! The ECS layer: particles are bevy_ecs entities, each force law is one small system, and the
+//! schedule built from a case holds only the systems that case switched on.
+
+pub mod components;
+pub mod forces;
+pub mod integrate;
+pub mod recorder;
+pub mod resources;
+pub mod run;
+pub mod sample_fluid;
+pub mod schedule;
+pub mod spawn;
+pub mod stability;

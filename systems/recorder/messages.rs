@@ -1,0 +1,87 @@
+//! The messages of one frame.
+
+use crate::math::Vec3;
+use foxglove::messages::{
+    Color, PackedElementField, PointCloud, Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive,
+    Timestamp, Vector3,
+};
+use foxglove::messages::packed_element_field::NumericType;
+
+/// One particle's state, on `/particles/state`.
+#[derive(foxglove::Encode, Clone, Debug, PartialEq)]
+pub struct ParticleState {
+    pub id: u32,
+    /// Centre [m].
+    pub position: [f64; 3],
+    /// Velocity [m/s].
+    pub velocity: [f64; 3],
+    /// Angular velocity [rad/s].
+    pub spin: [f64; 3],
+}
+
+impl ParticleState {
+    pub fn new(id: u32, position: Vec3, velocity: Vec3, spin: Vec3) -> Self {
+        let a = |v: Vec3| [v.x, v.y, v.z];
+        Self { id, position: a(position), velocity: a(velocity), spin: a(spin) }
+    }
+}
+
+/// Every particle at one time, sorted by id.
+#[derive(foxglove::Encode, Clone, Debug, PartialEq)]
+pub struct ParticleStates {
+    /// Simulated time [s].
+    pub time: f64,
+    pub particles: Vec<ParticleState>,
+}
+
+const FRAME: &str = "world";
+/// Quartz-sand colour.
+const SAND: Color = Color { r: 0.86, g: 0.72, b: 0.45, a: 1.0 };
+
+fn timestamp(t: f64) -> Timestamp {
+    let ns = (t * 1e9).round() as u64;
+    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
+}
+
+fn pose_at(x: Vec3) -> Pose {
+    Pose {
+        position: Some(Vector3 { x: x.x, y: x.y, z: x.z }),
+        orientation: Some(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }),
+    }
+}
+
+/// One scene entity holding a sphere per grain, at its true diameter [m].
+pub fn scene_update(t: f64, grains: impl Iterator<Item = (Vec3, f64)>) -> SceneUpdate {
+    let spheres = grains
+        .map(|(x, d)| SpherePrimitive { pose: Some(pose_at(x)), size: Some(Vector3 { x: d, y: d, z: d }), color: Some(SAND) })
+        .collect();
+    SceneUpdate {
+        deletions: vec![],
+        entities: vec![SceneEntity {
+            timestamp: Some(timestamp(t)),
+            frame_id: FRAME.into(),
+            id: "grains".into(),
+            spheres,
+            ..Default::default()
+        }],
+    }
+}
+
+/// Grain centres as f32 x, y, z [m].
+pub fn point_cloud(t: f64, centres: impl Iterator<Item = Vec3>) -> PointCloud {
+    let mut data = Vec::new();
+    for x in centres {
+        for c in [x.x, x.y, x.z] {
+            data.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    }
+    let field = |name: &str, offset| PackedElementField { name: name.into(), offset, r#type: NumericType::Float32 as i32 };
+    PointCloud {
+        timestamp: Some(timestamp(t)),
+        frame_id: FRAME.into(),
+        pose: Some(pose_at(Vec3::zeros())),
+        point_stride: 12,
+        fields: vec![field("x", 0), field("y", 4), field("z", 8)],
+        data: data.into(),
+    }
+}

@@ -1,0 +1,66 @@
+//! World-wide state.
+
+use crate::fluid::FluidField;
+use crate::math::Vec3;
+use bevy_ecs::prelude::Resource;
+
+/// Simulated time.
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct Clock {
+    /// Steps taken.
+    pub step: u64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Particle time step [s].
+    pub dt: f64,
+}
+
+impl Clock {
+    pub fn new(dt: f64) -> Self {
+        Self { step: 0, time: 0.0, dt }
+    }
+}
+
+/// Properties of the carrier fluid.
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct FluidProperties {
+    /// Density [kg/m^3].
+    pub density: f64,
+    /// Kinematic viscosity [m^2/s].
+    pub kinematic_viscosity: f64,
+}
+
+/// The prescribed fluid field the particles sample.
+#[derive(Resource, Clone, Debug, PartialEq)]
+pub struct Fluid(pub FluidField);
+
+/// Gravitational acceleration [m/s^2].
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct Gravity(pub Vec3);
+
+/// Settings of the particle update.
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct IntegratorSettings {
+    /// Crank–Nicolson implicitness alpha_CN in [0.5, 1].
+    pub alpha: f64,
+}
+
+/// Why a run stopped early. The first fault wins; the run loop stops after the step that set it.
+#[derive(Resource, Clone, Debug, Default, PartialEq)]
+pub struct Fault(pub Option<FaultKind>);
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum FaultKind {
+    /// A particle's state stopped being finite.
+    Unstable { particle: u32, step: u64, time: f64, cause: String },
+    /// The recorder could not write.
+    Output(String),
+}
+
+impl Fault {
+    pub fn raise(&mut self, kind: FaultKind) {
+        if self.0.is_none() {
+            self.0 = Some(kind);
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! The run loop. It reads like the algorithm: record the initial state, then step, check, and
+//! record at the output interval until the end time.
+
+use super::components::{ParticleId, Position, Spin, Velocity};
+use super::recorder::{Recorder, record_frame};
+use super::resources::{Clock, Fault, FaultKind};
+use super::schedule::particle_step;
+use super::spawn::populate;
+use crate::case::Case;
+use crate::math::Vec3;
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::ScheduleLabel;
+use std::path::{Path, PathBuf};
+
+/// One particle's state, as read back from the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleSnapshot {
+    pub id: u32,
+    /// [m]
+    pub position: Vec3,
+    /// [m/s]
+    pub velocity: Vec3,
+    /// [rad/s]
+    pub spin: Vec3,
+}
+
+/// Where a run stands, for progress display.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    pub step: u64,
+    pub steps: u64,
+    /// Simulated time [s].
+    pub time: f64,
+}
+
+/// What a finished run reports.
+#[derive(Clone, Debug)]
+pub struct Summary {
+    pub steps: u64,
+    /// Simulated time reached [s].
+    pub time: f64,
+    pub frames: u32,
+    pub output: Option<PathBuf>,
+    pub particles: Vec<ParticleSnapshot>,
+}
+
+/// Why a run stopped before its end time. The output written so far is closed and readable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    /// The output file could not be created or written.
+    Output(String),
+    /// A particle's state became non-finite.
+    Unstable { particle: u32, step: u64, time: f64, cause: String, output: Option<PathBuf> },
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Output(e) => write!(f, "output error: {e}"),
+            RunError::Unstable { particle, step, time, cause, output } => {
+                write!(f, "run went unstable at step {step} (t = {time:.6e} s): particle {particle}: {cause}")?;
+                if let Some(p) = output {
+                    write!(f, "; frames up to the previous output time are in {}", p.display())?;
+                }
+                write!(f, ". Reduce time.step or raise integrator.crank_nicolson_alpha toward 1.")
+            }
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+#[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
+struct Output;
+
+/// A case turned into a world and its schedules.
+pub struct Simulation {
+    world: World,
+    step: Schedule,
+    output: Option<Schedule>,
+    steps: u64,
+}
+
+impl Simulation {
+    /// Builds the world of `case`. With `output` set, frames are recorded to that MCAP file;
+    /// `case_text` is attached to it so the file says how it was made.
+    pub fn new(case: &Case, output: Option<(&Path, &str)>) -> Result<Simulation, RunError> {
+        let mut world = World::new();
+        populate(&mut world, case);
+        let output = match output {
+            Some((path, case_text)) => {
+                let rec = Recorder::create(path, case.time.output_interval, &case.name, case_text).map_err(RunError::Output)?;
+                world.insert_resource(rec);
+                let mut s = Schedule::new(Output);
+                s.add_systems(record_frame);
+                Some(s)
+            }
+            None => None,
+        };
+        Ok(Simulation { world, step: particle_step(case), output, steps: case.step_count() })
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    pub fn clock(&self) -> Clock {
+        *self.world.resource::<Clock>()
+    }
+
+    /// Steps this run takes to reach its end time.
+    pub fn total_steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Names of the systems in the step schedule, in execution order.
+    pub fn system_names(&mut self) -> Vec<String> {
+        self.step.initialize(&mut self.world).expect("the step schedule builds");
+        let mut names: Vec<String> = self
+            .step
+            .systems()
+            .expect("initialized")
+            .map(|(_, sys)| {
+                let full = sys.name().to_string();
+                full.rsplit("::").next().unwrap_or(&full).to_string()
+            })
+            .collect();
+        names.dedup();
+        names
+    }
+
+    /// Every particle's state, sorted by id.
+    pub fn particles(&mut self) -> Vec<ParticleSnapshot> {
+        let mut q = self.world.query::<(&ParticleId, &Position, &Velocity, &Spin)>();
+        let mut out: Vec<_> = q
+            .iter(&self.world)
+            .map(|(id, x, u, w)| ParticleSnapshot { id: id.0, position: x.0, velocity: u.0, spin: w.0 })
+            .collect();
+        out.sort_unstable_by_key(|p| p.id);
+        out
+    }
+
+    fn record_if_due(&mut self) {
+        if let Some(s) = &mut self.output {
+            let clock = *self.world.resource::<Clock>();
+            if self.world.resource::<Recorder>().due(clock.time, clock.dt) {
+                s.run(&mut self.world);
+            }
+        }
+    }
+
+    fn fault(&self) -> Option<FaultKind> {
+        self.world.resource::<Fault>().0.clone()
+    }
+
+    /// Takes one particle step (no recording); returns the fault it raised, if any.
+    pub fn step_once(&mut self) -> Option<FaultKind> {
+        self.step.run(&mut self.world);
+        self.fault()
+    }
+
+    /// Runs to the end time, calling `progress` now and then, and closes the output.
+    pub fn run(&mut self, mut progress: impl FnMut(Progress)) -> Result<Summary, RunError> {
+        self.record_if_due();
+        let report_every = (self.steps / 1000).max(1);
+        let mut outcome = Ok(());
+        while self.clock().step < self.steps {
+            self.step.run(&mut self.world);
+            if let Some(fault) = self.fault() {
+                outcome = Err(fault);
+                break;
+            }
+            self.record_if_due();
+            if let Some(fault) = self.fault() {
+                outcome = Err(fault);
+                break;
+            }
+            let clock = self.clock();
+            if clock.step % report_every == 0 || clock.step == self.steps {
+                progress(Progress { step: clock.step, steps: self.steps, time: clock.time });
+            }
+        }
+        let path = self.world.get_resource::<Recorder>().map(|r| r.path().to_path_buf());
+        if let Some(mut rec) = self.world.get_resource_mut::<Recorder>() {
+            rec.finish().map_err(RunError::Output)?;
+        }
+        match outcome {
+            Err(FaultKind::Output(e)) => Err(RunError::Output(e)),
+            Err(FaultKind::Unstable { particle, step, time, cause }) => {
+                Err(RunError::Unstable { particle, step, time, cause, output: path })
+            }
+            Ok(()) => {
+                let frames = self.world.get_resource::<Recorder>().map_or(0, |r| r.frames);
+                let clock = self.clock();
+                Ok(Summary { steps: clock.step, time: clock.time, frames, output: path, particles: self.particles() })
+            }
+        }
+    }
+}

@@ -1,0 +1,52 @@
+//! The step schedule, built from a case: one ordered set per stage, and in each set only the
+//! systems the case switched on.
+
+use super::forces::*;
+use super::integrate::{advance_clock, integrate_particles};
+use super::sample_fluid::sample_fluid;
+use super::stability::check_finite;
+use crate::case::Case;
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::ScheduleLabel;
+
+/// Stages of one particle step, run in this order.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StepSet {
+    /// Zero the force and torque accumulators.
+    Clear,
+    /// Sample the fluid at the particles.
+    SampleFluid,
+    /// Each enabled force adds its contribution.
+    Forces,
+    /// Advance velocities and positions.
+    Integrate,
+    /// Advance the clock and check the new state.
+    Finish,
+}
+
+/// Label of the particle step schedule.
+#[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct ParticleStep;
+
+/// The particle step for `case`.
+pub fn particle_step(case: &Case) -> Schedule {
+    let mut s = Schedule::new(ParticleStep);
+    s.configure_sets((StepSet::Clear, StepSet::SampleFluid, StepSet::Forces, StepSet::Integrate, StepSet::Finish).chain());
+    s.add_systems(clear_accumulators.in_set(StepSet::Clear));
+    let f = &case.forces;
+    if f.drag.is_some() || f.added_mass.is_some() {
+        s.add_systems(sample_fluid.in_set(StepSet::SampleFluid));
+    }
+    if f.drag.is_some() {
+        s.add_systems(drag_linearisation.in_set(StepSet::Forces));
+    }
+    if f.buoyancy_gravity.is_some() {
+        s.add_systems(buoyancy_gravity_force.in_set(StepSet::Forces));
+    }
+    if f.added_mass.is_some() {
+        s.add_systems(added_mass_force.in_set(StepSet::Forces));
+    }
+    s.add_systems(integrate_particles.in_set(StepSet::Integrate));
+    s.add_systems((advance_clock, check_finite).chain().in_set(StepSet::Finish));
+    s
+}
