@@ -17,7 +17,14 @@ pub fn report(case: &Case) -> String {
     if !case.description.is_empty() {
         let _ = writeln!(w, "description     {}", case.description);
     }
-    let _ = writeln!(w, "fluid           {:?}, rho_f = {} kg/m^3, nu = {:.6e} m^2/s, mu = {:.6e} Pa s", fluid.kind, fluid.density, nu, nu * fluid.density);
+    let _ = writeln!(
+        w,
+        "fluid           {:?}, rho_f = {} kg/m^3, nu = {:.6e} m^2/s, mu = {:.6e} Pa s",
+        fluid.kind,
+        fluid.density,
+        nu,
+        nu * fluid.density
+    );
     let _ = writeln!(w, "gravity         {:?} m/s^2", case.gravity);
     let on = case.forces.enabled();
     let _ = writeln!(w, "forces on       {}", if on.is_empty() { "none".to_string() } else { on.join(", ") });
@@ -52,11 +59,22 @@ pub fn report(case: &Case) -> String {
     let law = case.forces.drag.as_ref().map(|d| d.law).unwrap_or(DragLaw::SchillerNaumann);
     for (d, rho_p, n) in classes {
         let st = settling(law, d, rho_p, fluid.density, nu, g);
-        let _ = writeln!(w, "particles       {n} x D = {d:e} m, rho_p = {rho_p} kg/m^3 (s = {:.4})", rho_p / fluid.density);
-        let _ = writeln!(w, "  tau_p         {:.5e} s (Stokes response time), dt/tau_p = {:.4e}", st.tau_p, t.step / st.tau_p);
+        let _ =
+            writeln!(w, "particles       {n} x D = {d:e} m, rho_p = {rho_p} kg/m^3 (s = {:.4})", rho_p / fluid.density);
+        let _ = writeln!(
+            w,
+            "  tau_p         {:.5e} s (Stokes response time), dt/tau_p = {:.4e}",
+            st.tau_p,
+            t.step / st.tau_p
+        );
         if let Some(am) = &case.forces.added_mass {
             let tau_a = added_mass_response_time(d, rho_p, fluid.density, nu, am.coefficient);
-            let _ = writeln!(w, "  tau_A         {tau_a:.5e} s (with added mass C_m = {}), dt/tau_A = {:.4e}", am.coefficient, t.step / tau_a);
+            let _ = writeln!(
+                w,
+                "  tau_A         {tau_a:.5e} s (with added mass C_m = {}), dt/tau_A = {:.4e}",
+                am.coefficient,
+                t.step / tau_a
+            );
         }
         if case.forces.drag.is_some() && case.forces.buoyancy_gravity.is_some() && g > 0.0 {
             let _ = writeln!(

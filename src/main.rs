@@ -63,7 +63,13 @@ fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    eprintln!("saltus: running {} ({} steps of {:e} s) -> {}", case.name, sim.total_steps(), case.time.step, out.display());
+    eprintln!(
+        "saltus: running {} ({} steps of {:e} s) -> {}",
+        case.name,
+        sim.total_steps(),
+        case.time.step,
+        out.display()
+    );
     let bar = ProgressBar::new(sim.total_steps());
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {msg}  {per_sec}  ETA {eta}")
@@ -82,7 +88,10 @@ fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
             println!("steps       {} (t = {:.6} s)", summary.steps, summary.time);
             println!("particles   {}", summary.particles.len());
             println!("frames      {} -> {}", summary.frames, out.display());
-            println!("wall time   {wall:.3} s ({:.3e} particle-steps/s)", (summary.steps as f64 * summary.particles.len() as f64) / wall);
+            println!(
+                "wall time   {wall:.3} s ({:.3e} particle-steps/s)",
+                (summary.steps as f64 * summary.particles.len() as f64) / wall
+            );
             if let Some(p) = summary.particles.first() {
                 println!(
                     "particle 0  position [{:.6e}, {:.6e}, {:.6e}] m, velocity [{:.6e}, {:.6e}, {:.6e}] m/s",

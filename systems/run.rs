@@ -89,7 +89,8 @@ impl Simulation {
         populate(&mut world, case);
         let output = match output {
             Some((path, case_text)) => {
-                let rec = Recorder::create(path, case.time.output_interval, &case.name, case_text).map_err(RunError::Output)?;
+                let rec = Recorder::create(path, case.time.output_interval, &case.name, case_text)
+                    .map_err(RunError::Output)?;
                 world.insert_resource(rec);
                 let mut s = Schedule::new(Output);
                 s.add_systems(record_frame);

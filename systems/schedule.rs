@@ -24,6 +24,15 @@ pub enum StepSet {
     Finish,
 }
 
+/// Order of the force systems inside [`StepSet::Forces`]: fixed, so that forces are summed in
+/// the same order on every run and the same case gives the same result to the bit.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ForceSet {
+    Drag,
+    BuoyancyGravity,
+    AddedMass,
+}
+
 /// Label of the particle step schedule.
 #[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
 pub struct ParticleStep;
@@ -31,20 +40,23 @@ pub struct ParticleStep;
 /// The particle step for `case`.
 pub fn particle_step(case: &Case) -> Schedule {
     let mut s = Schedule::new(ParticleStep);
-    s.configure_sets((StepSet::Clear, StepSet::SampleFluid, StepSet::Forces, StepSet::Integrate, StepSet::Finish).chain());
+    s.configure_sets(
+        (StepSet::Clear, StepSet::SampleFluid, StepSet::Forces, StepSet::Integrate, StepSet::Finish).chain(),
+    );
+    s.configure_sets((ForceSet::Drag, ForceSet::BuoyancyGravity, ForceSet::AddedMass).chain().in_set(StepSet::Forces));
     s.add_systems(clear_accumulators.in_set(StepSet::Clear));
     let f = &case.forces;
     if f.drag.is_some() || f.added_mass.is_some() {
         s.add_systems(sample_fluid.in_set(StepSet::SampleFluid));
     }
     if f.drag.is_some() {
-        s.add_systems(drag_linearisation.in_set(StepSet::Forces));
+        s.add_systems(drag_linearisation.in_set(ForceSet::Drag));
     }
     if f.buoyancy_gravity.is_some() {
-        s.add_systems(buoyancy_gravity_force.in_set(StepSet::Forces));
+        s.add_systems(buoyancy_gravity_force.in_set(ForceSet::BuoyancyGravity));
     }
     if f.added_mass.is_some() {
-        s.add_systems(added_mass_force.in_set(StepSet::Forces));
+        s.add_systems(added_mass_force.in_set(ForceSet::AddedMass));
     }
     s.add_systems(integrate_particles.in_set(StepSet::Integrate));
     s.add_systems((advance_clock, check_finite).chain().in_set(StepSet::Finish));

@@ -17,7 +17,13 @@ pub fn grains(case: &Case) -> Vec<GrainSpec> {
         let mut rng = SplitMix64::new(g.seed);
         for _ in 0..g.count {
             let position = [0, 1, 2].map(|k| rng.uniform(g.region_min[k], g.region_max[k]));
-            out.push(GrainSpec { diameter: g.diameter, density: g.density, position, velocity: g.velocity, spin: [0.0; 3] });
+            out.push(GrainSpec {
+                diameter: g.diameter,
+                density: g.density,
+                position,
+                velocity: g.velocity,
+                spin: [0.0; 3],
+            });
         }
     }
     out

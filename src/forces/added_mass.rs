@@ -19,12 +19,7 @@ pub fn added_mass(coefficient: f64, rho_f: f64, diameter: f64) -> f64 {
 
 /// The fluid-acceleration part of eq. 16, `C_m rho_f V_p DU_f/Dt` [N], with the material
 /// derivative `DU_f/Dt` [m/s^2] of the fluid at the particle.
-pub fn added_mass_fluid_force(
-    coefficient: f64,
-    rho_f: f64,
-    diameter: f64,
-    fluid_material_derivative: Vec3,
-) -> Vec3 {
+pub fn added_mass_fluid_force(coefficient: f64, rho_f: f64, diameter: f64, fluid_material_derivative: Vec3) -> Vec3 {
     fluid_material_derivative * added_mass(coefficient, rho_f, diameter)
 }
 
@@ -39,8 +34,7 @@ mod tests {
         let fluid_acc = Vec3::new(0.3, -1.2, 2.0);
         let particle_acc = Vec3::new(-0.7, 0.1, 4.0);
         let eq16 = (fluid_acc - particle_acc) * (cm * rho * sphere_volume(d));
-        let split =
-            added_mass_fluid_force(cm, rho, d, fluid_acc) - particle_acc * added_mass(cm, rho, d);
+        let split = added_mass_fluid_force(cm, rho, d, fluid_acc) - particle_acc * added_mass(cm, rho, d);
         assert!((eq16 - split).norm() <= 1e-15 * eq16.norm());
     }
 }

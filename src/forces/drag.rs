@@ -49,9 +49,7 @@ impl DragLaw {
         let stokes = 3.0 * PI * rho * nu * diameter;
         match self {
             DragLaw::Stokes => stokes,
-            DragLaw::SchillerNaumann => {
-                stokes * schiller_naumann_correction(particle_reynolds(slip, diameter, nu))
-            }
+            DragLaw::SchillerNaumann => stokes * schiller_naumann_correction(particle_reynolds(slip, diameter, nu)),
         }
     }
 
@@ -98,11 +96,7 @@ mod tests {
         let (mut lo, mut hi) = (100.0, 5000.0);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if 24.0 / mid * (1.0 + 0.15 * f64::powf(mid, 0.687)) > 0.44 {
-                lo = mid
-            } else {
-                hi = mid
-            }
+            if 24.0 / mid * (1.0 + 0.15 * f64::powf(mid, 0.687)) > 0.44 { lo = mid } else { hi = mid }
         }
         let re_switch = 0.5 * (lo + hi);
         assert!((re_switch - 989.0).abs() < 1.0, "switch at {re_switch}");

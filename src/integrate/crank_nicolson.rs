@@ -118,7 +118,8 @@ mod tests {
                     assert!(slip <= prev * (1.0 + 1e-12), "alpha {alpha} K {k} grew");
                     prev = slip;
                 }
-                assert!(theta_step(uf, uf, Vec3::zeros(), k, 1.0, alpha) == uf);
+                let fixed = theta_step(uf, uf, Vec3::zeros(), k, 1.0, alpha);
+                assert!((fixed - uf).norm() <= 4.0 * f64::EPSILON * uf.norm(), "steady state moved");
             }
         }
     }

@@ -1,11 +1,11 @@
 //! The messages of one frame.
 
 use crate::math::Vec3;
-use foxglove::messages::{
-    Color, PackedElementField, PointCloud, Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive,
-    Timestamp, Vector3,
-};
 use foxglove::messages::packed_element_field::NumericType;
+use foxglove::messages::{
+    Color, PackedElementField, PointCloud, Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp,
+    Vector3,
+};
 
 /// One particle's state, on `/particles/state`.
 #[derive(foxglove::Encode, Clone, Debug, PartialEq)]
@@ -53,7 +53,11 @@ fn pose_at(x: Vec3) -> Pose {
 /// One scene entity holding a sphere per grain, at its true diameter [m].
 pub fn scene_update(t: f64, grains: impl Iterator<Item = (Vec3, f64)>) -> SceneUpdate {
     let spheres = grains
-        .map(|(x, d)| SpherePrimitive { pose: Some(pose_at(x)), size: Some(Vector3 { x: d, y: d, z: d }), color: Some(SAND) })
+        .map(|(x, d)| SpherePrimitive {
+            pose: Some(pose_at(x)),
+            size: Some(Vector3 { x: d, y: d, z: d }),
+            color: Some(SAND),
+        })
         .collect();
     SceneUpdate {
         deletions: vec![],
@@ -75,7 +79,8 @@ pub fn point_cloud(t: f64, centres: impl Iterator<Item = Vec3>) -> PointCloud {
             data.extend_from_slice(&(c as f32).to_le_bytes());
         }
     }
-    let field = |name: &str, offset| PackedElementField { name: name.into(), offset, r#type: NumericType::Float32 as i32 };
+    let field =
+        |name: &str, offset| PackedElementField { name: name.into(), offset, r#type: NumericType::Float32 as i32 };
     PointCloud {
         timestamp: Some(timestamp(t)),
         frame_id: FRAME.into(),

@@ -5,7 +5,8 @@
 //! - `/particles`: `foxglove.SceneUpdate`, one entity whose spheres have the grains' true
 //!   diameters (Foxglove's 3D panel);
 //! - `/particles/cloud`: `foxglove.PointCloud` of the centres (rerun shows this one);
-//! - `/particles/state`: `saltus.ParticleStates`, per particle id: position [m], velocity [m/s],
+//! - `/particles/state`: `particlestates.ParticleStates` (the name foxglove's derive gives the
+//!   type), per particle id: position [m], velocity [m/s],
 //!   spin [rad/s].
 //!
 //! The file is chunked and zstd-compressed, and each chunk is flushed as it fills, so a run that
@@ -110,10 +111,16 @@ impl Recorder {
     fn write<T: Encode>(&mut self, channel: u16, t_ns: u64, msg: &T) -> Result<(), String> {
         self.scratch.clear();
         msg.encode(&mut self.scratch).map_err(|e| format!("cannot encode a message: {e}"))?;
-        let header = mcap::records::MessageHeader { channel_id: channel, sequence: self.frames, log_time: t_ns, publish_time: t_ns };
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: self.frames,
+            log_time: t_ns,
+            publish_time: t_ns,
+        };
         let mut guard = self.writer.lock().unwrap_or_else(|e| e.into_inner());
         let w = guard.as_mut().ok_or("the output file is already closed")?;
-        w.write_to_known_channel(&header, &self.scratch).map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+        w.write_to_known_channel(&header, &self.scratch)
+            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
     }
 
     /// Writes the summary and index and closes the file. Safe to call twice.

@@ -1,0 +1,118 @@
+//! The command line: the default run, `check`, and refusal of bad cases with exit code 2.
+
+mod common;
+use common::*;
+
+fn settling_text() -> String {
+    std::fs::read_to_string(repo_path("cases/settling_grain.toml")).unwrap()
+}
+
+/// Writes `text` as a case, runs `saltus check` and `saltus run` on it, and asserts both refuse
+/// it with exit code 2 and a message naming `key`.
+fn assert_refused(name: &str, text: &str, key: &str) {
+    let dir = scratch_dir(&format!("bad_{name}"));
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    for cmd in ["check", "run"] {
+        let (code, stdout, stderr) = saltus(&[cmd, path.to_str().unwrap()], &dir);
+        assert_eq!(code, 2, "{name}: `saltus {cmd}` exit code; stdout {stdout}; stderr {stderr}");
+        assert!(stderr.contains(key), "{name}: `saltus {cmd}` message must name `{key}`:\n{stderr}");
+        assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+    }
+    assert!(!dir.join("settling_grain.mcap").exists(), "{name}: a refused case writes no output");
+}
+
+#[test]
+fn unknown_key_is_refused_naming_it() {
+    assert_refused("unknown_key", &settling_text().replace("diameter = 5.0e-4", "diamter = 5.0e-4"), "diamter");
+}
+
+#[test]
+fn unknown_force_is_refused_naming_it() {
+    assert_refused("unknown_force", &settling_text().replace("[forces.added_mass]", "[forces.added_mas]"), "added_mas");
+}
+
+#[test]
+fn negative_diameter_is_refused_with_allowed_range() {
+    let text = settling_text().replace("diameter = 5.0e-4", "diameter = -5.0e-4");
+    assert_refused("negative_diameter", &text, "particles.grains[0].diameter");
+    let dir = scratch_dir("bad_negative_diameter_msg");
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    let (_, _, stderr) = saltus(&["check", path.to_str().unwrap()], &dir);
+    assert!(stderr.contains("-0.0005") && stderr.contains("> 0"), "value and range named: {stderr}");
+}
+
+#[test]
+fn missing_section_is_refused_naming_it() {
+    let text = settling_text();
+    let without_time: String = text
+        .lines()
+        .filter(|l| {
+            !(l.starts_with("[time]")
+                || l.starts_with("step =")
+                || l.starts_with("end =")
+                || l.starts_with("output_interval ="))
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_refused("missing_section", &without_time, "time");
+}
+
+#[test]
+fn wrong_type_is_refused_naming_the_key() {
+    assert_refused("wrong_type", &settling_text().replace("density = 2650.0", "density = \"quartz\""), "density");
+}
+
+#[test]
+fn zero_and_negative_time_step_are_refused() {
+    assert_refused("dt_zero", &settling_text().replace("step = 1.0e-4", "step = 0.0"), "time.step");
+    assert_refused("dt_negative", &settling_text().replace("step = 1.0e-4", "step = -1.0e-4"), "time.step");
+}
+
+#[test]
+fn unstable_crank_nicolson_alpha_is_refused_naming_the_stable_limit() {
+    let dir = scratch_dir("bad_alpha_msg");
+    let path = dir.join("case.toml");
+    std::fs::write(&path, settling_text().replace("crank_nicolson_alpha = 0.5", "crank_nicolson_alpha = 0.3")).unwrap();
+    let (code, _, stderr) = saltus(&["check", path.to_str().unwrap()], &dir);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("integrator.crank_nicolson_alpha") && stderr.contains("0.5 <= value <= 1"), "{stderr}");
+}
+
+#[test]
+fn missing_case_file_is_refused_with_exit_code_2() {
+    let dir = scratch_dir("missing_file");
+    let (code, _, stderr) = saltus(&["check", "no_such_case.toml"], &dir);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("no_such_case.toml"), "{stderr}");
+}
+
+#[test]
+fn run_without_arguments_runs_the_embedded_default_case_and_writes_its_file() {
+    let dir = scratch_dir("default_run");
+    let (code, stdout, stderr) = saltus(&["run"], &dir);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let file = dir.join("settling_grain.mcap");
+    let meta = std::fs::metadata(&file).expect("default run writes settling_grain.mcap");
+    assert!(meta.len() > 1000, "file has content");
+    assert!(stdout.contains("frames      301"), "{stdout}");
+    // The embedded case is the repository's file, byte for byte.
+    assert_eq!(saltus::case::DEFAULT_CASE, settling_text());
+}
+
+#[test]
+fn check_prints_derived_quantities_of_the_settling_grain() {
+    let dir = scratch_dir("check_settling");
+    let (code, stdout, _) = saltus(&["check", repo_path("cases/settling_grain.toml").to_str().unwrap()], &dir);
+    assert_eq!(code, 0);
+    // tau_p = 36.75 ms, w_t = 0.0785 m/s, Re_t = 39.1 (anchors section 2).
+    let value_after = |label: &str| -> f64 {
+        let rest = &stdout[stdout.find(label).unwrap_or_else(|| panic!("no {label} in {stdout}")) + label.len()..];
+        rest.trim_start().split(|c: char| c.is_whitespace() || c == ',').next().unwrap().parse().unwrap()
+    };
+    assert!((value_after("tau_p") / 36.75e-3 - 1.0).abs() < 1e-3);
+    assert!((value_after("w_t =") / 0.0785 - 1.0).abs() < 1e-3);
+    assert!((value_after("Re_t =") / 39.1 - 1.0).abs() < 2e-3);
+    assert!(stdout.contains("drag, buoyancy_gravity, added_mass"), "{stdout}");
+}

@@ -1,0 +1,89 @@
+"""Independent reader of a saltus MCAP file: decodes every channel with the PyPI packages
+`mcap` and `mcap-protobuf-support`, using only the descriptors stored in the file, and prints a
+JSON summary for the Rust test that ran the simulation to compare against.
+
+Usage: python3 tests/read_mcap.py FILE.mcap [--stream]
+--stream reads record by record without the summary section (as for a file cut short).
+"""
+import json
+import struct
+import sys
+
+from mcap.reader import make_reader
+from mcap.stream_reader import StreamReader
+from mcap.records import Message, Channel, Schema
+from mcap_protobuf.decoder import DecoderFactory
+
+
+def summarise(messages):
+    out = {"topics": {}}
+    for topic, schema_name, log_time, msg in messages:
+        t = out["topics"].setdefault(topic, {"schema": schema_name, "count": 0, "log_times": []})
+        t["count"] += 1
+        t["log_times"].append(log_time)
+        if topic == "/particles/state":
+            t["last"] = {
+                "time": msg.time,
+                "particles": [
+                    {"id": p.id, "position": list(p.position), "velocity": list(p.velocity), "spin": list(p.spin)}
+                    for p in msg.particles
+                ],
+            }
+        elif topic == "/particles/cloud":
+            n = len(msg.data) // msg.point_stride
+            pts = [list(struct.unpack_from("<3f", msg.data, i * msg.point_stride)) for i in range(n)]
+            t["last"] = {"fields": [f.name for f in msg.fields], "points": pts, "frame_id": msg.frame_id}
+        elif topic == "/particles":
+            ent = msg.entities[0]
+            t["last"] = {
+                "entity": ent.id,
+                "frame_id": ent.frame_id,
+                "centres": [[s.pose.position.x, s.pose.position.y, s.pose.position.z] for s in ent.spheres],
+                "diameters": [[s.size.x, s.size.y, s.size.z] for s in ent.spheres],
+            }
+    return out
+
+
+def indexed(path):
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
+            yield channel.topic, schema.name, message.log_time, decoded
+        attachments = list(reader.iter_attachments())
+    summarise.attachments = [a.name for a in attachments]
+
+
+def streamed(path):
+    """Reads without the summary or index, as a reader of a truncated file must."""
+    factory = DecoderFactory()
+    schemas, channels, decoders = {}, {}, {}
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f, skip_magic=False).records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    channels[record.id] = record
+                elif isinstance(record, Message):
+                    ch = channels[record.channel_id]
+                    sc = schemas[ch.schema_id]
+                    if ch.id not in decoders:
+                        decoders[ch.id] = factory.decoder_for(ch.message_encoding, sc)
+                    yield ch.topic, sc.name, record.log_time, decoders[ch.id](record.data)
+        except Exception as e:  # a truncated file ends in a partial record
+            summarise.stream_error = str(e)
+
+
+def main():
+    path = sys.argv[1]
+    stream = "--stream" in sys.argv[2:]
+    summarise.attachments = []
+    summarise.stream_error = None
+    out = summarise(streamed(path) if stream else indexed(path))
+    out["attachments"] = summarise.attachments
+    out["stream_error"] = summarise.stream_error
+    json.dump(out, sys.stdout)
+
+
+if __name__ == "__main__":
+    main()
