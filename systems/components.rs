@@ -62,3 +62,28 @@ pub struct AddedMass {
     /// `C_m rho_f V_p` [kg].
     pub mass: f64,
 }
+
+/// Basset history of one particle (supplement eqs. 17–21). Present only when Basset is on.
+#[derive(Component, Clone, Debug, PartialEq)]
+pub struct Basset {
+    pub history: crate::forces::basset::BassetHistory,
+    /// `(3/2) D^2 sqrt(pi rho_f mu)` [kg s^-1/2].
+    pub prefactor: f64,
+    /// Inertia of the implicit newest history term [kg], set each step.
+    pub inertia: f64,
+    /// Explicit part of the Basset force this step [N] (kept for output and diagnostics).
+    pub force: Vec3,
+    /// Explicit history integral at the end of the step last taken [m s^-3/2]; with the
+    /// increment recorded next it gives the Basset force at that time.
+    pub pending: Option<Vec3>,
+}
+
+/// Viscous torque toward half the fluid vorticity, treated implicitly by the spin update.
+/// Present only when rotational drag is on.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct RotationalDrag {
+    /// `pi mu D^3` [N m s].
+    pub coefficient: f64,
+    /// Half the fluid vorticity at the particle [rad/s].
+    pub target: Vec3,
+}

@@ -1,4 +1,6 @@
-use super::components::{AddedMass, Drag, FluidAtParticle, Force, Position, Sphere, Velocity};
+use super::components::{
+    AddedMass, Basset, Drag, FluidAtParticle, Force, Position, RotationalDrag, Sphere, Spin, Torque, Velocity,
+};
 use super::resources::{Clock, FluidProperties, IntegratorSettings};
 use crate::integrate::crank_nicolson::{crank_nicolson_drag_step, theta_position};
 use crate::math::Vec3;
@@ -16,13 +18,14 @@ pub fn integrate_particles(
         &mut Position,
         &mut Velocity,
         Option<&AddedMass>,
+        Option<&Basset>,
         Option<&FluidAtParticle>,
         Option<&mut Drag>,
     )>,
 ) {
     let (dt, alpha) = (clock.dt, settings.alpha);
-    for (sphere, force, mut x, mut u, added, sample, drag) in &mut q {
-        let inertia = sphere.mass + added.map_or(0.0, |a| a.mass);
+    for (sphere, force, mut x, mut u, added, basset, sample, drag) in &mut q {
+        let inertia = sphere.mass + added.map_or(0.0, |a| a.mass) + basset.map_or(0.0, |b| b.inertia);
         let fluid_velocity = sample.map_or(Vec3::zeros(), |s| s.0.velocity);
         let u_old = u.0;
         let u_new = match (drag, &fluid) {
@@ -38,6 +41,18 @@ pub fn integrate_particles(
         };
         u.0 = u_new;
         x.0 = theta_position(x.0, u_old, u_new, dt, alpha);
+    }
+}
+
+/// Advances spins under the accumulated torques, with rotational drag implicit (backward
+/// Euler: its relaxation time `rho_p D^2/(60 mu)` is shorter than tau_p, so an explicit update would
+/// limit the step). Moment of inertia `m D^2/10` of a solid sphere.
+pub fn integrate_spin(clock: Res<Clock>, mut q: Query<(&Sphere, &Torque, &mut Spin, Option<&RotationalDrag>)>) {
+    let dt = clock.dt;
+    for (sphere, torque, mut spin, rot) in &mut q {
+        let i_over_dt = sphere.mass * sphere.diameter * sphere.diameter / 10.0 / dt;
+        let (c, target) = rot.map_or((0.0, Vec3::zeros()), |r| (r.coefficient, r.target));
+        spin.0 = (spin.0 * i_over_dt + torque.0 + target * c) / (i_over_dt + c);
     }
 }
 

@@ -64,3 +64,11 @@ impl Fault {
         }
     }
 }
+
+/// How the lift's spin part is sized. Present only when lift is on.
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct LiftModel(pub crate::forces::lift::SpinLift);
+
+/// Basset quadrature weights, shared by all particles. Present only when Basset is on.
+#[derive(Resource, Clone, Debug, PartialEq)]
+pub struct BassetQuadrature(pub crate::forces::basset::BassetKernel);

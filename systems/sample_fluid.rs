@@ -1,10 +1,20 @@
-use super::components::{FluidAtParticle, Position};
-use super::resources::{Clock, Fluid};
+use super::components::{FluidAtParticle, Position, Velocity};
+use super::resources::{Clock, Fluid, IntegratorSettings};
 use bevy_ecs::prelude::*;
 
-/// Samples the fluid field at every particle that carries a [`FluidAtParticle`].
-pub fn sample_fluid(clock: Res<Clock>, fluid: Res<Fluid>, mut q: Query<(&Position, &mut FluidAtParticle)>) {
-    for (x, mut sample) in &mut q {
-        sample.0 = fluid.0.sample(x.0, clock.time);
+/// Samples the fluid for every particle that carries a [`FluidAtParticle`], at the time level
+/// of the Crank–Nicolson update, `t + alpha dt`, and at the particle's predicted position there,
+/// `x + alpha dt u`. Forces evaluated from it are then centred like the implicit drag, which keeps
+/// the update second order in time-varying and non-uniform flows (a start-of-step sample would
+/// lag the fluid by half a step).
+pub fn sample_fluid(
+    clock: Res<Clock>,
+    settings: Res<IntegratorSettings>,
+    fluid: Res<Fluid>,
+    mut q: Query<(&Position, &Velocity, &mut FluidAtParticle)>,
+) {
+    let lead = settings.alpha * clock.dt;
+    for (x, u, mut sample) in &mut q {
+        sample.0 = fluid.0.sample(x.0 + u.0 * lead, clock.time + lead);
     }
 }

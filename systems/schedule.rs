@@ -2,7 +2,7 @@
 //! systems the case switched on.
 
 use super::forces::*;
-use super::integrate::{advance_clock, integrate_particles};
+use super::integrate::{advance_clock, integrate_particles, integrate_spin};
 use super::sample_fluid::sample_fluid;
 use super::stability::check_finite;
 use crate::case::Case;
@@ -18,7 +18,7 @@ pub enum StepSet {
     SampleFluid,
     /// Each enabled force adds its contribution.
     Forces,
-    /// Advance velocities and positions.
+    /// Advance velocities, positions and spins.
     Integrate,
     /// Advance the clock and check the new state.
     Finish,
@@ -29,8 +29,13 @@ pub enum StepSet {
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ForceSet {
     Drag,
+    PressureGradient,
+    ViscousStress,
     BuoyancyGravity,
+    Lift,
     AddedMass,
+    Basset,
+    RotationalDrag,
 }
 
 /// Label of the particle step schedule.
@@ -43,22 +48,54 @@ pub fn particle_step(case: &Case) -> Schedule {
     s.configure_sets(
         (StepSet::Clear, StepSet::SampleFluid, StepSet::Forces, StepSet::Integrate, StepSet::Finish).chain(),
     );
-    s.configure_sets((ForceSet::Drag, ForceSet::BuoyancyGravity, ForceSet::AddedMass).chain().in_set(StepSet::Forces));
+    s.configure_sets(
+        (
+            ForceSet::Drag,
+            ForceSet::PressureGradient,
+            ForceSet::ViscousStress,
+            ForceSet::BuoyancyGravity,
+            ForceSet::Lift,
+            ForceSet::AddedMass,
+            ForceSet::Basset,
+            ForceSet::RotationalDrag,
+        )
+            .chain()
+            .in_set(StepSet::Forces),
+    );
     s.add_systems(clear_accumulators.in_set(StepSet::Clear));
     let f = &case.forces;
-    if f.drag.is_some() || f.added_mass.is_some() {
+    if f.needs_fluid_sample() {
         s.add_systems(sample_fluid.in_set(StepSet::SampleFluid));
     }
     if f.drag.is_some() {
-        s.add_systems(drag_linearisation.in_set(ForceSet::Drag));
+        s.add_systems(drag_system.in_set(ForceSet::Drag));
+    }
+    if f.pressure_gradient.is_some() {
+        s.add_systems(pressure_gradient_system.in_set(ForceSet::PressureGradient));
+    }
+    if f.viscous_stress.is_some() {
+        s.add_systems(viscous_stress_system.in_set(ForceSet::ViscousStress));
     }
     if f.buoyancy_gravity.is_some() {
-        s.add_systems(buoyancy_gravity_force.in_set(ForceSet::BuoyancyGravity));
+        s.add_systems(buoyancy_gravity_system.in_set(ForceSet::BuoyancyGravity));
+    }
+    if f.lift.is_some() {
+        s.add_systems(lift_system.in_set(ForceSet::Lift));
     }
     if f.added_mass.is_some() {
-        s.add_systems(added_mass_force.in_set(ForceSet::AddedMass));
+        s.add_systems(added_mass_system.in_set(ForceSet::AddedMass));
+    }
+    if f.basset.is_some() {
+        s.add_systems(basset_system.in_set(ForceSet::Basset));
+    }
+    if f.rotational_drag.is_some() {
+        s.add_systems(rotational_drag_system.in_set(ForceSet::RotationalDrag));
     }
     s.add_systems(integrate_particles.in_set(StepSet::Integrate));
+    // Spin changes only where something exerts a torque.
+    if f.rotational_drag.is_some() {
+        s.add_systems(integrate_spin.after(integrate_particles).in_set(StepSet::Integrate));
+    }
     s.add_systems((advance_clock, check_finite).chain().in_set(StepSet::Finish));
     s
 }

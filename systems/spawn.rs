@@ -3,9 +3,10 @@
 
 use super::components::*;
 use super::resources::*;
-use crate::case::{Case, FluidKind, GrainSpec};
-use crate::fluid::FluidField;
+use crate::case::{Case, FluidKind, FluidSpec, GrainSpec};
+use crate::fluid::{FluidField, LogLaw, UniformHistory};
 use crate::forces::added_mass::added_mass;
+use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::{sphere_volume, vec3};
 use crate::rng::SplitMix64;
 use bevy_ecs::prelude::*;
@@ -29,6 +30,40 @@ pub fn grains(case: &Case) -> Vec<GrainSpec> {
     out
 }
 
+/// The prescribed field a fluid table describes.
+pub fn fluid_field(f: &FluidSpec) -> FluidField {
+    let v = |a: Option<[f64; 3]>| vec3(a.unwrap_or_default());
+    match f.kind {
+        FluidKind::Quiescent => FluidField::Quiescent,
+        FluidKind::Uniform => FluidField::Uniform(UniformHistory {
+            velocity: v(f.velocity),
+            acceleration: v(f.acceleration),
+            oscillation_amplitude: v(f.oscillation_amplitude),
+            oscillation_frequency: f.oscillation_frequency.unwrap_or(0.0),
+            density: f.density,
+        }),
+        FluidKind::LinearShear => FluidField::LinearShear {
+            base_velocity: v(f.velocity),
+            shear_rate: f.shear_rate.unwrap_or(0.0),
+            reference_height: f.reference_height.unwrap_or(0.0),
+        },
+        FluidKind::LogLaw => {
+            let us = f.friction_velocity.unwrap_or(0.0);
+            FluidField::LogLaw(LogLaw {
+                friction_velocity: us,
+                z0: f
+                    .roughness_length
+                    .unwrap_or_else(|| LogLaw::roughness_length(us, f.roughness_height.unwrap_or(0.0), f.nu())),
+                bed_level: f.bed_level.unwrap_or(0.0),
+                displacement: f.displacement.unwrap_or(0.0),
+                depth: f.depth,
+                nu: f.nu(),
+                density: f.density,
+            })
+        }
+    }
+}
+
 /// Inserts the resources and spawns the particles of `case` into `world`.
 pub fn populate(world: &mut World, case: &Case) {
     let rho_f = case.fluid.density;
@@ -37,14 +72,16 @@ pub fn populate(world: &mut World, case: &Case) {
     world.insert_resource(FluidProperties { density: rho_f, kinematic_viscosity: case.fluid.nu() });
     world.insert_resource(IntegratorSettings { alpha: case.integrator.crank_nicolson_alpha });
     world.insert_resource(Fault::default());
-    let field = match case.fluid.kind {
-        FluidKind::Quiescent => FluidField::Quiescent,
-        FluidKind::Uniform => FluidField::Uniform { velocity: vec3(case.fluid.velocity.unwrap_or_default()) },
-    };
-    world.insert_resource(Fluid(field));
+    world.insert_resource(Fluid(fluid_field(&case.fluid)));
+    if let Some(lift) = &case.forces.lift {
+        world.insert_resource(LiftModel(lift.spin));
+    }
+    if let Some(b) = &case.forces.basset {
+        world.insert_resource(BassetQuadrature(BassetKernel::new(b.method, case.time.step, b.length() as usize)));
+    }
 
     let forces = &case.forces;
-    let needs_fluid = forces.drag.is_some() || forces.added_mass.is_some();
+    let needs_fluid = forces.needs_fluid_sample();
     for (i, g) in grains(case).iter().enumerate() {
         let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };
         let mut e = world.spawn((
@@ -64,6 +101,18 @@ pub fn populate(world: &mut World, case: &Case) {
         }
         if let Some(am) = &forces.added_mass {
             e.insert(AddedMass { coefficient: am.coefficient, mass: added_mass(am.coefficient, rho_f, g.diameter) });
+        }
+        if forces.basset.is_some() {
+            e.insert(Basset {
+                history: Default::default(),
+                prefactor: basset_prefactor(g.diameter, rho_f, case.fluid.nu()),
+                inertia: 0.0,
+                force: Default::default(),
+                pending: None,
+            });
+        }
+        if forces.rotational_drag.is_some() {
+            e.insert(RotationalDrag::default());
         }
     }
 }

@@ -14,7 +14,7 @@ fn schedule_and_components_hold_only_the_forces_the_case_switched_on() {
     let names = sim.system_names();
     assert_eq!(
         names,
-        ["clear_accumulators", "buoyancy_gravity_force", "integrate_particles", "advance_clock", "check_finite"]
+        ["clear_accumulators", "buoyancy_gravity_system", "integrate_particles", "advance_clock", "check_finite"]
     );
     let world = sim.world_mut();
     assert_eq!(world.query::<&Drag>().iter(world).count(), 0);
@@ -27,9 +27,9 @@ fn schedule_and_components_hold_only_the_forces_the_case_switched_on() {
         [
             "clear_accumulators",
             "sample_fluid",
-            "drag_linearisation",
-            "buoyancy_gravity_force",
-            "added_mass_force",
+            "drag_system",
+            "buoyancy_gravity_system",
+            "added_mass_system",
             "integrate_particles",
             "advance_clock",
             "check_finite"

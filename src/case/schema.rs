@@ -1,7 +1,9 @@
 //! Case-file schema. Every key, its unit, default and allowed range are listed in the README's
 //! case-file reference; presence of a table under `[forces]` switches that force on.
 
+use crate::forces::basset::BassetMethod;
 use crate::forces::drag::DragLaw;
+use crate::forces::lift::SpinLift;
 use serde::Deserialize;
 
 /// One scene.
@@ -41,6 +43,8 @@ fn default_gravity() -> [f64; 3] {
 pub enum FluidKind {
     Quiescent,
     Uniform,
+    LinearShear,
+    LogLaw,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -53,11 +57,68 @@ pub struct FluidSpec {
     pub kinematic_viscosity: Option<f64>,
     /// Dynamic viscosity [Pa s]; give this or `kinematic_viscosity`.
     pub dynamic_viscosity: Option<f64>,
-    /// Velocity of a `uniform` flow [m/s].
+    /// `uniform`: velocity at t = 0 [m/s]; `linear_shear`: velocity at the reference height.
     pub velocity: Option<[f64; 3]>,
+    /// `uniform`: constant acceleration [m/s^2].
+    pub acceleration: Option<[f64; 3]>,
+    /// `uniform`: amplitude of a sinusoidal oscillation added to the velocity [m/s].
+    pub oscillation_amplitude: Option<[f64; 3]>,
+    /// `uniform`: frequency of that oscillation [Hz].
+    pub oscillation_frequency: Option<f64>,
+    /// `linear_shear`: dU_x/dz [1/s].
+    pub shear_rate: Option<f64>,
+    /// `linear_shear`: height where U = `velocity` [m].
+    pub reference_height: Option<f64>,
+    /// `log_law`: friction velocity u* [m/s].
+    pub friction_velocity: Option<f64>,
+    /// `log_law`: roughness length z0 [m]; give this or `roughness_height`.
+    pub roughness_length: Option<f64>,
+    /// `log_law`: equivalent sand roughness ks [m] (z0 = nu/(9 u*) + ks/30).
+    pub roughness_height: Option<f64>,
+    /// `log_law`: height of the bed [m].
+    pub bed_level: Option<f64>,
+    /// `log_law`: zero-plane height above the bed level [m].
+    pub displacement: Option<f64>,
+    /// `log_law`: flow depth [m]; without it, no driving pressure gradient or stress divergence.
+    pub depth: Option<f64>,
 }
 
 impl FluidSpec {
+    /// The keys each kind takes beyond density and viscosity; any other given key is refused.
+    pub fn keys_of(kind: FluidKind) -> &'static [&'static str] {
+        match kind {
+            FluidKind::Quiescent => &[],
+            FluidKind::Uniform => &["velocity", "acceleration", "oscillation_amplitude", "oscillation_frequency"],
+            FluidKind::LinearShear => &["velocity", "shear_rate", "reference_height"],
+            FluidKind::LogLaw => {
+                &["friction_velocity", "roughness_length", "roughness_height", "bed_level", "displacement", "depth"]
+            }
+        }
+    }
+
+    /// The kind-specific keys this table gives, by name.
+    pub fn given_keys(&self) -> Vec<&'static str> {
+        let mut k = Vec::new();
+        let mut add = |name, present: bool| {
+            if present {
+                k.push(name)
+            }
+        };
+        add("velocity", self.velocity.is_some());
+        add("acceleration", self.acceleration.is_some());
+        add("oscillation_amplitude", self.oscillation_amplitude.is_some());
+        add("oscillation_frequency", self.oscillation_frequency.is_some());
+        add("shear_rate", self.shear_rate.is_some());
+        add("reference_height", self.reference_height.is_some());
+        add("friction_velocity", self.friction_velocity.is_some());
+        add("roughness_length", self.roughness_length.is_some());
+        add("roughness_height", self.roughness_height.is_some());
+        add("bed_level", self.bed_level.is_some());
+        add("displacement", self.displacement.is_some());
+        add("depth", self.depth.is_some());
+        k
+    }
+
     /// Kinematic viscosity [m^2/s], from whichever viscosity the case gave.
     pub fn nu(&self) -> f64 {
         match (self.kinematic_viscosity, self.dynamic_viscosity) {
@@ -121,24 +182,36 @@ pub struct GeneratorSpec {
 #[serde(deny_unknown_fields)]
 pub struct ForcesSpec {
     pub drag: Option<DragSpec>,
-    pub buoyancy_gravity: Option<BuoyancyGravitySpec>,
+    pub pressure_gradient: Option<NoKeys>,
+    pub viscous_stress: Option<NoKeys>,
+    pub buoyancy_gravity: Option<NoKeys>,
+    pub lift: Option<LiftSpec>,
     pub added_mass: Option<AddedMassSpec>,
+    pub basset: Option<BassetSpec>,
+    pub rotational_drag: Option<NoKeys>,
 }
 
 impl ForcesSpec {
     /// Names of the forces that are on, in schedule order.
     pub fn enabled(&self) -> Vec<&'static str> {
-        let mut on = Vec::new();
-        if self.drag.is_some() {
-            on.push("drag");
-        }
-        if self.buoyancy_gravity.is_some() {
-            on.push("buoyancy_gravity");
-        }
-        if self.added_mass.is_some() {
-            on.push("added_mass");
-        }
-        on
+        [
+            ("drag", self.drag.is_some()),
+            ("pressure_gradient", self.pressure_gradient.is_some()),
+            ("viscous_stress", self.viscous_stress.is_some()),
+            ("buoyancy_gravity", self.buoyancy_gravity.is_some()),
+            ("lift", self.lift.is_some()),
+            ("added_mass", self.added_mass.is_some()),
+            ("basset", self.basset.is_some()),
+            ("rotational_drag", self.rotational_drag.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, on)| on.then_some(name))
+        .collect()
+    }
+
+    /// Whether any force needs the fluid sampled at the particles.
+    pub fn needs_fluid_sample(&self) -> bool {
+        self.enabled().iter().any(|f| *f != "buoyancy_gravity")
     }
 }
 
@@ -149,9 +222,43 @@ pub struct DragSpec {
     pub law: DragLaw,
 }
 
+/// A force switch that takes no keys.
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct BuoyancyGravitySpec {}
+pub struct NoKeys {}
+
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LiftSpec {
+    /// How the spin part is sized: `equilibrium` (the supplement's) or `tracked`.
+    #[serde(default)]
+    pub spin: SpinLift,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BassetSpec {
+    pub method: BassetMethod,
+    /// Grünwald methods: steps of history kept (older increments are dropped).
+    pub history_steps: Option<u64>,
+    /// window_tail: steps in the window (older history goes to the exponential tail).
+    pub window_steps: Option<u64>,
+}
+
+impl BassetSpec {
+    /// Default history of the Grünwald methods, in steps.
+    pub const DEFAULT_HISTORY_STEPS: u64 = 100_000;
+    /// Default window of window_tail, in steps.
+    pub const DEFAULT_WINDOW_STEPS: u64 = 64;
+
+    /// Steps of history (Grünwald) or of window (window_tail).
+    pub fn length(&self) -> u64 {
+        match self.method {
+            BassetMethod::WindowTail => self.window_steps.unwrap_or(Self::DEFAULT_WINDOW_STEPS),
+            _ => self.history_steps.unwrap_or(Self::DEFAULT_HISTORY_STEPS),
+        }
+    }
+}
 
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

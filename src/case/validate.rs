@@ -1,7 +1,8 @@
 //! Range checks on a parsed case. Each check names the key, the value and the allowed range.
 
 use super::error::Invalid;
-use super::schema::{Case, FluidKind};
+use super::schema::{Case, FluidKind, FluidSpec};
+use crate::forces::basset::BassetMethod;
 use crate::integrate::crank_nicolson::ALPHA_STABLE_MIN;
 
 struct Checks(Vec<Invalid>);
@@ -23,9 +24,91 @@ impl Checks {
         }
     }
 
+    fn finite(&mut self, key: impl Into<String>, v: f64, unit: &str) {
+        if !v.is_finite() {
+            self.fail(key, v, &format!("a finite number {unit}"));
+        }
+    }
+
+    fn non_negative(&mut self, key: impl Into<String>, v: f64, unit: &str) {
+        if !(v.is_finite() && v >= 0.0) {
+            self.fail(key, v, &format!("a finite number >= 0 {unit}"));
+        }
+    }
+
     fn finite_vec(&mut self, key: impl Into<String>, v: [f64; 3], unit: &str) {
         if v.iter().any(|c| !c.is_finite()) {
             self.fail(key, format!("{v:?}"), &format!("three finite numbers {unit}"));
+        }
+    }
+}
+
+fn fluid_kind_keys(c: &mut Checks, fluid: &FluidSpec) {
+    let allowed = FluidSpec::keys_of(fluid.kind);
+    for key in fluid.given_keys() {
+        if !allowed.contains(&key) {
+            let list = if allowed.is_empty() { "none".to_string() } else { allowed.join(", ") };
+            c.fail(format!("fluid.{key}"), "given", &format!("absent: kind = {:?} takes {list}", fluid.kind));
+        }
+    }
+    let need = |c: &mut Checks, key: &str, present: bool| {
+        if !present {
+            c.fail(format!("fluid.{key}"), "missing", &format!("required for kind = {:?}", fluid.kind));
+        }
+    };
+    for (key, v) in [
+        ("velocity", fluid.velocity),
+        ("acceleration", fluid.acceleration),
+        ("oscillation_amplitude", fluid.oscillation_amplitude),
+    ] {
+        if let Some(v) = v {
+            c.finite_vec(format!("fluid.{key}"), v, "[m/s or m/s^2]");
+        }
+    }
+    match fluid.kind {
+        FluidKind::Quiescent => {}
+        FluidKind::Uniform => {
+            need(c, "velocity", fluid.velocity.is_some());
+            if let Some(f) = fluid.oscillation_frequency {
+                c.non_negative("fluid.oscillation_frequency", f, "[Hz]");
+            }
+        }
+        FluidKind::LinearShear => {
+            need(c, "shear_rate", fluid.shear_rate.is_some());
+            if let Some(s) = fluid.shear_rate {
+                c.finite("fluid.shear_rate", s, "[1/s]");
+            }
+            if let Some(z) = fluid.reference_height {
+                c.finite("fluid.reference_height", z, "[m]");
+            }
+        }
+        FluidKind::LogLaw => {
+            need(c, "friction_velocity", fluid.friction_velocity.is_some());
+            if let Some(u) = fluid.friction_velocity {
+                c.positive("fluid.friction_velocity", u, "[m/s]");
+            }
+            match (fluid.roughness_length, fluid.roughness_height) {
+                (Some(_), Some(_)) => c.fail(
+                    "fluid.roughness_length",
+                    "given with fluid.roughness_height",
+                    "exactly one of roughness_length (z0) [m] and roughness_height (ks) [m]",
+                ),
+                (None, None) => c.fail(
+                    "fluid.roughness_length",
+                    "missing",
+                    "exactly one of roughness_length (z0) [m] and roughness_height (ks) [m]",
+                ),
+                (Some(z0), None) => c.positive("fluid.roughness_length", z0, "[m]"),
+                (None, Some(ks)) => c.non_negative("fluid.roughness_height", ks, "[m] (0 for a smooth bed)"),
+            }
+            for (key, v) in [("bed_level", fluid.bed_level), ("displacement", fluid.displacement)] {
+                if let Some(v) = v {
+                    c.finite(format!("fluid.{key}"), v, "[m]");
+                }
+            }
+            if let Some(h) = fluid.depth {
+                c.positive("fluid.depth", h, "[m]");
+            }
         }
     }
 }
@@ -53,14 +136,7 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
             "exactly one of kinematic_viscosity [m^2/s] and dynamic_viscosity [Pa s]",
         ),
     }
-    match (fluid.kind, fluid.velocity) {
-        (FluidKind::Uniform, Some(v)) => c.finite_vec("fluid.velocity", v, "[m/s]"),
-        (FluidKind::Uniform, None) => c.fail("fluid.velocity", "missing", "required for kind = \"uniform\" [m/s]"),
-        (FluidKind::Quiescent, Some(v)) => {
-            c.fail("fluid.velocity", format!("{v:?}"), "absent for kind = \"quiescent\" (still fluid)")
-        }
-        (FluidKind::Quiescent, None) => {}
-    }
+    fluid_kind_keys(&mut c, fluid);
 
     let p = &case.particles;
     for (i, g) in p.grains.iter().enumerate() {
@@ -94,6 +170,25 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
 
     if let Some(am) = &case.forces.added_mass {
         c.within("forces.added_mass.coefficient", am.coefficient, 0.0, 10.0, "(dimensionless; 0.5 for a sphere)");
+    }
+
+    if let Some(b) = &case.forces.basset {
+        let (used, unused) = match b.method {
+            BassetMethod::WindowTail => (("window_steps", b.window_steps), ("history_steps", b.history_steps)),
+            _ => (("history_steps", b.history_steps), ("window_steps", b.window_steps)),
+        };
+        if unused.1.is_some() {
+            c.fail(
+                format!("forces.basset.{}", unused.0),
+                "given",
+                &format!("absent: method {:?} takes {}", b.method, used.0),
+            );
+        }
+        if let Some(n) = used.1 {
+            if !(2..=10_000_000).contains(&n) {
+                c.fail(format!("forces.basset.{}", used.0), n, "2 <= value <= 1e7 steps");
+            }
+        }
     }
 
     let t = &case.time;

@@ -2,5 +2,10 @@
 //! pure function of the particle and the fluid sample at it.
 
 pub mod added_mass;
+pub mod basset;
 pub mod buoyancy_gravity;
 pub mod drag;
+pub mod lift;
+pub mod pressure_gradient;
+pub mod rotational_drag;
+pub mod viscous_stress;

@@ -5,7 +5,7 @@ use bevy_ecs::prelude::*;
 
 /// The fluid-acceleration part of added mass (supplement eq. 16); the particle-acceleration part
 /// is the [`AddedMass`] inertia the integrator adds to the particle's mass.
-pub fn added_mass_force(
+pub fn added_mass_system(
     fluid: Res<FluidProperties>,
     mut q: Query<(&Sphere, &AddedMass, &FluidAtParticle, &mut Force)>,
 ) {

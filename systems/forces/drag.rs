@@ -4,10 +4,7 @@ use bevy_ecs::prelude::*;
 
 /// Drag (supplement eqs. 2–4): evaluates the linear coefficient `beta` at the slip at the start
 /// of the step. The force itself is applied implicitly by the integrator.
-pub fn drag_linearisation(
-    fluid: Res<FluidProperties>,
-    mut q: Query<(&Sphere, &Velocity, &FluidAtParticle, &mut Drag)>,
-) {
+pub fn drag_system(fluid: Res<FluidProperties>, mut q: Query<(&Sphere, &Velocity, &FluidAtParticle, &mut Drag)>) {
     for (sphere, u, sample, mut drag) in &mut q {
         let slip = (sample.0.velocity - u.0).norm();
         drag.beta = drag.law.beta(slip, sphere.diameter, fluid.density, fluid.kinematic_viscosity);

@@ -2,12 +2,22 @@
 //! accumulator (or, for drag, preparing the implicit coefficient).
 
 mod added_mass;
+mod basset;
 mod buoyancy_gravity;
 mod drag;
+mod lift;
+mod pressure_gradient;
+mod rotational_drag;
+mod viscous_stress;
 
-pub use added_mass::added_mass_force;
-pub use buoyancy_gravity::buoyancy_gravity_force;
-pub use drag::drag_linearisation;
+pub use added_mass::added_mass_system;
+pub use basset::basset_system;
+pub use buoyancy_gravity::buoyancy_gravity_system;
+pub use drag::drag_system;
+pub use lift::lift_system;
+pub use pressure_gradient::pressure_gradient_system;
+pub use rotational_drag::rotational_drag_system;
+pub use viscous_stress::viscous_stress_system;
 
 use super::components::{Force, Torque};
 use bevy_ecs::prelude::*;

@@ -1,0 +1,147 @@
+//! Mean velocity over a bed.
+
+use super::FluidSample;
+use crate::math::Vec3;
+
+/// von Kármán constant.
+pub const KARMAN: f64 = 0.41;
+/// Exponent of the blend between the viscous sublayer and the log law.
+const BLEND_EXPONENT: f64 = 4.0;
+
+/// Streamwise (x) mean velocity over a bed at `z = bed_level`, as a function of the height
+/// `y = z - bed_level - displacement` above the zero plane:
+///
+/// - log law `U_log = (u*/kappa) ln(1 + y/z0)` with `z0 = nu/(9 u*) + ks/30` (hydraulically
+///   smooth plus rough, Christoffersen & Jonsson 1985) unless `z0` is given;
+/// - viscous sublayer `U_vis = u*^2 y / nu`;
+/// - blended as `U = (U_vis^-4 + U_log^-4)^(-1/4)`, which follows the smaller of the two.
+///
+/// On a smooth wall the blend is within 4 % of Moser, Kim & Mansour (1999) at y+ = 1–150 (see the
+/// tests). `U = 0` below the zero plane.
+///
+/// With a flow depth `H` the total (viscous + turbulent) shear stress of a steady uniform channel
+/// flow, `tau = rho u*^2 (1 - y/H)`, gives the stress divergence `-rho u*^2/H e_x`, balanced by the
+/// driving pressure gradient `-rho u*^2/H e_x`, so `DU/Dt = 0` holds exactly; without a depth both
+/// are zero (a boundary layer of unbounded depth).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LogLaw {
+    /// Friction velocity u* [m/s].
+    pub friction_velocity: f64,
+    /// Roughness length z0 [m].
+    pub z0: f64,
+    /// Height of the bed reference level [m].
+    pub bed_level: f64,
+    /// Height of the zero plane above the bed level [m] (negative: below it).
+    pub displacement: f64,
+    /// Flow depth H [m], if the channel is of finite depth.
+    pub depth: Option<f64>,
+    /// Kinematic viscosity [m^2/s].
+    pub nu: f64,
+    /// Fluid density [kg/m^3].
+    pub density: f64,
+}
+
+impl LogLaw {
+    /// Roughness length [m] for equivalent sand roughness `ks` [m]: `nu/(9 u*) + ks/30`.
+    pub fn roughness_length(friction_velocity: f64, ks: f64, nu: f64) -> f64 {
+        nu / (9.0 * friction_velocity) + ks / 30.0
+    }
+
+    /// Mean velocity [m/s] and its height derivative [1/s] at height `y` above the zero plane.
+    pub fn profile(&self, y: f64) -> (f64, f64) {
+        if y <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let us = self.friction_velocity;
+        let u_vis = us * us * y / self.nu;
+        let du_vis = us * us / self.nu;
+        let u_log = us / KARMAN * (1.0 + y / self.z0).ln();
+        let du_log = us / KARMAN / (self.z0 + y);
+        let n = BLEND_EXPONENT;
+        let s = u_vis.powf(-n) + u_log.powf(-n);
+        let u = s.powf(-1.0 / n);
+        // dU/dy = U^(n+1) (U_vis^-(n+1) dU_vis + U_log^-(n+1) dU_log)
+        let du = u.powf(n + 1.0) * (u_vis.powf(-n - 1.0) * du_vis + u_log.powf(-n - 1.0) * du_log);
+        (u, du)
+    }
+
+    pub fn sample(&self, x: Vec3) -> FluidSample {
+        let y = x.z - self.bed_level - self.displacement;
+        let (u, dudy) = self.profile(y);
+        let drive = self.depth.map_or(0.0, |h| self.density * self.friction_velocity.powi(2) / h);
+        FluidSample {
+            velocity: Vec3::x() * u,
+            pressure_gradient: -Vec3::x() * drive,
+            stress_divergence: -Vec3::x() * drive,
+            vorticity: Vec3::y() * dudy,
+            material_derivative: Vec3::zeros(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn smooth(us: f64, nu: f64) -> LogLaw {
+        LogLaw {
+            friction_velocity: us,
+            z0: LogLaw::roughness_length(us, 0.0, nu),
+            bed_level: 0.0,
+            displacement: 0.0,
+            depth: None,
+            nu,
+            density: 998.2,
+        }
+    }
+
+    #[test]
+    fn smooth_wall_profile_is_within_four_percent_of_mkm_channel_data() {
+        // Moser, Kim & Mansour (1999), Re_tau = 178 (anchors section 5).
+        let mkm = [
+            (1.0, 0.997),
+            (2.0, 1.985),
+            (5.0, 4.81),
+            (10.0, 8.52),
+            (15.0, 10.86),
+            (20.0, 12.29),
+            (30.0, 13.87),
+            (50.0, 15.31),
+            (100.0, 17.15),
+            (150.0, 18.13),
+        ];
+        let (us, nu) = (0.02, 1e-6);
+        let l = smooth(us, nu);
+        for (yp, up) in mkm {
+            let u = l.profile(yp * nu / us).0 / us;
+            assert!((u / up - 1.0).abs() < 0.04, "y+ {yp}: U+ {u:.3} vs {up}");
+        }
+    }
+
+    #[test]
+    fn rough_log_region_and_derivative_are_consistent() {
+        let (us, nu, ks) = (0.03, 1e-6, 1.25e-3);
+        let mut l = smooth(us, nu);
+        l.z0 = LogLaw::roughness_length(us, ks, nu);
+        // Far from the bed: u/u* = ln(y/z0)/kappa to the order z0/y.
+        let y = 0.05;
+        let u = l.profile(y).0;
+        assert!((u / (us / KARMAN * (y / l.z0).ln()) - 1.0).abs() < 2e-3);
+        for &y in &[1e-5, 1e-4, 1e-3, 1e-2] {
+            let h = y * 1e-6;
+            let fd = (l.profile(y + h).0 - l.profile(y - h).0) / (2.0 * h);
+            assert!((fd / l.profile(y).1 - 1.0).abs() < 1e-6, "y {y}");
+        }
+        assert_eq!(l.profile(-1e-3), (0.0, 0.0));
+    }
+
+    #[test]
+    fn finite_depth_log_law_balances_momentum() {
+        let mut l = smooth(0.02, 1e-6);
+        l.depth = Some(0.1);
+        let s = l.sample(Vec3::new(0.0, 0.0, 0.03));
+        // rho DU/Dt = -grad p + div tau = 0.
+        assert!((-s.pressure_gradient + s.stress_divergence).norm() < 1e-12);
+        assert!(s.material_derivative == Vec3::zeros() && s.vorticity.y > 0.0);
+    }
+}

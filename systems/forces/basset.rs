@@ -1,0 +1,40 @@
+use crate::math::Vec3;
+use crate::systems::components::{Basset, FluidAtParticle, Force, Position, Velocity};
+use crate::systems::resources::{BassetQuadrature, Clock, Fluid, IntegratorSettings};
+use bevy_ecs::prelude::*;
+
+/// Basset history force (supplement eq. 17). Records the slip at the start of the step (fluid
+/// sampled at the particle's position and time), then applies the force at the integrator's time
+/// level `t_n + alpha h`, blending the force known at the last record with the one at the next:
+/// `(1 - beta) F_B(t_n) + beta F_B(t_n+1)`, the newest history term of `F_B(t_n+1)` implicit (as
+/// inertia) and the rest explicit. The newest fluid-velocity increment along the path is taken as
+/// `h DU/Dt`. `beta` is [`BassetKernel::blend`](crate::forces::basset::BassetKernel::blend):
+/// evaluating the history force at the step's end alone would be a first-order time-level error
+/// under Crank–Nicolson.
+pub fn basset_system(
+    quad: Res<BassetQuadrature>,
+    settings: Res<IntegratorSettings>,
+    clock: Res<Clock>,
+    fluid: Res<Fluid>,
+    mut q: Query<(&Position, &Velocity, &FluidAtParticle, &mut Basset, &mut Force)>,
+) {
+    let k = &quad.0;
+    let implicit = k.implicit_weight() * k.h;
+    for (x, u, sample, mut b, mut f) in &mut q {
+        let b = &mut *b;
+        let slip = fluid.0.sample(x.0, clock.time).velocity - u.0;
+        let increment = b.history.record(k, slip);
+        // Force at t_n, known once w_n is; unbounded at t = 0 if the particle starts with slip.
+        let now = match (b.pending, increment) {
+            (Some(e), Some(dw)) => Some((e + dw * k.implicit_weight()) * b.prefactor),
+            (None, None) if b.history.initial_slip() == Some(Vec3::zeros()) => Some(Vec3::zeros()),
+            _ => None,
+        };
+        let (alpha, f_now) = now.map_or((1.0, Vec3::zeros()), |f| (k.blend(settings.alpha), f));
+        let e_next = b.history.explicit_integral(k);
+        b.pending = Some(e_next);
+        b.inertia = alpha * b.prefactor * implicit;
+        b.force = f_now * (1.0 - alpha) + (e_next + sample.0.material_derivative * implicit) * (alpha * b.prefactor);
+        f.0 += b.force;
+    }
+}
