@@ -1,10 +1,21 @@
 //! `saltus check`: what a case will do, before it does it.
 
-use saltus::case::Case;
+use saltus::case::{Case, GrainSpec};
 use saltus::derived::{added_mass_response_time, settling};
+use saltus::fluid::FluidField;
+use saltus::forces::added_mass::added_mass_fluid_force;
+use saltus::forces::basset::basset_prefactor;
+use saltus::forces::buoyancy_gravity::buoyancy_gravity;
 use saltus::forces::drag::DragLaw;
+use saltus::forces::lift::loth_dorgan_lift;
+use saltus::forces::pressure_gradient::pressure_gradient_force;
+use saltus::forces::rotational_drag::rotational_drag_torque;
+use saltus::forces::viscous_stress::viscous_stress_force;
+use saltus::math::{sphere_volume, vec3};
 use saltus::systems::run::Simulation;
+use saltus::systems::spawn::fluid_field;
 use saltus::systems::spawn::grains;
+
 use std::fmt::Write;
 
 pub fn report(case: &Case) -> String {
@@ -57,6 +68,8 @@ pub fn report(case: &Case) -> String {
         }
     }
     let law = case.forces.drag.as_ref().map(|d| d.law).unwrap_or(DragLaw::SchillerNaumann);
+    let field = fluid_field(&case.fluid);
+    let all = grains(case);
     for (d, rho_p, n) in classes {
         let st = settling(law, d, rho_p, fluid.density, nu, g);
         let _ =
@@ -83,6 +96,60 @@ pub fn report(case: &Case) -> String {
                 st.terminal_velocity, law, st.terminal_reynolds, st.terminal_cd
             );
         }
+        let first = all.iter().find(|g| g.diameter == d && g.density == rho_p).expect("class has a grain");
+        let _ = writeln!(
+            w,
+            "  forces at t = 0 on grain {:?} m (|F| / buoyant weight {:.4e} N):",
+            first.position,
+            weight(d, rho_p, fluid.density, g)
+        );
+        for (name, f) in initial_forces(case, &field, first) {
+            let _ = writeln!(w, "    {name:<18} {:.4e} N  ({:.3e})", f, f / weight(d, rho_p, fluid.density, g));
+        }
     }
     s
+}
+
+fn weight(d: f64, rho_p: f64, rho_f: f64, g: f64) -> f64 {
+    sphere_volume(d) * (rho_p - rho_f).abs() * g
+}
+
+/// Magnitude [N] of each enabled force on `grain` in its initial state.
+fn initial_forces(case: &Case, field: &FluidField, grain: &GrainSpec) -> Vec<(&'static str, f64)> {
+    let f = &case.forces;
+    let (rho, nu, d) = (case.fluid.density, case.fluid.nu(), grain.diameter);
+    let x = vec3(grain.position);
+    let u = vec3(grain.velocity);
+    let s = field.sample(x, 0.0);
+    let w = s.velocity - u;
+    let dt = case.time.step;
+    let mut out = Vec::new();
+    if let Some(drag) = &f.drag {
+        out.push(("drag", drag.law.force(w, d, rho, nu).norm()));
+    }
+    if f.pressure_gradient.is_some() {
+        out.push(("pressure_gradient", pressure_gradient_force(d, s.pressure_gradient).norm()));
+    }
+    if f.viscous_stress.is_some() {
+        out.push(("viscous_stress", viscous_stress_force(d, s.stress_divergence).norm()));
+    }
+    if f.buoyancy_gravity.is_some() {
+        out.push(("buoyancy_gravity", buoyancy_gravity(d, grain.density, rho, vec3(case.gravity)).norm()));
+    }
+    if let Some(lift) = &f.lift {
+        out.push(("lift", loth_dorgan_lift(w, s.vorticity, vec3(grain.spin), d, rho, nu, lift.spin).norm()));
+    }
+    if let Some(am) = &f.added_mass {
+        out.push(("added_mass", added_mass_fluid_force(am.coefficient, rho, d, s.material_derivative).norm()));
+    }
+    if f.basset.is_some() {
+        // At the end of the first step only the initial-slip term w(0)/sqrt(dt) acts.
+        out.push(("basset", (basset_prefactor(d, rho, nu) * w.norm() / dt.sqrt())));
+    }
+    if f.rotational_drag.is_some() {
+        // A torque: reported as torque / radius [N].
+        let t = rotational_drag_torque(d, rho, nu, s.vorticity, vec3(grain.spin));
+        out.push(("rotational_drag", t.norm() / (0.5 * d)));
+    }
+    out
 }

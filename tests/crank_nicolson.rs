@@ -103,3 +103,33 @@ fn crank_nicolson_stays_bounded_and_reaches_terminal_at_dt_ten_tau_p() {
 fn crank_nicolson_stays_bounded_and_reaches_terminal_at_dt_one_thousandth_tau_p() {
     assert_bounded_and_terminal(1e-3 * tau_p(), 12.0 * tau_p());
 }
+
+#[test]
+fn crank_nicolson_is_bounded_and_moves_at_terminal_velocity_for_dt_over_tau_p_from_1e_minus_3_to_1e3() {
+    // Crank–Nicolson is A-stable but not L-stable: at dt >> tau_p the velocity may alternate
+    // about w_t (never beyond 2 w_t), while the theta-averaged velocity that moves the grain settles
+    // on w_t. Displacement over the second half of the run / time must equal w_t to 1 %.
+    let w_t = terminal_velocity(DragLaw::SchillerNaumann, D, RHO_P, RHO_F, nu(), G);
+    for k in -3..=3 {
+        let dt = 10f64.powi(k) * tau_p();
+        let steps = ((40.0 / 10f64.powi(k)).ceil() as usize).max(2000); // at least 40 tau_p
+        let case = case_with(dt, dt * steps as f64, 0.5);
+        let mut sim = saltus::systems::run::Simulation::new(&case, None).unwrap();
+        let mut peak: f64 = 0.0;
+        let mut z_half = 0.0;
+        for n in 1..=steps {
+            assert!(sim.step_once().is_none());
+            let p = sim.particles()[0];
+            assert!(p.velocity.iter().chain(p.position.iter()).all(|c| c.is_finite()));
+            peak = peak.max(p.velocity.norm());
+            if n == steps / 2 {
+                z_half = p.position.z;
+            }
+        }
+        let z_end = sim.particles()[0].position.z;
+        let mean = (z_half - z_end) / (dt * (steps / 2) as f64);
+        println!("dt/tau_p = 1e{k}: peak |u|/w_t = {:.4}, mean settling speed / w_t = {:.6}", peak / w_t, mean / w_t);
+        assert!(peak <= 2.0 * w_t * (1.0 + 1e-9), "dt/tau_p 1e{k}: peak {peak}");
+        assert!((mean / w_t - 1.0).abs() < 0.01, "dt/tau_p 1e{k}: mean {mean}");
+    }
+}

@@ -145,3 +145,18 @@ fn lagging_grain_in_linear_shear_drifts_toward_faster_fluid() {
     let expected = 10.0 * (1.0 - (-0.05 / tau_r).exp());
     assert!((p.spin.y / expected - 1.0).abs() < 2e-3, "spin {} vs {expected}", p.spin.y);
 }
+
+#[test]
+fn basset_settling_stays_bounded_at_steps_far_beyond_the_response_time() {
+    // dt = 10 tau_p with every method: bounded, finite, and on its way to u_t as the exact
+    // solution (u/u_t = 0.9767 at t = 1000 tau_p).
+    for method in [BassetMethod::GrunwaldExact, BassetMethod::GrunwaldStirling, BassetMethod::WindowTail] {
+        let mut case = with_method(method, 1000.0);
+        case.time.step = 10.0 * tau_p();
+        let h = vertical_velocity_history(&case);
+        let peak = h.iter().map(|p| p.1.abs()).fold(0.0, f64::max) / stokes_terminal();
+        let last = -h.last().unwrap().1 / stokes_terminal();
+        println!("{method:?} at dt = 10 tau_p: peak u/u_t {peak:.4}, at 1000 tau_p {last:.4} (exact 0.9767)");
+        assert!(peak < 1.5 && (last - 0.9767).abs() < 0.02, "{method:?}: peak {peak}, last {last}");
+    }
+}

@@ -107,6 +107,25 @@ mod tests {
     }
 
     #[test]
+    fn drag_grows_monotonically_and_continuously_from_re_1e_minus_8_to_1e4() {
+        // Physically: more slip, more drag; no jump anywhere, including the C_d = 0.44 switch.
+        let d = 5e-4;
+        let mut prev = 0.0;
+        let n = 12_000;
+        for i in 0..=n {
+            let re = 10f64.powf(-8.0 + 12.0 * i as f64 / n as f64);
+            let slip = re * NU / d;
+            let f = DragLaw::SchillerNaumann.beta(slip, d, RHO, NU) * slip;
+            assert!(f.is_finite() && f > prev, "Re_p {re}");
+            // Neighbouring points differ by 0.23 % in Re_p: the force may not jump by more than 0.5 %.
+            if prev > 0.0 {
+                assert!(f / prev < 1.005, "jump at Re_p {re}");
+            }
+            prev = f;
+        }
+    }
+
+    #[test]
     fn drag_opposes_slip_and_vanishes_with_it() {
         let w = Vec3::new(0.0, 0.0, -0.05);
         let f = DragLaw::SchillerNaumann.force(w, 5e-4, RHO, NU);

@@ -101,6 +101,10 @@ impl BassetHistory {
             if kernel.method == BassetMethod::WindowTail {
                 for (s, (q, entry, _)) in self.tail.iter_mut().zip(kernel.tail) {
                     *s = *s * q + leaving * entry;
+                    // A decayed sum would sink into subnormal numbers, whose arithmetic is slow.
+                    if s.norm_squared() < 1e-280 {
+                        *s = Vec3::zeros();
+                    }
                 }
             }
         }
