@@ -14,7 +14,6 @@ use saltus::forces::viscous_stress::viscous_stress_force;
 use saltus::math::{sphere_volume, vec3};
 use saltus::systems::run::Simulation;
 use saltus::systems::spawn::fluid_field;
-use saltus::systems::spawn::grains;
 
 use std::fmt::Write;
 
@@ -61,7 +60,7 @@ pub fn report(case: &Case) -> String {
     let _ = writeln!(w, "output          {}", case.output_path());
 
     let mut classes: Vec<(f64, f64, usize)> = Vec::new();
-    for gr in grains(case) {
+    for gr in case.grains() {
         match classes.iter_mut().find(|c| c.0 == gr.diameter && c.1 == gr.density) {
             Some(c) => c.2 += 1,
             None => classes.push((gr.diameter, gr.density, 1)),
@@ -69,7 +68,7 @@ pub fn report(case: &Case) -> String {
     }
     let law = case.forces.drag.as_ref().map(|d| d.law).unwrap_or(DragLaw::SchillerNaumann);
     let field = fluid_field(&case.fluid);
-    let all = grains(case);
+    let all = case.grains();
     for (d, rho_p, n) in classes {
         let st = settling(law, d, rho_p, fluid.density, nu, g);
         let _ =

@@ -9,7 +9,9 @@
 //!
 //! All quantities are f64 in SI units.
 
+pub mod bed;
 pub mod case;
+pub mod contact;
 pub mod derived;
 pub mod fluid;
 pub mod forces;

@@ -87,3 +87,7 @@ pub struct RotationalDrag {
     /// Half the fluid vorticity at the particle [rad/s].
     pub target: Vec3,
 }
+
+/// A grain that takes part in contacts but never moves (bed grains).
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Fixed;

@@ -1,5 +1,5 @@
 use super::components::{
-    AddedMass, Basset, Drag, FluidAtParticle, Force, Position, RotationalDrag, Sphere, Spin, Torque, Velocity,
+    AddedMass, Basset, Drag, Fixed, FluidAtParticle, Force, Position, RotationalDrag, Sphere, Spin, Torque, Velocity,
 };
 use super::resources::{Clock, FluidProperties, IntegratorSettings};
 use crate::integrate::crank_nicolson::{crank_nicolson_drag_step, theta_position};
@@ -12,16 +12,19 @@ pub fn integrate_particles(
     clock: Res<Clock>,
     settings: Res<IntegratorSettings>,
     fluid: Option<Res<FluidProperties>>,
-    mut q: Query<(
-        &Sphere,
-        &Force,
-        &mut Position,
-        &mut Velocity,
-        Option<&AddedMass>,
-        Option<&Basset>,
-        Option<&FluidAtParticle>,
-        Option<&mut Drag>,
-    )>,
+    mut q: Query<
+        (
+            &Sphere,
+            &Force,
+            &mut Position,
+            &mut Velocity,
+            Option<&AddedMass>,
+            Option<&Basset>,
+            Option<&FluidAtParticle>,
+            Option<&mut Drag>,
+        ),
+        Without<Fixed>,
+    >,
 ) {
     let (dt, alpha) = (clock.dt, settings.alpha);
     for (sphere, force, mut x, mut u, added, basset, sample, drag) in &mut q {
@@ -40,14 +43,17 @@ pub fn integrate_particles(
             _ => u_old + force.0 * (dt / inertia),
         };
         u.0 = u_new;
-        x.0 = theta_position(x.0, u_old, u_new, dt, alpha);
+        x.0 = if settings.staggered { x.0 + u_new * dt } else { theta_position(x.0, u_old, u_new, dt, alpha) };
     }
 }
 
 /// Advances spins under the accumulated torques, with rotational drag implicit (backward
 /// Euler: its relaxation time `rho_p D^2/(60 mu)` is shorter than tau_p, so an explicit update would
 /// limit the step). Moment of inertia `m D^2/10` of a solid sphere.
-pub fn integrate_spin(clock: Res<Clock>, mut q: Query<(&Sphere, &Torque, &mut Spin, Option<&RotationalDrag>)>) {
+pub fn integrate_spin(
+    clock: Res<Clock>,
+    mut q: Query<(&Sphere, &Torque, &mut Spin, Option<&RotationalDrag>), Without<Fixed>>,
+) {
     let dt = clock.dt;
     for (sphere, torque, mut spin, rot) in &mut q {
         let i_over_dt = sphere.mass * sphere.diameter * sphere.diameter / 10.0 / dt;

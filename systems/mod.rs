@@ -2,6 +2,7 @@
 //! schedule built from a case holds only the systems that case switched on.
 
 pub mod components;
+pub mod contacts;
 pub mod forces;
 pub mod integrate;
 pub mod recorder;

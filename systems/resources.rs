@@ -11,13 +11,15 @@ pub struct Clock {
     pub step: u64,
     /// Simulated time [s].
     pub time: f64,
-    /// Particle time step [s].
+    /// Particle (DEM) time step [s].
     pub dt: f64,
+    /// DEM steps per fluid sample.
+    pub fluid_every: u64,
 }
 
 impl Clock {
     pub fn new(dt: f64) -> Self {
-        Self { step: 0, time: 0.0, dt }
+        Self { step: 0, time: 0.0, dt, fluid_every: 1 }
     }
 }
 
@@ -43,6 +45,10 @@ pub struct Gravity(pub Vec3);
 pub struct IntegratorSettings {
     /// Crank–Nicolson implicitness alpha_CN in [0.5, 1].
     pub alpha: f64,
+    /// Velocities live at half steps (leapfrog): positions advance with the new velocity and
+    /// forces are evaluated at the current positions. Chosen when contacts are on, where it makes
+    /// the contact dynamics symplectic (velocity Verlet after each contact).
+    pub staggered: bool,
 }
 
 /// Why a run stopped early. The first fault wins; the run loop stops after the step that set it.

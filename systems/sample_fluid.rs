@@ -6,15 +6,22 @@ use bevy_ecs::prelude::*;
 /// of the Crank–Nicolson update, `t + alpha dt`, and at the particle's predicted position there,
 /// `x + alpha dt u`. Forces evaluated from it are then centred like the implicit drag, which keeps
 /// the update second order in time-varying and non-uniform flows (a start-of-step sample would
-/// lag the fluid by half a step).
+/// lag the fluid by half a step). With DEM substeps it runs once per fluid step
+/// ([`fluid_due`]) and the forces use that sample for every substep.
 pub fn sample_fluid(
     clock: Res<Clock>,
     settings: Res<IntegratorSettings>,
     fluid: Res<Fluid>,
     mut q: Query<(&Position, &Velocity, &mut FluidAtParticle)>,
 ) {
-    let lead = settings.alpha * clock.dt;
+    // With staggered velocities the force time level is the current one.
+    let lead = if settings.staggered { 0.0 } else { settings.alpha * clock.dt };
     for (x, u, mut sample) in &mut q {
         sample.0 = fluid.0.sample(x.0 + u.0 * lead, clock.time + lead);
     }
+}
+
+/// Whether this DEM step starts a fluid step.
+pub fn fluid_due(clock: Res<Clock>) -> bool {
+    clock.step % clock.fluid_every == 0
 }

@@ -1,9 +1,10 @@
 //! The step schedule, built from a case: one ordered set per stage, and in each set only the
 //! systems the case switched on.
 
+use super::contacts::{detect_contacts, hertz_mindlin_system, sync_colliders, wrap_periodic};
 use super::forces::*;
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
-use super::sample_fluid::sample_fluid;
+use super::sample_fluid::{fluid_due, sample_fluid};
 use super::stability::check_finite;
 use crate::case::Case;
 use bevy_ecs::prelude::*;
@@ -16,6 +17,8 @@ pub enum StepSet {
     Clear,
     /// Sample the fluid at the particles.
     SampleFluid,
+    /// Detect contacts and add their forces.
+    Contacts,
     /// Each enabled force adds its contribution.
     Forces,
     /// Advance velocities, positions and spins.
@@ -46,7 +49,8 @@ pub struct ParticleStep;
 pub fn particle_step(case: &Case) -> Schedule {
     let mut s = Schedule::new(ParticleStep);
     s.configure_sets(
-        (StepSet::Clear, StepSet::SampleFluid, StepSet::Forces, StepSet::Integrate, StepSet::Finish).chain(),
+        (StepSet::Clear, StepSet::SampleFluid, StepSet::Contacts, StepSet::Forces, StepSet::Integrate, StepSet::Finish)
+            .chain(),
     );
     s.configure_sets(
         (
@@ -65,7 +69,7 @@ pub fn particle_step(case: &Case) -> Schedule {
     s.add_systems(clear_accumulators.in_set(StepSet::Clear));
     let f = &case.forces;
     if f.needs_fluid_sample() {
-        s.add_systems(sample_fluid.in_set(StepSet::SampleFluid));
+        s.add_systems(sample_fluid.run_if(fluid_due).in_set(StepSet::SampleFluid));
     }
     if f.drag.is_some() {
         s.add_systems(drag_system.in_set(ForceSet::Drag));
@@ -91,10 +95,16 @@ pub fn particle_step(case: &Case) -> Schedule {
     if f.rotational_drag.is_some() {
         s.add_systems(rotational_drag_system.in_set(ForceSet::RotationalDrag));
     }
+    if case.contacts.is_some() {
+        s.add_systems((sync_colliders, detect_contacts, hertz_mindlin_system).chain().in_set(StepSet::Contacts));
+    }
     s.add_systems(integrate_particles.in_set(StepSet::Integrate));
     // Spin changes only where something exerts a torque.
-    if f.rotational_drag.is_some() {
+    if f.rotational_drag.is_some() || case.contacts.is_some() {
         s.add_systems(integrate_spin.after(integrate_particles).in_set(StepSet::Integrate));
+    }
+    if case.domain.periodic_x.is_some() || case.domain.periodic_y.is_some() {
+        s.add_systems(wrap_periodic.after(integrate_particles).in_set(StepSet::Integrate));
     }
     s.add_systems((advance_clock, check_finite).chain().in_set(StepSet::Finish));
     s

@@ -2,39 +2,53 @@
 //! components that the case's forces need.
 
 use super::components::*;
+use super::contacts::{ContactModel, Periodic, RapierScene, SpringHistory};
 use super::resources::*;
-use crate::case::{Case, FluidKind, FluidSpec, GrainSpec};
+use crate::case::{Case, ContactsSpec, FluidKind, FluidSpec};
+use crate::contact::{ContactLaw, Damping, ElasticMaterial, Rolling, Tangential};
 use crate::fluid::{FluidField, LogLaw, UniformHistory};
 use crate::forces::added_mass::added_mass;
 use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::{sphere_volume, vec3};
-use crate::rng::SplitMix64;
+use crate::systems::contacts::hertz_mindlin::WallModel;
 use bevy_ecs::prelude::*;
 
-/// Every grain of the case, listed ones first, then generated ones in draw order.
-pub fn grains(case: &Case) -> Vec<GrainSpec> {
-    let mut out = case.particles.grains.clone();
-    if let Some(g) = &case.particles.generator {
-        let mut rng = SplitMix64::new(g.seed);
-        for _ in 0..g.count {
-            let position = [0, 1, 2].map(|k| rng.uniform(g.region_min[k], g.region_max[k]));
-            out.push(GrainSpec {
-                diameter: g.diameter,
-                density: g.density,
-                position,
-                velocity: g.velocity,
-                spin: [0.0; 3],
-            });
-        }
+/// The contact law and walls of a case.
+pub fn contact_model(case: &Case, k: &ContactsSpec) -> ContactModel {
+    let law = ContactLaw {
+        damping: (k.restitution < 1.0).then_some(Damping { restitution: k.restitution }),
+        tangential: (k.friction > 0.0).then_some(Tangential { friction: k.friction }),
+        rolling: (k.rolling_friction > 0.0).then_some(Rolling { coefficient: k.rolling_friction }),
+        floor: k.normal_floor,
+    };
+    let walls = case
+        .walls
+        .iter()
+        .map(|w| WallModel {
+            point: vec3(w.point),
+            normal: vec3(w.normal).normalize(),
+            material: w
+                .youngs_modulus
+                .zip(w.poisson_ratio)
+                .map(|(e, nu)| ElasticMaterial { youngs_modulus: e, poisson_ratio: nu }),
+        })
+        .collect();
+    ContactModel {
+        law,
+        material: ElasticMaterial { youngs_modulus: k.youngs_modulus, poisson_ratio: k.poisson_ratio },
+        walls,
+        max_overlap_ratio: MAX_OVERLAP_RATIO,
     }
-    out
 }
+
+/// Overlap, as a fraction of the smaller radius, at which a run is stopped as unstable.
+pub const MAX_OVERLAP_RATIO: f64 = 0.5;
 
 /// The prescribed field a fluid table describes.
 pub fn fluid_field(f: &FluidSpec) -> FluidField {
     let v = |a: Option<[f64; 3]>| vec3(a.unwrap_or_default());
     match f.kind {
-        FluidKind::Quiescent => FluidField::Quiescent,
+        FluidKind::Vacuum | FluidKind::Quiescent => FluidField::Quiescent,
         FluidKind::Uniform => FluidField::Uniform(UniformHistory {
             velocity: v(f.velocity),
             acceleration: v(f.acceleration),
@@ -67,10 +81,16 @@ pub fn fluid_field(f: &FluidSpec) -> FluidField {
 /// Inserts the resources and spawns the particles of `case` into `world`.
 pub fn populate(world: &mut World, case: &Case) {
     let rho_f = case.fluid.density;
-    world.insert_resource(Clock::new(case.time.step));
+    world.insert_resource(Clock { fluid_every: case.time.dem_substeps.max(1) as u64, ..Clock::new(case.dem_step()) });
     world.insert_resource(Gravity(vec3(case.gravity)));
     world.insert_resource(FluidProperties { density: rho_f, kinematic_viscosity: case.fluid.nu() });
-    world.insert_resource(IntegratorSettings { alpha: case.integrator.crank_nicolson_alpha });
+    world.insert_resource(IntegratorSettings {
+        alpha: case.integrator.crank_nicolson_alpha,
+        staggered: case.contacts.is_some(),
+    });
+    let periodic =
+        Periodic { x: case.domain.periodic_x.map(|[a, b]| (a, b)), y: case.domain.periodic_y.map(|[a, b]| (a, b)) };
+    world.insert_resource(periodic);
     world.insert_resource(Fault::default());
     world.insert_resource(Fluid(fluid_field(&case.fluid)));
     if let Some(lift) = &case.forces.lift {
@@ -82,12 +102,24 @@ pub fn populate(world: &mut World, case: &Case) {
 
     let forces = &case.forces;
     let needs_fluid = forces.needs_fluid_sample();
-    for (i, g) in grains(case).iter().enumerate() {
+    let grains = case.grains();
+    if let Some(k) = &case.contacts {
+        world.insert_resource(contact_model(case, k));
+        let bodies: Vec<_> = grains
+            .iter()
+            .enumerate()
+            .map(|(i, g)| (i as u32, periodic.wrap(vec3(g.position)), g.diameter, g.fixed))
+            .collect();
+        let walls: Vec<_> = case.walls.iter().map(|w| (vec3(w.point), vec3(w.normal).normalize())).collect();
+        world.insert_resource(RapierScene::new(&bodies, &walls, &periodic));
+        world.insert_resource(SpringHistory::default());
+    }
+    for (i, g) in grains.iter().enumerate() {
         let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };
         let mut e = world.spawn((
             ParticleId(i as u32),
             sphere,
-            Position(vec3(g.position)),
+            Position(periodic.wrap(vec3(g.position))),
             Velocity(vec3(g.velocity)),
             Spin(vec3(g.spin)),
             Force::default(),
@@ -95,6 +127,9 @@ pub fn populate(world: &mut World, case: &Case) {
         ));
         if needs_fluid {
             e.insert(FluidAtParticle::default());
+        }
+        if g.fixed {
+            e.insert(Fixed);
         }
         if let Some(drag) = &forces.drag {
             e.insert(Drag { law: drag.law, beta: 0.0 });

@@ -8,6 +8,7 @@ mod validate;
 pub use error::{CaseError, Invalid};
 pub use schema::*;
 
+use crate::rng::SplitMix64;
 use std::path::Path;
 
 /// The case `saltus run` uses when given none: the same file as `cases/settling_grain.toml`.
@@ -18,8 +19,21 @@ pub const DEFAULT_CASE_ORIGIN: &str = "cases/settling_grain.toml (embedded)";
 impl Case {
     /// Parses and validates a case from TOML text; `origin` names it in error messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Case, CaseError> {
-        let case: Case = toml::from_str(text)
+        let mut case: Case = toml::from_str(text)
             .map_err(|e| CaseError::Parse { origin: origin.to_string(), message: e.to_string() })?;
+        if let Some(bed) = &case.particles.bed_file {
+            let text = std::fs::read_to_string(&bed.path).map_err(|e| CaseError::Io {
+                path: bed.path.clone(),
+                message: format!("particles.bed_file.path: {e}"),
+            })?;
+            case.particles.loaded_bed = crate::bed::read_bed_csv(&text, bed.fixed_below).map_err(|e| {
+                CaseError::Invalid(vec![Invalid {
+                    key: "particles.bed_file.path".into(),
+                    value: bed.path.clone(),
+                    allowed: format!("a bed CSV written by `saltus bed` ({e})"),
+                }])
+            })?;
+        }
         case.validate()?;
         Ok(case)
     }
@@ -34,6 +48,35 @@ impl Case {
     /// The embedded default case.
     pub fn default_case() -> Case {
         Case::from_toml_str(DEFAULT_CASE, DEFAULT_CASE_ORIGIN).expect("the embedded default case is valid")
+    }
+
+    /// Every grain of the case: listed ones, generated ones in draw order, lattice, hexagonal bed,
+    /// then those of the bed file.
+    pub fn grains(&self) -> Vec<GrainSpec> {
+        let case = self;
+        let mut out = case.particles.grains.clone();
+        if let Some(g) = &case.particles.generator {
+            let mut rng = SplitMix64::new(g.seed);
+            for _ in 0..g.count {
+                let position = [0, 1, 2].map(|k| rng.uniform(g.region_min[k], g.region_max[k]));
+                out.push(GrainSpec {
+                    diameter: g.diameter,
+                    density: g.density,
+                    position,
+                    velocity: g.velocity,
+                    spin: [0.0; 3],
+                    fixed: false,
+                });
+            }
+        }
+        if let Some(l) = &case.particles.lattice {
+            out.extend(crate::bed::lattice_grains(l));
+        }
+        if let Some(h) = &case.particles.hex_bed {
+            out.extend(crate::bed::hex_bed_grains(h));
+        }
+        out.extend(case.particles.loaded_bed.iter().cloned());
+        out
     }
 
     /// Checks every value against its allowed range, reporting all offending keys at once.

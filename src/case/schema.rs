@@ -19,10 +19,20 @@ pub struct Case {
     /// Gravitational acceleration [m/s^2], a vector (z up by convention).
     #[serde(default = "default_gravity")]
     pub gravity: [f64; 3],
+    /// The carrier fluid; absent = vacuum (a dry granular scene).
+    #[serde(default)]
     pub fluid: FluidSpec,
     pub particles: ParticlesSpec,
     #[serde(default)]
     pub forces: ForcesSpec,
+    /// Grain contacts (Hertz–Mindlin); absent = grains pass through each other.
+    pub contacts: Option<ContactsSpec>,
+    /// Plane walls (`[[walls]]`); they take part only when contacts are on.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+    /// Periodic directions of the domain.
+    #[serde(default)]
+    pub domain: DomainSpec,
     pub time: TimeSpec,
     #[serde(default)]
     pub integrator: IntegratorSpec,
@@ -38,20 +48,24 @@ fn default_gravity() -> [f64; 3] {
 }
 
 /// Which prescribed fluid field the scene has.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum FluidKind {
+    /// No fluid: only gravity and contacts act.
+    #[default]
+    Vacuum,
     Quiescent,
     Uniform,
     LinearShear,
     LogLaw,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FluidSpec {
     pub kind: FluidKind,
-    /// Fluid density [kg/m^3].
+    /// Fluid density [kg/m^3]; 0 for vacuum.
+    #[serde(default)]
     pub density: f64,
     /// Kinematic viscosity [m^2/s]; give this or `dynamic_viscosity`.
     pub kinematic_viscosity: Option<f64>,
@@ -87,7 +101,7 @@ impl FluidSpec {
     /// The keys each kind takes beyond density and viscosity; any other given key is refused.
     pub fn keys_of(kind: FluidKind) -> &'static [&'static str] {
         match kind {
-            FluidKind::Quiescent => &[],
+            FluidKind::Vacuum | FluidKind::Quiescent => &[],
             FluidKind::Uniform => &["velocity", "acceleration", "oscillation_amplitude", "oscillation_frequency"],
             FluidKind::LinearShear => &["velocity", "shear_rate", "reference_height"],
             FluidKind::LogLaw => {
@@ -137,6 +151,64 @@ pub struct ParticlesSpec {
     pub grains: Vec<GrainSpec>,
     /// Grains drawn at random in a box.
     pub generator: Option<GeneratorSpec>,
+    /// Grains on a simple cubic lattice with seeded jitter.
+    pub lattice: Option<LatticeSpec>,
+    /// Jittered hexagonal (close-packed) layers of fixed bed grains.
+    pub hex_bed: Option<HexBedSpec>,
+    /// A bed saved by `saltus bed` (CSV), loaded as grains.
+    pub bed_file: Option<BedFileSpec>,
+    /// The grains read from `bed_file` when the case was loaded.
+    #[serde(skip)]
+    pub loaded_bed: Vec<GrainSpec>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeSpec {
+    /// Grains along x, y, z.
+    pub counts: [u32; 3],
+    /// Lattice spacing [m].
+    pub spacing: f64,
+    /// Centre of the first grain [m].
+    pub origin: [f64; 3],
+    /// Each coordinate jittered uniformly by +- this [m].
+    #[serde(default)]
+    pub jitter: f64,
+    #[serde(default)]
+    pub seed: u64,
+    /// Diameter [m].
+    pub diameter: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HexBedSpec {
+    /// Number of close-packed layers.
+    pub layers: u32,
+    /// Extent of the bed in x and y [m]; with periodic directions, the box size.
+    pub extent: [f64; 2],
+    /// Height of the lowest layer's centres [m].
+    pub base: f64,
+    /// Diameter [m].
+    pub diameter: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+    /// Each coordinate jittered uniformly by +- this fraction of the diameter.
+    #[serde(default)]
+    pub jitter: f64,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BedFileSpec {
+    /// CSV written by `saltus bed` (relative to the working directory).
+    pub path: String,
+    /// Grains whose centres lie below this height [m] are loaded as fixed.
+    pub fixed_below: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -154,6 +226,9 @@ pub struct GrainSpec {
     /// Initial angular velocity [rad/s].
     #[serde(default)]
     pub spin: [f64; 3],
+    /// A fixed grain takes part in contacts but never moves (bed grains).
+    #[serde(default)]
+    pub fixed: bool,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -278,11 +353,83 @@ fn default_added_mass_coefficient() -> f64 {
     crate::forces::added_mass::SPHERE_ADDED_MASS_COEFFICIENT
 }
 
+/// Hertz–Mindlin contacts (supplement eqs. 22–30) between grains, walls and fixed grains.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactsSpec {
+    /// Young's modulus of the grains [Pa]; quartz by default (fused silica 73.1 GPa).
+    #[serde(default = "default_youngs")]
+    pub youngs_modulus: f64,
+    /// Poisson's ratio of the grains.
+    #[serde(default = "default_poisson")]
+    pub poisson_ratio: f64,
+    /// Coefficient of restitution e in (0, 1]; 1 switches damping off.
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
+    /// Coulomb friction coefficient; 0 switches the tangential slot off.
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Rolling friction coefficient; absent or 0 = no rolling resistance.
+    #[serde(default)]
+    pub rolling_friction: f64,
+    /// `zero` (default): the normal force never pulls; `attractive`: it may at the end of contact.
+    #[serde(default)]
+    pub normal_floor: crate::contact::NormalFloor,
+    /// Largest DEM step as a fraction of the Rayleigh time.
+    #[serde(default = "default_rayleigh_fraction")]
+    pub max_step_fraction_of_rayleigh: f64,
+    /// Run even if the DEM step exceeds that fraction.
+    #[serde(default)]
+    pub allow_large_step: bool,
+}
+
+fn default_youngs() -> f64 {
+    73.1e9
+}
+fn default_poisson() -> f64 {
+    0.17
+}
+fn default_restitution() -> f64 {
+    0.95
+}
+fn default_friction() -> f64 {
+    0.9
+}
+fn default_rayleigh_fraction() -> f64 {
+    0.2
+}
+
+/// A plane wall through `point` with unit `normal` pointing into the domain.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// A point of the plane [m].
+    pub point: [f64; 3],
+    /// Normal pointing into the domain (normalised on load).
+    pub normal: [f64; 3],
+    /// Young's modulus of the wall [Pa]; absent = rigid.
+    pub youngs_modulus: Option<f64>,
+    /// Poisson's ratio of the wall (with `youngs_modulus`).
+    pub poisson_ratio: Option<f64>,
+}
+
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Periodic in x between these bounds [m].
+    pub periodic_x: Option<[f64; 2]>,
+    /// Periodic in y between these bounds [m].
+    pub periodic_y: Option<[f64; 2]>,
+}
+
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeSpec {
-    /// Particle time step [s].
+    /// Fluid / outer time step [s]; the DEM step is `step / dem_substeps`.
     pub step: f64,
+    /// DEM substeps per outer step; the fluid is sampled once per outer step.
+    #[serde(default = "default_substeps")]
+    pub dem_substeps: u32,
     /// Simulated duration [s].
     pub end: f64,
     /// Interval between recorded frames [s].
@@ -303,6 +450,10 @@ impl Default for IntegratorSpec {
     }
 }
 
+fn default_substeps() -> u32 {
+    1
+}
+
 fn default_alpha() -> f64 {
     0.5
 }
@@ -320,8 +471,13 @@ impl Case {
         self.output.path.clone().unwrap_or_else(|| format!("{}.mcap", self.name))
     }
 
+    /// The DEM (particle) step [s].
+    pub fn dem_step(&self) -> f64 {
+        self.time.step / self.time.dem_substeps.max(1) as f64
+    }
+
     /// Number of particle steps to reach `time.end`.
     pub fn step_count(&self) -> u64 {
-        (self.time.end / self.time.step - 1e-9).ceil().max(0.0) as u64
+        (self.time.end / self.dem_step() - 1e-9).ceil().max(0.0) as u64
     }
 }

@@ -66,7 +66,7 @@ fn fluid_kind_keys(c: &mut Checks, fluid: &FluidSpec) {
         }
     }
     match fluid.kind {
-        FluidKind::Quiescent => {}
+        FluidKind::Vacuum | FluidKind::Quiescent => {}
         FluidKind::Uniform => {
             need(c, "velocity", fluid.velocity.is_some());
             if let Some(f) = fluid.oscillation_frequency {
@@ -113,6 +113,80 @@ fn fluid_kind_keys(c: &mut Checks, fluid: &FluidSpec) {
     }
 }
 
+fn contacts_checks(c: &mut Checks, case: &Case) {
+    for (i, w) in case.walls.iter().enumerate() {
+        c.finite_vec(format!("walls[{i}].point"), w.point, "[m]");
+        let n = w.normal;
+        if !(n.iter().all(|v| v.is_finite()) && n.iter().map(|v| v * v).sum::<f64>() > 0.0) {
+            c.fail(format!("walls[{i}].normal"), format!("{n:?}"), "a finite non-zero vector");
+        }
+        match (w.youngs_modulus, w.poisson_ratio) {
+            (Some(e), Some(nu)) => {
+                c.positive(format!("walls[{i}].youngs_modulus"), e, "[Pa]");
+                c.within(format!("walls[{i}].poisson_ratio"), nu, -1.0, 0.5, "");
+            }
+            (None, None) => {}
+            _ => c.fail(
+                format!("walls[{i}].youngs_modulus"),
+                "given without the other",
+                "both youngs_modulus and poisson_ratio, or neither (rigid wall)",
+            ),
+        }
+    }
+    let grains = case.grains();
+    let d_max = grains.iter().map(|g| g.diameter).fold(0.0, f64::max);
+    for (key, b) in [("domain.periodic_x", case.domain.periodic_x), ("domain.periodic_y", case.domain.periodic_y)] {
+        if let Some([lo, hi]) = b {
+            if !(lo.is_finite() && hi.is_finite() && hi - lo > 2.0 * d_max) {
+                c.fail(
+                    key,
+                    format!("[{lo}, {hi}]"),
+                    &format!("finite bounds more than 2 grain diameters ({:e} m) apart", 2.0 * d_max),
+                );
+            }
+        }
+    }
+    let Some(k) = &case.contacts else {
+        if !case.walls.is_empty() {
+            c.fail("walls", "given without [contacts]", "walls act only through contacts: add a [contacts] table");
+        }
+        return;
+    };
+    c.positive("contacts.youngs_modulus", k.youngs_modulus, "[Pa]");
+    c.within("contacts.poisson_ratio", k.poisson_ratio, -1.0, 0.5, "");
+    if !(k.restitution > 0.0 && k.restitution <= 1.0) {
+        c.fail("contacts.restitution", k.restitution, "0 < e <= 1");
+    }
+    c.non_negative("contacts.friction", k.friction, "");
+    c.non_negative("contacts.rolling_friction", k.rolling_friction, "");
+    if k.rolling_friction > 0.0 && k.friction == 0.0 {
+        c.fail(
+            "contacts.rolling_friction",
+            k.rolling_friction,
+            "0 unless contacts.friction > 0 (the rolling slot needs the tangential slot)",
+        );
+    }
+    c.within("contacts.max_step_fraction_of_rayleigh", k.max_step_fraction_of_rayleigh, 1e-6, 1.0, "");
+    // The DEM step against the Rayleigh time of the smallest, lightest grain.
+    let mat = crate::contact::ElasticMaterial { youngs_modulus: k.youngs_modulus, poisson_ratio: k.poisson_ratio };
+    let t_r = grains
+        .iter()
+        .map(|g| crate::contact::rayleigh_time(0.5 * g.diameter, g.density, &mat))
+        .fold(f64::INFINITY, f64::min);
+    let dt = case.dem_step();
+    let limit = k.max_step_fraction_of_rayleigh * t_r;
+    if t_r.is_finite() && dt > limit && !k.allow_large_step && c.0.is_empty() {
+        c.fail(
+            "time.step",
+            format!("{} (DEM step {dt:e} s with time.dem_substeps = {})", case.time.step, case.time.dem_substeps),
+            &format!(
+                "a DEM step <= {limit:e} s = contacts.max_step_fraction_of_rayleigh ({}) x Rayleigh time {t_r:e} s; lower time.step, raise time.dem_substeps, soften contacts.youngs_modulus, or set contacts.allow_large_step = true",
+                k.max_step_fraction_of_rayleigh
+            ),
+        );
+    }
+}
+
 pub(super) fn problems(case: &Case) -> Vec<Invalid> {
     let mut c = Checks(Vec::new());
     if case.name.is_empty() || case.name.contains(['/', '\\']) {
@@ -121,8 +195,23 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
     c.finite_vec("gravity", case.gravity, "[m/s^2]");
 
     let fluid = &case.fluid;
-    c.positive("fluid.density", fluid.density, "[kg/m^3]");
+    if fluid.kind == FluidKind::Vacuum {
+        if fluid.density != 0.0 {
+            c.fail("fluid.density", fluid.density, "0 or absent for kind = \"vacuum\"");
+        }
+        if fluid.kinematic_viscosity.is_some() || fluid.dynamic_viscosity.is_some() {
+            c.fail("fluid.kinematic_viscosity", "given", "absent for kind = \"vacuum\"");
+        }
+        for force in case.forces.enabled() {
+            if force != "buoyancy_gravity" {
+                c.fail(format!("forces.{force}"), "on", "off in vacuum: it needs a fluid (give a [fluid] table)");
+            }
+        }
+    } else {
+        c.positive("fluid.density", fluid.density, "[kg/m^3]");
+    }
     match (fluid.kinematic_viscosity, fluid.dynamic_viscosity) {
+        _ if fluid.kind == FluidKind::Vacuum => {}
         (Some(nu), None) => c.positive("fluid.kinematic_viscosity", nu, "[m^2/s]"),
         (None, Some(mu)) => c.positive("fluid.dynamic_viscosity", mu, "[Pa s]"),
         (Some(_), Some(_)) => c.fail(
@@ -164,8 +253,41 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
             );
         }
     }
-    if p.grains.is_empty() && p.generator.is_none() {
-        c.fail("particles", "no grains", "at least one [[particles.grains]] entry or a [particles.generator]");
+    if let Some(l) = &p.lattice {
+        if l.counts.contains(&0) {
+            c.fail("particles.lattice.counts", format!("{:?}", l.counts), "three integers >= 1");
+        }
+        c.positive("particles.lattice.spacing", l.spacing, "[m]");
+        c.positive("particles.lattice.diameter", l.diameter, "[m]");
+        c.positive("particles.lattice.density", l.density, "[kg/m^3]");
+        c.non_negative("particles.lattice.jitter", l.jitter, "[m]");
+        c.finite_vec("particles.lattice.origin", l.origin, "[m]");
+    }
+    if let Some(h) = &p.hex_bed {
+        if h.layers == 0 {
+            c.fail("particles.hex_bed.layers", 0, "an integer >= 1");
+        }
+        c.positive("particles.hex_bed.diameter", h.diameter, "[m]");
+        c.positive("particles.hex_bed.density", h.density, "[kg/m^3]");
+        c.within("particles.hex_bed.jitter", h.jitter, 0.0, 0.2, "(fraction of the diameter)");
+        c.finite("particles.hex_bed.base", h.base, "[m]");
+        for (k, v) in h.extent.iter().enumerate() {
+            if !(v.is_finite() && *v >= 2.0 * h.diameter) {
+                c.fail(format!("particles.hex_bed.extent[{k}]"), v, "a length >= 2 diameters [m]");
+            }
+        }
+    }
+    let any_grain = !p.grains.is_empty()
+        || p.generator.is_some()
+        || p.lattice.is_some()
+        || p.hex_bed.is_some()
+        || !p.loaded_bed.is_empty();
+    if !any_grain {
+        c.fail(
+            "particles",
+            "no grains",
+            "at least one [[particles.grains]] entry, a generator, lattice, hex_bed or bed_file",
+        );
     }
 
     if let Some(am) = &case.forces.added_mass {
@@ -191,7 +313,12 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
         }
     }
 
+    contacts_checks(&mut c, case);
+
     let t = &case.time;
+    if t.dem_substeps == 0 {
+        c.fail("time.dem_substeps", 0, "an integer >= 1");
+    }
     c.positive("time.step", t.step, "[s]");
     c.positive("time.end", t.end, "[s]");
     c.positive("time.output_interval", t.output_interval, "[s]");

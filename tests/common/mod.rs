@@ -57,3 +57,63 @@ pub fn saltus(args: &[&str], cwd: &Path) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// A dry impact scene: grains `(position, velocity, spin, radius, fixed)` of one material
+/// `(E, nu, rho)`, an optional rigid floor at z = 0, no gravity.
+pub struct Impact<'a> {
+    pub material: (f64, f64, f64),
+    pub grains: &'a [([f64; 3], [f64; 3], [f64; 3], f64, bool)],
+    pub floor: bool,
+    pub restitution: f64,
+    pub friction: f64,
+    pub attractive: bool,
+    pub dt: f64,
+    pub end: f64,
+}
+
+impl Impact<'_> {
+    pub fn case(&self) -> Case {
+        let (e, nu, rho) = self.material;
+        let mut t = format!(
+            "name = \"impact\"\ngravity = [0.0, 0.0, 0.0]\n\n[contacts]\nyoungs_modulus = {e:e}\npoisson_ratio = {nu}\nrestitution = {}\nfriction = {}\nnormal_floor = \"{}\"\nallow_large_step = true\n\n[time]\nstep = {:e}\nend = {:e}\noutput_interval = {:e}\n",
+            self.restitution,
+            self.friction,
+            if self.attractive { "attractive" } else { "zero" },
+            self.dt,
+            self.end,
+            self.end
+        );
+        if self.floor {
+            t += "\n[[walls]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n";
+        }
+        for (x, v, w, r, fixed) in self.grains {
+            t += &format!(
+                "\n[[particles.grains]]\ndiameter = {:e}\ndensity = {rho}\nposition = [{:e}, {:e}, {:e}]\nvelocity = [{:e}, {:e}, {:e}]\nspin = [{:e}, {:e}, {:e}]\nfixed = {fixed}\n",
+                2.0 * r,
+                x[0],
+                x[1],
+                x[2],
+                v[0],
+                v[1],
+                v[2],
+                w[0],
+                w[1],
+                w[2]
+            );
+        }
+        Case::from_toml_str(&t, "impact test").unwrap_or_else(|e| panic!("{e}\n{t}"))
+    }
+
+    /// Runs the scene with a contact log; returns the simulation and the log.
+    pub fn run(&self) -> (Simulation, Vec<saltus::systems::contacts::ContactRecord>) {
+        let mut sim = Simulation::new(&self.case(), None).expect("builds");
+        sim.world_mut().insert_resource(saltus::systems::contacts::ContactLog::default());
+        for _ in 0..sim.total_steps() {
+            if let Some(f) = sim.step_once() {
+                panic!("fault {f:?}");
+            }
+        }
+        let log = std::mem::take(&mut sim.world_mut().resource_mut::<saltus::systems::contacts::ContactLog>().0);
+        (sim, log)
+    }
+}

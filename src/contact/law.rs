@@ -1,0 +1,301 @@
+//! The contact law and its slots.
+
+use crate::math::Vec3;
+use std::f64::consts::PI;
+
+/// Whether the normal force may turn attractive at the end of a damped contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalFloor {
+    /// `F_n >= 0`: dry grains do not pull each other (default). The measured restitution is then
+    /// above the input e (0.2 -> 0.325, 0.5 -> 0.550, 0.8 -> 0.808, 0.95 -> 0.9505).
+    #[default]
+    Zero,
+    /// The damped force is used as it is and may pull at the end of contact; the measured
+    /// restitution then equals the input e.
+    Attractive,
+}
+
+/// Viscoelastic damping slot (supplement eqs. 26–30).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Damping {
+    /// Coefficient of restitution e in (0, 1].
+    pub restitution: f64,
+}
+
+impl Damping {
+    /// `beta = ln e / sqrt(ln^2 e + pi^2)` (supplement eq. 30), in (-1, 0].
+    pub fn beta(&self) -> f64 {
+        let l = self.restitution.ln();
+        l / (l * l + PI * PI).sqrt()
+    }
+}
+
+/// Mindlin tangential spring slot with history and Coulomb limit (supplement eqs. 23, 25, 27, 29).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tangential {
+    /// Coulomb friction coefficient (dimensionless); the supplement uses 0.9.
+    pub friction: f64,
+}
+
+/// Rolling-resistance slot (constant directional torque, Zhou et al. 1999): `|M_r| = mu_r R* F_n`,
+/// opposing the relative spin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rolling {
+    /// Rolling friction coefficient (dimensionless).
+    pub coefficient: f64,
+}
+
+/// A Hertz–Mindlin law: Hertz normal slot (supplement eqs. 22, 24) plus optional slots.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactLaw {
+    pub damping: Option<Damping>,
+    pub tangential: Option<Tangential>,
+    pub rolling: Option<Rolling>,
+    pub floor: NormalFloor,
+}
+
+/// Effective properties of one pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairProperties {
+    /// E* [Pa].
+    pub youngs: f64,
+    /// G* [Pa].
+    pub shear: f64,
+    /// R* [m].
+    pub radius: f64,
+    /// m* [kg].
+    pub mass: f64,
+}
+
+/// Geometry and kinematics of one contact, seen from body i.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactState {
+    /// Unit normal from i toward j.
+    pub normal: Vec3,
+    /// Overlap delta_n > 0 [m].
+    pub overlap: f64,
+    /// Distance from i's centre to the contact point [m] (`R_i - delta/2`).
+    pub arm_i: f64,
+    /// Distance from j's centre to the contact point [m] (0 for a wall).
+    pub arm_j: f64,
+    /// Velocity of j's material point at the contact minus i's [m/s].
+    pub relative_velocity: Vec3,
+    /// Spin of i minus spin of j [rad/s] (rolling slot).
+    pub relative_spin: Vec3,
+}
+
+/// Force and torques of one contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairForce {
+    /// Force on i [N]; j receives its opposite.
+    pub on_i: Vec3,
+    /// Torque on i [N m].
+    pub torque_i: Vec3,
+    /// Torque on j [N m].
+    pub torque_j: Vec3,
+    /// Normal force magnitude, positive when repulsive [N].
+    pub normal: f64,
+}
+
+/// `2 sqrt(5/6)`, the damping prefactor of eqs. 26–27.
+const DAMPING_PREFACTOR: f64 = 1.825_741_858_350_553_7;
+
+impl ContactLaw {
+    /// Checks the slots together, naming the slot and key of the first problem.
+    pub fn validate(&self) -> Result<(), String> {
+        if let Some(d) = self.damping {
+            if !(d.restitution > 0.0 && d.restitution <= 1.0) {
+                return Err(format!("contacts.restitution = {}: allowed 0 < e <= 1", d.restitution));
+            }
+        }
+        if let Some(t) = self.tangential {
+            if !(t.friction.is_finite() && t.friction >= 0.0) {
+                return Err(format!("contacts.friction = {}: allowed a finite number >= 0", t.friction));
+            }
+        }
+        if let Some(r) = self.rolling {
+            if self.tangential.is_none() {
+                return Err("contacts.rolling_friction needs the tangential slot (contacts.friction)".into());
+            }
+            if !(r.coefficient.is_finite() && r.coefficient >= 0.0) {
+                return Err(format!("contacts.rolling_friction = {}: allowed a finite number >= 0", r.coefficient));
+            }
+        }
+        Ok(())
+    }
+
+    fn beta(&self) -> f64 {
+        self.damping.map_or(0.0, |d| d.beta())
+    }
+
+    /// Force of one contact (supplement eqs. 22–30), advancing its tangential spring `spring` [m]
+    /// by the step `dt` [s]. The spring is first rotated onto the current tangent plane (keeping
+    /// its length, as LAMMPS does), then grows by `v_t dt`; at the Coulomb limit it is reset to
+    /// the length whose elastic force alone is the limited force.
+    pub fn pair_force(&self, p: &PairProperties, c: &ContactState, spring: &mut Vec3, dt: f64) -> PairForce {
+        let n = c.normal;
+        let root = (p.radius * c.overlap).sqrt();
+        let beta = self.beta();
+        // Normal: Hertz spring (eq. 24) and dashpot (eqs. 26, 28).
+        let k_n = 4.0 / 3.0 * p.youngs * root;
+        let gamma_n = -DAMPING_PREFACTOR * beta * (2.0 * p.youngs * root * p.mass).sqrt();
+        let v_n = c.relative_velocity.dot(&n);
+        let mut f_n = k_n * c.overlap - gamma_n * v_n;
+        if self.floor == NormalFloor::Zero {
+            f_n = f_n.max(0.0);
+        }
+        let mut on_i = -n * f_n;
+        let (mut torque_i, mut torque_j) = (Vec3::zeros(), Vec3::zeros());
+
+        if let Some(t) = self.tangential {
+            let v_t = c.relative_velocity - n * v_n;
+            let old_len = spring.norm();
+            *spring -= n * spring.dot(&n);
+            let new_len = spring.norm();
+            if new_len > 0.0 {
+                *spring *= old_len / new_len;
+            }
+            *spring += v_t * dt;
+            // Tangential spring and dashpot (eqs. 23, 25, 27, 29).
+            let k_t = 8.0 * p.shear * root;
+            let gamma_t = -DAMPING_PREFACTOR * beta * (8.0 * p.shear * root * p.mass).sqrt();
+            let mut f_t = *spring * k_t + v_t * gamma_t;
+            // No adhesion: a pulling normal force (attractive mode) carries no friction.
+            let limit = t.friction * f_n.max(0.0);
+            let mag = f_t.norm();
+            if mag > limit {
+                f_t *= if mag > 0.0 { limit / mag } else { 0.0 };
+                // In sliding the spring holds the whole limited force. Storing `f_t - gamma_t v_t`
+                // instead (LIGGGHTS, LAMMPS) leaves the spring pointing against the slip when the
+                // dashpot dominates, as at first touch; the stiffness then grows with the overlap
+                // and the stored spring reverses the friction force on the next step.
+                *spring = if k_t > 0.0 { f_t / k_t } else { Vec3::zeros() };
+            }
+            on_i += f_t;
+            let lever = n.cross(&f_t);
+            torque_i += lever * c.arm_i;
+            torque_j += lever * c.arm_j;
+        }
+        if let Some(r) = self.rolling {
+            let w = c.relative_spin;
+            let wn = w.norm();
+            if wn > 0.0 {
+                let m = w * (-r.coefficient * p.radius * f_n.max(0.0) / wn);
+                torque_i += m;
+                torque_j -= m;
+            }
+        }
+        PairForce { on_i, torque_i, torque_j, normal: f_n }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn props() -> PairProperties {
+        PairProperties { youngs: 1e9, shear: 4e8, radius: 1e-3, mass: 1e-5 }
+    }
+
+    fn state(overlap: f64, v: Vec3) -> ContactState {
+        ContactState {
+            normal: Vec3::z(),
+            overlap,
+            arm_i: 1e-3,
+            arm_j: 1e-3,
+            relative_velocity: v,
+            relative_spin: Vec3::zeros(),
+        }
+    }
+
+    #[test]
+    fn elastic_normal_force_is_hertz() {
+        let law = ContactLaw { damping: None, tangential: None, rolling: None, floor: NormalFloor::Zero };
+        let f = law.pair_force(&props(), &state(1e-6, Vec3::zeros()), &mut Vec3::zeros(), 1e-6);
+        let hertz = 4.0 / 3.0 * 1e9 * (1e-3f64).sqrt() * (1e-6f64).powf(1.5);
+        assert!((f.on_i.z + hertz).abs() < 1e-12 * hertz && f.on_i.x == 0.0);
+    }
+
+    #[test]
+    fn beta_spans_minus_one_to_zero_and_damping_opposes_approach() {
+        assert_eq!(Damping { restitution: 1.0 }.beta(), 0.0);
+        assert!((Damping { restitution: 1e-12 }.beta() + 1.0).abs() < 0.01);
+        let law = ContactLaw {
+            damping: Some(Damping { restitution: 0.5 }),
+            tangential: None,
+            rolling: None,
+            floor: NormalFloor::Attractive,
+        };
+        // j approaching i (moving along -n relative to i): more repulsion than the spring alone.
+        let approach = law.pair_force(&props(), &state(1e-6, -Vec3::z()), &mut Vec3::zeros(), 1e-6);
+        let separate = law.pair_force(&props(), &state(1e-6, Vec3::z()), &mut Vec3::zeros(), 1e-6);
+        assert!(approach.normal > separate.normal);
+        // Separating fast at tiny overlap: attractive in that mode, clipped at zero in the other.
+        let pull = law.pair_force(&props(), &state(1e-12, Vec3::z() * 10.0), &mut Vec3::zeros(), 1e-6);
+        assert!(pull.normal < 0.0);
+        let clipped = ContactLaw { floor: NormalFloor::Zero, ..law }.pair_force(
+            &props(),
+            &state(1e-12, Vec3::z() * 10.0),
+            &mut Vec3::zeros(),
+            1e-6,
+        );
+        assert_eq!(clipped.normal, 0.0);
+    }
+
+    #[test]
+    fn tangential_force_is_capped_by_coulomb_and_spring_reset_to_match() {
+        let law = ContactLaw {
+            damping: None,
+            tangential: Some(Tangential { friction: 0.3 }),
+            rolling: None,
+            floor: NormalFloor::Zero,
+        };
+        let mut spring = Vec3::zeros();
+        let f = law.pair_force(&props(), &state(1e-6, Vec3::new(100.0, 0.0, 0.0)), &mut spring, 1e-3);
+        let ft = Vec3::new(f.on_i.x, f.on_i.y, 0.0).norm();
+        assert!((ft - 0.3 * f.normal).abs() < 1e-12 * f.normal, "{ft} vs {}", 0.3 * f.normal);
+        // i is dragged along j's relative motion; the spring holds exactly the capped force.
+        assert!(f.on_i.x > 0.0);
+        let k_t = 8.0 * 4e8 * (1e-3f64 * 1e-6).sqrt();
+        assert!((spring.x * k_t - ft).abs() < 1e-12 * ft);
+        // The next step, with a stiffer contact, still drags i along: no reversal.
+        let g = law.pair_force(&props(), &state(2e-6, Vec3::new(100.0, 0.0, 0.0)), &mut spring, 1e-3);
+        assert!(g.on_i.x > 0.0);
+        // The friction torque on i turns i so that its contact point follows j.
+        assert!(f.torque_i.y > 0.0 && f.torque_i.y == f.torque_j.y);
+    }
+
+    #[test]
+    fn spring_is_rotated_onto_the_new_tangent_plane_keeping_its_length() {
+        let law = ContactLaw {
+            damping: None,
+            tangential: Some(Tangential { friction: 1e9 }),
+            rolling: None,
+            floor: NormalFloor::Zero,
+        };
+        let mut spring = Vec3::new(3e-7, 0.0, 4e-7); // has a normal part
+        let mut c = state(1e-6, Vec3::zeros());
+        c.normal = Vec3::z();
+        law.pair_force(&props(), &c, &mut spring, 1e-6);
+        assert!(spring.z.abs() < 1e-20 && (spring.norm() - 5e-7).abs() < 1e-20);
+    }
+
+    #[test]
+    fn slots_are_checked_together() {
+        let bad = ContactLaw {
+            damping: None,
+            tangential: None,
+            rolling: Some(Rolling { coefficient: 0.1 }),
+            floor: NormalFloor::Zero,
+        };
+        assert!(bad.validate().unwrap_err().contains("rolling_friction"));
+        let e = ContactLaw {
+            damping: Some(Damping { restitution: 0.0 }),
+            tangential: None,
+            rolling: None,
+            floor: NormalFloor::Zero,
+        };
+        assert!(e.validate().unwrap_err().contains("restitution"));
+    }
+}

@@ -1,0 +1,65 @@
+use crate::math::Vec3;
+use crate::systems::components::{Fixed, Position};
+use bevy_ecs::prelude::*;
+
+/// Periodic bounds in x and y [m].
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct Periodic {
+    pub x: Option<(f64, f64)>,
+    pub y: Option<(f64, f64)>,
+}
+
+impl Periodic {
+    pub fn is_periodic(&self) -> bool {
+        self.x.is_some() || self.y.is_some()
+    }
+
+    /// Offset [m] of periodic image `image` (bit 0: x, bit 1: y) of a grain at `x`: one box
+    /// length toward the far side, so images of grains near one face sit beyond the other face.
+    pub fn image_offset(&self, x: Vec3, image: u8) -> Vec3 {
+        let shift = |b: Option<(f64, f64)>, c: f64| match b {
+            Some((lo, hi)) => {
+                if c < 0.5 * (lo + hi) {
+                    hi - lo
+                } else {
+                    lo - hi
+                }
+            }
+            None => 0.0,
+        };
+        let sx = if image & 1 != 0 { shift(self.x, x.x) } else { 0.0 };
+        let sy = if image & 2 != 0 { shift(self.y, x.y) } else { 0.0 };
+        Vec3::new(sx, sy, 0.0)
+    }
+
+    /// Image numbers a grain needs: 1 (x), 2 (y), 3 (x and y), as the domain is periodic.
+    pub fn images(&self) -> &'static [u8] {
+        match (self.x.is_some(), self.y.is_some()) {
+            (true, true) => &[1, 2, 3],
+            (true, false) => &[1],
+            (false, true) => &[2],
+            (false, false) => &[],
+        }
+    }
+
+    /// Wraps a position into the box.
+    pub fn wrap(&self, mut x: Vec3) -> Vec3 {
+        if let Some((lo, hi)) = self.x {
+            x.x = lo + (x.x - lo).rem_euclid(hi - lo);
+        }
+        if let Some((lo, hi)) = self.y {
+            x.y = lo + (x.y - lo).rem_euclid(hi - lo);
+        }
+        x
+    }
+}
+
+/// Grains that left the box through a periodic face re-enter through the opposite one.
+pub fn wrap_periodic(p: Res<Periodic>, mut q: Query<&mut Position, Without<Fixed>>) {
+    for mut x in &mut q {
+        let w = p.wrap(x.0);
+        if w != x.0 {
+            x.0 = w;
+        }
+    }
+}
