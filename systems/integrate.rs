@@ -2,6 +2,7 @@ use super::components::{
     AddedMass, Basset, Drag, Fixed, FluidAtParticle, Force, Position, RotationalDrag, Sphere, Spin, Torque, Velocity,
 };
 use super::resources::{Clock, FluidProperties, IntegratorSettings};
+use super::stage_times::{StageTimes, start, stop};
 use crate::integrate::crank_nicolson::{crank_nicolson_drag_step, theta_position};
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
@@ -12,6 +13,7 @@ pub fn integrate_particles(
     clock: Res<Clock>,
     settings: Res<IntegratorSettings>,
     fluid: Option<Res<FluidProperties>>,
+    mut times: Option<ResMut<StageTimes>>,
     mut q: Query<
         (
             &Sphere,
@@ -26,6 +28,7 @@ pub fn integrate_particles(
         Without<Fixed>,
     >,
 ) {
+    let begun = start(&mut times);
     let (dt, alpha) = (clock.dt, settings.alpha);
     for (sphere, force, mut x, mut u, added, basset, sample, drag) in &mut q {
         let inertia = sphere.mass + added.map_or(0.0, |a| a.mass) + basset.map_or(0.0, |b| b.inertia);
@@ -45,6 +48,7 @@ pub fn integrate_particles(
         u.0 = u_new;
         x.0 = if settings.staggered { x.0 + u_new * dt } else { theta_position(x.0, u_old, u_new, dt, alpha) };
     }
+    stop(&mut times, begun, |t| &mut t.integrate);
 }
 
 /// Advances spins under the accumulated torques, with rotational drag implicit (backward

@@ -12,3 +12,4 @@ pub mod sample_fluid;
 pub mod schedule;
 pub mod spawn;
 pub mod stability;
+pub mod stage_times;

@@ -9,6 +9,7 @@ use crate::contact::{
 use crate::math::Vec3;
 use crate::systems::components::{Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
 use crate::systems::resources::{Clock, Fault, FaultKind};
+use crate::systems::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -120,8 +121,10 @@ pub fn hertz_mindlin_system(
     mut log: Option<ResMut<ContactLog>>,
     mut fault: ResMut<Fault>,
     mut scratch: Local<Scratch>,
+    mut times: Option<ResMut<StageTimes>>,
     mut q: Query<(&ParticleId, &Position, &Velocity, &Spin, &Sphere, Has<Fixed>, &mut Force, &mut Torque)>,
 ) {
+    let begun = start(&mut times);
     let s = &mut *scratch;
     let n = q.iter().len();
     s.bodies.resize(n, Body::default());
@@ -138,6 +141,10 @@ pub fn hertz_mindlin_system(
     let mass_of = |b: &Body| (!b.fixed).then_some(b.m);
 
     for pair in scene.narrow.contact_pairs() {
+        // Pairs the hook refused stay in Rapier's graph with no manifold points: not contacts.
+        if pair.manifolds().iter().all(|m| m.points.is_empty()) {
+            continue;
+        }
         let (ta, tb) = (scene.tag(pair.collider1), scene.tag(pair.collider2));
         let (props, state, i, j, key) = match (ta.wall, tb.wall) {
             (true, true) => continue,
@@ -241,4 +248,5 @@ pub fn hertz_mindlin_system(
         force.0 += s.force[id.0 as usize];
         torque.0 += s.torque[id.0 as usize];
     }
+    stop(&mut times, begun, |t| &mut t.forces);
 }
