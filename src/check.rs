@@ -1,6 +1,7 @@
 //! `saltus check`: what a case will do, before it does it.
 
-use saltus::case::{Case, GrainSpec};
+use saltus::case::{Case, ContactsSpec, GrainSpec};
+use saltus::contact::{ElasticMaterial, effective_youngs, hertz_impact, rayleigh_time};
 use saltus::derived::{added_mass_response_time, settling};
 use saltus::fluid::FluidField;
 use saltus::forces::added_mass::added_mass_fluid_force;
@@ -27,14 +28,18 @@ pub fn report(case: &Case) -> String {
     if !case.description.is_empty() {
         let _ = writeln!(w, "description     {}", case.description);
     }
-    let _ = writeln!(
-        w,
-        "fluid           {:?}, rho_f = {} kg/m^3, nu = {:.6e} m^2/s, mu = {:.6e} Pa s",
-        fluid.kind,
-        fluid.density,
-        nu,
-        nu * fluid.density
-    );
+    if fluid.kind == saltus::case::FluidKind::Vacuum {
+        let _ = writeln!(w, "fluid           none (vacuum)");
+    } else {
+        let _ = writeln!(
+            w,
+            "fluid           {:?}, rho_f = {} kg/m^3, nu = {:.6e} m^2/s, mu = {:.6e} Pa s",
+            fluid.kind,
+            fluid.density,
+            nu,
+            nu * fluid.density
+        );
+    }
     let _ = writeln!(w, "gravity         {:?} m/s^2", case.gravity);
     let on = case.forces.enabled();
     let _ = writeln!(w, "forces on       {}", if on.is_empty() { "none".to_string() } else { on.join(", ") });
@@ -49,8 +54,10 @@ pub fn report(case: &Case) -> String {
     let t = &case.time;
     let _ = writeln!(
         w,
-        "time            dt = {:e} s, end = {} s, {} steps, {} frames every {} s, alpha_CN = {}",
+        "time            dt = {:e} s ({} DEM substeps of {:e} s), end = {} s, {} steps, {} frames every {} s, alpha_CN = {}",
         t.step,
+        t.dem_substeps,
+        case.dem_step(),
         t.end,
         case.step_count(),
         (t.end / t.output_interval + 1e-9).floor() as u64 + 1,
@@ -70,9 +77,15 @@ pub fn report(case: &Case) -> String {
     let field = fluid_field(&case.fluid);
     let all = case.grains();
     for (d, rho_p, n) in classes {
+        let _ = writeln!(w, "particles       {n} x D = {d:e} m, rho_p = {rho_p} kg/m^3");
+        if let Some(k) = &case.contacts {
+            contact_times(w, case, k, d, rho_p, &all);
+        }
+        if fluid.kind == saltus::case::FluidKind::Vacuum {
+            continue;
+        }
         let st = settling(law, d, rho_p, fluid.density, nu, g);
-        let _ =
-            writeln!(w, "particles       {n} x D = {d:e} m, rho_p = {rho_p} kg/m^3 (s = {:.4})", rho_p / fluid.density);
+        let _ = writeln!(w, "  s             {:.4} (density ratio)", rho_p / fluid.density);
         let _ = writeln!(
             w,
             "  tau_p         {:.5e} s (Stokes response time), dt/tau_p = {:.4e}",
@@ -96,6 +109,9 @@ pub fn report(case: &Case) -> String {
             );
         }
         let first = all.iter().find(|g| g.diameter == d && g.density == rho_p).expect("class has a grain");
+        if case.forces.enabled().is_empty() {
+            continue;
+        }
         let _ = writeln!(
             w,
             "  forces at t = 0 on grain {:?} m (|F| / buoyant weight {:.4e} N):",
@@ -108,6 +124,45 @@ pub fn report(case: &Case) -> String {
     }
     s
 }
+
+/// Rayleigh time, Hertz contact time at the case's fastest initial speed (and at 1 m/s), and the
+/// DEM step against them.
+fn contact_times(w: &mut String, case: &Case, k: &ContactsSpec, d: f64, rho_p: f64, all: &[GrainSpec]) {
+    let mat = ElasticMaterial { youngs_modulus: k.youngs_modulus, poisson_ratio: k.poisson_ratio };
+    let t_r = rayleigh_time(0.5 * d, rho_p, &mat);
+    let dt = case.dem_step();
+    let _ = writeln!(
+        w,
+        "  Rayleigh time {t_r:.4e} s; DEM step {dt:.4e} s = {:.3} T_R (limit {} T_R{})",
+        dt / t_r,
+        k.max_step_fraction_of_rayleigh,
+        if k.allow_large_step { ", overridden by contacts.allow_large_step" } else { "" }
+    );
+    let m = rho_p * std::f64::consts::PI / 6.0 * d.powi(3);
+    let e_star = effective_youngs(&mat, Some(&mat));
+    let v_max = all.iter().map(|g| vec3(g.velocity).norm()).fold(0.0, f64::max);
+    for v in [v_max, 1.0].into_iter().filter(|v| *v > 0.0) {
+        let h = hertz_impact(0.5 * m, 0.25 * d, e_star, v);
+        let _ = writeln!(
+            w,
+            "  Hertz contact at {v:.3e} m/s: t_c {:.4e} s ({:.0} DEM steps), max overlap {:.3e} m ({:.3} % of D)",
+            h.duration,
+            h.duration / dt,
+            h.max_overlap,
+            100.0 * h.max_overlap / d
+        );
+    }
+    if k.youngs_modulus < SOFTENED_BELOW {
+        let _ = writeln!(
+            w,
+            "  softened      E = {:.3e} Pa (quartz about 7e10): T_R scales as E^-1/2, t_c as E^-2/5; restitution and Kt/Kn do not change",
+            k.youngs_modulus
+        );
+    }
+}
+
+/// Young's moduli below this [Pa] are reported as softened.
+const SOFTENED_BELOW: f64 = 1e9;
 
 fn weight(d: f64, rho_p: f64, rho_f: f64, g: f64) -> f64 {
     sphere_volume(d) * (rho_p - rho_f).abs() * g

@@ -37,6 +37,15 @@ enum Command {
         /// Case file (TOML).
         case: PathBuf,
     },
+    /// Run a case (typically a pour) to its end and save the grains as a bed file (CSV) that
+    /// other cases load with [particles.bed_file].
+    Bed {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// Bed file to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 fn load(path: Option<&Path>) -> Result<(Case, String), CaseError> {
@@ -111,6 +120,46 @@ fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
     }
 }
 
+fn bed(case_path: &Path, out: &Path) -> ExitCode {
+    let (case, _) = match load(Some(case_path)) {
+        Ok(c) => c,
+        Err(e) => return refuse(&e),
+    };
+    let mut sim = match Simulation::new(&case, None) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let bar = ProgressBar::new(sim.total_steps());
+    let result = sim.run(|p| bar.set_position(p.step));
+    bar.finish_and_clear();
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_UNSTABLE);
+        }
+    };
+    let mut grains = case.grains();
+    for p in &summary.particles {
+        grains[p.id as usize].position = [p.position.x, p.position.y, p.position.z];
+    }
+    let speed = summary.particles.iter().map(|p| p.velocity.norm()).fold(0.0, f64::max);
+    if let Err(e) = std::fs::write(out, saltus::bed::write_bed_csv(&grains)) {
+        eprintln!("error: cannot write {}: {e}", out.display());
+        return ExitCode::FAILURE;
+    }
+    println!(
+        "bed         {} grains -> {} (t = {:.4} s, fastest grain {speed:.3e} m/s)",
+        grains.len(),
+        out.display(),
+        summary.time
+    );
+    ExitCode::SUCCESS
+}
+
 fn refuse(e: &CaseError) -> ExitCode {
     eprintln!("error: {e}");
     ExitCode::from(EXIT_BAD_INPUT)
@@ -120,6 +169,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
         Command::Run { case, out } => run(case.as_deref(), out.as_deref()),
+        Command::Bed { case, out } => bed(case, out),
         Command::Check { case } => match load(Some(case)) {
             Ok((case, _)) => {
                 print!("{}", check::report(&case));

@@ -178,9 +178,9 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
     if t_r.is_finite() && dt > limit && !k.allow_large_step && c.0.is_empty() {
         c.fail(
             "time.step",
-            format!("{} (DEM step {dt:e} s with time.dem_substeps = {})", case.time.step, case.time.dem_substeps),
+            format!("{} (DEM step {dt:.4e} s with time.dem_substeps = {})", case.time.step, case.time.dem_substeps),
             &format!(
-                "a DEM step <= {limit:e} s = contacts.max_step_fraction_of_rayleigh ({}) x Rayleigh time {t_r:e} s; lower time.step, raise time.dem_substeps, soften contacts.youngs_modulus, or set contacts.allow_large_step = true",
+                "a DEM step <= {limit:.4e} s = contacts.max_step_fraction_of_rayleigh ({}) x Rayleigh time {t_r:.4e} s; lower time.step, raise time.dem_substeps, soften contacts.youngs_modulus, or set contacts.allow_large_step = true",
                 k.max_step_fraction_of_rayleigh
             ),
         );
