@@ -96,7 +96,7 @@ fn test_2_sphere_on_rigid_plane_matches_hertz_within_1_percent() {
         let (_, log) = imp.run();
         let (d, f, t) = measure(&log, dt);
         println!(
-            "{name:<10} delta_max {:>7.2} um (41 {:.2}), F_max {:>7.3} kN ({:.3}), t_c {:>7.1} us ({:.1})",
+            "{name:<10} delta_max {:>7.2} um (published {:.2}), F_max {:>7.3} kN ({:.3}), t_c {:>7.1} us ({:.1})",
             d * 1e6,
             published.0 * 1e6,
             f * 1e-3,

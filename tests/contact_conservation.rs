@@ -69,6 +69,9 @@ fn collisions_conserve_linear_and_angular_momentum_to_round_off() {
     assert!((p1 - p0).norm() <= 1e-14 * (p0.norm() + mass()), "{p0:?} -> {p1:?}");
     assert!((l1 - l0).norm() <= 1e-12 * l0.norm(), "{l0:?} -> {l1:?}");
     assert!(e_drop > 0.1);
+    // The contact has opened: its tangential spring is gone, none leaks.
+    assert_eq!(sim.world().resource::<saltus::systems::contacts::SpringHistory>().len(), 0);
+    assert!(log.iter().any(|c| c.force_on_i.norm() > 0.0));
 }
 
 /// The oblique collision, written with an optional periodic box in x and y.

@@ -48,6 +48,28 @@ impl Tag {
     }
 }
 
+/// Whether a pair of colliders can be a DEM contact: not two walls, not a wall with an image or
+/// a fixed grain, not two images, not two fixed grains, and of the two copies of a pair across a
+/// periodic face only the one whose real grain has the smaller id.
+pub fn pair_accepted(a: Tag, b: Tag) -> bool {
+    match (a.wall, b.wall) {
+        (true, true) => false,
+        (true, false) => b.image == 0 && !b.fixed,
+        (false, true) => a.image == 0 && !a.fixed,
+        (false, false) => {
+            let both_fixed = a.fixed && b.fixed;
+            match (a.image, b.image) {
+                (0, 0) => !both_fixed,
+                // A pair across a periodic face shows up twice (i with j's image, j with i's):
+                // keep the one whose real grain has the smaller id.
+                (0, _) => !both_fixed && a.index < b.index,
+                (_, 0) => !both_fixed && b.index < a.index,
+                _ => false,
+            }
+        }
+    }
+}
+
 /// Which detected pairs are contacts for the DEM; none goes to Rapier's solver.
 struct DemHooks;
 
@@ -55,23 +77,7 @@ impl PhysicsHooks for DemHooks {
     fn filter_contact_pair(&self, ctx: &PairFilterContext) -> Option<SolverFlags> {
         let a = Tag::decode(ctx.colliders[ctx.collider1].user_data);
         let b = Tag::decode(ctx.colliders[ctx.collider2].user_data);
-        let accept = match (a.wall, b.wall) {
-            (true, true) => false,
-            (true, false) => b.image == 0 && !b.fixed,
-            (false, true) => a.image == 0 && !a.fixed,
-            (false, false) => {
-                let both_fixed = a.fixed && b.fixed;
-                match (a.image, b.image) {
-                    (0, 0) => !both_fixed,
-                    // A pair across a periodic face shows up twice (i with j's image, j with i's):
-                    // keep the one whose real grain has the smaller id.
-                    (0, _) => !both_fixed && a.index < b.index,
-                    (_, 0) => !both_fixed && b.index < a.index,
-                    _ => false,
-                }
-            }
-        };
-        accept.then_some(SolverFlags::empty())
+        pair_accepted(a, b).then_some(SolverFlags::empty())
     }
 }
 
@@ -96,6 +102,8 @@ pub struct RapierScene {
     synced: Vec<Vec3>,
     /// How far a grain may move before its colliders follow [m].
     lag: f64,
+    /// Tags by collider index: a compact copy of `user_data`, read for every pair every step.
+    tags: Vec<Tag>,
 }
 
 impl RapierScene {
@@ -134,6 +142,17 @@ impl RapierScene {
                 .user_data(tag.encode());
             colliders.insert(flags(c).build());
         }
+        let tags = {
+            let mut t = vec![Tag { index: u32::MAX, image: 0, wall: true, fixed: true }; colliders.len() + 1];
+            for (h, c) in colliders.iter() {
+                let i = h.into_raw_parts().0 as usize;
+                if i >= t.len() {
+                    t.resize(i + 1, t[0]);
+                }
+                t[i] = Tag::decode(c.user_data);
+            }
+            t
+        };
         RapierScene {
             bodies: RigidBodySet::new(),
             colliders,
@@ -145,6 +164,7 @@ impl RapierScene {
             prediction: prediction * scale,
             image_reach: image_reach + 2.0 * LAG_FRACTION * prediction,
             scale,
+            tags,
             synced: grains.iter().map(|g| g.1).collect(),
             lag: LAG_FRACTION * prediction,
         }
@@ -152,7 +172,7 @@ impl RapierScene {
 
     /// The tag of a collider.
     pub fn tag(&self, h: ColliderHandle) -> Tag {
-        Tag::decode(self.colliders[h].user_data)
+        self.tags[h.into_raw_parts().0 as usize]
     }
 }
 

@@ -1,7 +1,7 @@
 //! Hertz–Mindlin forces from the pairs Rapier detected, with the tangential springs kept in our
 //! own map keyed by the pair (Rapier keeps only a `u32` per manifold).
 
-use super::bridge::{RapierScene, Tag};
+use super::bridge::{RapierScene, Tag, pair_accepted};
 use super::periodic::Periodic;
 use crate::contact::{
     ContactLaw, ContactState, ElasticMaterial, PairProperties, effective_shear, effective_youngs, harmonic,
@@ -141,11 +141,12 @@ pub fn hertz_mindlin_system(
     let mass_of = |b: &Body| (!b.fixed).then_some(b.m);
 
     for pair in scene.narrow.contact_pairs() {
-        // Pairs the hook refused stay in Rapier's graph with no manifold points: not contacts.
-        if pair.manifolds().iter().all(|m| m.points.is_empty()) {
+        // Pairs the hook refused stay in Rapier's graph (with no manifold): apply the same rule
+        // from the tags rather than reading the manifolds, which costs two cache misses a pair.
+        let (ta, tb) = (scene.tag(pair.collider1), scene.tag(pair.collider2));
+        if !pair_accepted(ta, tb) {
             continue;
         }
-        let (ta, tb) = (scene.tag(pair.collider1), scene.tag(pair.collider2));
         let (props, state, i, j, key) = match (ta.wall, tb.wall) {
             (true, true) => continue,
             (true, false) | (false, true) => {
