@@ -16,6 +16,7 @@ pub mod derived;
 pub mod fluid;
 pub mod forces;
 pub mod integrate;
+pub mod les;
 pub mod math;
 pub mod rng;
 

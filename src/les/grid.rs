@@ -1,0 +1,57 @@
+//! The staggered (MAC) grid: pressure at cell centres, each velocity component on the faces
+//! normal to it. Uniform and periodic in x and y; in z the cell faces may be stretched, with
+//! walls at the first and last face.
+
+/// Cell layout of the channel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    /// Cells along x, y, z.
+    pub n: [usize; 3],
+    /// Uniform spacings in x and y [m].
+    pub dx: f64,
+    pub dy: f64,
+    /// Heights of the z faces, from the bottom wall to the top [m] (n_z + 1 values).
+    pub z_faces: Vec<f64>,
+}
+
+impl Grid {
+    /// A grid of `n` cells over `lengths` [m], with z faces clustered toward both walls by a
+    /// hyperbolic-tangent map of strength `stretch` (0: uniform).
+    pub fn channel(n: [usize; 3], lengths: [f64; 3], stretch: f64) -> Self {
+        let z_faces = (0..=n[2])
+            .map(|k| {
+                let s = k as f64 / n[2] as f64;
+                if stretch == 0.0 {
+                    s * lengths[2]
+                } else {
+                    0.5 * lengths[2] * (1.0 + (stretch * (2.0 * s - 1.0)).tanh() / stretch.tanh())
+                }
+            })
+            .collect();
+        Grid { n, dx: lengths[0] / n[0] as f64, dy: lengths[1] / n[1] as f64, z_faces }
+    }
+
+    /// Height of cell k [m].
+    pub fn dz(&self, k: usize) -> f64 {
+        self.z_faces[k + 1] - self.z_faces[k]
+    }
+
+    /// Height of the centre of cell k [m].
+    pub fn z_centre(&self, k: usize) -> f64 {
+        0.5 * (self.z_faces[k] + self.z_faces[k + 1])
+    }
+
+    /// Distance between the centres of cells k - 1 and k [m] (k in 1..n_z).
+    pub fn dz_centres(&self, k: usize) -> f64 {
+        self.z_centre(k) - self.z_centre(k - 1)
+    }
+
+    /// Index of cell (i, j, k) in a cell-centred array, x fastest.
+    pub fn idx(&self, i: usize, j: usize, k: usize) -> usize {
+        i + self.n[0] * (j + self.n[1] * k)
+    }
+
+    pub fn cells(&self) -> usize {
+        self.n[0] * self.n[1] * self.n[2]
+    }
+}
