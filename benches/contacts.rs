@@ -4,8 +4,8 @@
 //! nu = 0.25, e = 0.95, mu = 0.9, dt = 1e-5 s. "collapse" starts from the lattice, "bed" from the
 //! settled state. Prints particle-steps per CPU-second and where the time goes.
 //!
-//! Run: `cargo bench --bench contacts -- [N ...] [--steps S]` (defaults: N = 1000 10000 50000,
-//! S = 5000).
+//! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--collapse-only]` (defaults:
+//! N = 1000 10000 50000, S = 5000).
 
 use saltus::case::Case;
 use saltus::systems::run::Simulation;
@@ -92,6 +92,7 @@ fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize) {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let mut steps = 5000u64;
+    let collapse_only = args.iter().any(|a| a == "--collapse-only");
     let mut sizes = Vec::new();
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -112,6 +113,9 @@ fn main() {
         println!("pairs held by Rapier at start: {}", pair_count(&sim));
         measure(&mut sim, steps, "collapse", n);
         println!("pairs held by Rapier: {}", pair_count(&sim));
+        if collapse_only {
+            continue;
+        }
         // Settle until still, then measure the bed.
         for _ in 0..(40_000u64.saturating_sub(steps)) {
             sim.step_once();

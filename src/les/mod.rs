@@ -6,4 +6,5 @@
 
 pub mod grid;
 pub mod poisson;
+pub mod projection;
 pub mod tridiagonal;
