@@ -172,3 +172,18 @@ output_interval = 0.01
     // Static overlap under the weight of about 4 grains with E = 5 MPa: a few tenths of a percent.
     assert!(max_overlap < 0.01 * 5e-4, "overlap {max_overlap}");
 }
+
+#[test]
+fn contact_runs_are_bit_reproducible() {
+    // Rapier's pair order is deterministic (fixed hashers) and forces are summed in that order.
+    let text = std::fs::read_to_string(repo_path("cases/bed_pour.toml")).unwrap().replace("end = 0.3 ", "end = 0.03 ");
+    let case = saltus::case::Case::from_toml_str(&text, "pour").unwrap();
+    let run = || {
+        let mut sim = Simulation::new(&case, None).unwrap();
+        sim.run(|_| {}).unwrap();
+        sim.particles()
+    };
+    let (a, b) = (run(), run());
+    assert!(a.iter().zip(&b).all(|(p, q)| p.position == q.position && p.velocity == q.velocity && p.spin == q.spin));
+    assert!(a.iter().any(|p| p.spin.norm() > 0.0), "contacts acted");
+}
