@@ -109,36 +109,10 @@ fn collision_across_the_periodic_seam_equals_the_interior_one() {
 
 #[test]
 fn poured_bed_settles_to_rest_without_escaping_or_deep_overlap() {
-    // 6 x 6 x 4 grains (D = 1 mm) on a jittered lattice fall onto a floor in a periodic box.
-    let text = r#"
-name = "pour"
-gravity = [0.0, 0.0, -9.81]
-[forces.buoyancy_gravity]
-[contacts]
-youngs_modulus = 5.0e6
-poisson_ratio = 0.25
-restitution = 0.5
-friction = 0.5
-[[walls]]
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[domain]
-periodic_x = [0.0, 7.2e-3]
-periodic_y = [0.0, 7.2e-3]
-[particles.lattice]
-counts = [6, 6, 4]
-spacing = 1.2e-3
-origin = [0.6e-3, 0.6e-3, 0.8e-3]
-jitter = 0.09e-3
-seed = 3
-diameter = 1.0e-3
-density = 2650.0
-[time]
-step = 1.0e-5
-end = 0.25
-output_interval = 0.01
-"#;
-    let case = saltus::case::Case::from_toml_str(text, "pour").unwrap();
+    // cases/bed_pour.toml: 6 x 6 x 5 grains (D = 1 mm) fall from a jittered lattice onto a floor in
+    // a periodic box.
+    let text = std::fs::read_to_string(repo_path("cases/bed_pour.toml")).unwrap().replace("end = 0.3 ", "end = 0.25 ");
+    let case = saltus::case::Case::from_toml_str(&text, "pour").unwrap();
     let mut sim = Simulation::new(&case, None).unwrap();
     sim.world_mut().insert_resource(saltus::systems::contacts::ContactLog::default());
     let m = 2650.0 * PI / 6.0 * 1e-9;
@@ -169,7 +143,7 @@ output_interval = 0.01
             && (0.0..7.2e-3).contains(&q.position.y)),
         "no grain escaped"
     );
-    // Static overlap under the weight of about 4 grains with E = 5 MPa: a few tenths of a percent.
+    // Static overlap under the weight of about 5 grains with E = 5 MPa: a few tenths of a percent.
     assert!(max_overlap < 0.01 * 5e-4, "overlap {max_overlap}");
 }
 
