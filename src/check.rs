@@ -54,7 +54,7 @@ pub fn report(case: &Case) -> String {
     let t = &case.time;
     let _ = writeln!(
         w,
-        "time            dt = {:e} s ({} DEM substeps of {:e} s), end = {} s, {} steps, {} frames every {} s, alpha_CN = {}",
+        "time            dt = {:e} s ({} DEM substeps of {:.4e} s), end = {} s, {} steps, {} frames every {} s, alpha_CN = {}",
         t.step,
         t.dem_substeps,
         case.dem_step(),

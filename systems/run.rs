@@ -62,7 +62,7 @@ impl std::fmt::Display for RunError {
                 if let Some(p) = output {
                     write!(f, "; frames up to the previous output time are in {}", p.display())?;
                 }
-                write!(f, ". Reduce time.step or raise integrator.crank_nicolson_alpha toward 1.")
+                Ok(())
             }
         }
     }

@@ -6,9 +6,9 @@ use bevy_ecs::prelude::*;
 pub fn check_finite(clock: Res<Clock>, mut fault: ResMut<Fault>, q: Query<(&ParticleId, &Position, &Velocity)>) {
     for (id, x, u) in &q {
         let cause = if !u.0.iter().all(|c| c.is_finite()) {
-            Some(format!("velocity became {:?} m/s", u.0.as_slice()))
+            Some(format!("velocity became {:?} m/s (reduce time.step)", u.0.as_slice()))
         } else if !x.0.iter().all(|c| c.is_finite()) {
-            Some(format!("position became {:?} m", x.0.as_slice()))
+            Some(format!("position became {:?} m (reduce time.step)", x.0.as_slice()))
         } else {
             None
         };

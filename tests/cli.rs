@@ -116,3 +116,18 @@ fn check_prints_derived_quantities_of_the_settling_grain() {
     assert!((value_after("Re_t =") / 39.1 - 1.0).abs() < 2e-3);
     assert!(stdout.contains("drag, buoyancy_gravity, added_mass"), "{stdout}");
 }
+
+#[test]
+fn every_case_in_the_cases_folder_passes_check() {
+    let dir = scratch_dir("all_cases");
+    let mut n = 0;
+    for entry in std::fs::read_dir(repo_path("cases")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let (code, _, stderr) = saltus(&["check", path.to_str().unwrap()], &dir);
+            assert_eq!(code, 0, "{}: {stderr}", path.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 5, "found {n} cases");
+}

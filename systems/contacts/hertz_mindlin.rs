@@ -215,7 +215,7 @@ pub fn hertz_mindlin_system(
                 step,
                 time: clock.time,
                 cause: format!(
-                    "contact overlap {:.3e} m is {:.0} % of the radius {:.3e} m (with {}): the DEM step is too long for these speeds and this stiffness",
+                    "contact overlap {:.3e} m is {:.0} % of the radius {:.3e} m (with {}): grains placed overlapping, or the DEM step too long for these speeds and this stiffness (lower time.step or raise time.dem_substeps)",
                     state.overlap,
                     100.0 * state.overlap / r_min,
                     r_min,
