@@ -12,7 +12,7 @@ use saltus::forces::lift::loth_dorgan_lift;
 use saltus::forces::pressure_gradient::pressure_gradient_force;
 use saltus::forces::rotational_drag::rotational_drag_torque;
 use saltus::forces::viscous_stress::viscous_stress_force;
-use saltus::math::{sphere_volume, vec3};
+use saltus::math::vec3;
 use saltus::systems::run::Simulation;
 use saltus::systems::spawn::fluid_field;
 
@@ -165,7 +165,7 @@ fn contact_times(w: &mut String, case: &Case, k: &ContactsSpec, d: f64, rho_p: f
 const SOFTENED_BELOW: f64 = 1e9;
 
 fn weight(d: f64, rho_p: f64, rho_f: f64, g: f64) -> f64 {
-    sphere_volume(d) * (rho_p - rho_f).abs() * g
+    buoyancy_gravity(d, rho_p, rho_f, saltus::math::Vec3::new(0.0, 0.0, g)).norm()
 }
 
 /// Magnitude [N] of each enabled force on `grain` in its initial state.

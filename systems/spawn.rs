@@ -10,7 +10,7 @@ use crate::fluid::{FluidField, LogLaw, UniformHistory};
 use crate::forces::added_mass::added_mass;
 use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::{sphere_volume, vec3};
-use crate::systems::contacts::hertz_mindlin::WallModel;
+use crate::systems::contacts::hertz_mindlin::{WallModel, moduli};
 use bevy_ecs::prelude::*;
 
 /// The contact law and walls of a case.
@@ -21,24 +21,23 @@ pub fn contact_model(case: &Case, k: &ContactsSpec) -> ContactModel {
         rolling: (k.rolling_friction > 0.0).then_some(Rolling { coefficient: k.rolling_friction }),
         floor: k.normal_floor,
     };
+    let grain = ElasticMaterial { youngs_modulus: k.youngs_modulus, poisson_ratio: k.poisson_ratio };
     let walls = case
         .walls
         .iter()
-        .map(|w| WallModel {
-            point: vec3(w.point),
-            normal: vec3(w.normal).normalize(),
-            material: w
+        .map(|w| {
+            let wall = w
                 .youngs_modulus
                 .zip(w.poisson_ratio)
-                .map(|(e, nu)| ElasticMaterial { youngs_modulus: e, poisson_ratio: nu }),
+                .map(|(e, nu)| ElasticMaterial { youngs_modulus: e, poisson_ratio: nu });
+            WallModel {
+                point: vec3(w.point),
+                normal: vec3(w.normal).normalize(),
+                moduli: moduli(&grain, wall.as_ref()),
+            }
         })
         .collect();
-    ContactModel {
-        law,
-        material: ElasticMaterial { youngs_modulus: k.youngs_modulus, poisson_ratio: k.poisson_ratio },
-        walls,
-        max_overlap_ratio: MAX_OVERLAP_RATIO,
-    }
+    ContactModel { law, moduli: moduli(&grain, Some(&grain)), walls, max_overlap_ratio: MAX_OVERLAP_RATIO }
 }
 
 /// Overlap, as a fraction of the smaller radius, at which a run is stopped as unstable.

@@ -10,7 +10,6 @@ pub struct StageTimes {
     pub detect: f64,
     pub forces: f64,
     pub integrate: f64,
-    started: Option<StartedAt>,
     first: Option<StartedAt>,
 }
 
@@ -29,7 +28,6 @@ pub fn start(t: &mut Option<ResMut<StageTimes>>) -> Option<Instant> {
     t.as_deref_mut().map(|t| {
         let now = Instant::now();
         t.first.get_or_insert(StartedAt(now));
-        t.started = Some(StartedAt(now));
         now
     })
 }

@@ -21,19 +21,25 @@ pub struct WallModel {
     pub point: Vec3,
     /// Unit normal into the domain.
     pub normal: Vec3,
-    /// `None`: rigid.
-    pub material: Option<ElasticMaterial>,
+    /// Effective moduli (E*, G*) [Pa] of a grain against this wall.
+    pub moduli: (f64, f64),
 }
 
 /// The contact law of the scene and what it acts between.
 #[derive(Resource, Clone, Debug, PartialEq)]
 pub struct ContactModel {
     pub law: ContactLaw,
-    /// The grains' material.
-    pub material: ElasticMaterial,
+    /// Effective moduli (E*, G*) [Pa] of two grains.
+    pub moduli: (f64, f64),
     pub walls: Vec<WallModel>,
     /// A run stops when an overlap exceeds this fraction of the smaller radius.
     pub max_overlap_ratio: f64,
+}
+
+/// Effective moduli (E*, G*) [Pa] of a grain of material `a` against `b` (`None`: rigid),
+/// computed once when the scene is built rather than per contact.
+pub fn moduli(a: &ElasticMaterial, b: Option<&ElasticMaterial>) -> (f64, f64) {
+    (effective_youngs(a, b), effective_shear(a, b))
 }
 
 /// Multiply-shift hasher for the pair keys: fast, and the same on every run.
@@ -136,8 +142,7 @@ pub fn hertz_mindlin_system(
         s.bodies[id.0 as usize] = Body { x: x.0, u: u.0, w: w.0, r: 0.5 * sph.diameter, m: sph.mass, fixed };
     }
     let (step, dt) = (clock.step, clock.dt);
-    let pp_youngs = effective_youngs(&model.material, Some(&model.material));
-    let pp_shear = effective_shear(&model.material, Some(&model.material));
+    let (pp_youngs, pp_shear) = model.moduli;
     let mass_of = |b: &Body| (!b.fixed).then_some(b.m);
 
     for pair in scene.narrow.contact_pairs() {
@@ -159,12 +164,7 @@ pub fn hertz_mindlin_system(
                 }
                 let normal = -wm.normal;
                 let arm_i = b.r - 0.5 * overlap;
-                let props = PairProperties {
-                    youngs: effective_youngs(&model.material, wm.material.as_ref()),
-                    shear: effective_shear(&model.material, wm.material.as_ref()),
-                    radius: b.r,
-                    mass: b.m,
-                };
+                let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
                 let state = ContactState {
                     normal,
                     overlap,
