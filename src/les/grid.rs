@@ -54,4 +54,41 @@ impl Grid {
     pub fn cells(&self) -> usize {
         self.n[0] * self.n[1] * self.n[2]
     }
+
+    /// Cells in one horizontal plane.
+    pub fn plane(&self) -> usize {
+        self.n[0] * self.n[1]
+    }
+
+    /// Domain extents along x, y, z [m].
+    pub fn lengths(&self) -> [f64; 3] {
+        [self.dx * self.n[0] as f64, self.dy * self.n[1] as f64, self.z_faces[self.n[2]]]
+    }
+
+    /// Cell volume of layer k [m^3].
+    pub fn volume(&self, k: usize) -> f64 {
+        self.dx * self.dy * self.dz(k)
+    }
+
+    /// Height of the smallest cell [m].
+    pub fn dz_min(&self) -> f64 {
+        (0..self.n[2]).map(|k| self.dz(k)).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Periodic neighbour tables along x and y: `next[i] = (i + 1) mod n`, `prev[i] = (i - 1) mod n`.
+    pub fn neighbours(&self) -> Neighbours {
+        let wrap = |n: usize| ((0..n).map(|i| (i + 1) % n).collect(), (0..n).map(|i| (i + n - 1) % n).collect());
+        let (xp, xm) = wrap(self.n[0]);
+        let (yp, ym) = wrap(self.n[1]);
+        Neighbours { xp, xm, yp, ym }
+    }
+}
+
+/// Periodic neighbour indices in x and y, so stencil loops need no modulo.
+#[derive(Clone, Debug)]
+pub struct Neighbours {
+    pub xp: Vec<usize>,
+    pub xm: Vec<usize>,
+    pub yp: Vec<usize>,
+    pub ym: Vec<usize>,
 }

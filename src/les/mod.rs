@@ -1,10 +1,21 @@
-//! Building blocks of the large-eddy simulation of open-channel flow: a staggered grid periodic
-//! in x and y with an optionally stretched wall-normal direction, and the direct pressure
-//! Poisson solver of the projection step (FFT in the periodic directions, tridiagonal in z), after
-//! the recipe of CaNS (Costa 2018, Comput. Math. Appl. 76:1853). The time stepper, closures and
-//! coupling build on these.
+//! Large-eddy simulation of open- and closed-channel flow on a staggered grid periodic in x and
+//! y with an optionally stretched wall-normal direction, after the recipe of CaNS (Costa 2018,
+//! Comput. Math. Appl. 76:1853): second-order finite differences, low-storage RK3, one pressure
+//! projection per substep with a direct FFT + tridiagonal Poisson solver.
 
+pub mod advection;
+pub mod channel;
+pub mod closures;
+pub mod gradient;
 pub mod grid;
 pub mod poisson;
 pub mod projection;
+pub mod stress;
 pub mod tridiagonal;
+pub mod walls;
+
+pub use channel::{ChannelFlow, Driving};
+pub use closures::Closure;
+pub use grid::Grid;
+pub use projection::Velocity;
+pub use walls::{Wall, Walls};

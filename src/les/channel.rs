@@ -1,0 +1,255 @@
+//! The channel flow: state and time stepping. Each step is three substeps of the low-storage
+//! third-order Runge–Kutta scheme of Wray (1990; Spalart, Moser & Rogers 1991), all terms
+//! explicit, each substep ending with a pressure projection (CaNS, Costa 2018):
+//!
+//! `u* = u + dt (gamma_s R(u) + zeta_s R(u_prev))`, `lap p = div u* / (alpha_s dt)`,
+//! `u = u* - alpha_s dt grad p`, with `alpha_s = gamma_s + zeta_s`.
+//!
+//! The eddy viscosity is evaluated once per step, from the field at its start.
+
+use super::advection::advection;
+use super::closures::{Closure, effective_viscosity};
+use super::grid::{Grid, Neighbours};
+use super::poisson::PoissonSolver;
+use super::projection::{Velocity, divergence};
+use super::stress::{StressWork, stress_divergence};
+use super::walls::Walls;
+
+/// Wray's coefficients.
+const GAMMA: [f64; 3] = [8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0];
+const ZETA: [f64; 3] = [0.0, -17.0 / 60.0, -5.0 / 12.0];
+
+/// Stability bounds of the scheme: the imaginary-axis limit `sqrt(3)` for central advection
+/// and the conservative real-axis limit 1.65 that CaNS uses for explicit diffusion.
+pub const ADVECTIVE_LIMIT: f64 = 1.732_050_807_568_877_2;
+pub const DIFFUSIVE_LIMIT: f64 = 1.65;
+
+/// How the flow is driven along x.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Driving {
+    /// A constant mean pressure gradient, as a body acceleration `-(1/rho) dP/dx` [m/s^2].
+    PressureGradient(f64),
+    /// The bulk (volume-mean) streamwise velocity held at this value [m/s] by adjusting a
+    /// uniform acceleration every substep.
+    BulkVelocity(f64),
+    /// Nothing: the flow decays (tests).
+    None,
+}
+
+/// A channel flow and everything it needs to advance.
+pub struct ChannelFlow {
+    pub grid: Grid,
+    pub walls: Walls,
+    pub closure: Closure,
+    pub driving: Driving,
+    /// Kinematic viscosity [m^2/s].
+    pub nu: f64,
+    pub vel: Velocity,
+    /// Kinematic pressure `p / rho` [m^2/s^2] of the last projection.
+    pub pressure: Vec<f64>,
+    /// Effective viscosity `nu + nu_t` at cell centres [m^2/s], from the last step.
+    pub nu_e: Vec<f64>,
+    /// Momentum source per unit mass on the velocity faces [m/s^2], held over the next steps
+    /// (the grains' reaction in two-way coupling); zero unless set.
+    pub source: Velocity,
+    /// Driving acceleration of the last substep [m/s^2] (the mean `-(1/rho) dP/dx`).
+    pub forcing: f64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    nb: Neighbours,
+    solver: PoissonSolver,
+    rhs: Velocity,
+    rhs_prev: Velocity,
+    adv: Velocity,
+    work: StressWork,
+}
+
+impl ChannelFlow {
+    /// A flow at rest (set `vel` afterwards for another start).
+    pub fn new(grid: Grid, walls: Walls, closure: Closure, driving: Driving, nu: f64) -> Self {
+        let zeros = Velocity::zeros(&grid);
+        ChannelFlow {
+            nb: grid.neighbours(),
+            solver: PoissonSolver::new(&grid),
+            pressure: vec![0.0; grid.cells()],
+            nu_e: vec![nu; grid.cells()],
+            source: zeros.clone(),
+            rhs: zeros.clone(),
+            rhs_prev: zeros.clone(),
+            adv: zeros.clone(),
+            vel: zeros,
+            work: StressWork::default(),
+            forcing: match driving {
+                Driving::PressureGradient(g) => g,
+                _ => 0.0,
+            },
+            time: 0.0,
+            steps: 0,
+            grid,
+            walls,
+            closure,
+            driving,
+            nu,
+        }
+    }
+
+    pub fn neighbours(&self) -> &Neighbours {
+        &self.nb
+    }
+
+    /// Friction velocities `sqrt(nu |d U/dz|)` [m/s] of the bottom and top walls from the
+    /// plane-averaged wall shear (zero for a free-slip wall).
+    pub fn friction_velocities(&self) -> [f64; 2] {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let plane = g.plane() as f64;
+        let mut out = [0.0; 2];
+        for (side, wall, k) in [(0, &self.walls.bottom, 0), (1, &self.walls.top, nz - 1)] {
+            if !wall.is_no_slip() {
+                continue;
+            }
+            let (mut su, mut sv) = (0.0, 0.0);
+            for c in nx * ny * k..nx * ny * (k + 1) {
+                su += (self.vel.u[c] - wall.ghost(0, self.vel.u[c])) / g.dz(k);
+                sv += (self.vel.v[c] - wall.ghost(1, self.vel.v[c])) / g.dz(k);
+            }
+            let shear = ((su / plane).powi(2) + (sv / plane).powi(2)).sqrt();
+            out[side] = (self.nu * shear).sqrt();
+        }
+        out
+    }
+
+    /// Volume-mean streamwise velocity [m/s].
+    pub fn bulk_velocity(&self) -> f64 {
+        let g = &self.grid;
+        let plane = g.plane();
+        let mut sum = 0.0;
+        for k in 0..g.n[2] {
+            sum += self.vel.u[plane * k..plane * (k + 1)].iter().sum::<f64>() * g.dz(k);
+        }
+        sum / (plane as f64 * g.z_faces[g.n[2]])
+    }
+
+    /// The largest stable step [s] for this field at Courant number `cfl` (1 = the scheme's
+    /// limits [`ADVECTIVE_LIMIT`] and [`DIFFUSIVE_LIMIT`]).
+    pub fn stable_dt(&self, cfl: f64) -> f64 {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let plane = g.plane();
+        let mut rate: f64 = 0.0;
+        for k in 0..nz {
+            let idz = 1.0 / g.dz(k);
+            for c in plane * k..plane * (k + 1) {
+                let r = self.vel.u[c].abs() / g.dx
+                    + self.vel.v[c].abs() / g.dy
+                    + 0.5 * (self.vel.w[c].abs() + self.vel.w[c + plane].abs()) * idz;
+                rate = rate.max(r);
+            }
+        }
+        let nu_max = self.nu_e.iter().copied().fold(self.nu, f64::max);
+        let dz = g.dz_min();
+        let diffusive = DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
+        let advective = if rate > 0.0 { ADVECTIVE_LIMIT / rate } else { f64::INFINITY };
+        let _ = (nx, ny);
+        cfl * advective.min(diffusive)
+    }
+
+    /// Advances by `dt` [s] (one Runge–Kutta step).
+    pub fn step(&mut self, dt: f64) {
+        let u_tau = self.friction_velocities();
+        effective_viscosity(&self.grid, &self.nb, &self.walls, &self.vel, &self.closure, self.nu, u_tau, &mut self.nu_e);
+        let plane = self.grid.plane();
+        let nz = self.grid.n[2];
+        for s in 0..3 {
+            let g = &self.grid;
+            advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv);
+            stress_divergence(g, &self.nb, &self.walls, &self.vel, &self.nu_e, &mut self.work, &mut self.rhs);
+            let body = match self.driving {
+                Driving::PressureGradient(a) => a,
+                _ => 0.0,
+            };
+            // R = -div(u u) + div(tau) + driving + source
+            for (r, (a, q)) in self.rhs.u.iter_mut().zip(self.adv.u.iter().zip(&self.source.u)) {
+                *r += body - a + q;
+            }
+            for (r, (a, q)) in self.rhs.v.iter_mut().zip(self.adv.v.iter().zip(&self.source.v)) {
+                *r += q - a;
+            }
+            for (r, (a, q)) in self.rhs.w.iter_mut().zip(self.adv.w.iter().zip(&self.source.w)) {
+                *r += q - a;
+            }
+            let (gm, zt) = (GAMMA[s] * dt, ZETA[s] * dt);
+            for (x, (r, rp)) in self.vel.u.iter_mut().zip(self.rhs.u.iter().zip(&self.rhs_prev.u)) {
+                *x += gm * r + zt * rp;
+            }
+            for (x, (r, rp)) in self.vel.v.iter_mut().zip(self.rhs.v.iter().zip(&self.rhs_prev.v)) {
+                *x += gm * r + zt * rp;
+            }
+            for (x, (r, rp)) in self.vel.w[plane..plane * nz].iter_mut().zip(self.rhs.w[plane..].iter().zip(&self.rhs_prev.w[plane..])) {
+                *x += gm * r + zt * rp;
+            }
+            let alpha_dt = (GAMMA[s] + ZETA[s]) * dt;
+            self.forcing = body;
+            if let Driving::BulkVelocity(target) = self.driving {
+                // A uniform shift keeps the field solenoidal; it is the mean pressure gradient.
+                let shift = target - self.bulk_velocity();
+                self.vel.u.iter_mut().for_each(|x| *x += shift);
+                self.forcing = shift / alpha_dt;
+            }
+            self.project(alpha_dt);
+            std::mem::swap(&mut self.rhs, &mut self.rhs_prev);
+        }
+        self.time += dt;
+        self.steps += 1;
+    }
+
+    /// Removes the divergence of `vel`; the pressure is the potential over `alpha_dt`.
+    fn project(&mut self, alpha_dt: f64) {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let mut d = divergence(g, &self.vel);
+        let inv = 1.0 / alpha_dt;
+        d.iter_mut().for_each(|x| *x *= inv);
+        let p = self.solver.solve(&d);
+        let nb = &self.nb;
+        let plane = g.plane();
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = i + nx * (j + ny * k);
+                    self.vel.u[c] -= alpha_dt * (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
+                    self.vel.v[c] -= alpha_dt * (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
+                    if k > 0 {
+                        self.vel.w[c] -= alpha_dt * (p[c] - p[c - plane]) / g.dz_centres(k);
+                    }
+                }
+            }
+        }
+        self.pressure = p;
+    }
+
+    /// Advances by `interval` [s] in as many equal steps as the Courant number `cfl` requires;
+    /// returns the number of steps.
+    pub fn advance(&mut self, interval: f64, cfl: f64) -> u64 {
+        let n = (interval / self.stable_dt(cfl)).ceil().max(1.0) as u64;
+        let dt = interval / n as f64;
+        for _ in 0..n {
+            self.step(dt);
+        }
+        n
+    }
+
+    /// The first cell whose velocity is not finite, as (i, j, k) and the component.
+    pub fn first_non_finite(&self) -> Option<([usize; 3], char)> {
+        let g = &self.grid;
+        let at = |c: usize| [c % g.n[0], (c / g.n[0]) % g.n[1], c / g.plane()];
+        for (name, a) in [('u', &self.vel.u), ('v', &self.vel.v), ('w', &self.vel.w)] {
+            if let Some(c) = a.iter().position(|x| !x.is_finite()) {
+                return Some((at(c), name));
+            }
+        }
+        None
+    }
+}

@@ -1,0 +1,72 @@
+//! Subgrid closures: each gives an eddy viscosity [m^2/s] at a cell centre from the resolved
+//! velocity-gradient tensor there. A case chooses one; `none` is a direct simulation.
+
+mod smagorinsky;
+mod wale;
+
+pub use smagorinsky::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, smagorinsky_van_driest};
+pub use wale::{WALE_CONSTANT, wale};
+
+use super::gradient::velocity_gradient;
+use super::grid::{Grid, Neighbours};
+use super::projection::Velocity;
+use super::walls::Walls;
+
+/// The closure of one simulation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Closure {
+    /// No model: the grid must resolve the Kolmogorov scale.
+    None,
+    /// Smagorinsky (1963) with van Driest (1956) damping toward no-slip walls.
+    Smagorinsky { constant: f64, a_plus: f64 },
+    /// Wall-adapting local eddy viscosity (Nicoud & Ducros 1999).
+    Wale { constant: f64 },
+}
+
+/// Filter width `(dx dy dz)^(1/3)` of layer k [m] (Deardorff 1970).
+pub fn filter_width(g: &Grid, k: usize) -> f64 {
+    (g.dx * g.dy * g.dz(k)).cbrt()
+}
+
+/// Writes the effective viscosity `nu + nu_t` [m^2/s] of every cell into `nu_e`. `u_tau` holds
+/// the friction velocities [m/s] of the bottom and top walls, which van Driest damping needs.
+pub fn effective_viscosity(
+    g: &Grid,
+    nb: &Neighbours,
+    walls: &Walls,
+    vel: &Velocity,
+    closure: &Closure,
+    nu: f64,
+    u_tau: [f64; 2],
+    nu_e: &mut [f64],
+) {
+    let [nx, ny, nz] = g.n;
+    let h = g.z_faces[nz];
+    if matches!(closure, Closure::None) {
+        nu_e.iter_mut().for_each(|x| *x = nu);
+        return;
+    }
+    for k in 0..nz {
+        let delta = filter_width(g, k);
+        let z = g.z_centre(k);
+        // Wall units from the nearer no-slip wall.
+        let (d_bottom, d_top) = (
+            if walls.bottom.is_no_slip() { z } else { f64::INFINITY },
+            if walls.top.is_no_slip() { h - z } else { f64::INFINITY },
+        );
+        let z_plus = if d_bottom <= d_top { d_bottom * u_tau[0] / nu } else { d_top * u_tau[1] / nu };
+        for j in 0..ny {
+            for i in 0..nx {
+                let gr = velocity_gradient(g, nb, walls, vel, i, j, k);
+                let nu_t = match *closure {
+                    Closure::None => 0.0,
+                    Closure::Smagorinsky { constant, a_plus } => {
+                        smagorinsky_van_driest(&gr, delta, constant, z_plus, a_plus)
+                    }
+                    Closure::Wale { constant } => wale(&gr, delta, constant),
+                };
+                nu_e[i + nx * (j + ny * k)] = nu + nu_t;
+            }
+        }
+    }
+}

@@ -1,0 +1,121 @@
+//! Divergence of the deviatoric stress `div(nu_e (grad u + grad u^T))` on the staggered grid,
+//! with the effective (molecular + eddy) kinematic viscosity `nu_e` given at cell centres. The
+//! stresses live where their derivatives are centred: normal stresses at cell centres, shear
+//! stresses on cell edges (viscosity averaged from the four neighbouring centres), so that with a
+//! constant viscosity the operator is the standard seven-point Laplacian of each component plus
+//! `grad(div u)`, which vanishes to round-off for a projected field.
+
+use super::grid::{Grid, Neighbours};
+use super::projection::Velocity;
+use super::walls::Walls;
+
+/// Stress components of one evaluation [m^2/s^2], kept so that the allocation is reused.
+#[derive(Clone, Debug, Default)]
+pub struct StressWork {
+    xx: Vec<f64>,
+    yy: Vec<f64>,
+    zz: Vec<f64>,
+    xy: Vec<f64>,
+    /// On the (x, z) edges at every z face, walls included (n_z + 1 levels).
+    xz: Vec<f64>,
+    yz: Vec<f64>,
+}
+
+/// Writes `div(nu_e (grad u + grad u^T))` [m/s^2] into `out` (zero on the wall faces of w).
+pub fn stress_divergence(
+    g: &Grid,
+    nb: &Neighbours,
+    walls: &Walls,
+    vel: &Velocity,
+    nu_e: &[f64],
+    work: &mut StressWork,
+    out: &mut Velocity,
+) {
+    let [nx, ny, nz] = g.n;
+    let plane = g.plane();
+    let (u, v, w) = (&vel.u[..], &vel.v[..], &vel.w[..]);
+    for a in [&mut work.xx, &mut work.yy, &mut work.zz, &mut work.xy] {
+        a.resize(g.cells(), 0.0);
+    }
+    work.xz.resize(plane * (nz + 1), 0.0);
+    work.yz.resize(plane * (nz + 1), 0.0);
+    let (idx, idy) = (1.0 / g.dx, 1.0 / g.dy);
+
+    for k in 0..nz {
+        let idz = 1.0 / g.dz(k);
+        for j in 0..ny {
+            let js = nb.ym[j];
+            for i in 0..nx {
+                let iw = nb.xm[i];
+                let c = i + nx * (j + ny * k);
+                let ie = nb.xp[i];
+                let jn = nb.yp[j];
+                work.xx[c] = 2.0 * nu_e[c] * (u[ie + nx * (j + ny * k)] - u[c]) * idx;
+                work.yy[c] = 2.0 * nu_e[c] * (v[i + nx * (jn + ny * k)] - v[c]) * idy;
+                work.zz[c] = 2.0 * nu_e[c] * (w[c + plane] - w[c]) * idz;
+                let nu_xy = 0.25
+                    * (nu_e[c] + nu_e[iw + nx * (j + ny * k)] + nu_e[i + nx * (js + ny * k)] + nu_e[iw + nx * (js + ny * k)]);
+                work.xy[c] = nu_xy
+                    * ((u[c] - u[i + nx * (js + ny * k)]) * idy + (v[c] - v[iw + nx * (j + ny * k)]) * idx);
+            }
+        }
+    }
+    // Shear stresses on the z faces: interior faces from the two layers, walls from the ghosts.
+    for k in 0..=nz {
+        for j in 0..ny {
+            let js = nb.ym[j];
+            for i in 0..nx {
+                let iw = nb.xm[i];
+                let f = i + nx * (j + ny * k);
+                let (txz, tyz) = if k == 0 || k == nz {
+                    let (wall, kc, sign) = if k == 0 { (&walls.bottom, 0, 1.0) } else { (&walls.top, nz - 1, -1.0) };
+                    let c = i + nx * (j + ny * kc);
+                    let cw = iw + nx * (j + ny * kc);
+                    let cs = i + nx * (js + ny * kc);
+                    let h = g.dz(kc);
+                    // (inner - ghost) / h, oriented upwards.
+                    let dudz = sign * (u[c] - wall.ghost(0, u[c])) / h;
+                    let dvdz = sign * (v[c] - wall.ghost(1, v[c])) / h;
+                    (0.5 * (nu_e[c] + nu_e[cw]) * dudz, 0.5 * (nu_e[c] + nu_e[cs]) * dvdz)
+                } else {
+                    let c = f;
+                    let (cw, cs) = (iw + nx * (j + ny * k), i + nx * (js + ny * k));
+                    let idzc = 1.0 / g.dz_centres(k);
+                    let nu_xz = 0.25 * (nu_e[c] + nu_e[cw] + nu_e[c - plane] + nu_e[cw - plane]);
+                    let nu_yz = 0.25 * (nu_e[c] + nu_e[cs] + nu_e[c - plane] + nu_e[cs - plane]);
+                    (
+                        nu_xz * ((u[c] - u[c - plane]) * idzc + (w[f] - w[cw]) * idx),
+                        nu_yz * ((v[c] - v[c - plane]) * idzc + (w[f] - w[cs]) * idy),
+                    )
+                };
+                work.xz[f] = txz;
+                work.yz[f] = tyz;
+            }
+        }
+    }
+    for k in 0..nz {
+        let idz = 1.0 / g.dz(k);
+        for j in 0..ny {
+            let jn = nb.yp[j];
+            let js = nb.ym[j];
+            for i in 0..nx {
+                let (ie, iw) = (nb.xp[i], nb.xm[i]);
+                let c = i + nx * (j + ny * k);
+                let r = |i: usize, j: usize| i + nx * (j + ny * k);
+                out.u[c] = (work.xx[c] - work.xx[r(iw, j)]) * idx
+                    + (work.xy[r(i, jn)] - work.xy[c]) * idy
+                    + (work.xz[c + plane] - work.xz[c]) * idz;
+                out.v[c] = (work.xy[r(ie, j)] - work.xy[c]) * idx
+                    + (work.yy[c] - work.yy[r(i, js)]) * idy
+                    + (work.yz[c + plane] - work.yz[c]) * idz;
+                if k > 0 {
+                    out.w[c] = (work.xz[r(ie, j)] - work.xz[c]) * idx
+                        + (work.yz[r(i, jn)] - work.yz[c]) * idy
+                        + (work.zz[c] - work.zz[c - plane]) / g.dz_centres(k);
+                }
+            }
+        }
+    }
+    out.w[..plane].iter_mut().for_each(|x| *x = 0.0);
+    out.w[plane * nz..].iter_mut().for_each(|x| *x = 0.0);
+}
