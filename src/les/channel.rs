@@ -36,6 +36,23 @@ pub enum Driving {
     None,
 }
 
+/// Wall-clock time spent in each part of the step [s], summed over the steps taken.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepTimings {
+    pub closure: f64,
+    pub advection: f64,
+    pub stress: f64,
+    pub update: f64,
+    pub poisson: f64,
+    pub correction: f64,
+}
+
+impl StepTimings {
+    pub fn total(&self) -> f64 {
+        self.closure + self.advection + self.stress + self.update + self.poisson + self.correction
+    }
+}
+
 /// A channel flow and everything it needs to advance.
 pub struct ChannelFlow {
     pub grid: Grid,
@@ -58,6 +75,7 @@ pub struct ChannelFlow {
     pub time: f64,
     /// Steps taken.
     pub steps: u64,
+    pub timings: StepTimings,
     nb: Neighbours,
     solver: PoissonSolver,
     rhs: Velocity,
@@ -87,6 +105,7 @@ impl ChannelFlow {
             },
             time: 0.0,
             steps: 0,
+            timings: StepTimings::default(),
             grid,
             walls,
             closure,
@@ -158,14 +177,23 @@ impl ChannelFlow {
 
     /// Advances by `dt` [s] (one Runge–Kutta step).
     pub fn step(&mut self, dt: f64) {
+        let mut last = std::time::Instant::now();
+        let split = |slot: &mut f64, last: &mut std::time::Instant| {
+            let now = std::time::Instant::now();
+            *slot += (now - *last).as_secs_f64();
+            *last = now;
+        };
         let u_tau = self.friction_velocities();
         effective_viscosity(&self.grid, &self.nb, &self.walls, &self.vel, &self.closure, self.nu, u_tau, &mut self.nu_e);
+        split(&mut self.timings.closure, &mut last);
         let plane = self.grid.plane();
         let nz = self.grid.n[2];
         for s in 0..3 {
             let g = &self.grid;
             advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv);
+            split(&mut self.timings.advection, &mut last);
             stress_divergence(g, &self.nb, &self.walls, &self.vel, &self.nu_e, &mut self.work, &mut self.rhs);
+            split(&mut self.timings.stress, &mut last);
             let body = match self.driving {
                 Driving::PressureGradient(a) => a,
                 _ => 0.0,
@@ -198,21 +226,29 @@ impl ChannelFlow {
                 self.vel.u.iter_mut().for_each(|x| *x += shift);
                 self.forcing = shift / alpha_dt;
             }
-            self.project(alpha_dt);
+            split(&mut self.timings.update, &mut last);
+            let (poisson, correction) = self.project(alpha_dt);
+            self.timings.poisson += poisson;
+            self.timings.correction += correction;
+            last = std::time::Instant::now();
             std::mem::swap(&mut self.rhs, &mut self.rhs_prev);
         }
         self.time += dt;
         self.steps += 1;
     }
 
-    /// Removes the divergence of `vel`; the pressure is the potential over `alpha_dt`.
-    fn project(&mut self, alpha_dt: f64) {
+    /// Removes the divergence of `vel`; the pressure is the potential over `alpha_dt`. Returns
+    /// the seconds spent in the Poisson solve and in the divergence and correction around it.
+    fn project(&mut self, alpha_dt: f64) -> (f64, f64) {
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
+        let t0 = std::time::Instant::now();
         let mut d = divergence(g, &self.vel);
         let inv = 1.0 / alpha_dt;
         d.iter_mut().for_each(|x| *x *= inv);
+        let t1 = std::time::Instant::now();
         let p = self.solver.solve(&d);
+        let t2 = std::time::Instant::now();
         let nb = &self.nb;
         let plane = g.plane();
         for k in 0..nz {
@@ -228,6 +264,8 @@ impl ChannelFlow {
             }
         }
         self.pressure = p;
+        let t3 = std::time::Instant::now();
+        ((t2 - t1).as_secs_f64(), (t1 - t0 + (t3 - t2)).as_secs_f64())
     }
 
     /// Advances by `interval` [s] in as many equal steps as the Courant number `cfl` requires;

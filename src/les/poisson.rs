@@ -4,7 +4,6 @@
 //! homogeneous Neumann conditions at both walls (CaNS, Costa 2018). No iteration.
 
 use super::grid::Grid;
-use super::tridiagonal::solve_tridiagonal;
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::PI;
@@ -36,12 +35,14 @@ pub struct PoissonSolver {
     grid: Grid,
     fx: (Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>),
     fy: (Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>),
-    lambda_x: Vec<f64>,
-    lambda_y: Vec<f64>,
     lower: Vec<f64>,
-    diag: Vec<f64>,
-    upper: Vec<f64>,
+    /// Thomas factors per z level and wavenumber pair (transposed layout `j + n_y i`): the
+    /// inverse pivots and the forward-sweep ratios, fixed by the grid.
+    inv_pivot: Vec<f64>,
+    sweep: Vec<f64>,
     work: Vec<Complex<f64>>,
+    transposed: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
 }
 
 impl PoissonSolver {
@@ -56,16 +57,43 @@ impl PoissonSolver {
         let upper = (0..nz)
             .map(|k| if k + 1 < nz { 1.0 / (grid.dz(k) * grid.dz_centres(k + 1)) } else { 0.0 })
             .collect::<Vec<_>>();
-        let diag = lower.iter().zip(&upper).map(|(a, c)| -(a + c)).collect();
+        let diag: Vec<f64> = lower.iter().zip(&upper).map(|(a, c)| -(a + c)).collect();
+        let (lambda_x, lambda_y): (Vec<f64>, Vec<f64>) = (modified(nx, grid.dx), modified(ny, grid.dy));
+        let plane = nx * ny;
+        let mut inv_pivot = vec![0.0; grid.cells()];
+        let mut sweep = vec![0.0; grid.cells()];
+        for i in 0..nx {
+            for j in 0..ny {
+                let q = j + ny * i;
+                let shift = lambda_x[i] + lambda_y[j];
+                for k in 0..nz {
+                    let (mut b, mut c) = (diag[k] + shift, upper[k]);
+                    if q == 0 && k == 0 {
+                        // The mean mode of a Neumann problem is fixed by pinning its first value;
+                        // its other rows then hold by solvability.
+                        (b, c) = (1.0, 0.0);
+                    }
+                    let previous = if k > 0 { sweep[q + plane * (k - 1)] } else { 0.0 };
+                    let m = 1.0 / (b - lower[k] * previous);
+                    inv_pivot[q + plane * k] = m;
+                    sweep[q + plane * k] = c * m;
+                }
+            }
+        }
+        let (fx, fy) = (
+            (planner.plan_fft_forward(nx), planner.plan_fft_inverse(nx)),
+            (planner.plan_fft_forward(ny), planner.plan_fft_inverse(ny)),
+        );
+        let scratch_len = [&fx.0, &fx.1, &fy.0, &fy.1].iter().map(|f| f.get_inplace_scratch_len()).max().unwrap_or(0);
         PoissonSolver {
-            fx: (planner.plan_fft_forward(nx), planner.plan_fft_inverse(nx)),
-            fy: (planner.plan_fft_forward(ny), planner.plan_fft_inverse(ny)),
-            lambda_x: modified(nx, grid.dx),
-            lambda_y: modified(ny, grid.dy),
+            fx,
+            fy,
             lower,
-            diag,
-            upper,
+            inv_pivot,
+            sweep,
             work: vec![Complex::new(0.0, 0.0); grid.cells()],
+            transposed: vec![Complex::new(0.0, 0.0); grid.cells()],
+            scratch: vec![Complex::new(0.0, 0.0); scratch_len],
             grid: grid.clone(),
         }
     }
@@ -76,63 +104,59 @@ impl PoissonSolver {
     pub fn solve(&mut self, f: &[f64]) -> Vec<f64> {
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
+        let plane = nx * ny;
         for (w, v) in self.work.iter_mut().zip(f) {
             *w = Complex::new(*v, 0.0);
         }
-        // Rows along x are contiguous; along y, gather each column.
-        self.fx.0.process(&mut self.work);
-        let mut col = vec![Complex::new(0.0, 0.0); ny];
-        let transform_y = |work: &mut [Complex<f64>], col: &mut [Complex<f64>], fft: &Arc<dyn Fft<f64>>| {
-            for k in 0..nz {
-                for i in 0..nx {
-                    for j in 0..ny {
-                        col[j] = work[i + nx * (j + ny * k)];
-                    }
-                    fft.process(col);
-                    for j in 0..ny {
-                        work[i + nx * (j + ny * k)] = col[j];
-                    }
-                }
-            }
-        };
-        transform_y(&mut self.work, &mut col, &self.fy.0);
-        let mut line = vec![Complex::new(0.0, 0.0); nz];
-        let mut scratch = vec![0.0; nz];
-        let mut diag = vec![0.0; nz];
-        let mut upper = self.upper.clone();
-        for j in 0..ny {
-            for i in 0..nx {
-                let shift = self.lambda_x[i] + self.lambda_y[j];
-                for k in 0..nz {
-                    diag[k] = self.diag[k] + shift;
-                    line[k] = self.work[i + nx * (j + ny * k)];
-                }
-                let singular = i == 0 && j == 0;
-                if singular {
-                    // The mean mode of a Neumann problem: pin its first value; the other rows
-                    // then fix the rest, and the pinned row holds by solvability.
-                    diag[0] = 1.0;
-                    upper[0] = 0.0;
-                    line[0] = Complex::new(0.0, 0.0);
-                }
-                solve_tridiagonal(&self.lower, &diag, &upper, &mut line, &mut scratch);
-                if singular {
-                    upper[0] = self.upper[0];
-                }
-                for k in 0..nz {
-                    self.work[i + nx * (j + ny * k)] = line[k];
-                }
+        // x rows are contiguous: one batched transform. Then each plane is transposed so that y
+        // rows are contiguous too, and the z lines are gathered per wavenumber pair.
+        self.fx.0.process_with_scratch(&mut self.work, &mut self.scratch);
+        transpose_planes(&self.work, &mut self.transposed, nx, ny, nz);
+        self.fy.0.process_with_scratch(&mut self.transposed, &mut self.scratch);
+        // All wavenumber pairs at once, plane by plane: the Thomas sweeps with the factors of
+        // [`PoissonSolver::new`]. The mean mode's first row is pinned to zero.
+        self.transposed[0] = Complex::new(0.0, 0.0);
+        for q in 0..plane {
+            self.transposed[q] *= self.inv_pivot[q];
+        }
+        for k in 1..nz {
+            let (done, rest) = self.transposed.split_at_mut(plane * k);
+            let below = &done[plane * (k - 1)..];
+            let a = self.lower[k];
+            for ((d, b), m) in rest[..plane].iter_mut().zip(below).zip(&self.inv_pivot[plane * k..plane * (k + 1)]) {
+                *d = (*d - b * a) * m;
             }
         }
-        transform_y(&mut self.work, &mut col, &self.fy.1);
-        self.fx.1.process(&mut self.work);
+        for k in (0..nz - 1).rev() {
+            let (here, above) = self.transposed.split_at_mut(plane * (k + 1));
+            let here = &mut here[plane * k..];
+            for ((d, up), c) in here.iter_mut().zip(&above[..plane]).zip(&self.sweep[plane * k..plane * (k + 1)]) {
+                *d -= up * c;
+            }
+        }
+        self.fy.1.process_with_scratch(&mut self.transposed, &mut self.scratch);
+        transpose_planes(&self.transposed, &mut self.work, ny, nx, nz);
+        self.fx.1.process_with_scratch(&mut self.work, &mut self.scratch);
         let norm = 1.0 / (nx * ny) as f64;
         let mut p: Vec<f64> = self.work.iter().map(|w| w.re * norm).collect();
         // Zero volume mean.
-        let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * (nx * ny) as f64;
-        let mean = (0..g.cells()).map(|c| p[c] * g.dz(c / (nx * ny))).sum::<f64>() / volume;
+        let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * plane as f64;
+        let mean = (0..g.cells()).map(|c| p[c] * g.dz(c / plane)).sum::<f64>() / volume;
         p.iter_mut().for_each(|v| *v -= mean);
         p
+    }
+}
+
+/// Transposes each of `nz` planes of `a x b` values (a fastest) into `b x a` (b fastest).
+fn transpose_planes(src: &[Complex<f64>], dst: &mut [Complex<f64>], a: usize, b: usize, nz: usize) {
+    let plane = a * b;
+    for k in 0..nz {
+        let (s, d) = (&src[plane * k..plane * (k + 1)], &mut dst[plane * k..plane * (k + 1)]);
+        for j in 0..b {
+            for i in 0..a {
+                d[j + b * i] = s[i + a * j];
+            }
+        }
     }
 }
 

@@ -35,7 +35,7 @@ mod tests {
         // du/dz = gamma: |S| = gamma.
         let gamma = 40.0;
         let g = Matrix3::new(0.0, 0.0, gamma, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let (delta, cs) = (2e-3, 0.1);
+        let (delta, cs): (f64, f64) = (2e-3, 0.1);
         let expected = (cs * delta).powi(2) * gamma;
         let got = smagorinsky_van_driest(&g, delta, cs, f64::INFINITY, 25.0);
         assert!((got / expected - 1.0).abs() < 1e-14, "{got} vs {expected}");

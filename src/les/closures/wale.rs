@@ -21,11 +21,13 @@ pub fn wale(g: &Matrix3<f64>, delta: f64, cw: f64) -> f64 {
     }
     let ss = s.component_mul(&s).sum();
     let sdsd = sd.component_mul(&sd).sum();
-    let denominator = ss.powf(2.5) + sdsd.powf(1.25);
+    // Powers through square roots: powf costs several times more and this runs per cell.
+    let sdsd_quarter = sdsd.sqrt().sqrt();
+    let denominator = ss * ss * ss.sqrt() + sdsd * sdsd_quarter;
     if denominator == 0.0 {
         return 0.0;
     }
-    (cw * delta).powi(2) * sdsd.powf(1.5) / denominator
+    (cw * delta).powi(2) * sdsd * sdsd.sqrt() / denominator
 }
 
 #[cfg(test)]
@@ -45,7 +47,7 @@ mod tests {
         // Sd:Sd = 2 Omega^4 / 3, so nu_t = (C_w Delta)^2 (2/3)^(1/4) Omega.
         let omega = 12.0;
         let g = Matrix3::new(0.0, -omega, 0.0, omega, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let (delta, cw) = (1e-3, 0.5);
+        let (delta, cw): (f64, f64) = (1e-3, 0.5);
         let expected = (cw * delta).powi(2) * (2.0f64 / 3.0).powf(0.25) * omega;
         let got = wale(&g, delta, cw);
         assert!((got / expected - 1.0).abs() < 1e-13, "{got} vs {expected}");
