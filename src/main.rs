@@ -109,7 +109,7 @@ fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Err(e @ RunError::Unstable { .. }) => {
+        Err(e @ (RunError::Unstable { .. } | RunError::FluidUnstable { .. })) => {
             eprintln!("error: {e}");
             ExitCode::from(EXIT_UNSTABLE)
         }

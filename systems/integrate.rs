@@ -1,5 +1,5 @@
 use super::components::{
-    AddedMass, Basset, Drag, Fixed, FluidAtParticle, Force, Position, RotationalDrag, Sphere, Spin, Torque, Velocity,
+    AddedMass, Basset, Drag, Fixed, FluidAtParticle, FluidReaction, Force, Position, RotationalDrag, Sphere, Spin, Torque, Velocity,
 };
 use super::resources::{Clock, FluidProperties, IntegratorSettings};
 use super::stage_times::{StageTimes, start, stop};
@@ -24,13 +24,14 @@ pub fn integrate_particles(
             Option<&Basset>,
             Option<&FluidAtParticle>,
             Option<&mut Drag>,
+            Option<&mut FluidReaction>,
         ),
         Without<Fixed>,
     >,
 ) {
     let begun = start(&mut times);
     let (dt, alpha) = (clock.dt, settings.alpha);
-    for (sphere, force, mut x, mut u, added, basset, sample, drag) in &mut q {
+    for (sphere, force, mut x, mut u, added, basset, sample, drag, reaction) in &mut q {
         let inertia = sphere.mass + added.map_or(0.0, |a| a.mass) + basset.map_or(0.0, |b| b.inertia);
         let fluid_velocity = sample.map_or(Vec3::zeros(), |s| s.0.velocity);
         let u_old = u.0;
@@ -45,6 +46,11 @@ pub fn integrate_particles(
             }
             _ => u_old + force.0 * (dt / inertia),
         };
+        if let Some(mut r) = reaction {
+            // m du/dt is the sum of every force as realised (implicit drag, added-mass and
+            // Basset inertia included); the non-reactive explicit ones are the rest of `force`.
+            r.force = (u_new - u_old) * (sphere.mass / dt) - (force.0 - r.reactive);
+        }
         u.0 = u_new;
         x.0 = if settings.staggered { x.0 + u_new * dt } else { theta_position(x.0, u_old, u_new, dt, alpha) };
     }

@@ -5,6 +5,7 @@ pub mod components;
 pub mod contacts;
 pub mod forces;
 pub mod integrate;
+pub mod les_flow;
 pub mod recorder;
 pub mod resources;
 pub mod run;

@@ -59,6 +59,8 @@ pub struct Fault(pub Option<FaultKind>);
 pub enum FaultKind {
     /// A particle's state stopped being finite.
     Unstable { particle: u32, step: u64, time: f64, cause: String },
+    /// The resolved flow stopped being finite in cell (i, j, k).
+    FluidUnstable { cell: [usize; 3], step: u64, time: f64, cause: String },
     /// The recorder could not write.
     Output(String),
 }

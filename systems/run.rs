@@ -51,6 +51,8 @@ pub enum RunError {
     Output(String),
     /// A particle's state became non-finite.
     Unstable { particle: u32, step: u64, time: f64, cause: String, output: Option<PathBuf> },
+    /// The resolved flow became non-finite in cell (i, j, k).
+    FluidUnstable { cell: [usize; 3], step: u64, time: f64, cause: String, output: Option<PathBuf> },
 }
 
 impl std::fmt::Display for RunError {
@@ -59,6 +61,13 @@ impl std::fmt::Display for RunError {
             RunError::Output(e) => write!(f, "output error: {e}"),
             RunError::Unstable { particle, step, time, cause, output } => {
                 write!(f, "run went unstable at step {step} (t = {time:.6e} s): particle {particle}: {cause}")?;
+                if let Some(p) = output {
+                    write!(f, "; frames up to the previous output time are in {}", p.display())?;
+                }
+                Ok(())
+            }
+            RunError::FluidUnstable { cell, step, time, cause, output } => {
+                write!(f, "flow went unstable at step {step} (t = {time:.6e} s): cell {cell:?}: {cause}")?;
                 if let Some(p) = output {
                     write!(f, "; frames up to the previous output time are in {}", p.display())?;
                 }
@@ -89,7 +98,13 @@ impl Simulation {
         populate(&mut world, case);
         let output = match output {
             Some((path, case_text)) => {
-                let rec = Recorder::create(path, case.time.output_interval, &case.name, case_text)
+                let rec = Recorder::create(
+                    path,
+                    case.time.output_interval,
+                    &case.name,
+                    case_text,
+                    case.fluid.kind == crate::case::FluidKind::Les,
+                )
                     .map_err(RunError::Output)?;
                 world.insert_resource(rec);
                 let mut s = Schedule::new(Output);
@@ -189,10 +204,19 @@ impl Simulation {
         if let Some(mut rec) = self.world.get_resource_mut::<Recorder>() {
             rec.finish().map_err(RunError::Output)?;
         }
+        // The field and profiles are written even after a particle fault: they are what was reached.
+        if let Some(les) = self.world.get_resource::<super::les_flow::LesFlow>() {
+            if !matches!(outcome, Err(FaultKind::FluidUnstable { .. })) {
+                les.write_outputs().map_err(RunError::Output)?;
+            }
+        }
         match outcome {
             Err(FaultKind::Output(e)) => Err(RunError::Output(e)),
             Err(FaultKind::Unstable { particle, step, time, cause }) => {
                 Err(RunError::Unstable { particle, step, time, cause, output: path })
+            }
+            Err(FaultKind::FluidUnstable { cell, step, time, cause }) => {
+                Err(RunError::FluidUnstable { cell, step, time, cause, output: path })
             }
             Ok(()) => {
                 let frames = self.world.get_resource::<Recorder>().map_or(0, |r| r.frames);

@@ -4,6 +4,7 @@
 use super::contacts::{detect_contacts, hertz_mindlin_system, sync_colliders, wrap_periodic};
 use super::forces::*;
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
+use super::les_flow::{advance_les, fluid_interval_ends, sample_les, spread_reactions};
 use super::sample_fluid::{fluid_due, sample_fluid};
 use super::stability::check_finite;
 use crate::case::Case;
@@ -23,6 +24,8 @@ pub enum StepSet {
     Forces,
     /// Advance velocities, positions and spins.
     Integrate,
+    /// Return the grains' reactions to the resolved flow and advance it at the interval's end.
+    Fluid,
     /// Advance the clock and check the new state.
     Finish,
 }
@@ -49,7 +52,15 @@ pub struct ParticleStep;
 pub fn particle_step(case: &Case) -> Schedule {
     let mut s = Schedule::new(ParticleStep);
     s.configure_sets(
-        (StepSet::Clear, StepSet::SampleFluid, StepSet::Contacts, StepSet::Forces, StepSet::Integrate, StepSet::Finish)
+        (
+            StepSet::Clear,
+            StepSet::SampleFluid,
+            StepSet::Contacts,
+            StepSet::Forces,
+            StepSet::Integrate,
+            StepSet::Fluid,
+            StepSet::Finish,
+        )
             .chain(),
     );
     s.configure_sets(
@@ -68,8 +79,19 @@ pub fn particle_step(case: &Case) -> Schedule {
     );
     s.add_systems(clear_accumulators.in_set(StepSet::Clear));
     let f = &case.forces;
+    let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les);
     if f.needs_fluid_sample() {
-        s.add_systems(sample_fluid.run_if(fluid_due).in_set(StepSet::SampleFluid));
+        if les.is_some() {
+            s.add_systems(sample_les.run_if(fluid_due).in_set(StepSet::SampleFluid));
+        } else {
+            s.add_systems(sample_fluid.run_if(fluid_due).in_set(StepSet::SampleFluid));
+        }
+    }
+    if let Some(spec) = les {
+        if spec.coupling == crate::case::CouplingKind::TwoWay && f.needs_fluid_sample() {
+            s.add_systems(spread_reactions.in_set(StepSet::Fluid));
+        }
+        s.add_systems(advance_les.run_if(fluid_interval_ends).after(spread_reactions).in_set(StepSet::Fluid));
     }
     if f.drag.is_some() {
         s.add_systems(drag_system.in_set(ForceSet::Drag));

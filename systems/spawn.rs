@@ -47,7 +47,8 @@ pub const MAX_OVERLAP_RATIO: f64 = 0.5;
 pub fn fluid_field(f: &FluidSpec) -> FluidField {
     let v = |a: Option<[f64; 3]>| vec3(a.unwrap_or_default());
     match f.kind {
-        FluidKind::Vacuum | FluidKind::Quiescent => FluidField::Quiescent,
+        // The resolved flow is a resource of its own; see `les_flow`.
+        FluidKind::Vacuum | FluidKind::Quiescent | FluidKind::Les => FluidField::Quiescent,
         FluidKind::Uniform => FluidField::Uniform(UniformHistory {
             velocity: v(f.velocity),
             acceleration: v(f.acceleration),
@@ -91,7 +92,12 @@ pub fn populate(world: &mut World, case: &Case) {
         Periodic { x: case.domain.periodic_x.map(|[a, b]| (a, b)), y: case.domain.periodic_y.map(|[a, b]| (a, b)) };
     world.insert_resource(periodic);
     world.insert_resource(Fault::default());
-    world.insert_resource(Fluid(fluid_field(&case.fluid)));
+    let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == FluidKind::Les);
+    match les {
+        Some(spec) => world.insert_resource(super::les_flow::les_flow(spec, rho_f, case.fluid.nu())),
+        None => world.insert_resource(Fluid(fluid_field(&case.fluid))),
+    }
+    let two_way = les.is_some_and(|s| s.coupling == crate::case::CouplingKind::TwoWay);
     if let Some(lift) = &case.forces.lift {
         world.insert_resource(LiftModel(lift.spin));
     }
@@ -126,6 +132,9 @@ pub fn populate(world: &mut World, case: &Case) {
         ));
         if needs_fluid {
             e.insert(FluidAtParticle::default());
+        }
+        if two_way && needs_fluid && !g.fixed {
+            e.insert(super::components::FluidReaction::default());
         }
         if g.fixed {
             e.insert(Fixed);

@@ -2,10 +2,13 @@
 //! [`validate`] then checks every value against its allowed range before any work is done.
 
 mod error;
+mod les;
 mod schema;
 mod validate;
+mod validate_les;
 
 pub use error::{CaseError, Invalid};
+pub use les::*;
 pub use schema::*;
 
 use crate::rng::SplitMix64;

@@ -22,6 +22,8 @@ pub struct Case {
     /// The carrier fluid; absent = vacuum (a dry granular scene).
     #[serde(default)]
     pub fluid: FluidSpec,
+    /// The grains; absent = none (a fluid-only scene).
+    #[serde(default)]
     pub particles: ParticlesSpec,
     #[serde(default)]
     pub forces: ForcesSpec,
@@ -58,6 +60,8 @@ pub enum FluidKind {
     Uniform,
     LinearShear,
     LogLaw,
+    /// A resolved turbulent channel flow (`[fluid.les]`).
+    Les,
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -95,6 +99,8 @@ pub struct FluidSpec {
     pub displacement: Option<f64>,
     /// `log_law`: flow depth [m]; without it, no driving pressure gradient or stress divergence.
     pub depth: Option<f64>,
+    /// `les`: the resolved flow.
+    pub les: Option<super::les::LesSpec>,
 }
 
 impl FluidSpec {
@@ -107,6 +113,7 @@ impl FluidSpec {
             FluidKind::LogLaw => {
                 &["friction_velocity", "roughness_length", "roughness_height", "bed_level", "displacement", "depth"]
             }
+            FluidKind::Les => &["les"],
         }
     }
 
@@ -130,6 +137,7 @@ impl FluidSpec {
         add("bed_level", self.bed_level.is_some());
         add("displacement", self.displacement.is_some());
         add("depth", self.depth.is_some());
+        add("les", self.les.is_some());
         k
     }
 
@@ -143,7 +151,7 @@ impl FluidSpec {
     }
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticlesSpec {
     /// Grains listed one by one (`[[particles.grains]]`).

@@ -5,38 +5,38 @@ use super::schema::{Case, FluidKind, FluidSpec};
 use crate::forces::basset::BassetMethod;
 use crate::integrate::crank_nicolson::ALPHA_STABLE_MIN;
 
-struct Checks(Vec<Invalid>);
+pub(super) struct Checks(Vec<Invalid>);
 
 impl Checks {
-    fn fail(&mut self, key: impl Into<String>, value: impl std::fmt::Display, allowed: &str) {
+    pub(super) fn fail(&mut self, key: impl Into<String>, value: impl std::fmt::Display, allowed: &str) {
         self.0.push(Invalid { key: key.into(), value: value.to_string(), allowed: allowed.into() });
     }
 
-    fn positive(&mut self, key: impl Into<String>, v: f64, unit: &str) {
+    pub(super) fn positive(&mut self, key: impl Into<String>, v: f64, unit: &str) {
         if !(v.is_finite() && v > 0.0) {
             self.fail(key, v, &format!("a finite number > 0 {unit}"));
         }
     }
 
-    fn within(&mut self, key: impl Into<String>, v: f64, lo: f64, hi: f64, unit: &str) {
+    pub(super) fn within(&mut self, key: impl Into<String>, v: f64, lo: f64, hi: f64, unit: &str) {
         if !(v.is_finite() && v >= lo && v <= hi) {
             self.fail(key, v, &format!("{lo} <= value <= {hi} {unit}"));
         }
     }
 
-    fn finite(&mut self, key: impl Into<String>, v: f64, unit: &str) {
+    pub(super) fn finite(&mut self, key: impl Into<String>, v: f64, unit: &str) {
         if !v.is_finite() {
             self.fail(key, v, &format!("a finite number {unit}"));
         }
     }
 
-    fn non_negative(&mut self, key: impl Into<String>, v: f64, unit: &str) {
+    pub(super) fn non_negative(&mut self, key: impl Into<String>, v: f64, unit: &str) {
         if !(v.is_finite() && v >= 0.0) {
             self.fail(key, v, &format!("a finite number >= 0 {unit}"));
         }
     }
 
-    fn finite_vec(&mut self, key: impl Into<String>, v: [f64; 3], unit: &str) {
+    pub(super) fn finite_vec(&mut self, key: impl Into<String>, v: [f64; 3], unit: &str) {
         if v.iter().any(|c| !c.is_finite()) {
             self.fail(key, format!("{v:?}"), &format!("three finite numbers {unit}"));
         }
@@ -67,6 +67,7 @@ fn fluid_kind_keys(c: &mut Checks, fluid: &FluidSpec) {
     }
     match fluid.kind {
         FluidKind::Vacuum | FluidKind::Quiescent => {}
+        FluidKind::Les => need(c, "les", fluid.les.is_some()),
         FluidKind::Uniform => {
             need(c, "velocity", fluid.velocity.is_some());
             if let Some(f) = fluid.oscillation_frequency {
@@ -282,7 +283,7 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
         || p.lattice.is_some()
         || p.hex_bed.is_some()
         || !p.loaded_bed.is_empty();
-    if !any_grain {
+    if !any_grain && case.fluid.kind != FluidKind::Les {
         c.fail(
             "particles",
             "no grains",
@@ -314,6 +315,9 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
     }
 
     contacts_checks(&mut c, case);
+    if let Some(les) = &case.fluid.les {
+        super::validate_les::les_checks(&mut c, case, les);
+    }
 
     let t = &case.time;
     if t.dem_substeps == 0 {

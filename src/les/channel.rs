@@ -237,6 +237,12 @@ impl ChannelFlow {
         self.steps += 1;
     }
 
+    /// Projects the current field onto divergence-free fields (for a start field).
+    pub fn make_solenoidal(&mut self) {
+        self.project(1.0);
+        self.pressure.iter_mut().for_each(|p| *p = 0.0);
+    }
+
     /// Removes the divergence of `vel`; the pressure is the potential over `alpha_dt`. Returns
     /// the seconds spent in the Poisson solve and in the divergence and correction around it.
     fn project(&mut self, alpha_dt: f64) -> (f64, f64) {

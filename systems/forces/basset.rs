@@ -1,5 +1,5 @@
 use crate::math::Vec3;
-use crate::systems::components::{Basset, FluidAtParticle, Force, Position, Velocity};
+use crate::systems::components::{Basset, FluidAtParticle, FluidReaction, Force, Position, Velocity};
 use crate::systems::resources::{BassetQuadrature, Clock, Fluid, IntegratorSettings};
 use bevy_ecs::prelude::*;
 
@@ -15,14 +15,17 @@ pub fn basset_system(
     quad: Res<BassetQuadrature>,
     settings: Res<IntegratorSettings>,
     clock: Res<Clock>,
-    fluid: Res<Fluid>,
-    mut q: Query<(&Position, &Velocity, &FluidAtParticle, &mut Basset, &mut Force)>,
+    fluid: Option<Res<Fluid>>,
+    mut q: Query<(&Position, &Velocity, &FluidAtParticle, &mut Basset, &mut Force, Option<&mut FluidReaction>)>,
 ) {
     let k = &quad.0;
     let implicit = k.implicit_weight() * k.h;
-    for (x, u, sample, mut b, mut f) in &mut q {
+    for (x, u, sample, mut b, mut f, reaction) in &mut q {
         let b = &mut *b;
-        let slip = fluid.0.sample(x.0, clock.time).velocity - u.0;
+        // A prescribed field is sampled exactly at the step's start; a resolved flow (no `Fluid`
+        // resource) is sampled once per fluid step, at the step's start already.
+        let fluid_velocity = fluid.as_ref().map_or(sample.0.velocity, |f| f.0.sample(x.0, clock.time).velocity);
+        let slip = fluid_velocity - u.0;
         let increment = b.history.record(k, slip);
         // Force at t_n, known once w_n is; unbounded at t = 0 if the particle starts with slip.
         let now = match (b.pending, increment) {
@@ -36,5 +39,8 @@ pub fn basset_system(
         b.inertia = alpha * b.prefactor * implicit;
         b.force = f_now * (1.0 - alpha) + (e_next + sample.0.material_derivative * implicit) * (alpha * b.prefactor);
         f.0 += b.force;
+        if let Some(mut r) = reaction {
+            r.reactive += b.force;
+        }
     }
 }

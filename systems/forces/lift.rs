@@ -1,5 +1,5 @@
 use crate::forces::lift::loth_dorgan_lift;
-use crate::systems::components::{FluidAtParticle, Force, Sphere, Spin, Velocity};
+use crate::systems::components::{FluidAtParticle, FluidReaction, Force, Sphere, Spin, Velocity};
 use crate::systems::resources::{FluidProperties, LiftModel};
 use bevy_ecs::prelude::*;
 
@@ -7,11 +7,11 @@ use bevy_ecs::prelude::*;
 pub fn lift_system(
     fluid: Res<FluidProperties>,
     model: Res<LiftModel>,
-    mut q: Query<(&Sphere, &Velocity, &Spin, &FluidAtParticle, &mut Force)>,
+    mut q: Query<(&Sphere, &Velocity, &Spin, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>)>,
 ) {
-    for (sphere, u, spin, sample, mut f) in &mut q {
+    for (sphere, u, spin, sample, mut f, reaction) in &mut q {
         let w = sample.0.velocity - u.0;
-        f.0 += loth_dorgan_lift(
+        let force = loth_dorgan_lift(
             w,
             sample.0.vorticity,
             spin.0,
@@ -20,5 +20,9 @@ pub fn lift_system(
             fluid.kinematic_viscosity,
             model.0,
         );
+        f.0 += force;
+        if let Some(mut r) = reaction {
+            r.reactive += force;
+        }
     }
 }

@@ -90,3 +90,37 @@ pub fn point_cloud(t: f64, centres: impl Iterator<Item = Vec3>) -> PointCloud {
         data: data.into(),
     }
 }
+
+/// A `foxglove.Grid` of one float field, `columns x rows` cells of `cell` [m], row-major,
+/// placed by `pose` (its plane is the pose's x-y plane).
+pub fn scalar_grid(t: f64, pose: Pose, name: &str, columns: usize, cell: [f64; 2], values: &[f32]) -> foxglove::messages::Grid {
+    let mut data = Vec::with_capacity(4 * values.len());
+    for v in values {
+        data.extend_from_slice(&v.to_le_bytes());
+    }
+    foxglove::messages::Grid {
+        timestamp: Some(timestamp(t)),
+        frame_id: FRAME.into(),
+        pose: Some(pose),
+        column_count: columns as u32,
+        cell_size: Some(foxglove::messages::Vector2 { x: cell[0], y: cell[1] }),
+        row_stride: 4 * columns as u32,
+        cell_stride: 4,
+        fields: vec![PackedElementField { name: name.into(), offset: 0, r#type: NumericType::Float32 as i32 }],
+        data: data.into(),
+    }
+}
+
+/// A pose at `x` [m] with the identity orientation.
+pub fn pose_at_origin(x: Vec3) -> Pose {
+    pose_at(x)
+}
+
+/// A pose at `x` [m] whose x and y axes are the world's y and z (a cross-stream plane).
+pub fn cross_stream_pose(x: Vec3) -> Pose {
+    Pose {
+        position: Some(Vector3 { x: x.x, y: x.y, z: x.z }),
+        // 120 degrees about (1, 1, 1): x -> y, y -> z, z -> x.
+        orientation: Some(Quaternion { x: 0.5, y: 0.5, z: 0.5, w: 0.5 }),
+    }
+}

@@ -7,16 +7,20 @@
 //! - `/particles/cloud`: `foxglove.PointCloud` of the centres (rerun shows this one);
 //! - `/particles/state`: `particlestates.ParticleStates` (the name foxglove's derive gives the
 //!   type), per particle id: position [m], velocity [m/s],
-//!   spin [rad/s].
+//!   spin [rad/s];
+//! - with a resolved flow, `/fluid/u_wall_parallel` and `/fluid/u_cross_section`:
+//!   `foxglove.Grid` slices of the streamwise velocity (see [`fluid_slices`]).
 //!
 //! The file is chunked and zstd-compressed, and each chunk is flushed as it fills, so a run that
 //! is killed still leaves every complete chunk readable.
 
+mod fluid_slices;
 mod messages;
 
 pub use messages::{ParticleState, ParticleStates};
 
 use super::components::{ParticleId, Position, Sphere, Spin, Velocity};
+use super::les_flow::LesFlow;
 use super::resources::{Clock, Fault, FaultKind};
 use bevy_ecs::prelude::*;
 use foxglove::Encode;
@@ -35,6 +39,8 @@ struct Channels {
     scene: u16,
     cloud: u16,
     state: u16,
+    /// Wall-parallel and cross-stream slices, when the case has a resolved flow.
+    fluid: Option<(u16, u16)>,
 }
 
 /// The open output file and when the next frame is due.
@@ -55,7 +61,13 @@ fn schema_of<T: Encode>() -> foxglove::Schema {
 
 impl Recorder {
     /// Creates `path` and writes the header, schemas, channels and the case as an attachment.
-    pub fn create(path: &Path, interval: f64, case_name: &str, case_text: &str) -> Result<Recorder, String> {
+    pub fn create(
+        path: &Path,
+        interval: f64,
+        case_name: &str,
+        case_text: &str,
+        fluid_slices: bool,
+    ) -> Result<Recorder, String> {
         let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| fail(&e))?;
@@ -76,6 +88,12 @@ impl Recorder {
             scene: channel("/particles", schema_of::<foxglove::messages::SceneUpdate>())?,
             cloud: channel("/particles/cloud", schema_of::<foxglove::messages::PointCloud>())?,
             state: channel("/particles/state", schema_of::<ParticleStates>())?,
+            fluid: if fluid_slices {
+                let grid = schema_of::<foxglove::messages::Grid>();
+                Some((channel("/fluid/u_wall_parallel", grid.clone())?, channel("/fluid/u_cross_section", grid)?))
+            } else {
+                None
+            },
         };
         let mut metadata = BTreeMap::new();
         metadata.insert("case".to_string(), case_name.to_string());
@@ -138,6 +156,7 @@ pub fn record_frame(
     clock: Res<Clock>,
     mut recorder: ResMut<Recorder>,
     mut fault: ResMut<Fault>,
+    les: Option<Res<LesFlow>>,
     q: Query<(&ParticleId, &Sphere, &Position, &Velocity, &Spin)>,
 ) {
     let mut grains: Vec<_> = q.iter().collect();
@@ -153,7 +172,16 @@ pub fn record_frame(
     let result = recorder
         .write(ch.0, t_ns, &scene)
         .and_then(|_| recorder.write(ch.1, t_ns, &cloud))
-        .and_then(|_| recorder.write(ch.2, t_ns, &state));
+        .and_then(|_| recorder.write(ch.2, t_ns, &state))
+        .and_then(|_| match (recorder.channels.fluid, &les) {
+            (Some((plane, section)), Some(les)) => {
+                let k = fluid_slices::slice_level(&les.flow, les.slice_height);
+                recorder
+                    .write(plane, t_ns, &fluid_slices::wall_parallel(clock.time, &les.flow, k))
+                    .and_then(|_| recorder.write(section, t_ns, &fluid_slices::cross_section(clock.time, &les.flow)))
+            }
+            _ => Ok(()),
+        });
     match result {
         Ok(()) => recorder.frames += 1,
         Err(e) => fault.raise(FaultKind::Output(e)),

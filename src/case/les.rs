@@ -1,0 +1,118 @@
+//! The `[fluid.les]` table: a resolved turbulent channel flow. Units SI; defaults and ranges are
+//! in the README's case-file reference and checked by [`super::validate`].
+
+use serde::Deserialize;
+
+/// Condition at the top of the channel.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum TopKind {
+    /// Open channel: a rigid free-slip lid (the free surface).
+    #[default]
+    FreeSlip,
+    /// Closed channel: a second resting wall (validation against MKM).
+    NoSlip,
+}
+
+/// Subgrid closure.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ClosureKind {
+    /// No model (DNS).
+    None,
+    /// Smagorinsky with van Driest damping.
+    Smagorinsky,
+    /// Nicoud & Ducros WALE.
+    #[default]
+    Wale,
+}
+
+/// Whether the grains act back on the flow.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CouplingKind {
+    /// The flow carries the grains and does not feel them.
+    #[default]
+    OneWay,
+    /// The grains' drag, lift, added-mass and Basset forces return to the flow as a momentum source.
+    TwoWay,
+}
+
+/// Initial field.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialKind {
+    /// Fluid at rest.
+    Rest,
+    /// The laminar profile of the driving (parabolic).
+    Laminar,
+    /// A turbulent mean profile (Reichardt) with streaks and seeded noise that trip transition.
+    #[default]
+    Perturbed,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LesSpec {
+    /// Cells along x, y, z.
+    pub cells: [usize; 3],
+    /// Domain size [m]: periodic lengths in x and y, height in z (from z = 0, the bed wall).
+    pub size: [f64; 3],
+    /// Strength of the tanh clustering of z faces toward the walls (0 = uniform).
+    #[serde(default)]
+    pub stretch: f64,
+    #[serde(default)]
+    pub top: TopKind,
+    /// Drive by the mean pressure gradient `u*^2 / h` of this friction velocity [m/s]
+    /// (h = height for an open channel, half-height for a closed one).
+    pub friction_velocity: Option<f64>,
+    /// Drive by holding this bulk velocity [m/s].
+    pub bulk_velocity: Option<f64>,
+    #[serde(default)]
+    pub closure: ClosureKind,
+    /// C_s (Smagorinsky) or C_w (WALE); default 0.1 or 0.325.
+    pub closure_constant: Option<f64>,
+    /// Courant number relative to the RK3 stability limits, in (0, 1].
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Width of the smoothing kernel at the grains [m] (about 3 D); absent = trilinear.
+    pub kernel_width: Option<f64>,
+    #[serde(default)]
+    pub coupling: CouplingKind,
+    #[serde(default)]
+    pub initial: InitialKind,
+    /// Amplitude of the initial perturbation relative to the bulk velocity.
+    #[serde(default = "default_perturbation")]
+    pub perturbation: f64,
+    /// Seed of the initial noise.
+    #[serde(default)]
+    pub seed: u64,
+    /// Start from a field saved by an earlier run (`save`), instead of `initial`.
+    pub load: Option<String>,
+    /// Save the final field here.
+    pub save: Option<String>,
+    /// Write time- and plane-averaged profiles to this CSV at the end.
+    pub profiles: Option<String>,
+    /// Height of the wall-parallel velocity slice in the output [m]; default a tenth of the height.
+    pub slice_height: Option<f64>,
+    /// Time from which the profiles are averaged [s].
+    #[serde(default)]
+    pub statistics_from: f64,
+}
+
+fn default_cfl() -> f64 {
+    0.9
+}
+fn default_perturbation() -> f64 {
+    0.1
+}
+
+impl LesSpec {
+    /// Height over which the driving pressure gradient balances the wall shear [m].
+    pub fn shear_height(&self) -> f64 {
+        match self.top {
+            TopKind::FreeSlip => self.size[2],
+            TopKind::NoSlip => 0.5 * self.size[2],
+        }
+    }
+}

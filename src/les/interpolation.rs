@@ -1,0 +1,255 @@
+//! Interpolation from the staggered grid to a point, and spreading of a point force back onto
+//! the grid with the same stencil. Two kernels: trilinear on the nodes of each staggered
+//! location, and a smoothing kernel of a case-set width, independent of the cell size, for
+//! grains comparable to or larger than a cell (a tensor product of raised cosines
+//! `(1 + cos(pi d / r)) / 2`, weighted by node volume so that it is a proper filter on a
+//! stretched grid).
+//!
+//! Spreading divides a force by the node volumes after normalising the weights over the nodes
+//! that carry momentum (not ghosts or wall faces), so that the fluid gains exactly the momentum
+//! the grain loses, to round-off, wherever the grain is.
+
+use super::grid::Grid;
+use super::walls::Walls;
+use crate::math::Vec3;
+
+/// Where a staggered quantity lives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Location {
+    /// x faces (u): x = i dx, y and z at cell centres.
+    U,
+    /// y faces (v).
+    V,
+    /// z faces (w), walls included: z = z_faces[k], k = 0..=n_z.
+    W,
+    /// Cell centres (pressure, vorticity).
+    Centre,
+}
+
+/// The interpolation kernel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kernel {
+    Trilinear,
+    /// Raised-cosine smoothing over a cube of half-width `radius` [m].
+    Cosine { radius: f64 },
+}
+
+/// Which side's mirror ghost a stencil entry stands for, if any.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ghost {
+    None,
+    Bottom,
+    Top,
+}
+
+/// One node of a stencil.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Entry {
+    /// Index into the location's array.
+    pub index: usize,
+    pub weight: f64,
+    /// A ghost entry reads the interior node `index` through the wall condition.
+    pub ghost: Ghost,
+    /// Control volume of the node [m^3] (for spreading).
+    pub volume: f64,
+    /// Whether the node carries momentum (false for ghosts and wall faces of w).
+    pub carrier: bool,
+}
+
+/// How values beyond a wall are read.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mirror {
+    /// Horizontal velocity component 0 (u) or 1 (v): the wall condition.
+    Velocity(usize),
+    /// Even extension: the ghost repeats the interior value.
+    Even,
+}
+
+/// The stencil of `kernel` at point `x` for `loc`.
+pub fn stencil(g: &Grid, loc: Location, x: Vec3, kernel: Kernel) -> Vec<Entry> {
+    let [nx, ny, nz] = g.n;
+    let [lx, ly, _] = g.lengths();
+    let (ox, oy) = match loc {
+        Location::U => (0.0, 0.5),
+        Location::V => (0.5, 0.0),
+        Location::W | Location::Centre => (0.5, 0.5),
+    };
+    // Interior z nodes of this location.
+    let z_of = |k: usize| if loc == Location::W { g.z_faces[k] } else { g.z_centre(k) };
+    let nzn = if loc == Location::W { nz + 1 } else { nz };
+    let z_volume = |k: usize| {
+        if loc == Location::W {
+            match k {
+                0 => 0.5 * g.dz(0),
+                k if k == nz => 0.5 * g.dz(nz - 1),
+                k => g.dz_centres(k),
+            }
+        } else {
+            g.dz(k)
+        }
+    };
+    let carrier_z = |k: usize| loc != Location::W || (k > 0 && k < nz);
+    let wrap = |s: i64, n: usize| s.rem_euclid(n as i64) as usize;
+    let xs = x.x.rem_euclid(lx) / g.dx - ox;
+    let ys = x.y.rem_euclid(ly) / g.dy - oy;
+    let mut out = Vec::new();
+    match kernel {
+        Kernel::Trilinear => {
+            let (i0, fx) = (xs.floor() as i64, xs - xs.floor());
+            let (j0, fy) = (ys.floor() as i64, ys - ys.floor());
+            // z: between two nodes, or between a ghost (mirror of the first/last centre) and it.
+            let h = g.z_faces[nz];
+            let z = x.z.clamp(0.0, h);
+            let (lower, upper, fz) = if loc != Location::W && z < z_of(0) {
+                let zg = -z_of(0);
+                ((0, Ghost::Bottom), (0, Ghost::None), (z - zg) / (z_of(0) - zg))
+            } else if loc != Location::W && z > z_of(nz - 1) {
+                let zg = 2.0 * h - z_of(nz - 1);
+                ((nz - 1, Ghost::None), (nz - 1, Ghost::Top), (z - z_of(nz - 1)) / (zg - z_of(nz - 1)))
+            } else {
+                let k = (0..nzn - 1).rev().find(|&k| z_of(k) <= z).unwrap_or(0);
+                ((k, Ghost::None), (k + 1, Ghost::None), (z - z_of(k)) / (z_of(k + 1) - z_of(k)))
+            };
+            for (dk, (k, ghost), wz) in [(0, lower, 1.0 - fz), (1, upper, fz)] {
+                let _ = dk;
+                for (dj, wy) in [(0, 1.0 - fy), (1, fy)] {
+                    for (di, wx) in [(0, 1.0 - fx), (1, fx)] {
+                        let (i, j) = (wrap(i0 + di, nx), wrap(j0 + dj, ny));
+                        out.push(Entry {
+                            index: i + nx * (j + ny * k),
+                            weight: wx * wy * wz,
+                            ghost,
+                            volume: g.dx * g.dy * z_volume(k),
+                            carrier: ghost == Ghost::None && carrier_z(k),
+                        });
+                    }
+                }
+            }
+        }
+        Kernel::Cosine { radius } => {
+            let bell = |d: f64| if d.abs() < radius { 0.5 * (1.0 + (std::f64::consts::PI * d / radius).cos()) } else { 0.0 };
+            let span = |s: f64, h: f64| ((s - radius / h).ceil() as i64, (s + radius / h).floor() as i64);
+            let (ia, ib) = span(xs, g.dx);
+            let (ja, jb) = span(ys, g.dy);
+            let ks: Vec<usize> = (0..nzn).filter(|&k| (z_of(k) - x.z).abs() < radius).collect();
+            for &k in &ks {
+                let wz = bell(z_of(k) - x.z) * z_volume(k);
+                for j in ja..=jb {
+                    let wy = bell((j as f64 - ys) * g.dy);
+                    for i in ia..=ib {
+                        let w = bell((i as f64 - xs) * g.dx) * wy * wz;
+                        if w > 0.0 {
+                            out.push(Entry {
+                                index: wrap(i, nx) + nx * (wrap(j, ny) + ny * k),
+                                weight: w,
+                                ghost: Ghost::None,
+                                volume: g.dx * g.dy * z_volume(k),
+                                carrier: carrier_z(k),
+                            });
+                        }
+                    }
+                }
+            }
+            let total: f64 = out.iter().map(|e| e.weight).sum();
+            out.iter_mut().for_each(|e| e.weight /= total);
+        }
+    }
+    out
+}
+
+/// The value of `field` at the stencil's point.
+pub fn interpolate(stencil: &[Entry], field: &[f64], walls: &Walls, mirror: Mirror) -> f64 {
+    stencil
+        .iter()
+        .map(|e| {
+            let v = field[e.index];
+            let v = match (e.ghost, mirror) {
+                (Ghost::None, _) | (_, Mirror::Even) => v,
+                (Ghost::Bottom, Mirror::Velocity(c)) => walls.bottom.ghost(c, v),
+                (Ghost::Top, Mirror::Velocity(c)) => walls.top.ghost(c, v),
+            };
+            e.weight * v
+        })
+        .sum()
+}
+
+/// Adds the acceleration field [m/s^2] of a point force `force_over_rho` [N m^3/kg] to `field`
+/// with the stencil's carrier weights; returns the momentum over density it added
+/// (`sum V a` [N m^3/kg]), which equals `force_over_rho` to round-off.
+pub fn spread(stencil: &[Entry], field: &mut [f64], force_over_rho: f64) -> f64 {
+    let total: f64 = stencil.iter().filter(|e| e.carrier).map(|e| e.weight).sum();
+    if total == 0.0 {
+        return 0.0;
+    }
+    let mut added = 0.0;
+    for e in stencil.iter().filter(|e| e.carrier) {
+        let share = force_over_rho * e.weight / total;
+        field[e.index] += share / e.volume;
+        added += share;
+    }
+    added
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trilinear_reproduces_linear_fields_at_every_location() {
+        let g = Grid::channel([8, 6, 10], [0.08, 0.06, 0.05], 1.2);
+        let walls = Walls { bottom: super::super::walls::Wall::FreeSlip, top: super::super::walls::Wall::FreeSlip };
+        let p = Vec3::new(0.0312, 0.0177, 0.0213);
+        for loc in [Location::U, Location::V, Location::W, Location::Centre] {
+            // A field linear in x, y within one period's interior and linear in z.
+            let node = |i: usize, j: usize, k: usize| {
+                let (ox, oy) = match loc {
+                    Location::U => (0.0, 0.5),
+                    Location::V => (0.5, 0.0),
+                    _ => (0.5, 0.5),
+                };
+                let z = if loc == Location::W { g.z_faces[k] } else { g.z_centre(k) };
+                ((i as f64 + ox) * g.dx, (j as f64 + oy) * g.dy, z)
+            };
+            let f = |x: f64, y: f64, z: f64| 1.0 + 2.0 * x - 3.0 * y + 5.0 * z;
+            let nzn = if loc == Location::W { 11 } else { 10 };
+            let mut field = vec![0.0; 8 * 6 * nzn];
+            for k in 0..nzn {
+                for j in 0..6 {
+                    for i in 0..8 {
+                        let (x, y, z) = node(i, j, k);
+                        field[i + 8 * (j + 6 * k)] = f(x, y, z);
+                    }
+                }
+            }
+            let s = stencil(&g, loc, p, Kernel::Trilinear);
+            let got = interpolate(&s, &field, &walls, Mirror::Even);
+            assert!((got - f(p.x, p.y, p.z)).abs() < 1e-12, "{loc:?}: {got} vs {}", f(p.x, p.y, p.z));
+            assert!((s.iter().map(|e| e.weight).sum::<f64>() - 1.0).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn spreading_adds_exactly_the_spread_momentum_for_both_kernels_and_near_walls() {
+        let g = Grid::channel([12, 10, 16], [0.06, 0.05, 0.04], 1.5);
+        for kernel in [Kernel::Trilinear, Kernel::Cosine { radius: 0.012 }] {
+            for z in [1e-4, 0.013, 0.0399] {
+                for loc in [Location::U, Location::V, Location::W] {
+                    let s = stencil(&g, loc, Vec3::new(0.0599, 0.001, z), kernel);
+                    let nzn = if loc == Location::W { 17 } else { 16 };
+                    let mut field = vec![0.0; 12 * 10 * nzn];
+                    let f = 3.7e-6;
+                    spread(&s, &mut field, f);
+                    // Momentum over density on the grid: sum of node value times node volume.
+                    let mut momentum = 0.0;
+                    for e in &s {
+                        if e.carrier {
+                            momentum += field[e.index] * e.volume;
+                            field[e.index] = 0.0;
+                        }
+                    }
+                    assert!((momentum / f - 1.0).abs() < 1e-14, "{kernel:?} z {z} {loc:?}: {momentum}");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,97 @@
+//! What a grain sees of the resolved flow: velocity, pressure gradient (the driving mean
+//! gradient included), divergence of the total (viscous + subgrid) stress, vorticity, and the
+//! material derivative from the momentum balance `DU/Dt = (-grad p + div tau) / rho`, so that
+//! the forces of a neutrally buoyant grain agree with the fluid's own acceleration.
+
+use super::channel::ChannelFlow;
+use super::gradient::{velocity_gradient, vorticity};
+use super::interpolation::{Kernel, Location, Mirror, interpolate, stencil};
+use super::projection::Velocity;
+use super::stress::{StressWork, stress_divergence};
+use crate::fluid::FluidSample;
+use crate::math::Vec3;
+
+/// Fields derived from the flow once per fluid step, kinematic (per unit density).
+#[derive(Clone, Debug)]
+pub struct Derived {
+    /// Gradient of the kinematic pressure on the velocity faces [m/s^2] (zero on wall faces).
+    pub grad_p: Velocity,
+    /// Divergence of the kinematic stress on the velocity faces [m/s^2].
+    pub div_tau: Velocity,
+    /// Vorticity at cell centres [1/s].
+    pub vorticity: [Vec<f64>; 3],
+    /// Driving acceleration `-(1/rho) dP/dx` of the mean pressure gradient [m/s^2].
+    pub forcing: f64,
+}
+
+impl Derived {
+    pub fn of(flow: &ChannelFlow) -> Derived {
+        let g = &flow.grid;
+        let nb = flow.neighbours();
+        let [nx, ny, nz] = g.n;
+        let plane = g.plane();
+        let p = &flow.pressure;
+        let mut grad_p = Velocity::zeros(g);
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = i + nx * (j + ny * k);
+                    grad_p.u[c] = (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
+                    grad_p.v[c] = (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
+                    if k > 0 {
+                        grad_p.w[c] = (p[c] - p[c - plane]) / g.dz_centres(k);
+                    }
+                }
+            }
+        }
+        let mut div_tau = Velocity::zeros(g);
+        stress_divergence(g, nb, &flow.walls, &flow.vel, &flow.nu_e, &mut StressWork::default(), &mut div_tau);
+        let mut vort = [vec![0.0; g.cells()], vec![0.0; g.cells()], vec![0.0; g.cells()]];
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let w = vorticity(&velocity_gradient(g, nb, &flow.walls, &flow.vel, i, j, k));
+                    let c = i + nx * (j + ny * k);
+                    for d in 0..3 {
+                        vort[d][c] = w[d];
+                    }
+                }
+            }
+        }
+        Derived { grad_p, div_tau, vorticity: vort, forcing: flow.forcing }
+    }
+}
+
+/// The flow at point `x` [m] for a fluid of density `rho` [kg/m^3].
+pub fn sample(flow: &ChannelFlow, derived: &Derived, x: Vec3, kernel: Kernel, rho: f64) -> FluidSample {
+    let g = &flow.grid;
+    let walls = &flow.walls;
+    let su = stencil(g, Location::U, x, kernel);
+    let sv = stencil(g, Location::V, x, kernel);
+    let sw = stencil(g, Location::W, x, kernel);
+    let sc = stencil(g, Location::Centre, x, kernel);
+    let velocity = Vec3::new(
+        interpolate(&su, &flow.vel.u, walls, Mirror::Velocity(0)),
+        interpolate(&sv, &flow.vel.v, walls, Mirror::Velocity(1)),
+        interpolate(&sw, &flow.vel.w, walls, Mirror::Even),
+    );
+    let even = |s: &[_], f: &[f64]| interpolate(s, f, walls, Mirror::Even);
+    let grad_p = Vec3::new(
+        even(&su, &derived.grad_p.u) - derived.forcing,
+        even(&sv, &derived.grad_p.v),
+        even(&sw, &derived.grad_p.w),
+    );
+    let div_tau = Vec3::new(even(&su, &derived.div_tau.u), even(&sv, &derived.div_tau.v), even(&sw, &derived.div_tau.w));
+    let vorticity = Vec3::new(
+        even(&sc, &derived.vorticity[0]),
+        even(&sc, &derived.vorticity[1]),
+        even(&sc, &derived.vorticity[2]),
+    );
+    FluidSample {
+        velocity,
+        pressure_gradient: grad_p * rho,
+        stress_divergence: div_tau * rho,
+        vorticity,
+        material_derivative: div_tau - grad_p,
+    }
+}

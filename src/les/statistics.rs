@@ -1,0 +1,173 @@
+//! Time- and plane-averaged profiles of the resolved flow, in physical and wall units, written
+//! as CSV for comparison with reference data (anchors section 5).
+
+use super::channel::ChannelFlow;
+use std::fmt::Write as _;
+
+/// Running sums per z level (cell centres).
+#[derive(Clone, Debug, Default)]
+pub struct Profiles {
+    pub samples: u64,
+    /// Time of the first and last sample [s].
+    pub span: (f64, f64),
+    u: Vec<f64>,
+    v: Vec<f64>,
+    w: Vec<f64>,
+    uu: Vec<f64>,
+    vv: Vec<f64>,
+    ww: Vec<f64>,
+    uw: Vec<f64>,
+    nu_t: Vec<f64>,
+    u_tau: [f64; 2],
+    bulk: f64,
+}
+
+/// Means over the samples, per level.
+#[derive(Clone, Debug)]
+pub struct MeanProfiles {
+    pub z: Vec<f64>,
+    /// Mean velocities [m/s].
+    pub u: Vec<f64>,
+    /// Reynolds stresses [m^2/s^2].
+    pub uu: Vec<f64>,
+    pub vv: Vec<f64>,
+    pub ww: Vec<f64>,
+    pub uw: Vec<f64>,
+    /// Mean eddy viscosity [m^2/s].
+    pub nu_t: Vec<f64>,
+    /// Friction velocities of bottom and top walls [m/s] (time mean of the wall shear).
+    pub u_tau: [f64; 2],
+    /// Bulk velocity [m/s].
+    pub bulk: f64,
+}
+
+impl Profiles {
+    /// Adds the current field.
+    pub fn accumulate(&mut self, flow: &ChannelFlow) {
+        let g = &flow.grid;
+        let [nx, ny, nz] = g.n;
+        let plane = g.plane();
+        if self.u.is_empty() {
+            for a in [&mut self.u, &mut self.v, &mut self.w, &mut self.uu, &mut self.vv, &mut self.ww, &mut self.uw, &mut self.nu_t] {
+                *a = vec![0.0; nz];
+            }
+            self.span.0 = flow.time;
+        }
+        let inv = 1.0 / plane as f64;
+        for k in 0..nz {
+            let (mut su, mut sv, mut sw, mut suu, mut svv, mut sww, mut suw, mut snu) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = i + nx * (j + ny * k);
+                    let uc = 0.5 * (flow.vel.u[c] + flow.vel.u[(i + 1) % nx + nx * (j + ny * k)]);
+                    let wc = 0.5 * (flow.vel.w[c] + flow.vel.w[c + plane]);
+                    let vv = flow.vel.v[c];
+                    su += flow.vel.u[c];
+                    sv += vv;
+                    sw += wc;
+                    suu += flow.vel.u[c] * flow.vel.u[c];
+                    svv += vv * vv;
+                    sww += wc * wc;
+                    suw += uc * wc;
+                    snu += flow.nu_e[c] - flow.nu;
+                }
+            }
+            self.u[k] += su * inv;
+            self.v[k] += sv * inv;
+            self.w[k] += sw * inv;
+            self.uu[k] += suu * inv;
+            self.vv[k] += svv * inv;
+            self.ww[k] += sww * inv;
+            self.uw[k] += suw * inv;
+            self.nu_t[k] += snu * inv;
+        }
+        let ut = flow.friction_velocities();
+        // Average the wall shear (u_tau^2), not u_tau.
+        self.u_tau[0] += ut[0] * ut[0];
+        self.u_tau[1] += ut[1] * ut[1];
+        self.bulk += flow.bulk_velocity();
+        self.samples += 1;
+        self.span.1 = flow.time;
+    }
+
+    /// The means so far; `None` before the first sample.
+    pub fn means(&self, flow: &ChannelFlow) -> Option<MeanProfiles> {
+        if self.samples == 0 {
+            return None;
+        }
+        let n = self.samples as f64;
+        let m = |a: &Vec<f64>| a.iter().map(|x| x / n).collect::<Vec<_>>();
+        let (u, v, w) = (m(&self.u), m(&self.v), m(&self.w));
+        let sub = |a: &Vec<f64>, b: &[f64], c: &[f64]| a.iter().zip(b.iter().zip(c)).map(|(x, (p, q))| x / n - p * q).collect();
+        Some(MeanProfiles {
+            z: (0..flow.grid.n[2]).map(|k| flow.grid.z_centre(k)).collect(),
+            uu: sub(&self.uu, &u, &u),
+            vv: sub(&self.vv, &v, &v),
+            ww: sub(&self.ww, &w, &w),
+            // The mean w is zero to round-off in a channel; the covariance is the stress.
+            uw: sub(&self.uw, &u, &w),
+            nu_t: m(&self.nu_t),
+            u_tau: [(self.u_tau[0] / n).sqrt(), (self.u_tau[1] / n).sqrt()],
+            bulk: self.bulk / n,
+            u,
+        })
+    }
+}
+
+impl MeanProfiles {
+    /// Friction velocity used for wall units [m/s]: the mean over the no-slip walls.
+    pub fn friction_velocity(&self) -> f64 {
+        let walls: Vec<f64> = self.u_tau.iter().copied().filter(|u| *u > 0.0).collect();
+        if walls.is_empty() { 0.0 } else { (walls.iter().map(|u| u * u).sum::<f64>() / walls.len() as f64).sqrt() }
+    }
+
+    /// Skin friction `C_f = 2 (u_tau / U_b)^2`.
+    pub fn skin_friction(&self) -> f64 {
+        2.0 * (self.friction_velocity() / self.bulk).powi(2)
+    }
+
+    /// Mean velocity in wall units against the distance from the bottom wall in wall units,
+    /// folding the two halves of a closed channel together (`closed`).
+    pub fn wall_units(&self, nu: f64, height: f64, closed: bool) -> Vec<(f64, f64)> {
+        let ut = self.friction_velocity();
+        let nz = self.z.len();
+        if closed {
+            (0..nz / 2).map(|k| (self.z[k] * ut / nu, 0.5 * (self.u[k] + self.u[nz - 1 - k]) / ut)).collect()
+        } else {
+            let _ = height;
+            (0..nz).map(|k| (self.z[k] * ut / nu, self.u[k] / ut)).collect()
+        }
+    }
+
+    /// The CSV text: one row per level, with a commented header giving the global figures.
+    pub fn csv(&self, nu: f64, span: (f64, f64), samples: u64) -> String {
+        let ut = self.friction_velocity();
+        let mut s = String::new();
+        let _ = writeln!(s, "# saltus mean profiles: {samples} samples from t = {:.6e} s to {:.6e} s", span.0, span.1);
+        let _ = writeln!(
+            s,
+            "# u_tau = {ut:.6e} m/s (bottom {:.6e}, top {:.6e}), U_b = {:.6e} m/s, C_f = {:.6e}, nu = {nu:.6e} m^2/s",
+            self.u_tau[0],
+            self.u_tau[1],
+            self.bulk,
+            self.skin_friction()
+        );
+        let _ = writeln!(s, "z_m,z_plus,U_m_per_s,U_plus,u_rms_plus,v_rms_plus,w_rms_plus,uw_plus,nu_t_over_nu");
+        for k in 0..self.z.len() {
+            let _ = writeln!(
+                s,
+                "{:.9e},{:.6e},{:.9e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+                self.z[k],
+                self.z[k] * ut / nu,
+                self.u[k],
+                self.u[k] / ut,
+                self.uu[k].max(0.0).sqrt() / ut,
+                self.vv[k].max(0.0).sqrt() / ut,
+                self.ww[k].max(0.0).sqrt() / ut,
+                self.uw[k] / (ut * ut),
+                self.nu_t[k] / nu
+            );
+        }
+        s
+    }
+}

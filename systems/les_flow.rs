@@ -1,0 +1,209 @@
+//! The resolved flow as a resource, advanced by its own system once per fluid step, sampled at
+//! the grains, and fed back by the grains' reaction in two-way coupling.
+//!
+//! Order within a fluid interval of `M` DEM substeps: the grains sample the flow as it stands at
+//! the interval's start; the substeps run; the reactions of every substep are summed as momentum
+//! impulses; at the last substep the flow advances over the interval with that impulse spread
+//! as a uniform-in-time source. The fluid thus lags the grains by at most one interval.
+
+use super::components::{FluidAtParticle, FluidReaction, ParticleId, Position};
+use super::resources::{Clock, Fault, FaultKind, FluidProperties};
+use crate::case::{ClosureKind, CouplingKind, InitialKind, LesSpec, TopKind};
+use crate::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
+use crate::les::initial::{laminar_profile, perturbed, reichardt_u_plus};
+use crate::les::interpolation::{Kernel, Location, spread, stencil};
+use crate::les::sample::{Derived, sample};
+use crate::les::statistics::Profiles;
+use crate::les::{ChannelFlow, Closure, Driving, Grid, Velocity, Wall, Walls};
+use bevy_ecs::prelude::*;
+
+/// The resolved flow and what its coupling needs.
+#[derive(Resource)]
+pub struct LesFlow {
+    pub flow: ChannelFlow,
+    /// Fields derived from the flow at the last fluid step, for sampling.
+    pub derived: Derived,
+    pub kernel: Kernel,
+    pub cfl: f64,
+    pub two_way: bool,
+    /// Velocity impulse of the grains' reactions since the interval began [m/s].
+    pub impulse: Velocity,
+    /// Momentum over density returned to the flow so far, `sum V a dt` [N s m^3/kg].
+    pub returned: nalgebra::Vector3<f64>,
+    /// Fluid density [kg/m^3].
+    pub density: f64,
+    pub statistics: Profiles,
+    pub statistics_from: f64,
+    /// LES steps taken (several per fluid interval when the Courant limit requires).
+    pub steps: u64,
+    /// Where the final field and the mean profiles go (case keys `save`, `profiles`).
+    pub save: Option<String>,
+    pub profiles: Option<String>,
+    /// Height of the wall-parallel slice in the output [m].
+    pub slice_height: f64,
+}
+
+impl LesFlow {
+    /// Writes the field and profiles the case asked for; returns what was written.
+    pub fn write_outputs(&self) -> Result<Vec<String>, String> {
+        let mut written = Vec::new();
+        if let Some(path) = &self.save {
+            let snap = crate::les::restart::Snapshot {
+                grid: self.flow.grid.clone(),
+                time: self.flow.time,
+                vel: self.flow.vel.clone(),
+                pressure: self.flow.pressure.clone(),
+            };
+            crate::les::restart::save(std::path::Path::new(path), &snap).map_err(|e| format!("fluid.les.save {path}: {e}"))?;
+            written.push(path.clone());
+        }
+        if let Some(path) = &self.profiles {
+            let text = match self.statistics.means(&self.flow) {
+                Some(m) => m.csv(self.flow.nu, self.statistics.span, self.statistics.samples),
+                None => "# no samples: the run ended before fluid.les.statistics_from\n".to_string(),
+            };
+            std::fs::write(path, text).map_err(|e| format!("fluid.les.profiles {path}: {e}"))?;
+            written.push(path.clone());
+        }
+        Ok(written)
+    }
+}
+
+/// Builds the flow of a case's `[fluid.les]` table (validated).
+pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> LesFlow {
+    let grid = Grid::channel(spec.cells, spec.size, spec.stretch);
+    let walls = Walls {
+        bottom: Wall::RESTING,
+        top: match spec.top {
+            TopKind::FreeSlip => Wall::FreeSlip,
+            TopKind::NoSlip => Wall::RESTING,
+        },
+    };
+    let closure = match spec.closure {
+        ClosureKind::None => Closure::None,
+        ClosureKind::Smagorinsky => Closure::Smagorinsky {
+            constant: spec.closure_constant.unwrap_or(SMAGORINSKY_CONSTANT),
+            a_plus: VAN_DRIEST_A_PLUS,
+        },
+        ClosureKind::Wale => Closure::Wale { constant: spec.closure_constant.unwrap_or(WALE_CONSTANT) },
+    };
+    let h_shear = spec.shear_height();
+    let driving = match (spec.friction_velocity, spec.bulk_velocity) {
+        (Some(u), _) => Driving::PressureGradient(u * u / h_shear),
+        (None, Some(ub)) => Driving::BulkVelocity(ub),
+        _ => Driving::None,
+    };
+    let mut flow = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
+    let h = spec.size[2];
+    if let Some(path) = &spec.load {
+        let snap = crate::les::restart::load(std::path::Path::new(path)).expect("validated: the field loads");
+        flow.vel = snap.vel;
+        flow.pressure = snap.pressure;
+        flow.time = 0.0;
+    } else {
+        // Mean profile: the turbulent one for a friction velocity, the laminar one for a bulk.
+        let mean: Box<dyn Fn(f64) -> f64> = match (spec.friction_velocity, spec.bulk_velocity) {
+            (Some(ut), _) => Box::new(move |z: f64| ut * reichardt_u_plus(walls.wall_distance(z, h) * ut / nu)),
+            (None, Some(ub)) => Box::new(move |z: f64| laminar_profile(&walls, z, h, ub)),
+            _ => Box::new(|_| 0.0),
+        };
+        match spec.initial {
+            InitialKind::Rest => {}
+            InitialKind::Laminar => {
+                let bulk = spec.bulk_velocity.unwrap_or_else(|| {
+                    // The laminar flow under this pressure gradient.
+                    let g = spec.friction_velocity.unwrap_or(0.0).powi(2) / h_shear;
+                    g * h_shear * h_shear / (3.0 * nu)
+                });
+                for c in 0..grid.cells() {
+                    flow.vel.u[c] = laminar_profile(&walls, grid.z_centre(c / grid.plane()), h, bulk);
+                }
+            }
+            InitialKind::Perturbed => {
+                let bulk = (0..grid.n[2]).map(|k| mean(grid.z_centre(k)) * grid.dz(k)).sum::<f64>() / h;
+                let spacing = spec.friction_velocity.map_or(spec.size[1] / 4.0, |ut| 100.0 * nu / ut);
+                flow.vel = perturbed(&grid, &walls, &*mean, bulk, spec.perturbation, spacing, spec.seed);
+                flow.make_solenoidal();
+            }
+        }
+    }
+    let kernel = spec.kernel_width.map_or(Kernel::Trilinear, |w| Kernel::Cosine { radius: 0.5 * w });
+    LesFlow {
+        derived: Derived::of(&flow),
+        impulse: Velocity::zeros(&grid),
+        returned: nalgebra::Vector3::zeros(),
+        flow,
+        kernel,
+        cfl: spec.cfl,
+        two_way: spec.coupling == CouplingKind::TwoWay,
+        density,
+        statistics: Profiles::default(),
+        statistics_from: spec.statistics_from,
+        steps: 0,
+        save: spec.save.clone(),
+        profiles: spec.profiles.clone(),
+        slice_height: spec.slice_height.unwrap_or(0.1 * spec.size[2]),
+    }
+}
+
+/// Samples the flow at every grain that needs it (once per fluid step).
+pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtParticle)>) {
+    for (x, mut s) in &mut q {
+        s.0 = sample(&les.flow, &les.derived, x.0, les.kernel, les.density);
+    }
+}
+
+/// Adds each grain's reaction `-F dt` to the interval's impulse, spread with the sampling
+/// stencil (two-way coupling only).
+pub fn spread_reactions(clock: Res<Clock>, mut les: ResMut<LesFlow>, q: Query<(&ParticleId, &Position, &FluidReaction)>) {
+    let les = &mut *les;
+    let g = &les.flow.grid;
+    // Sum in particle order so that the same case gives the same field to the bit.
+    let mut grains: Vec<_> = q.iter().collect();
+    grains.sort_unstable_by_key(|(id, _, _)| **id);
+    for (_, x, r) in grains {
+        let p = -r.force * (clock.dt / les.density);
+        for (d, loc, field) in
+            [(0, Location::U, &mut les.impulse.u), (1, Location::V, &mut les.impulse.v), (2, Location::W, &mut les.impulse.w)]
+        {
+            let s = stencil(g, loc, x.0, les.kernel);
+            les.returned[d] += spread(&s, field, p[d]);
+        }
+    }
+}
+
+/// Whether this DEM step ends a fluid interval.
+pub fn fluid_interval_ends(clock: Res<Clock>) -> bool {
+    (clock.step + 1) % clock.fluid_every == 0
+}
+
+/// Advances the flow over one fluid interval, with the grains' impulse as a source, and
+/// refreshes what the grains sample. A non-finite field stops the run naming the cell.
+pub fn advance_les(clock: Res<Clock>, props: Res<FluidProperties>, mut les: ResMut<LesFlow>, mut fault: ResMut<Fault>) {
+    let _ = props;
+    let les = &mut *les;
+    let interval = clock.dt * clock.fluid_every as f64;
+    if les.two_way {
+        let inv = 1.0 / interval;
+        for (s, i) in [(&mut les.flow.source.u, &mut les.impulse.u), (&mut les.flow.source.v, &mut les.impulse.v), (&mut les.flow.source.w, &mut les.impulse.w)] {
+            for (a, b) in s.iter_mut().zip(i.iter_mut()) {
+                *a = *b * inv;
+                *b = 0.0;
+            }
+        }
+    }
+    les.steps += les.flow.advance(interval, les.cfl);
+    if let Some((cell, component)) = les.flow.first_non_finite() {
+        fault.raise(FaultKind::FluidUnstable {
+            cell,
+            step: clock.step + 1,
+            time: clock.time + clock.dt,
+            cause: format!("{component} is not finite: lower fluid.les.cfl or refine the grid"),
+        });
+        return;
+    }
+    les.derived = Derived::of(&les.flow);
+    if les.flow.time >= les.statistics_from {
+        les.statistics.accumulate(&les.flow);
+    }
+}

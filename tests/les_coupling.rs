@@ -1,0 +1,197 @@
+//! The resolved flow inside the ECS: what grains see of a laminar channel, exact momentum
+//! exchange in two-way coupling, reproducibility, and save/load of a field.
+
+mod common;
+
+use saltus::case::Case;
+use saltus::les::interpolation::Kernel;
+use saltus::math::Vec3;
+use saltus::systems::components::{FluidAtParticle, FluidReaction, ParticleId, Position};
+use saltus::systems::les_flow::LesFlow;
+use saltus::systems::run::Simulation;
+
+const GRAINS: &str = r#"
+[particles]
+grains = [
+  { diameter = 1e-4, density = 1000.0, position = [0.0031, 0.0117, 0.0013] },
+  { diameter = 1e-4, density = 1000.0, position = [0.0152, 0.0042, 0.0050] },
+  { diameter = 1e-4, density = 1000.0, position = [0.0093, 0.0008, 0.0089] },
+  { diameter = 1e-4, density = 1000.0, position = [0.0111, 0.0150, 0.0002] },
+]
+"#;
+
+/// A closed laminar channel, H = 1 cm, driven by u* = 1 mm/s, with neutrally buoyant grains
+/// carrying every force but Basset.
+fn laminar_case(extra: &str, end: f64) -> Case {
+    let initial = if extra.contains("initial") { "" } else { "initial = \"laminar\"" };
+    let text = format!(
+        r#"
+name = "laminar_les"
+[fluid]
+kind = "les"
+density = 1000.0
+kinematic_viscosity = 1.0e-6
+[fluid.les]
+cells = [4, 4, 32]
+size = [0.02, 0.02, 0.01]
+top = "no_slip"
+friction_velocity = 1.0e-3
+closure = "none"
+{initial}
+{extra}
+[forces.drag]
+[forces.pressure_gradient]
+[forces.viscous_stress]
+[forces.buoyancy_gravity]
+[forces.lift]
+[forces.added_mass]
+{GRAINS}
+[time]
+step = 1.0
+end = {end}
+output_interval = 100.0
+"#
+    );
+    Case::from_toml_str(&text, "laminar test case").expect("valid case")
+}
+
+#[test]
+fn grain_in_a_laminar_channel_sees_the_analytic_velocity_gradient_and_vorticity() {
+    // Thirty e-folds of the slowest mode (h^2 / (pi^2 nu) = 10 s) reach the discrete steady state.
+    let case = laminar_case("", 300.0);
+    let mut sim = Simulation::new(&case, None).unwrap();
+    sim.run(|_| {}).unwrap();
+    // One more step samples the final field at the grains.
+    assert!(sim.step_once().is_none());
+    let (nu, rho, h, g_acc) = (1.0e-6, 1000.0, 0.01, 1.0e-6 / 0.005);
+    let world = sim.world_mut();
+    let mut q = world.query::<(&ParticleId, &Position, &FluidAtParticle)>();
+    let centre = g_acc * h * h / (8.0 * nu);
+    println!("closed laminar channel, 32 cells over H = 1 cm, centreline U = {centre:.4e} m/s");
+    for (id, x, s) in q.iter(world) {
+        let z = x.0.z;
+        let u = g_acc * z * (h - z) / (2.0 * nu);
+        let dudz = g_acc * (h - 2.0 * z) / (2.0 * nu);
+        let s = s.0;
+        let err_u = (s.velocity - Vec3::x() * u).norm() / centre;
+        let err_w = (s.vorticity - Vec3::y() * dudz).norm() / (g_acc * h / (2.0 * nu));
+        // Driving and stress balance: -grad p + div tau = 0 and DU/Dt = 0 in steady flow.
+        let err_p = (s.pressure_gradient + Vec3::x() * (rho * g_acc)).norm() / (rho * g_acc);
+        let err_tau = (s.stress_divergence + Vec3::x() * (rho * g_acc)).norm() / (rho * g_acc);
+        let err_d = s.material_derivative.norm() / g_acc;
+        println!(
+            "  grain {} at z = {:.4e} m: |u - u_exact|/U_c {err_u:.2e}, |omega - dU/dz|/max {err_w:.2e}, grad p {err_p:.1e}, div tau {err_tau:.1e}, DU/Dt {err_d:.1e}",
+            id.0, z
+        );
+        // Second-order interpolation of the second-order discrete solution: (H/32)^2 scale.
+        assert!(err_u < 3e-3, "grain {}: {err_u}", id.0);
+        assert!(err_w < 2e-2, "grain {}: {err_w}", id.0);
+        assert!(err_p < 1e-9 && err_tau < 1e-6 && err_d < 1e-6, "grain {}: {err_p} {err_tau} {err_d}", id.0);
+    }
+}
+
+/// Fluid x and y momentum over density, `sum u V` [m^4/s].
+fn fluid_momentum(les: &LesFlow) -> [f64; 2] {
+    let g = &les.flow.grid;
+    let mut m = [0.0; 2];
+    for c in 0..g.cells() {
+        let v = g.volume(c / g.plane());
+        m[0] += les.flow.vel.u[c] * v;
+        m[1] += les.flow.vel.v[c] * v;
+    }
+    m
+}
+
+#[test]
+fn two_way_coupling_returns_minus_the_grains_fluid_forces_exactly() {
+    // Free-slip walls and no driving (set on the built world): the flow's horizontal momentum
+    // changes only by the grains' reactions. Heavy grains thrown sideways through still fluid.
+    for kernel in ["", "kernel_width = 0.01"] {
+        let text = format!(
+            r#"
+name = "two_way"
+[fluid]
+kind = "les"
+density = 1000.0
+kinematic_viscosity = 1.0e-6
+[fluid.les]
+cells = [8, 8, 8]
+size = [0.02, 0.02, 0.01]
+top = "free_slip"
+bulk_velocity = 1e-9
+closure = "wale"
+initial = "rest"
+coupling = "two_way"
+{kernel}
+[forces.drag]
+[forces.buoyancy_gravity]
+[forces.lift]
+[forces.added_mass]
+[particles]
+grains = [
+  {{ diameter = 1e-3, density = 2650.0, position = [0.0031, 0.0117, 0.006], velocity = [0.3, -0.1, 0.0] }},
+  {{ diameter = 1e-3, density = 2650.0, position = [0.0152, 0.0042, 0.004], velocity = [-0.1, 0.25, 0.0] }},
+]
+[time]
+step = 1.0e-3
+dem_substeps = 5
+end = 0.05
+output_interval = 1.0
+"#
+        );
+        let case = Case::from_toml_str(&text, "two-way test").unwrap();
+        let mut sim = Simulation::new(&case, None).unwrap();
+        {
+            // A closed box for horizontal momentum: no driving, no wall shear.
+            let mut les = sim.world_mut().resource_mut::<LesFlow>();
+            les.flow.driving = saltus::les::Driving::None;
+            les.flow.walls.bottom = saltus::les::Wall::FreeSlip;
+        }
+        let m0 = fluid_momentum(sim.world().resource::<LesFlow>());
+        let dt = sim.clock().dt;
+        let mut given = [0.0; 2];
+        for _ in 0..sim.total_steps() {
+            assert!(sim.step_once().is_none());
+            let world = sim.world_mut();
+            let mut q = world.query::<&FluidReaction>();
+            for r in q.iter(world) {
+                given[0] -= r.force.x * dt / 1000.0;
+                given[1] -= r.force.y * dt / 1000.0;
+            }
+        }
+        let les = sim.world().resource::<LesFlow>();
+        let m1 = fluid_momentum(les);
+        let gained = [m1[0] - m0[0], m1[1] - m0[1]];
+        let scale = given[0].abs().max(given[1].abs());
+        let err = ((gained[0] - given[0]).abs().max((gained[1] - given[1]).abs())) / scale;
+        let spread_err = ((les.returned.x - given[0]).abs().max((les.returned.y - given[1]).abs())) / scale;
+        println!(
+            "kernel {:?}: grains' reaction impulse / rho [{:.6e}, {:.6e}] m^4/s, fluid gained [{:.6e}, {:.6e}]: rel. error {err:.2e} (spread {spread_err:.1e})",
+            les.kernel, given[0], given[1], gained[0], gained[1]
+        );
+        assert!(matches!((kernel.is_empty(), les.kernel), (true, Kernel::Trilinear) | (false, Kernel::Cosine { .. })));
+        assert!(scale > 1e-12, "the grains must exchange momentum: {given:?}");
+        assert!(spread_err < 1e-13, "{spread_err}");
+        assert!(err < 1e-12, "{err}");
+    }
+}
+
+#[test]
+fn les_runs_are_bit_reproducible_and_a_saved_field_loads_exactly() {
+    let dir = common::scratch_dir("les_save_load");
+    let saved = dir.join("field.bin");
+    let case = laminar_case(&format!("initial = \"perturbed\"\nperturbation = 0.3\nseed = 4\nsave = {:?}", saved.to_str().unwrap()), 3.0);
+    let run = |case: &Case| {
+        let mut sim = Simulation::new(case, None).unwrap();
+        sim.run(|_| {}).unwrap();
+        let les = sim.world().resource::<LesFlow>();
+        (les.flow.vel.clone(), sim.particles())
+    };
+    let (a, pa) = run(&case);
+    let (b, pb) = run(&case);
+    assert_eq!(a, b, "same case, same field");
+    assert_eq!(pa, pb, "same case, same grains");
+    let load = laminar_case(&format!("load = {:?}", saved.to_str().unwrap()), 1.0);
+    let sim = Simulation::new(&load, None).unwrap();
+    assert_eq!(sim.world().resource::<LesFlow>().flow.vel, a, "loaded field equals the saved one");
+}
