@@ -17,6 +17,7 @@ pub mod fluid;
 pub mod forces;
 pub mod integrate;
 pub mod les;
+pub mod validation;
 pub mod math;
 pub mod rng;
 

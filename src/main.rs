@@ -32,6 +32,15 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run a channel-flow case (`[fluid.les]`) and compare its mean profile and skin friction
+    /// with Moser, Kim & Mansour (1999) at Re_tau = 178; writes the profile CSV and an SVG plot.
+    Validate {
+        /// Case file (TOML), e.g. cases/channel_re180.toml.
+        case: PathBuf,
+        /// Output MCAP file; overrides the case's output.path.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Validate a case and print its derived quantities.
     Check {
         /// Case file (TOML).
@@ -60,6 +69,15 @@ fn load(path: Option<&Path>) -> Result<(Case, String), CaseError> {
 }
 
 fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
+    run_then(case_path, out, |_, _, _| ExitCode::SUCCESS)
+}
+
+/// Runs a case and, when it succeeds, hands the finished simulation to `after`.
+fn run_then(
+    case_path: Option<&Path>,
+    out: Option<&Path>,
+    after: impl FnOnce(&Case, &Simulation, f64) -> ExitCode,
+) -> ExitCode {
     let (case, text) = match load(case_path) {
         Ok(c) => c,
         Err(e) => return refuse(&e),
@@ -107,7 +125,13 @@ fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
                     p.position.x, p.position.y, p.position.z, p.velocity.x, p.velocity.y, p.velocity.z
                 );
             }
-            ExitCode::SUCCESS
+            if let Some(les) = sim.world().get_resource::<saltus::systems::les_flow::LesFlow>() {
+                println!("fluid       {} LES steps on {:?} cells", les.steps, les.flow.grid.n);
+                for path in les.profiles.iter().chain(les.save.iter()) {
+                    println!("wrote       {path}");
+                }
+            }
+            after(&case, &sim, wall)
         }
         Err(e @ (RunError::Unstable { .. } | RunError::FluidUnstable { .. })) => {
             eprintln!("error: {e}");
@@ -118,6 +142,72 @@ fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
+    match load(Some(case_path)) {
+        Ok((case, _)) if case.fluid.les.is_none() => {
+            eprintln!("error: fluid.les: missing: `saltus validate` takes a channel-flow case ([fluid.les])");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+        Err(e) => return refuse(&e),
+        Ok(_) => {}
+    }
+    run_then(Some(case_path), out, |case, sim, wall| {
+        let les = sim.world().resource::<saltus::systems::les_flow::LesFlow>();
+        let spec = case.fluid.les.as_ref().expect("checked above");
+        let closed = spec.top == saltus::case::TopKind::NoSlip;
+        let Some(means) = les.statistics.means(&les.flow) else {
+            eprintln!("error: no statistics: time.end is before fluid.les.statistics_from");
+            return ExitCode::FAILURE;
+        };
+        let nu = les.flow.nu;
+        let ut = means.friction_velocity();
+        let profile = means.wall_units(nu, spec.size[2], closed);
+        let re_tau = ut * spec.shear_height() / nu;
+        let kind = if closed { "closed" } else { "open" };
+        println!();
+        println!(
+            "{kind} channel, {:?} cells, {:?} closure: Re_tau = {re_tau:.1} (u_tau {ut:.5e} m/s), {} samples over t = {:.3} .. {:.3} s ({:.1} h/u_tau)",
+            spec.cells,
+            spec.closure,
+            les.statistics.samples,
+            les.statistics.span.0,
+            les.statistics.span.1,
+            (les.statistics.span.1 - les.statistics.span.0) * ut / spec.shear_height()
+        );
+        let cf = means.skin_friction();
+        println!(
+            "skin friction C_f = {cf:.4e} (U_b = {:.5e} m/s, U_b+ = {:.3}) vs MKM {:.3e}: {:+.2} %",
+            means.bulk,
+            means.bulk / ut,
+            saltus::validation::MKM_SKIN_FRICTION,
+            100.0 * (cf / saltus::validation::MKM_SKIN_FRICTION - 1.0)
+        );
+        println!("{:>8} {:>9} {:>9} {:>9}", "y+", "MKM U+", "U+", "error");
+        for r in saltus::validation::compare(&profile) {
+            match (r.ours, r.relative_error()) {
+                (Some(u), Some(e)) => println!("{:>8.0} {:>9.3} {:>9.3} {:>+8.2}%", r.y_plus, r.reference, u, 100.0 * e),
+                _ => println!("{:>8.0} {:>9.3} {:>9} {:>9}", r.y_plus, r.reference, "-", "-"),
+            }
+        }
+        let stem = les.profiles.clone().unwrap_or_else(|| format!("{}_profiles.csv", case.name));
+        let svg = std::path::Path::new(&stem).with_extension("svg");
+        let title = format!("{} ({kind} channel, Re_tau {re_tau:.0}, C_f {cf:.3e})", case.name);
+        if let Err(e) = std::fs::write(&svg, saltus::validation::plot_svg(&title, &profile)) {
+            eprintln!("error: cannot write {}: {e}", svg.display());
+            return ExitCode::FAILURE;
+        }
+        if les.profiles.is_none() {
+            if let Err(e) = std::fs::write(&stem, means.csv(nu, les.statistics.span, les.statistics.samples)) {
+                eprintln!("error: cannot write {stem}: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+        println!("profile CSV {stem}, plot {}", svg.display());
+        println!("run time    {wall:.1} s wall");
+        ExitCode::SUCCESS
+    })
 }
 
 fn bed(case_path: &Path, out: &Path) -> ExitCode {
@@ -169,6 +259,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
         Command::Run { case, out } => run(case.as_deref(), out.as_deref()),
+        Command::Validate { case, out } => validate(case, out.as_deref()),
         Command::Bed { case, out } => bed(case, out),
         Command::Check { case } => match load(Some(case)) {
             Ok((case, _)) => {
