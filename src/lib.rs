@@ -17,9 +17,9 @@ pub mod fluid;
 pub mod forces;
 pub mod integrate;
 pub mod les;
-pub mod validation;
 pub mod math;
 pub mod rng;
+pub mod validation;
 
 #[path = "../systems/mod.rs"]
 pub mod systems;

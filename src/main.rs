@@ -103,9 +103,23 @@ fn run_then(
             .expect("valid progress template"),
     );
     let started = Instant::now();
+    // Without a terminal (logs, batch jobs) the bar is hidden: print a line every tenth instead.
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let mut next_tenth = 1;
     let result = sim.run(|p| {
         bar.set_position(p.step);
         bar.set_message(format!("t = {:.4} s", p.time));
+        if !terminal && p.step * 10 >= next_tenth * p.steps.max(1) {
+            eprintln!(
+                "saltus: {}0 % ({}/{} steps, t = {:.4} s, {:.0} s elapsed)",
+                next_tenth,
+                p.step,
+                p.steps,
+                p.time,
+                started.elapsed().as_secs_f64()
+            );
+            next_tenth += 1;
+        }
     });
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
@@ -187,7 +201,9 @@ fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
         println!("{:>8} {:>9} {:>9} {:>9}", "y+", "MKM U+", "U+", "error");
         for r in saltus::validation::compare(&profile) {
             match (r.ours, r.relative_error()) {
-                (Some(u), Some(e)) => println!("{:>8.0} {:>9.3} {:>9.3} {:>+8.2}%", r.y_plus, r.reference, u, 100.0 * e),
+                (Some(u), Some(e)) => {
+                    println!("{:>8.0} {:>9.3} {:>9.3} {:>+8.2}%", r.y_plus, r.reference, u, 100.0 * e)
+                }
                 _ => println!("{:>8.0} {:>9.3} {:>9} {:>9}", r.y_plus, r.reference, "-", "-"),
             }
         }

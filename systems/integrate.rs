@@ -1,5 +1,6 @@
 use super::components::{
-    AddedMass, Basset, Drag, Fixed, FluidAtParticle, FluidReaction, Force, Position, RotationalDrag, Sphere, Spin, Torque, Velocity,
+    AddedMass, Basset, Drag, Fixed, FluidAtParticle, FluidReaction, Force, Position, RotationalDrag, Sphere, Spin,
+    Torque, Velocity,
 };
 use super::resources::{Clock, FluidProperties, IntegratorSettings};
 use super::stage_times::{StageTimes, start, stop};

@@ -54,7 +54,8 @@ impl LesFlow {
                 vel: self.flow.vel.clone(),
                 pressure: self.flow.pressure.clone(),
             };
-            crate::les::restart::save(std::path::Path::new(path), &snap).map_err(|e| format!("fluid.les.save {path}: {e}"))?;
+            crate::les::restart::save(std::path::Path::new(path), &snap)
+                .map_err(|e| format!("fluid.les.save {path}: {e}"))?;
             written.push(path.clone());
         }
         if let Some(path) = &self.profiles {
@@ -94,6 +95,10 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> LesFlow {
         _ => Driving::None,
     };
     let mut flow = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
+    flow.threads = match spec.threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
     let h = spec.size[2];
     if let Some(path) = &spec.load {
         let snap = crate::les::restart::load(std::path::Path::new(path)).expect("validated: the field loads");
@@ -155,7 +160,11 @@ pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtPartic
 
 /// Adds each grain's reaction `-F dt` to the interval's impulse, spread with the sampling
 /// stencil (two-way coupling only).
-pub fn spread_reactions(clock: Res<Clock>, mut les: ResMut<LesFlow>, q: Query<(&ParticleId, &Position, &FluidReaction)>) {
+pub fn spread_reactions(
+    clock: Res<Clock>,
+    mut les: ResMut<LesFlow>,
+    q: Query<(&ParticleId, &Position, &FluidReaction)>,
+) {
     let les = &mut *les;
     let g = &les.flow.grid;
     // Sum in particle order so that the same case gives the same field to the bit.
@@ -163,9 +172,11 @@ pub fn spread_reactions(clock: Res<Clock>, mut les: ResMut<LesFlow>, q: Query<(&
     grains.sort_unstable_by_key(|(id, _, _)| **id);
     for (_, x, r) in grains {
         let p = -r.force * (clock.dt / les.density);
-        for (d, loc, field) in
-            [(0, Location::U, &mut les.impulse.u), (1, Location::V, &mut les.impulse.v), (2, Location::W, &mut les.impulse.w)]
-        {
+        for (d, loc, field) in [
+            (0, Location::U, &mut les.impulse.u),
+            (1, Location::V, &mut les.impulse.v),
+            (2, Location::W, &mut les.impulse.w),
+        ] {
             let s = stencil(g, loc, x.0, les.kernel);
             les.returned[d] += spread(&s, field, p[d]);
         }
@@ -185,7 +196,11 @@ pub fn advance_les(clock: Res<Clock>, props: Res<FluidProperties>, mut les: ResM
     let interval = clock.dt * clock.fluid_every as f64;
     if les.two_way {
         let inv = 1.0 / interval;
-        for (s, i) in [(&mut les.flow.source.u, &mut les.impulse.u), (&mut les.flow.source.v, &mut les.impulse.v), (&mut les.flow.source.w, &mut les.impulse.w)] {
+        for (s, i) in [
+            (&mut les.flow.source.u, &mut les.impulse.u),
+            (&mut les.flow.source.v, &mut les.impulse.v),
+            (&mut les.flow.source.w, &mut les.impulse.w),
+        ] {
             for (a, b) in s.iter_mut().zip(i.iter_mut()) {
                 *a = *b * inv;
                 *b = 0.0;

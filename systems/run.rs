@@ -105,7 +105,7 @@ impl Simulation {
                     case_text,
                     case.fluid.kind == crate::case::FluidKind::Les,
                 )
-                    .map_err(RunError::Output)?;
+                .map_err(RunError::Output)?;
                 world.insert_resource(rec);
                 let mut s = Schedule::new(Output);
                 s.add_systems(record_frame);

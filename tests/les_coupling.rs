@@ -180,7 +180,10 @@ output_interval = 1.0
 fn les_runs_are_bit_reproducible_and_a_saved_field_loads_exactly() {
     let dir = common::scratch_dir("les_save_load");
     let saved = dir.join("field.bin");
-    let case = laminar_case(&format!("initial = \"perturbed\"\nperturbation = 0.3\nseed = 4\nsave = {:?}", saved.to_str().unwrap()), 3.0);
+    let case = laminar_case(
+        &format!("initial = \"perturbed\"\nperturbation = 0.3\nseed = 4\nsave = {:?}", saved.to_str().unwrap()),
+        3.0,
+    );
     let run = |case: &Case| {
         let mut sim = Simulation::new(case, None).unwrap();
         sim.run(|_| {}).unwrap();

@@ -24,7 +24,9 @@ fn couette_flow_is_steady_to_round_off() {
         }
         let err = max_abs(flow.vel.u.iter().zip(&exact).map(|(a, b)| a - b)) / top_speed;
         let cross = max_abs(flow.vel.v.iter().chain(&flow.vel.w).copied()) / top_speed;
-        println!("Couette, stretch {stretch}: 500 steps, max |u - u_exact| / U = {err:.2e}, max |v|,|w| / U = {cross:.2e}");
+        println!(
+            "Couette, stretch {stretch}: 500 steps, max |u - u_exact| / U = {err:.2e}, max |v|,|w| / U = {cross:.2e}"
+        );
         assert!(err < 1e-13, "stretch {stretch}: {err}");
         assert!(cross < 1e-13, "stretch {stretch}: {cross}");
     }
@@ -156,7 +158,33 @@ fn inviscid_advection_conserves_kinetic_energy_to_the_time_error() {
         (e(&flow) / e0 - 1.0).abs()
     };
     let (a, b) = (drift(100), drift(200));
-    println!("inviscid random field to t = 0.5: energy drift {a:.3e} (100 steps), {b:.3e} (200 steps), ratio {:.1}", a / b);
+    println!(
+        "inviscid random field to t = 0.5: energy drift {a:.3e} (100 steps), {b:.3e} (200 steps), ratio {:.1}",
+        a / b
+    );
     assert!(a < 1e-4, "{a}");
     assert!(a / b > 7.5, "ratio {}", a / b);
+}
+
+#[test]
+fn thread_count_does_not_change_a_bit_of_the_flow() {
+    // Large enough (24576 cells) that the operators do split across threads.
+    let grid = Grid::channel([32, 32, 24], [1.0, 0.8, 0.5], 1.4);
+    let run = |threads: usize| {
+        let closure = Closure::Wale { constant: saltus::les::closures::WALE_CONSTANT };
+        let mut flow = ChannelFlow::new(grid.clone(), Walls::OPEN, closure, Driving::PressureGradient(0.3), 1e-3);
+        flow.threads = threads;
+        let mut rng = saltus::rng::SplitMix64::new(8);
+        for x in flow.vel.u.iter_mut().chain(flow.vel.v.iter_mut()) {
+            *x = rng.uniform(-1.0, 1.0);
+        }
+        for _ in 0..5 {
+            flow.step(1e-3);
+        }
+        (flow.vel, flow.pressure)
+    };
+    let one = run(1);
+    for threads in [2, 3, 5] {
+        assert!(run(threads) == one, "{threads} threads differ from one");
+    }
 }

@@ -95,6 +95,9 @@ pub struct LesSpec {
     pub profiles: Option<String>,
     /// Height of the wall-parallel velocity slice in the output [m]; default a tenth of the height.
     pub slice_height: Option<f64>,
+    /// Threads of the flow solver; 0 = every available core. Results do not depend on it.
+    #[serde(default)]
+    pub threads: usize,
     /// Time from which the profiles are averaged [s].
     #[serde(default)]
     pub statistics_from: f64,

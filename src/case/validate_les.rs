@@ -43,6 +43,9 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
             ),
         );
     }
+    if les.threads > 256 {
+        c.fail(key("threads"), les.threads, "0 (every available core) to 256");
+    }
     c.within(key("perturbation"), les.perturbation, 0.0, 1.0, "(relative to the bulk velocity)");
     c.non_negative(key("statistics_from"), les.statistics_from, "[s]");
     if let Some(z) = les.slice_height {
@@ -58,11 +61,15 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
             c.fail(
                 key("kernel_width"),
                 w,
-                &format!("{need:.4e} <= width <= {most:.4e} [m]: at least two of the largest cells, at most half the box"),
+                &format!(
+                    "{need:.4e} <= width <= {most:.4e} [m]: at least two of the largest cells, at most half the box"
+                ),
             );
         }
     }
-    for (axis, bounds, length) in [("x", case.domain.periodic_x, les.size[0]), ("y", case.domain.periodic_y, les.size[1])] {
+    for (axis, bounds, length) in
+        [("x", case.domain.periodic_x, les.size[0]), ("y", case.domain.periodic_y, les.size[1])]
+    {
         if let Some([a, b]) = bounds {
             if a != 0.0 || (b - length).abs() > 1e-12 * length {
                 c.fail(
@@ -86,7 +93,10 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
                     c.fail(
                         key("load"),
                         path,
-                        &format!("a field on this case's grid ({:?} cells, size {:?}, stretch {}); it holds {:?} cells", les.cells, les.size, les.stretch, snap.grid.n),
+                        &format!(
+                            "a field on this case's grid ({:?} cells, size {:?}, stretch {}); it holds {:?} cells",
+                            les.cells, les.size, les.stretch, snap.grid.n
+                        ),
                     );
                 }
             }

@@ -76,6 +76,8 @@ pub struct ChannelFlow {
     /// Steps taken.
     pub steps: u64,
     pub timings: StepTimings,
+    /// Threads the operators and the Poisson solver use; any count gives the same bits.
+    pub threads: usize,
     nb: Neighbours,
     solver: PoissonSolver,
     rhs: Velocity,
@@ -106,6 +108,7 @@ impl ChannelFlow {
             time: 0.0,
             steps: 0,
             timings: StepTimings::default(),
+            threads: 1,
             grid,
             walls,
             closure,
@@ -169,7 +172,8 @@ impl ChannelFlow {
         }
         let nu_max = self.nu_e.iter().copied().fold(self.nu, f64::max);
         let dz = g.dz_min();
-        let diffusive = DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
+        let diffusive =
+            DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
         let advective = if rate > 0.0 { ADVECTIVE_LIMIT / rate } else { f64::INFINITY };
         let _ = (nx, ny);
         cfl * advective.min(diffusive)
@@ -184,15 +188,34 @@ impl ChannelFlow {
             *last = now;
         };
         let u_tau = self.friction_velocities();
-        effective_viscosity(&self.grid, &self.nb, &self.walls, &self.vel, &self.closure, self.nu, u_tau, &mut self.nu_e);
+        effective_viscosity(
+            &self.grid,
+            &self.nb,
+            &self.walls,
+            &self.vel,
+            &self.closure,
+            self.nu,
+            u_tau,
+            &mut self.nu_e,
+            self.threads,
+        );
         split(&mut self.timings.closure, &mut last);
         let plane = self.grid.plane();
         let nz = self.grid.n[2];
         for s in 0..3 {
             let g = &self.grid;
-            advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv);
+            advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv, self.threads);
             split(&mut self.timings.advection, &mut last);
-            stress_divergence(g, &self.nb, &self.walls, &self.vel, &self.nu_e, &mut self.work, &mut self.rhs);
+            stress_divergence(
+                g,
+                &self.nb,
+                &self.walls,
+                &self.vel,
+                &self.nu_e,
+                &mut self.work,
+                &mut self.rhs,
+                self.threads,
+            );
             split(&mut self.timings.stress, &mut last);
             let body = match self.driving {
                 Driving::PressureGradient(a) => a,
@@ -215,7 +238,9 @@ impl ChannelFlow {
             for (x, (r, rp)) in self.vel.v.iter_mut().zip(self.rhs.v.iter().zip(&self.rhs_prev.v)) {
                 *x += gm * r + zt * rp;
             }
-            for (x, (r, rp)) in self.vel.w[plane..plane * nz].iter_mut().zip(self.rhs.w[plane..].iter().zip(&self.rhs_prev.w[plane..])) {
+            for (x, (r, rp)) in
+                self.vel.w[plane..plane * nz].iter_mut().zip(self.rhs.w[plane..].iter().zip(&self.rhs_prev.w[plane..]))
+            {
                 *x += gm * r + zt * rp;
             }
             let alpha_dt = (GAMMA[s] + ZETA[s]) * dt;
@@ -253,7 +278,7 @@ impl ChannelFlow {
         let inv = 1.0 / alpha_dt;
         d.iter_mut().for_each(|x| *x *= inv);
         let t1 = std::time::Instant::now();
-        let p = self.solver.solve(&d);
+        let p = self.solver.solve(&d, self.threads);
         let t2 = std::time::Instant::now();
         let nb = &self.nb;
         let plane = g.plane();

@@ -32,9 +32,13 @@ pub fn velocity_gradient(
     let ddz = |comp: usize, f: &dyn Fn(usize, usize, usize) -> f64| {
         let here = f(i, j, k);
         let zc = g.z_centre(k);
-        let (above, z_above) =
-            if k + 1 < nz { (f(i, j, k + 1), g.z_centre(k + 1)) } else { (walls.top.ghost(comp, here), 2.0 * g.z_faces[nz] - zc) };
-        let (below, z_below) = if k > 0 { (f(i, j, k - 1), g.z_centre(k - 1)) } else { (walls.bottom.ghost(comp, here), -zc) };
+        let (above, z_above) = if k + 1 < nz {
+            (f(i, j, k + 1), g.z_centre(k + 1))
+        } else {
+            (walls.top.ghost(comp, here), 2.0 * g.z_faces[nz] - zc)
+        };
+        let (below, z_below) =
+            if k > 0 { (f(i, j, k - 1), g.z_centre(k - 1)) } else { (walls.bottom.ghost(comp, here), -zc) };
         (above - below) / (z_above - z_below)
     };
     Matrix3::new(

@@ -58,7 +58,8 @@ pub fn perturbed(
                 let c = g.idx(i, j, k);
                 let (xf, xc) = (i as f64 * g.dx, (i as f64 + 0.5) * g.dx);
                 let (yf, yc) = (j as f64 * g.dy, (j as f64 + 0.5) * g.dy);
-                vel.u[c] = mean(zc) + a * e * ((beta * yc).cos() * (1.0 + 0.5 * (alpha * xf).sin()) + rng.uniform(-0.5, 0.5));
+                vel.u[c] =
+                    mean(zc) + a * e * ((beta * yc).cos() * (1.0 + 0.5 * (alpha * xf).sin()) + rng.uniform(-0.5, 0.5));
                 vel.v[c] = a * e * (0.5 * (alpha * xc).sin() * (beta * yf).sin() + rng.uniform(-0.5, 0.5));
                 if k > 0 {
                     let ez = envelope(g.z_faces[k]);

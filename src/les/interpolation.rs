@@ -31,7 +31,9 @@ pub enum Location {
 pub enum Kernel {
     Trilinear,
     /// Raised-cosine smoothing over a cube of half-width `radius` [m].
-    Cosine { radius: f64 },
+    Cosine {
+        radius: f64,
+    },
 }
 
 /// Which side's mirror ghost a stencil entry stands for, if any.
@@ -127,7 +129,8 @@ pub fn stencil(g: &Grid, loc: Location, x: Vec3, kernel: Kernel) -> Vec<Entry> {
             }
         }
         Kernel::Cosine { radius } => {
-            let bell = |d: f64| if d.abs() < radius { 0.5 * (1.0 + (std::f64::consts::PI * d / radius).cos()) } else { 0.0 };
+            let bell =
+                |d: f64| if d.abs() < radius { 0.5 * (1.0 + (std::f64::consts::PI * d / radius).cos()) } else { 0.0 };
             let span = |s: f64, h: f64| ((s - radius / h).ceil() as i64, (s + radius / h).floor() as i64);
             let (ia, ib) = span(xs, g.dx);
             let (ja, jb) = span(ys, g.dy);

@@ -10,6 +10,7 @@ pub mod gradient;
 pub mod grid;
 pub mod initial;
 pub mod interpolation;
+pub mod parallel;
 pub mod poisson;
 pub mod projection;
 pub mod restart;

@@ -42,7 +42,6 @@ pub struct PoissonSolver {
     sweep: Vec<f64>,
     work: Vec<Complex<f64>>,
     transposed: Vec<Complex<f64>>,
-    scratch: Vec<Complex<f64>>,
 }
 
 impl PoissonSolver {
@@ -84,7 +83,6 @@ impl PoissonSolver {
             (planner.plan_fft_forward(nx), planner.plan_fft_inverse(nx)),
             (planner.plan_fft_forward(ny), planner.plan_fft_inverse(ny)),
         );
-        let scratch_len = [&fx.0, &fx.1, &fy.0, &fy.1].iter().map(|f| f.get_inplace_scratch_len()).max().unwrap_or(0);
         PoissonSolver {
             fx,
             fy,
@@ -93,7 +91,6 @@ impl PoissonSolver {
             sweep,
             work: vec![Complex::new(0.0, 0.0); grid.cells()],
             transposed: vec![Complex::new(0.0, 0.0); grid.cells()],
-            scratch: vec![Complex::new(0.0, 0.0); scratch_len],
             grid: grid.clone(),
         }
     }
@@ -101,7 +98,7 @@ impl PoissonSolver {
     /// Solves `laplacian(p) = f` and returns the solution of zero volume mean. `f` must have zero
     /// volume integral (the Neumann problem's solvability condition; a projection's divergence
     /// has it to round-off).
-    pub fn solve(&mut self, f: &[f64]) -> Vec<f64> {
+    pub fn solve(&mut self, f: &[f64], threads: usize) -> Vec<f64> {
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
         let plane = nx * ny;
@@ -110,33 +107,37 @@ impl PoissonSolver {
         }
         // x rows are contiguous: one batched transform. Then each plane is transposed so that y
         // rows are contiguous too, and the z lines are gathered per wavenumber pair.
-        self.fx.0.process_with_scratch(&mut self.work, &mut self.scratch);
-        transpose_planes(&self.work, &mut self.transposed, nx, ny, nz);
-        self.fy.0.process_with_scratch(&mut self.transposed, &mut self.scratch);
+        batched(&*self.fx.0, &mut self.work, nx, threads);
+        transpose_planes(&self.work, &mut self.transposed, nx, ny, threads);
+        batched(&*self.fy.0, &mut self.transposed, ny, threads);
         // All wavenumber pairs at once, plane by plane: the Thomas sweeps with the factors of
         // [`PoissonSolver::new`]. The mean mode's first row is pinned to zero.
         self.transposed[0] = Complex::new(0.0, 0.0);
-        for q in 0..plane {
-            self.transposed[q] *= self.inv_pivot[q];
-        }
-        for k in 1..nz {
-            let (done, rest) = self.transposed.split_at_mut(plane * k);
-            let below = &done[plane * (k - 1)..];
-            let a = self.lower[k];
-            for ((d, b), m) in rest[..plane].iter_mut().zip(below).zip(&self.inv_pivot[plane * k..plane * (k + 1)]) {
-                *d = (*d - b * a) * m;
+        // Each thread sweeps a block of wavenumber pairs through all levels.
+        let n = threads.clamp(1, plane).min((g.cells() / 8192).max(1));
+        let mut blocks: Vec<Vec<&mut [Complex<f64>]>> = (0..n).map(|_| Vec::with_capacity(nz)).collect();
+        for level in self.transposed.chunks_exact_mut(plane) {
+            let mut rest = level;
+            for (t, block) in blocks.iter_mut().enumerate() {
+                let len = (t + 1) * plane / n - t * plane / n;
+                let (head, tail) = rest.split_at_mut(len);
+                block.push(head);
+                rest = tail;
             }
         }
-        for k in (0..nz - 1).rev() {
-            let (here, above) = self.transposed.split_at_mut(plane * (k + 1));
-            let here = &mut here[plane * k..];
-            for ((d, up), c) in here.iter_mut().zip(&above[..plane]).zip(&self.sweep[plane * k..plane * (k + 1)]) {
-                *d -= up * c;
-            }
+        let (lower, inv_pivot, sweep) = (&self.lower, &self.inv_pivot, &self.sweep);
+        if n == 1 {
+            sweep_columns(&mut blocks[0], 0, plane, lower, inv_pivot, sweep);
+        } else {
+            std::thread::scope(|s| {
+                for (t, mut block) in blocks.into_iter().enumerate() {
+                    s.spawn(move || sweep_columns(&mut block, t * plane / n, plane, lower, inv_pivot, sweep));
+                }
+            });
         }
-        self.fy.1.process_with_scratch(&mut self.transposed, &mut self.scratch);
-        transpose_planes(&self.transposed, &mut self.work, ny, nx, nz);
-        self.fx.1.process_with_scratch(&mut self.work, &mut self.scratch);
+        batched(&*self.fy.1, &mut self.transposed, ny, threads);
+        transpose_planes(&self.transposed, &mut self.work, ny, nx, threads);
+        batched(&*self.fx.1, &mut self.work, nx, threads);
         let norm = 1.0 / (nx * ny) as f64;
         let mut p: Vec<f64> = self.work.iter().map(|w| w.re * norm).collect();
         // Zero volume mean.
@@ -147,15 +148,59 @@ impl PoissonSolver {
     }
 }
 
-/// Transposes each of `nz` planes of `a x b` values (a fastest) into `b x a` (b fastest).
-fn transpose_planes(src: &[Complex<f64>], dst: &mut [Complex<f64>], a: usize, b: usize, nz: usize) {
+/// Transforms every row of `n` values of `data`, the rows shared among `threads` threads.
+fn batched(fft: &dyn Fft<f64>, data: &mut [Complex<f64>], n: usize, threads: usize) {
+    super::parallel::by_chunks(data, n, threads, |_, rows| {
+        let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+        fft.process_with_scratch(rows, &mut scratch);
+    });
+}
+
+/// Transposes each plane of `a x b` values (a fastest) into `b x a` (b fastest).
+fn transpose_planes(src: &[Complex<f64>], dst: &mut [Complex<f64>], a: usize, b: usize, threads: usize) {
     let plane = a * b;
-    for k in 0..nz {
-        let (s, d) = (&src[plane * k..plane * (k + 1)], &mut dst[plane * k..plane * (k + 1)]);
-        for j in 0..b {
-            for i in 0..a {
-                d[j + b * i] = s[i + a * j];
+    super::parallel::by_chunks(dst, plane, threads, |first, chunk| {
+        for (n, d) in chunk.chunks_exact_mut(plane).enumerate() {
+            let k = first + n;
+            let s = &src[plane * k..plane * (k + 1)];
+            for j in 0..b {
+                for i in 0..a {
+                    d[j + b * i] = s[i + a * j];
+                }
             }
+        }
+    });
+}
+
+/// The Thomas sweeps for the wavenumber pairs `q0..q0 + len` of every level: `levels[k]` holds
+/// their values at level k.
+fn sweep_columns(
+    levels: &mut [&mut [Complex<f64>]],
+    q0: usize,
+    plane: usize,
+    lower: &[f64],
+    inv_pivot: &[f64],
+    sweep: &[f64],
+) {
+    let nz = levels.len();
+    let len = levels[0].len();
+    for (d, m) in levels[0].iter_mut().zip(&inv_pivot[q0..q0 + len]) {
+        *d *= m;
+    }
+    for k in 1..nz {
+        let (done, rest) = levels.split_at_mut(k);
+        let below = &done[k - 1];
+        let a = lower[k];
+        let m = &inv_pivot[plane * k + q0..plane * k + q0 + len];
+        for ((d, b), m) in rest[0].iter_mut().zip(below.iter()).zip(m) {
+            *d = (*d - b * a) * m;
+        }
+    }
+    for k in (0..nz - 1).rev() {
+        let (here, above) = levels.split_at_mut(k + 1);
+        let c = &sweep[plane * k + q0..plane * k + q0 + len];
+        for ((d, up), c) in here[k].iter_mut().zip(above[0].iter()).zip(c) {
+            *d -= up * c;
         }
     }
 }
@@ -181,7 +226,7 @@ mod tests {
             zero_mean(&g, &mut p);
             let f = laplacian(&g, &p);
             let mut solver = PoissonSolver::new(&g);
-            let q = solver.solve(&f);
+            let q = solver.solve(&f, 1);
             let err = p.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             let residual = laplacian(&g, &q).iter().zip(&f).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             let scale = f.iter().map(|v| v.abs()).fold(0.0, f64::max);

@@ -48,7 +48,7 @@ pub fn divergence(g: &Grid, vel: &Velocity) -> Vec<f64> {
 /// gradient was removed (the pressure times dt/rho in a projection step).
 pub fn project(g: &Grid, solver: &mut PoissonSolver, vel: &mut Velocity) -> Vec<f64> {
     let [nx, ny, nz] = g.n;
-    let phi = solver.solve(&divergence(g, vel));
+    let phi = solver.solve(&divergence(g, vel), 1);
     for k in 0..nz {
         for j in 0..ny {
             for i in 0..nx {

@@ -64,8 +64,7 @@ pub fn load(path: &std::path::Path) -> Result<Snapshot, String> {
     if bytes.len() != at + 8 * count {
         return Err(format!("truncated or corrupt: {} bytes for a {n:?} grid", bytes.len()));
     }
-    let values: Vec<f64> =
-        bytes[at..].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
+    let values: Vec<f64> = bytes[at..].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
     let mut rest = &values[..];
     let mut take = |k: usize| {
         let (head, tail) = rest.split_at(k);

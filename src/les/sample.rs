@@ -45,7 +45,16 @@ impl Derived {
             }
         }
         let mut div_tau = Velocity::zeros(g);
-        stress_divergence(g, nb, &flow.walls, &flow.vel, &flow.nu_e, &mut StressWork::default(), &mut div_tau);
+        stress_divergence(
+            g,
+            nb,
+            &flow.walls,
+            &flow.vel,
+            &flow.nu_e,
+            &mut StressWork::default(),
+            &mut div_tau,
+            flow.threads,
+        );
         let mut vort = [vec![0.0; g.cells()], vec![0.0; g.cells()], vec![0.0; g.cells()]];
         for k in 0..nz {
             for j in 0..ny {
@@ -81,12 +90,10 @@ pub fn sample(flow: &ChannelFlow, derived: &Derived, x: Vec3, kernel: Kernel, rh
         even(&sv, &derived.grad_p.v),
         even(&sw, &derived.grad_p.w),
     );
-    let div_tau = Vec3::new(even(&su, &derived.div_tau.u), even(&sv, &derived.div_tau.v), even(&sw, &derived.div_tau.w));
-    let vorticity = Vec3::new(
-        even(&sc, &derived.vorticity[0]),
-        even(&sc, &derived.vorticity[1]),
-        even(&sc, &derived.vorticity[2]),
-    );
+    let div_tau =
+        Vec3::new(even(&su, &derived.div_tau.u), even(&sv, &derived.div_tau.v), even(&sw, &derived.div_tau.w));
+    let vorticity =
+        Vec3::new(even(&sc, &derived.vorticity[0]), even(&sc, &derived.vorticity[1]), even(&sc, &derived.vorticity[2]));
     FluidSample {
         velocity,
         pressure_gradient: grad_p * rho,

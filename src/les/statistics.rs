@@ -48,14 +48,24 @@ impl Profiles {
         let [nx, ny, nz] = g.n;
         let plane = g.plane();
         if self.u.is_empty() {
-            for a in [&mut self.u, &mut self.v, &mut self.w, &mut self.uu, &mut self.vv, &mut self.ww, &mut self.uw, &mut self.nu_t] {
+            for a in [
+                &mut self.u,
+                &mut self.v,
+                &mut self.w,
+                &mut self.uu,
+                &mut self.vv,
+                &mut self.ww,
+                &mut self.uw,
+                &mut self.nu_t,
+            ] {
                 *a = vec![0.0; nz];
             }
             self.span.0 = flow.time;
         }
         let inv = 1.0 / plane as f64;
         for k in 0..nz {
-            let (mut su, mut sv, mut sw, mut suu, mut svv, mut sww, mut suw, mut snu) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            let (mut su, mut sv, mut sw, mut suu, mut svv, mut sww, mut suw, mut snu) =
+                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
             for j in 0..ny {
                 for i in 0..nx {
                     let c = i + nx * (j + ny * k);
@@ -98,7 +108,9 @@ impl Profiles {
         let n = self.samples as f64;
         let m = |a: &Vec<f64>| a.iter().map(|x| x / n).collect::<Vec<_>>();
         let (u, v, w) = (m(&self.u), m(&self.v), m(&self.w));
-        let sub = |a: &Vec<f64>, b: &[f64], c: &[f64]| a.iter().zip(b.iter().zip(c)).map(|(x, (p, q))| x / n - p * q).collect();
+        let sub = |a: &Vec<f64>, b: &[f64], c: &[f64]| {
+            a.iter().zip(b.iter().zip(c)).map(|(x, (p, q))| x / n - p * q).collect()
+        };
         Some(MeanProfiles {
             z: (0..flow.grid.n[2]).map(|k| flow.grid.z_centre(k)).collect(),
             uu: sub(&self.uu, &u, &u),

@@ -6,6 +6,7 @@
 //! `grad(div u)`, which vanishes to round-off for a projected field.
 
 use super::grid::{Grid, Neighbours};
+use super::parallel::by_levels;
 use super::projection::Velocity;
 use super::walls::Walls;
 
@@ -30,6 +31,7 @@ pub fn stress_divergence(
     nu_e: &[f64],
     work: &mut StressWork,
     out: &mut Velocity,
+    threads: usize,
 ) {
     let [nx, ny, nz] = g.n;
     let plane = g.plane();
@@ -41,81 +43,109 @@ pub fn stress_divergence(
     work.yz.resize(plane * (nz + 1), 0.0);
     let (idx, idy) = (1.0 / g.dx, 1.0 / g.dy);
 
-    for k in 0..nz {
-        let idz = 1.0 / g.dz(k);
-        for j in 0..ny {
-            let js = nb.ym[j];
-            for i in 0..nx {
-                let iw = nb.xm[i];
-                let c = i + nx * (j + ny * k);
-                let ie = nb.xp[i];
-                let jn = nb.yp[j];
-                work.xx[c] = 2.0 * nu_e[c] * (u[ie + nx * (j + ny * k)] - u[c]) * idx;
-                work.yy[c] = 2.0 * nu_e[c] * (v[i + nx * (jn + ny * k)] - v[c]) * idy;
-                work.zz[c] = 2.0 * nu_e[c] * (w[c + plane] - w[c]) * idz;
-                let nu_xy = 0.25
-                    * (nu_e[c] + nu_e[iw + nx * (j + ny * k)] + nu_e[i + nx * (js + ny * k)] + nu_e[iw + nx * (js + ny * k)]);
-                work.xy[c] = nu_xy
-                    * ((u[c] - u[i + nx * (js + ny * k)]) * idy + (v[c] - v[iw + nx * (j + ny * k)]) * idx);
+    let StressWork { xx, yy, zz, xy, xz, yz } = work;
+    by_levels(
+        nz,
+        plane,
+        threads,
+        [&mut xx[..], &mut yy[..], &mut zz[..], &mut xy[..]],
+        |k0, k1, [txx, tyy, tzz, txy]| {
+            let base = k0 * plane;
+            for k in k0..k1 {
+                let idz = 1.0 / g.dz(k);
+                for j in 0..ny {
+                    let js = nb.ym[j];
+                    for i in 0..nx {
+                        let iw = nb.xm[i];
+                        let c = i + nx * (j + ny * k);
+                        let l = c - base;
+                        let ie = nb.xp[i];
+                        let jn = nb.yp[j];
+                        txx[l] = 2.0 * nu_e[c] * (u[ie + nx * (j + ny * k)] - u[c]) * idx;
+                        tyy[l] = 2.0 * nu_e[c] * (v[i + nx * (jn + ny * k)] - v[c]) * idy;
+                        tzz[l] = 2.0 * nu_e[c] * (w[c + plane] - w[c]) * idz;
+                        let nu_xy = 0.25
+                            * (nu_e[c]
+                                + nu_e[iw + nx * (j + ny * k)]
+                                + nu_e[i + nx * (js + ny * k)]
+                                + nu_e[iw + nx * (js + ny * k)]);
+                        txy[l] = nu_xy
+                            * ((u[c] - u[i + nx * (js + ny * k)]) * idy + (v[c] - v[iw + nx * (j + ny * k)]) * idx);
+                    }
+                }
             }
-        }
-    }
+        },
+    );
     // Shear stresses on the z faces: interior faces from the two layers, walls from the ghosts.
-    for k in 0..=nz {
-        for j in 0..ny {
-            let js = nb.ym[j];
-            for i in 0..nx {
-                let iw = nb.xm[i];
-                let f = i + nx * (j + ny * k);
-                let (txz, tyz) = if k == 0 || k == nz {
-                    let (wall, kc, sign) = if k == 0 { (&walls.bottom, 0, 1.0) } else { (&walls.top, nz - 1, -1.0) };
-                    let c = i + nx * (j + ny * kc);
-                    let cw = iw + nx * (j + ny * kc);
-                    let cs = i + nx * (js + ny * kc);
-                    let h = g.dz(kc);
-                    // (inner - ghost) / h, oriented upwards.
-                    let dudz = sign * (u[c] - wall.ghost(0, u[c])) / h;
-                    let dvdz = sign * (v[c] - wall.ghost(1, v[c])) / h;
-                    (0.5 * (nu_e[c] + nu_e[cw]) * dudz, 0.5 * (nu_e[c] + nu_e[cs]) * dvdz)
-                } else {
-                    let c = f;
-                    let (cw, cs) = (iw + nx * (j + ny * k), i + nx * (js + ny * k));
-                    let idzc = 1.0 / g.dz_centres(k);
-                    let nu_xz = 0.25 * (nu_e[c] + nu_e[cw] + nu_e[c - plane] + nu_e[cw - plane]);
-                    let nu_yz = 0.25 * (nu_e[c] + nu_e[cs] + nu_e[c - plane] + nu_e[cs - plane]);
-                    (
-                        nu_xz * ((u[c] - u[c - plane]) * idzc + (w[f] - w[cw]) * idx),
-                        nu_yz * ((v[c] - v[c - plane]) * idzc + (w[f] - w[cs]) * idy),
-                    )
-                };
-                work.xz[f] = txz;
-                work.yz[f] = tyz;
-            }
+    let face = |k: usize, j: usize, i: usize| -> (f64, f64) {
+        let js = nb.ym[j];
+        let iw = nb.xm[i];
+        let f = i + nx * (j + ny * k);
+        if k == 0 || k == nz {
+            let (wall, kc, sign) = if k == 0 { (&walls.bottom, 0, 1.0) } else { (&walls.top, nz - 1, -1.0) };
+            let c = i + nx * (j + ny * kc);
+            let cw = iw + nx * (j + ny * kc);
+            let cs = i + nx * (js + ny * kc);
+            let h = g.dz(kc);
+            // (inner - ghost) / h, oriented upwards.
+            let dudz = sign * (u[c] - wall.ghost(0, u[c])) / h;
+            let dvdz = sign * (v[c] - wall.ghost(1, v[c])) / h;
+            (0.5 * (nu_e[c] + nu_e[cw]) * dudz, 0.5 * (nu_e[c] + nu_e[cs]) * dvdz)
+        } else {
+            let c = f;
+            let (cw, cs) = (iw + nx * (j + ny * k), i + nx * (js + ny * k));
+            let idzc = 1.0 / g.dz_centres(k);
+            let nu_xz = 0.25 * (nu_e[c] + nu_e[cw] + nu_e[c - plane] + nu_e[cw - plane]);
+            let nu_yz = 0.25 * (nu_e[c] + nu_e[cs] + nu_e[c - plane] + nu_e[cs - plane]);
+            (
+                nu_xz * ((u[c] - u[c - plane]) * idzc + (w[f] - w[cw]) * idx),
+                nu_yz * ((v[c] - v[c - plane]) * idzc + (w[f] - w[cs]) * idy),
+            )
         }
-    }
-    for k in 0..nz {
-        let idz = 1.0 / g.dz(k);
-        for j in 0..ny {
-            let jn = nb.yp[j];
-            let js = nb.ym[j];
-            for i in 0..nx {
-                let (ie, iw) = (nb.xp[i], nb.xm[i]);
-                let c = i + nx * (j + ny * k);
-                let r = |i: usize, j: usize| i + nx * (j + ny * k);
-                out.u[c] = (work.xx[c] - work.xx[r(iw, j)]) * idx
-                    + (work.xy[r(i, jn)] - work.xy[c]) * idy
-                    + (work.xz[c + plane] - work.xz[c]) * idz;
-                out.v[c] = (work.xy[r(ie, j)] - work.xy[c]) * idx
-                    + (work.yy[c] - work.yy[r(i, js)]) * idy
-                    + (work.yz[c + plane] - work.yz[c]) * idz;
-                if k > 0 {
-                    out.w[c] = (work.xz[r(ie, j)] - work.xz[c]) * idx
-                        + (work.yz[r(i, jn)] - work.yz[c]) * idy
-                        + (work.zz[c] - work.zz[c - plane]) / g.dz_centres(k);
+    };
+    by_levels(nz, plane, threads, [&mut xz[..], &mut yz[..]], |k0, k1, [txz, tyz]| {
+        for k in k0..k1 {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let l = i + nx * (j + ny * (k - k0));
+                    (txz[l], tyz[l]) = face(k, j, i);
                 }
             }
         }
+    });
+    for j in 0..ny {
+        for i in 0..nx {
+            let f = i + nx * (j + ny * nz);
+            (xz[f], yz[f]) = face(nz, j, i);
+        }
     }
-    out.w[..plane].iter_mut().for_each(|x| *x = 0.0);
-    out.w[plane * nz..].iter_mut().for_each(|x| *x = 0.0);
+    let (xx, yy, zz, xy, xz, yz) = (&xx[..], &yy[..], &zz[..], &xy[..], &xz[..], &yz[..]);
+    let Velocity { u: out_u, v: out_v, w: out_w } = out;
+    by_levels(nz, plane, threads, [&mut out_u[..], &mut out_v[..], &mut out_w[..]], |k0, k1, [ou, ov, ow]| {
+        let base = k0 * plane;
+        for k in k0..k1 {
+            let idz = 1.0 / g.dz(k);
+            for j in 0..ny {
+                let jn = nb.yp[j];
+                let js = nb.ym[j];
+                for i in 0..nx {
+                    let (ie, iw) = (nb.xp[i], nb.xm[i]);
+                    let c = i + nx * (j + ny * k);
+                    let r = |i: usize, j: usize| i + nx * (j + ny * k);
+                    ou[c - base] =
+                        (xx[c] - xx[r(iw, j)]) * idx + (xy[r(i, jn)] - xy[c]) * idy + (xz[c + plane] - xz[c]) * idz;
+                    ov[c - base] =
+                        (xy[r(ie, j)] - xy[c]) * idx + (yy[c] - yy[r(i, js)]) * idy + (yz[c + plane] - yz[c]) * idz;
+                    ow[c - base] = if k > 0 {
+                        (xz[r(ie, j)] - xz[c]) * idx
+                            + (yz[r(i, jn)] - yz[c]) * idy
+                            + (zz[c] - zz[c - plane]) / g.dz_centres(k)
+                    } else {
+                        0.0
+                    };
+                }
+            }
+        }
+    });
+    out_w[plane * nz..].iter_mut().for_each(|x| *x = 0.0);
 }

@@ -10,7 +10,8 @@ pub fn added_mass_system(
     mut q: Query<(&Sphere, &AddedMass, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>)>,
 ) {
     for (sphere, am, sample, mut f, reaction) in &mut q {
-        let force = added_mass_fluid_force(am.coefficient, fluid.density, sphere.diameter, sample.0.material_derivative);
+        let force =
+            added_mass_fluid_force(am.coefficient, fluid.density, sphere.diameter, sample.0.material_derivative);
         f.0 += force;
         if let Some(mut r) = reaction {
             r.reactive += force;

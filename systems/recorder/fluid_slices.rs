@@ -22,7 +22,8 @@ fn centre_u(flow: &ChannelFlow, i: usize, j: usize, k: usize) -> f64 {
 pub fn wall_parallel(t: f64, flow: &ChannelFlow, k: usize) -> foxglove::messages::Grid {
     let g = &flow.grid;
     let [nx, ny, _] = g.n;
-    let values: Vec<f32> = (0..ny).flat_map(|j| (0..nx).map(move |i| (j, i))).map(|(j, i)| centre_u(flow, i, j, k) as f32).collect();
+    let values: Vec<f32> =
+        (0..ny).flat_map(|j| (0..nx).map(move |i| (j, i))).map(|(j, i)| centre_u(flow, i, j, k) as f32).collect();
     scalar_grid(t, pose_at_origin(Vec3::new(0.0, 0.0, g.z_centre(k))), "u", nx, [g.dx, g.dy], &values)
 }
 

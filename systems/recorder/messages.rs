@@ -93,7 +93,14 @@ pub fn point_cloud(t: f64, centres: impl Iterator<Item = Vec3>) -> PointCloud {
 
 /// A `foxglove.Grid` of one float field, `columns x rows` cells of `cell` [m], row-major,
 /// placed by `pose` (its plane is the pose's x-y plane).
-pub fn scalar_grid(t: f64, pose: Pose, name: &str, columns: usize, cell: [f64; 2], values: &[f32]) -> foxglove::messages::Grid {
+pub fn scalar_grid(
+    t: f64,
+    pose: Pose,
+    name: &str,
+    columns: usize,
+    cell: [f64; 2],
+    values: &[f32],
+) -> foxglove::messages::Grid {
     let mut data = Vec::with_capacity(4 * values.len());
     for v in values {
         data.extend_from_slice(&v.to_le_bytes());

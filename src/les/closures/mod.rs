@@ -39,6 +39,7 @@ pub fn effective_viscosity(
     nu: f64,
     u_tau: [f64; 2],
     nu_e: &mut [f64],
+    threads: usize,
 ) {
     let [nx, ny, nz] = g.n;
     let h = g.z_faces[nz];
@@ -46,27 +47,30 @@ pub fn effective_viscosity(
         nu_e.iter_mut().for_each(|x| *x = nu);
         return;
     }
-    for k in 0..nz {
-        let delta = filter_width(g, k);
-        let z = g.z_centre(k);
-        // Wall units from the nearer no-slip wall.
-        let (d_bottom, d_top) = (
-            if walls.bottom.is_no_slip() { z } else { f64::INFINITY },
-            if walls.top.is_no_slip() { h - z } else { f64::INFINITY },
-        );
-        let z_plus = if d_bottom <= d_top { d_bottom * u_tau[0] / nu } else { d_top * u_tau[1] / nu };
-        for j in 0..ny {
-            for i in 0..nx {
-                let gr = velocity_gradient(g, nb, walls, vel, i, j, k);
-                let nu_t = match *closure {
-                    Closure::None => 0.0,
-                    Closure::Smagorinsky { constant, a_plus } => {
-                        smagorinsky_van_driest(&gr, delta, constant, z_plus, a_plus)
-                    }
-                    Closure::Wale { constant } => wale(&gr, delta, constant),
-                };
-                nu_e[i + nx * (j + ny * k)] = nu + nu_t;
+    let plane = g.plane();
+    super::parallel::by_levels(nz, plane, threads, [nu_e], |k0, k1, [out]| {
+        for k in k0..k1 {
+            let delta = filter_width(g, k);
+            let z = g.z_centre(k);
+            // Wall units from the nearer no-slip wall.
+            let (d_bottom, d_top) = (
+                if walls.bottom.is_no_slip() { z } else { f64::INFINITY },
+                if walls.top.is_no_slip() { h - z } else { f64::INFINITY },
+            );
+            let z_plus = if d_bottom <= d_top { d_bottom * u_tau[0] / nu } else { d_top * u_tau[1] / nu };
+            for j in 0..ny {
+                for i in 0..nx {
+                    let gr = velocity_gradient(g, nb, walls, vel, i, j, k);
+                    let nu_t = match *closure {
+                        Closure::None => 0.0,
+                        Closure::Smagorinsky { constant, a_plus } => {
+                            smagorinsky_van_driest(&gr, delta, constant, z_plus, a_plus)
+                        }
+                        Closure::Wale { constant } => wale(&gr, delta, constant),
+                    };
+                    out[i + nx * (j + ny * (k - k0))] = nu + nu_t;
+                }
             }
         }
-    }
+    });
 }
