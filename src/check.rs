@@ -46,6 +46,9 @@ pub fn report(case: &Case) -> String {
     match Simulation::new(case, None) {
         Ok(mut sim) => {
             let _ = writeln!(w, "step schedule   {}", sim.system_names().join(" -> "));
+            if let Some(les) = sim.world().get_resource::<saltus::systems::les_flow::LesFlow>() {
+                les_report(w, case, les);
+            }
         }
         Err(e) => {
             let _ = writeln!(w, "step schedule   cannot be built: {e}");
@@ -206,4 +209,45 @@ fn initial_forces(case: &Case, field: &FluidField, grain: &GrainSpec) -> Vec<(&'
         out.push(("rotational_drag", t.norm() / (0.5 * d)));
     }
     out
+}
+
+/// The resolved flow: grid, resolution in wall units, closure, coupling and the step the
+/// Courant limit allows on the initial field.
+fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesFlow) {
+    let spec = case.fluid.les.as_ref().expect("an LES case has its table");
+    let f = &les.flow;
+    let g = &f.grid;
+    let (dz_min, dz_max) = (g.dz_min(), (0..g.n[2]).map(|k| g.dz(k)).fold(0.0, f64::max));
+    let _ = writeln!(
+        w,
+        "LES grid        {:?} cells over {:?} m, dx = {:.4e} m, dy = {:.4e} m, dz = {:.4e} .. {:.4e} m ({:?} top)",
+        g.n, spec.size, g.dx, g.dy, dz_min, dz_max, spec.top
+    );
+    if let Some(ut) = spec.friction_velocity {
+        let plus = ut / f.nu;
+        let _ = writeln!(
+            w,
+            "wall units      Re_tau = {:.1}; dx+ = {:.2}, dy+ = {:.2}, dz+ = {:.2} .. {:.2}; h/u* = {:.4e} s",
+            spec.shear_height() * plus,
+            g.dx * plus,
+            g.dy * plus,
+            dz_min * plus,
+            dz_max * plus,
+            spec.shear_height() / ut
+        );
+    }
+    let _ = writeln!(
+        w,
+        "LES model       closure {:?}, driving {:?}, coupling {:?}, kernel {:?}, {} threads",
+        f.closure, f.driving, spec.coupling, les.kernel, f.threads
+    );
+    let dt = f.stable_dt(les.cfl);
+    let _ = writeln!(
+        w,
+        "LES step        {:.4e} s allowed on the initial field at cfl = {} ({} LES steps per fluid step of {:e} s)",
+        dt,
+        les.cfl,
+        (case.time.step / dt).ceil().max(1.0),
+        case.time.step
+    );
 }

@@ -96,11 +96,14 @@ pub struct Fixed;
 /// drag, lift, added mass and Basset history, as realised by the update. The undisturbed-flow
 /// forces (pressure gradient, viscous stress, buoyancy) are left out: without a volume fraction
 /// the flow already carries them over the volume the grain occupies (point-particle coupling,
-/// Maxey & Riley 1983; Eaton 2009). Present only with `coupling = "two_way"`.
+/// Maxey & Riley 1983; Eaton 2009). Fixed bed grains return their steady drag and lift. Present
+/// only with `coupling = "two_way"`.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
 pub struct FluidReaction {
     /// Explicit reactive forces added this step (lift, added mass, Basset) [N].
     pub reactive: Vec3,
     /// Total reactive force of the last step [N], set by the integrator.
     pub force: Vec3,
+    /// Sum of `force dt` over the current fluid interval [N s].
+    pub impulse: Vec3,
 }

@@ -6,7 +6,7 @@
 //! impulses; at the last substep the flow advances over the interval with that impulse spread
 //! as a uniform-in-time source. The fluid thus lags the grains by at most one interval.
 
-use super::components::{FluidAtParticle, FluidReaction, ParticleId, Position};
+use super::components::{Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
 use super::resources::{Clock, Fault, FaultKind, FluidProperties};
 use crate::case::{ClosureKind, CouplingKind, InitialKind, LesSpec, TopKind};
 use crate::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
@@ -15,6 +15,7 @@ use crate::les::interpolation::{Kernel, Location, spread, stencil};
 use crate::les::sample::{Derived, sample};
 use crate::les::statistics::Profiles;
 use crate::les::{ChannelFlow, Closure, Driving, Grid, Velocity, Wall, Walls};
+use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
 /// The resolved flow and what its coupling needs.
@@ -158,20 +159,35 @@ pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtPartic
     }
 }
 
-/// Adds each grain's reaction `-F dt` to the interval's impulse, spread with the sampling
-/// stencil (two-way coupling only).
-pub fn spread_reactions(
+/// Adds each grain's reaction impulse of this step, `F dt`, to its running sum over the fluid
+/// interval (two-way coupling only). Fixed bed grains return their steady drag (and lift), so
+/// that the flow feels the roughness of the bed.
+pub fn sum_reactions(
     clock: Res<Clock>,
-    mut les: ResMut<LesFlow>,
-    q: Query<(&ParticleId, &Position, &FluidReaction)>,
+    mut q: Query<(&mut FluidReaction, Option<&Fixed>, Option<&Drag>, &FluidAtParticle)>,
 ) {
+    for (mut r, fixed, drag, sample) in &mut q {
+        if fixed.is_some() {
+            r.force = drag.map_or(Vec3::zeros(), |d| sample.0.velocity * d.beta) + r.reactive;
+        }
+        let step = r.force * clock.dt;
+        r.impulse += step;
+    }
+}
+
+/// Spreads the interval's reaction impulses `-sum F dt` onto the flow with the sampling stencil
+/// at the grains' current positions, once per fluid interval: the sum is what the grains
+/// received, so momentum is returned exactly, and the stencils are built once per interval
+/// instead of once per DEM substep.
+pub fn spread_reactions(mut les: ResMut<LesFlow>, mut q: Query<(&ParticleId, &Position, &mut FluidReaction)>) {
     let les = &mut *les;
     let g = &les.flow.grid;
     // Sum in particle order so that the same case gives the same field to the bit.
-    let mut grains: Vec<_> = q.iter().collect();
+    let mut grains: Vec<_> = q.iter_mut().collect();
     grains.sort_unstable_by_key(|(id, _, _)| **id);
-    for (_, x, r) in grains {
-        let p = -r.force * (clock.dt / les.density);
+    for (_, x, mut r) in grains {
+        let p = -r.impulse / les.density;
+        r.impulse = Vec3::zeros();
         for (d, loc, field) in [
             (0, Location::U, &mut les.impulse.u),
             (1, Location::V, &mut les.impulse.v),

@@ -4,7 +4,7 @@
 use super::contacts::{detect_contacts, hertz_mindlin_system, sync_colliders, wrap_periodic};
 use super::forces::*;
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
-use super::les_flow::{advance_les, fluid_interval_ends, sample_les, spread_reactions};
+use super::les_flow::{advance_les, fluid_interval_ends, sample_les, spread_reactions, sum_reactions};
 use super::sample_fluid::{fluid_due, sample_fluid};
 use super::stability::check_finite;
 use crate::case::Case;
@@ -89,9 +89,14 @@ pub fn particle_step(case: &Case) -> Schedule {
     }
     if let Some(spec) = les {
         if spec.coupling == crate::case::CouplingKind::TwoWay && f.needs_fluid_sample() {
-            s.add_systems(spread_reactions.in_set(StepSet::Fluid));
+            s.add_systems(
+                (sum_reactions, spread_reactions.run_if(fluid_interval_ends))
+                    .chain()
+                    .before(advance_les)
+                    .in_set(StepSet::Fluid),
+            );
         }
-        s.add_systems(advance_les.run_if(fluid_interval_ends).after(spread_reactions).in_set(StepSet::Fluid));
+        s.add_systems(advance_les.run_if(fluid_interval_ends).in_set(StepSet::Fluid));
     }
     if f.drag.is_some() {
         s.add_systems(drag_system.in_set(ForceSet::Drag));

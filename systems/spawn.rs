@@ -133,7 +133,7 @@ pub fn populate(world: &mut World, case: &Case) {
         if needs_fluid {
             e.insert(FluidAtParticle::default());
         }
-        if two_way && needs_fluid && !g.fixed {
+        if two_way && needs_fluid {
             e.insert(super::components::FluidReaction::default());
         }
         if g.fixed {
