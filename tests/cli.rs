@@ -131,3 +131,48 @@ fn every_case_in_the_cases_folder_passes_check() {
     }
     assert!(n >= 5, "found {n} cases");
 }
+
+fn les_text() -> String {
+    std::fs::read_to_string(repo_path("cases/saltation_les.toml")).unwrap()
+}
+
+#[test]
+fn les_courant_number_above_the_rk3_limit_is_refused_naming_it() {
+    let text = les_text().replace("cfl = 0.9", "cfl = 1.5");
+    assert_refused("les_cfl", &text, "fluid.les.cfl");
+    let dir = scratch_dir("bad_les_cfl_msg");
+    let path = dir.join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    let (_, _, stderr) = saltus(&["check", path.to_str().unwrap()], &dir);
+    assert!(stderr.contains("1.5") && stderr.contains("1.7321") && stderr.contains("1.65"), "limits named: {stderr}");
+}
+
+#[test]
+fn les_kernel_narrower_than_two_cells_is_refused_naming_the_smallest_width() {
+    let text = les_text().replace("kernel_width = 1.5e-3", "kernel_width = 2.0e-4");
+    assert_refused("les_kernel", &text, "fluid.les.kernel_width");
+}
+
+#[test]
+fn les_with_both_drivings_or_a_mismatched_periodic_box_is_refused() {
+    let both = les_text().replace("friction_velocity = 0.03", "friction_velocity = 0.03\nbulk_velocity = 0.3");
+    assert_refused("les_driving", &both, "fluid.les.friction_velocity");
+    let box_mismatch = les_text().replace("periodic_x = [0.0, 1.0e-2]", "periodic_x = [0.0, 2.0e-2]");
+    assert_refused("les_box", &box_mismatch, "domain.periodic_x");
+}
+
+#[test]
+fn les_field_of_another_grid_is_refused_on_load() {
+    let dir = scratch_dir("bad_les_load_field");
+    let field = dir.join("field.bin");
+    let grid = saltus::les::Grid::channel([4, 4, 4], [0.01, 0.005, 0.006], 0.0);
+    let snap = saltus::les::restart::Snapshot {
+        vel: saltus::les::Velocity::zeros(&grid),
+        pressure: vec![0.0; grid.cells()],
+        grid,
+        time: 0.0,
+    };
+    saltus::les::restart::save(&field, &snap).unwrap();
+    let text = les_text().replace("seed = 2", &format!("seed = 2\nload = {:?}", field.to_str().unwrap()));
+    assert_refused("les_load", &text, "fluid.les.load");
+}

@@ -188,3 +188,27 @@ fn thread_count_does_not_change_a_bit_of_the_flow() {
         assert!(run(threads) == one, "{threads} threads differ from one");
     }
 }
+
+#[test]
+fn courant_number_one_stays_stable_on_a_perturbed_turbulent_field() {
+    // The largest Courant number a case may ask for: 300 steps of a tripped channel at
+    // Re_tau = 180 with WALE, whose energy must stay bounded by the driving.
+    let (h, ut, nu) = (1.0, 1.0, 1.0 / 180.0);
+    let grid = Grid::channel([16, 16, 24], [2.0 * PI, PI, 2.0 * h], 1.5);
+    let walls = Walls::CLOSED;
+    let closure = Closure::Wale { constant: saltus::les::closures::WALE_CONSTANT };
+    let mut flow = ChannelFlow::new(grid.clone(), walls, closure, Driving::PressureGradient(ut * ut / h), nu);
+    let mean = |z: f64| ut * saltus::les::initial::reichardt_u_plus(walls.wall_distance(z, 2.0 * h) * ut / nu);
+    flow.vel = saltus::les::initial::perturbed(&grid, &walls, &mean, 15.0, 0.2, 100.0 * nu / ut, 3);
+    flow.make_solenoidal();
+    let e0 = flow.vel.u.iter().map(|u| u * u).sum::<f64>();
+    let mut worst: f64 = 0.0;
+    for _ in 0..300 {
+        let dt = flow.stable_dt(1.0);
+        flow.step(dt);
+        assert!(flow.first_non_finite().is_none(), "non-finite at t = {}", flow.time);
+        worst = worst.max(flow.vel.u.iter().map(|u| u * u).sum::<f64>() / e0);
+    }
+    println!("cfl = 1: 300 steps to t = {:.3} h/u*, max energy ratio {worst:.3}", flow.time);
+    assert!(worst < 1.5, "energy grew by {worst}");
+}
