@@ -4,7 +4,7 @@
 //! the forces of a neutrally buoyant grain agree with the fluid's own acceleration.
 
 use super::channel::ChannelFlow;
-use super::gradient::{velocity_gradient, vorticity};
+use super::gradient::{Centred, vorticity};
 use super::interpolation::{Kernel, Location, Mirror, interpolate, stencil};
 use super::projection::Velocity;
 use super::stress::{StressWork, stress_divergence};
@@ -56,10 +56,11 @@ impl Derived {
             flow.threads,
         );
         let mut vort = [vec![0.0; g.cells()], vec![0.0; g.cells()], vec![0.0; g.cells()]];
+        let centred = Centred::of(g, nb, &flow.vel);
         for k in 0..nz {
             for j in 0..ny {
                 for i in 0..nx {
-                    let w = vorticity(&velocity_gradient(g, nb, &flow.walls, &flow.vel, i, j, k));
+                    let w = vorticity(&centred.gradient(g, nb, &flow.walls, &flow.vel, i, j, k));
                     let c = i + nx * (j + ny * k);
                     for d in 0..3 {
                         vort[d][c] = w[d];

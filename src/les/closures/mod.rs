@@ -7,7 +7,7 @@ mod wale;
 pub use smagorinsky::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, smagorinsky_van_driest};
 pub use wale::{WALE_CONSTANT, wale};
 
-use super::gradient::velocity_gradient;
+use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
 use super::projection::Velocity;
 use super::walls::Walls;
@@ -48,6 +48,7 @@ pub fn effective_viscosity(
         return;
     }
     let plane = g.plane();
+    let centred = Centred::of(g, nb, vel);
     super::parallel::by_levels(nz, plane, threads, [nu_e], |k0, k1, [out]| {
         for k in k0..k1 {
             let delta = filter_width(g, k);
@@ -60,7 +61,7 @@ pub fn effective_viscosity(
             let z_plus = if d_bottom <= d_top { d_bottom * u_tau[0] / nu } else { d_top * u_tau[1] / nu };
             for j in 0..ny {
                 for i in 0..nx {
-                    let gr = velocity_gradient(g, nb, walls, vel, i, j, k);
+                    let gr = centred.gradient(g, nb, walls, vel, i, j, k);
                     let nu_t = match *closure {
                         Closure::None => 0.0,
                         Closure::Smagorinsky { constant, a_plus } => {
