@@ -131,3 +131,57 @@ fn file_cut_short_still_yields_every_complete_chunk() {
     println!("{total} frames in the whole file, {kept} read back from the first 60 %");
     assert!(kept > total / 3 && kept < total, "kept {kept} of {total}");
 }
+
+#[test]
+fn fluid_slices_decode_as_foxglove_grids_holding_the_streamwise_velocity() {
+    let dir = scratch_dir("mcap_fluid_slices");
+    let out = dir.join("slices.mcap");
+    // A laminar open channel: the slices must hold the parabolic profile's values.
+    let text = r#"
+name = "slices"
+[fluid]
+kind = "les"
+density = 1000.0
+kinematic_viscosity = 1.0e-6
+[fluid.les]
+cells = [8, 4, 10]
+size = [0.02, 0.01, 0.01]
+bulk_velocity = 0.01
+closure = "none"
+initial = "laminar"
+slice_height = 0.002
+[time]
+step = 0.01
+end = 0.05
+output_interval = 0.01
+"#;
+    let case = saltus::case::Case::from_toml_str(text, "slices").unwrap();
+    let mut sim = Simulation::new(&case, Some((&out, text))).unwrap();
+    sim.run(|_| {}).unwrap();
+    let flow = &sim.world().resource::<saltus::systems::les_flow::LesFlow>().flow;
+    let s = python_summary(&out, &[]);
+    let plane = &s["topics"]["/fluid/u_wall_parallel"];
+    assert_eq!(plane["schema"], "foxglove.Grid");
+    assert_eq!(plane["count"], 6);
+    let last = &plane["last"];
+    assert_eq!((last["columns"].as_u64(), last["rows"].as_u64()), (Some(8), Some(4)));
+    assert_eq!(last["fields"][0], "u");
+    // The level nearest 2 mm, at the cell centres.
+    let k = (0..10)
+        .min_by(|&a, &b| (flow.grid.z_centre(a) - 0.002).abs().total_cmp(&(flow.grid.z_centre(b) - 0.002).abs()))
+        .unwrap();
+    assert!((f(&last["origin"][2]) - flow.grid.z_centre(k)).abs() < 1e-15);
+    let u = 0.5 * (flow.vel.u[flow.grid.idx(3, 2, k)] + flow.vel.u[flow.grid.idx(4, 2, k)]);
+    assert!(
+        (f(&last["values"][3 + 8 * 2]) - u).abs() < 1e-6 * u.abs().max(1e-9),
+        "{} vs {u}",
+        last["values"][3 + 8 * 2]
+    );
+    let section = &s["topics"]["/fluid/u_cross_section"]["last"];
+    assert_eq!((section["columns"].as_u64(), section["rows"].as_u64()), (Some(4), Some(10)));
+    assert_eq!(section["orientation"], serde_json::json!([0.5, 0.5, 0.5, 0.5]));
+    println!(
+        "slices: wall-parallel 8 x 4 at z = {:.4e} m, cross-section 4 x 10, u[3, 2] = {u:.6e} m/s",
+        flow.grid.z_centre(k)
+    );
+}

@@ -33,6 +33,17 @@ def summarise(messages):
             n = len(msg.data) // msg.point_stride
             pts = [list(struct.unpack_from("<3f", msg.data, i * msg.point_stride)) for i in range(n)]
             t["last"] = {"fields": [f.name for f in msg.fields], "points": pts, "frame_id": msg.frame_id}
+        elif topic.startswith("/fluid/"):
+            n = len(msg.data) // msg.cell_stride
+            t["last"] = {
+                "columns": msg.column_count,
+                "rows": n // msg.column_count,
+                "cell_size": [msg.cell_size.x, msg.cell_size.y],
+                "origin": [msg.pose.position.x, msg.pose.position.y, msg.pose.position.z],
+                "orientation": [msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z, msg.pose.orientation.w],
+                "fields": [f.name for f in msg.fields],
+                "values": list(struct.unpack_from("<%df" % n, msg.data, 0)),
+            }
         elif topic == "/particles":
             ent = msg.entities[0]
             t["last"] = {
