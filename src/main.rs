@@ -40,6 +40,9 @@ enum Command {
         /// Output MCAP file; overrides the case's output.path.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Compare this profile CSV of an earlier run of the case instead of running it.
+        #[arg(long)]
+        from_csv: Option<PathBuf>,
     },
     /// Validate a case and print its derived quantities.
     Check {
@@ -158,6 +161,51 @@ fn run_then(
     }
 }
 
+/// Prints the MKM comparison table for a wall-unit profile and its skin friction.
+fn print_comparison(profile: &[(f64, f64)], cf: f64) {
+    println!(
+        "skin friction C_f = {cf:.4e} vs MKM {:.3e}: {:+.2} %",
+        saltus::validation::MKM_SKIN_FRICTION,
+        100.0 * (cf / saltus::validation::MKM_SKIN_FRICTION - 1.0)
+    );
+    println!("{:>8} {:>9} {:>9} {:>9}", "y+", "MKM U+", "U+", "error");
+    for r in saltus::validation::compare(profile) {
+        match (r.ours, r.relative_error()) {
+            (Some(u), Some(e)) => println!("{:>8.0} {:>9.3} {:>9.3} {:>+8.2}%", r.y_plus, r.reference, u, 100.0 * e),
+            _ => println!("{:>8.0} {:>9.3} {:>9} {:>9}", r.y_plus, r.reference, "-", "-"),
+        }
+    }
+}
+
+fn compare_csv(case_path: &Path, csv: &Path) -> ExitCode {
+    let case = match load(Some(case_path)) {
+        Ok((case, _)) => case,
+        Err(e) => return refuse(&e),
+    };
+    let Some(spec) = case.fluid.les.as_ref() else {
+        eprintln!("error: fluid.les: missing: `saltus validate` takes a channel-flow case ([fluid.les])");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    };
+    let text = match std::fs::read_to_string(csv) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: --from-csv {}: {e}", csv.display());
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    match saltus::validation::read_profile_csv(&text, spec.top == saltus::case::TopKind::NoSlip) {
+        Ok((profile, cf)) => {
+            println!("{}: profile from {}", case.name, csv.display());
+            print_comparison(&profile, cf);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: --from-csv {}: not a saltus profile CSV ({e})", csv.display());
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}
+
 fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
     match load(Some(case_path)) {
         Ok((case, _)) if case.fluid.les.is_none() => {
@@ -191,22 +239,8 @@ fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
             (les.statistics.span.1 - les.statistics.span.0) * ut / spec.shear_height()
         );
         let cf = means.skin_friction();
-        println!(
-            "skin friction C_f = {cf:.4e} (U_b = {:.5e} m/s, U_b+ = {:.3}) vs MKM {:.3e}: {:+.2} %",
-            means.bulk,
-            means.bulk / ut,
-            saltus::validation::MKM_SKIN_FRICTION,
-            100.0 * (cf / saltus::validation::MKM_SKIN_FRICTION - 1.0)
-        );
-        println!("{:>8} {:>9} {:>9} {:>9}", "y+", "MKM U+", "U+", "error");
-        for r in saltus::validation::compare(&profile) {
-            match (r.ours, r.relative_error()) {
-                (Some(u), Some(e)) => {
-                    println!("{:>8.0} {:>9.3} {:>9.3} {:>+8.2}%", r.y_plus, r.reference, u, 100.0 * e)
-                }
-                _ => println!("{:>8.0} {:>9.3} {:>9} {:>9}", r.y_plus, r.reference, "-", "-"),
-            }
-        }
+        println!("U_b = {:.5e} m/s, U_b+ = {:.3}", means.bulk, means.bulk / ut);
+        print_comparison(&profile, cf);
         let stem = les.profiles.clone().unwrap_or_else(|| format!("{}_profiles.csv", case.name));
         let svg = std::path::Path::new(&stem).with_extension("svg");
         let title = format!("{} ({kind} channel, Re_tau {re_tau:.0}, C_f {cf:.3e})", case.name);
@@ -275,7 +309,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
         Command::Run { case, out } => run(case.as_deref(), out.as_deref()),
-        Command::Validate { case, out } => validate(case, out.as_deref()),
+        Command::Validate { case, out, from_csv: None } => validate(case, out.as_deref()),
+        Command::Validate { case, from_csv: Some(csv), .. } => compare_csv(case, csv),
         Command::Bed { case, out } => bed(case, out),
         Command::Check { case } => match load(Some(case)) {
             Ok((case, _)) => {

@@ -25,7 +25,7 @@ pub const MKM_SKIN_FRICTION: f64 = 8.14e-3;
 pub struct Row {
     pub y_plus: f64,
     pub reference: f64,
-    /// Ours, interpolated linearly in ln y+ (None outside the resolved range).
+    /// Ours, interpolated linearly in y+ between cell centres (None outside the resolved range).
     pub ours: Option<f64>,
 }
 
@@ -44,8 +44,10 @@ pub fn compare(profile: &[(f64, f64)]) -> Vec<Row> {
                 // Below the first centre: the sublayer's linear profile through the wall.
                 Some(profile[0].1 * y / profile[0].0)
             } else {
+                // Linear in y+: exact in the sublayer, and the centres are close enough in the
+                // log layer (interpolating in ln y+ overshoots by 7 % at y+ = 1).
                 profile.windows(2).find(|w| w[0].0 <= y && y <= w[1].0).map(|w| {
-                    let f = (y.ln() - w[0].0.ln()) / (w[1].0.ln() - w[0].0.ln());
+                    let f = (y - w[0].0) / (w[1].0 - w[0].0);
                     w[0].1 + f * (w[1].1 - w[0].1)
                 })
             };
@@ -120,6 +122,35 @@ pub fn plot_svg(title: &str, profile: &[(f64, f64)]) -> String {
     );
     s.push_str("</svg>\n");
     s
+}
+
+/// Reads the wall-unit profile `(z+, U+)` and the header's C_f from a profile CSV written by
+/// [`crate::les::statistics::MeanProfiles::csv`]; `closed` folds the two halves together.
+pub fn read_profile_csv(text: &str, closed: bool) -> Result<(Vec<(f64, f64)>, f64), String> {
+    let cf = text
+        .lines()
+        .find_map(|l| l.split("C_f = ").nth(1))
+        .and_then(|r| r.split(',').next())
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .ok_or("no C_f in the header")?;
+    let rows: Vec<(f64, f64)> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("z_m"))
+        .map(|l| {
+            let c: Vec<f64> = l.split(',').filter_map(|v| v.parse().ok()).collect();
+            if c.len() < 4 { Err(format!("short row: {l}")) } else { Ok((c[1], c[3])) }
+        })
+        .collect::<Result<_, _>>()?;
+    if rows.is_empty() {
+        return Err("no rows".into());
+    }
+    let n = rows.len();
+    let profile = if closed {
+        (0..n / 2).map(|k| (rows[k].0, 0.5 * (rows[k].1 + rows[n - 1 - k].1))).collect()
+    } else {
+        rows
+    };
+    Ok((profile, cf))
 }
 
 #[cfg(test)]
