@@ -42,6 +42,8 @@ pub struct PoissonSolver {
     sweep: Vec<f64>,
     work: Vec<Complex<f64>>,
     transposed: Vec<Complex<f64>>,
+    /// Two real levels per complex plane, transposed layout.
+    packed: Vec<Complex<f64>>,
 }
 
 impl PoissonSolver {
@@ -91,6 +93,7 @@ impl PoissonSolver {
             sweep,
             work: vec![Complex::new(0.0, 0.0); grid.cells()],
             transposed: vec![Complex::new(0.0, 0.0); grid.cells()],
+            packed: vec![Complex::new(0.0, 0.0); grid.plane() * grid.n[2].div_ceil(2)],
             grid: grid.clone(),
         }
     }
@@ -102,14 +105,37 @@ impl PoissonSolver {
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
         let plane = nx * ny;
-        for (w, v) in self.work.iter_mut().zip(f) {
-            *w = Complex::new(*v, 0.0);
+        // The data are real: two levels travel as one complex plane (2m + i (2m + 1)) through the
+        // transforms, halving their cost, and are told apart by Hermitian symmetry after.
+        let half = nz.div_ceil(2);
+        for m in 0..half {
+            let (a, b) = (2 * m, 2 * m + 1);
+            for q in 0..plane {
+                let im = if b < nz { f[q + plane * b] } else { 0.0 };
+                self.work[q + plane * m] = Complex::new(f[q + plane * a], im);
+            }
         }
         // x rows are contiguous: one batched transform. Then each plane is transposed so that y
-        // rows are contiguous too, and the z lines are gathered per wavenumber pair.
-        batched(&*self.fx.0, &mut self.work, nx, threads);
-        transpose_planes(&self.work, &mut self.transposed, nx, ny, threads);
-        batched(&*self.fy.0, &mut self.transposed, ny, threads);
+        // rows are contiguous too.
+        batched(&*self.fx.0, &mut self.work[..half * plane], nx, threads);
+        transpose_planes(&self.work[..half * plane], &mut self.packed, nx, ny, threads);
+        batched(&*self.fy.0, &mut self.packed, ny, threads);
+        // Unpack: F_a(q) = (Z(q) + conj Z(-q)) / 2, F_b(q) = (Z(q) - conj Z(-q)) / 2i, in the
+        // transposed layout q = j + n_y i.
+        let mirror = |q: usize| {
+            let (i, j) = (q / ny, q % ny);
+            (ny - j) % ny + ny * ((nx - i) % nx)
+        };
+        for m in 0..half {
+            let z = &self.packed[plane * m..plane * (m + 1)];
+            for q in 0..plane {
+                let (zq, zm) = (z[q], z[mirror(q)].conj());
+                self.transposed[q + plane * 2 * m] = (zq + zm) * 0.5;
+                if 2 * m + 1 < nz {
+                    self.transposed[q + plane * (2 * m + 1)] = (zq - zm) * Complex::new(0.0, -0.5);
+                }
+            }
+        }
         // All wavenumber pairs at once, plane by plane: the Thomas sweeps with the factors of
         // [`PoissonSolver::new`]. The mean mode's first row is pinned to zero.
         self.transposed[0] = Complex::new(0.0, 0.0);
@@ -135,11 +161,28 @@ impl PoissonSolver {
                 }
             });
         }
-        batched(&*self.fy.1, &mut self.transposed, ny, threads);
-        transpose_planes(&self.transposed, &mut self.work, ny, nx, threads);
-        batched(&*self.fx.1, &mut self.work, nx, threads);
+        // Pack again: the solutions are real too, so a + i b inverts to both at once.
+        for m in 0..half {
+            for q in 0..plane {
+                let a = self.transposed[q + plane * 2 * m];
+                let b = if 2 * m + 1 < nz { self.transposed[q + plane * (2 * m + 1)] } else { Complex::new(0.0, 0.0) };
+                self.packed[q + plane * m] = a + b * Complex::new(0.0, 1.0);
+            }
+        }
+        batched(&*self.fy.1, &mut self.packed, ny, threads);
+        transpose_planes(&self.packed, &mut self.work[..half * plane], ny, nx, threads);
+        batched(&*self.fx.1, &mut self.work[..half * plane], nx, threads);
         let norm = 1.0 / (nx * ny) as f64;
-        let mut p: Vec<f64> = self.work.iter().map(|w| w.re * norm).collect();
+        let mut p = vec![0.0; g.cells()];
+        for m in 0..half {
+            for q in 0..plane {
+                let w = self.work[q + plane * m];
+                p[q + plane * 2 * m] = w.re * norm;
+                if 2 * m + 1 < nz {
+                    p[q + plane * (2 * m + 1)] = w.im * norm;
+                }
+            }
+        }
         // Zero volume mean.
         let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * plane as f64;
         let mean = (0..g.cells()).map(|c| p[c] * g.dz(c / plane)).sum::<f64>() / volume;
@@ -219,7 +262,8 @@ mod tests {
 
     #[test]
     fn direct_solver_inverts_the_discrete_laplacian_to_1e_minus_12() {
-        for (n, stretch) in [([16, 8, 12], 0.0), ([12, 10, 16], 2.0), ([32, 32, 32], 1.5)] {
+        // An odd level count too: the last level travels alone through the packed transforms.
+        for (n, stretch) in [([16, 8, 12], 0.0), ([12, 10, 16], 2.0), ([10, 6, 15], 1.0), ([32, 32, 32], 1.5)] {
             let g = Grid::channel(n, [2.0 * PI, PI, 2.0], stretch);
             let mut rng = SplitMix64::new(7);
             let mut p: Vec<f64> = (0..g.cells()).map(|_| rng.uniform(-1.0, 1.0)).collect();
