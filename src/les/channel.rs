@@ -221,28 +221,26 @@ impl ChannelFlow {
                 Driving::PressureGradient(a) => a,
                 _ => 0.0,
             };
-            // R = -div(u u) + div(tau) + driving + source
-            for (r, (a, q)) in self.rhs.u.iter_mut().zip(self.adv.u.iter().zip(&self.source.u)) {
-                *r += body - a + q;
-            }
-            for (r, (a, q)) in self.rhs.v.iter_mut().zip(self.adv.v.iter().zip(&self.source.v)) {
-                *r += q - a;
-            }
-            for (r, (a, q)) in self.rhs.w.iter_mut().zip(self.adv.w.iter().zip(&self.source.w)) {
-                *r += q - a;
-            }
+            // R = -div(u u) + div(tau) + driving + source, and the substep's update, in one pass
+            // per component.
             let (gm, zt) = (GAMMA[s] * dt, ZETA[s] * dt);
-            for (x, (r, rp)) in self.vel.u.iter_mut().zip(self.rhs.u.iter().zip(&self.rhs_prev.u)) {
-                *x += gm * r + zt * rp;
-            }
-            for (x, (r, rp)) in self.vel.v.iter_mut().zip(self.rhs.v.iter().zip(&self.rhs_prev.v)) {
-                *x += gm * r + zt * rp;
-            }
-            for (x, (r, rp)) in
-                self.vel.w[plane..plane * nz].iter_mut().zip(self.rhs.w[plane..].iter().zip(&self.rhs_prev.w[plane..]))
-            {
-                *x += gm * r + zt * rp;
-            }
+            let update = |x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
+                for ((((x, r), rp), a), q) in x.iter_mut().zip(r.iter_mut()).zip(rp).zip(a).zip(q) {
+                    *r += body - a + q;
+                    *x += gm * *r + zt * rp;
+                }
+            };
+            update(&mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &self.source.u, body);
+            update(&mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &self.source.v, 0.0);
+            let w = plane..plane * nz;
+            update(
+                &mut self.vel.w[w.clone()],
+                &mut self.rhs.w[w.clone()],
+                &self.rhs_prev.w[w.clone()],
+                &self.adv.w[w.clone()],
+                &self.source.w[w],
+                0.0,
+            );
             let alpha_dt = (GAMMA[s] + ZETA[s]) * dt;
             self.forcing = body;
             if let Driving::BulkVelocity(target) = self.driving {
