@@ -145,11 +145,8 @@ pub fn read_profile_csv(text: &str, closed: bool) -> Result<(Vec<(f64, f64)>, f6
         return Err("no rows".into());
     }
     let n = rows.len();
-    let profile = if closed {
-        (0..n / 2).map(|k| (rows[k].0, 0.5 * (rows[k].1 + rows[n - 1 - k].1))).collect()
-    } else {
-        rows
-    };
+    let profile =
+        if closed { (0..n / 2).map(|k| (rows[k].0, 0.5 * (rows[k].1 + rows[n - 1 - k].1))).collect() } else { rows };
     Ok((profile, cf))
 }
 

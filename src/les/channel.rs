@@ -10,8 +10,9 @@
 use super::advection::advection;
 use super::closures::{Closure, effective_viscosity};
 use super::grid::{Grid, Neighbours};
+use super::parallel::by_levels;
 use super::poisson::PoissonSolver;
-use super::projection::{Velocity, divergence};
+use super::projection::Velocity;
 use super::stress::{StressWork, stress_divergence};
 use super::walls::Walls;
 
@@ -82,6 +83,8 @@ pub struct ChannelFlow {
     solver: PoissonSolver,
     rhs: Velocity,
     rhs_prev: Velocity,
+    /// Divergence of the last predicted field over alpha dt [1/s^2], reused between substeps.
+    divergence: Vec<f64>,
     adv: Velocity,
     work: StressWork,
 }
@@ -98,6 +101,7 @@ impl ChannelFlow {
             source: zeros.clone(),
             rhs: zeros.clone(),
             rhs_prev: zeros.clone(),
+            divergence: Vec::new(),
             adv: zeros.clone(),
             vel: zeros,
             work: StressWork::default(),
@@ -224,16 +228,21 @@ impl ChannelFlow {
             // R = -div(u u) + div(tau) + driving + source, and the substep's update, in one pass
             // per component.
             let (gm, zt) = (GAMMA[s] * dt, ZETA[s] * dt);
-            let update = |x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
-                for ((((x, r), rp), a), q) in x.iter_mut().zip(r.iter_mut()).zip(rp).zip(a).zip(q) {
-                    *r += body - a + q;
-                    *x += gm * *r + zt * rp;
-                }
+            let threads = self.threads;
+            let update = |levels: usize, x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
+                by_levels(levels, plane, threads, [x, r], |k0, _, [x, r]| {
+                    let o = k0 * plane;
+                    for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                        *r += body - a[o + n] + q[o + n];
+                        *x += gm * *r + zt * rp[o + n];
+                    }
+                });
             };
-            update(&mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &self.source.u, body);
-            update(&mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &self.source.v, 0.0);
+            update(nz, &mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &self.source.u, body);
+            update(nz, &mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &self.source.v, 0.0);
             let w = plane..plane * nz;
             update(
+                nz - 1,
                 &mut self.vel.w[w.clone()],
                 &mut self.rhs.w[w.clone()],
                 &self.rhs_prev.w[w.clone()],
@@ -272,26 +281,49 @@ impl ChannelFlow {
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
         let t0 = std::time::Instant::now();
-        let mut d = divergence(g, &self.vel);
-        let inv = 1.0 / alpha_dt;
-        d.iter_mut().for_each(|x| *x *= inv);
-        let t1 = std::time::Instant::now();
-        let p = self.solver.solve(&d, self.threads);
-        let t2 = std::time::Instant::now();
-        let nb = &self.nb;
         let plane = g.plane();
-        for k in 0..nz {
-            for j in 0..ny {
-                for i in 0..nx {
-                    let c = i + nx * (j + ny * k);
-                    self.vel.u[c] -= alpha_dt * (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
-                    self.vel.v[c] -= alpha_dt * (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
-                    if k > 0 {
-                        self.vel.w[c] -= alpha_dt * (p[c] - p[c - plane]) / g.dz_centres(k);
+        let threads = self.threads;
+        let nb = &self.nb;
+        let inv = 1.0 / alpha_dt;
+        let mut d = std::mem::take(&mut self.divergence);
+        d.resize(g.cells(), 0.0);
+        {
+            let (u, v, w) = (&self.vel.u, &self.vel.v, &self.vel.w);
+            by_levels(nz, plane, threads, [&mut d[..]], |k0, k1, [d]| {
+                for k in k0..k1 {
+                    let idz = 1.0 / g.dz(k);
+                    for j in 0..ny {
+                        for i in 0..nx {
+                            let c = i + nx * (j + ny * k);
+                            d[c - k0 * plane] = ((u[nb.xp[i] + nx * (j + ny * k)] - u[c]) / g.dx
+                                + (v[i + nx * (nb.yp[j] + ny * k)] - v[c]) / g.dy
+                                + (w[c + plane] - w[c]) * idz)
+                                * inv;
+                        }
+                    }
+                }
+            });
+        }
+        let t1 = std::time::Instant::now();
+        let p = self.solver.solve(&d, threads);
+        self.divergence = d;
+        let t2 = std::time::Instant::now();
+        let Velocity { u, v, w } = &mut self.vel;
+        by_levels(nz, plane, threads, [&mut u[..], &mut v[..], &mut w[..]], |k0, k1, [u, v, w]| {
+            for k in k0..k1 {
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let c = i + nx * (j + ny * k);
+                        let l = c - k0 * plane;
+                        u[l] -= alpha_dt * (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
+                        v[l] -= alpha_dt * (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
+                        if k > 0 {
+                            w[l] -= alpha_dt * (p[c] - p[c - plane]) / g.dz_centres(k);
+                        }
                     }
                 }
             }
-        }
+        });
         self.pressure = p;
         let t3 = std::time::Instant::now();
         ((t2 - t1).as_secs_f64(), (t1 - t0 + (t3 - t2)).as_secs_f64())

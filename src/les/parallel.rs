@@ -1,4 +1,5 @@
-//! Work split across threads by z levels. Every cell is computed by the same arithmetic
+//! Work split across threads by z levels, run on rayon's worker pool (started once, so a split
+//! costs microseconds, not a thread start). Every cell is computed by the same arithmetic
 //! whatever the split, so results are bit-identical for any thread count.
 
 /// Below this many values per thread, spawning costs more than it saves.
@@ -24,7 +25,7 @@ where
     }
     let b = bounds(nz, threads);
     let mut rest: [&mut [f64]; N] = outs.map(|a| &mut a[..plane * nz]);
-    std::thread::scope(|s| {
+    rayon::scope(|s| {
         for t in 0..b.len() - 1 {
             let len = plane * (b[t + 1] - b[t]);
             let mut heads: [&mut [f64]; N] = std::array::from_fn(|_| <&mut [f64]>::default());
@@ -35,7 +36,7 @@ where
             }
             let f = &f;
             let (k0, k1) = (b[t], b[t + 1]);
-            s.spawn(move || f(k0, k1, heads));
+            s.spawn(move |_| f(k0, k1, heads));
         }
     });
 }
@@ -54,13 +55,15 @@ where
     }
     let b = bounds(units, threads);
     let mut rest = items;
-    std::thread::scope(|s| {
+    rayon::scope(|s| {
         for t in 0..b.len() - 1 {
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(unit * (b[t + 1] - b[t]));
+            // The last chunk also takes a remainder shorter than a unit.
+            let len = if t + 2 == b.len() { rest.len() } else { unit * (b[t + 1] - b[t]) };
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(len);
             rest = tail;
             let f = &f;
             let first = b[t];
-            s.spawn(move || f(first, head));
+            s.spawn(move |_| f(first, head));
         }
     });
 }

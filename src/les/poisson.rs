@@ -108,13 +108,15 @@ impl PoissonSolver {
         // The data are real: two levels travel as one complex plane (2m + i (2m + 1)) through the
         // transforms, halving their cost, and are told apart by Hermitian symmetry after.
         let half = nz.div_ceil(2);
-        for m in 0..half {
-            let (a, b) = (2 * m, 2 * m + 1);
-            for q in 0..plane {
-                let im = if b < nz { f[q + plane * b] } else { 0.0 };
-                self.work[q + plane * m] = Complex::new(f[q + plane * a], im);
+        super::parallel::by_chunks(&mut self.work[..half * plane], plane, threads, |m0, chunk| {
+            for (n, w) in chunk.chunks_exact_mut(plane).enumerate() {
+                let (a, b) = (2 * (m0 + n), 2 * (m0 + n) + 1);
+                for q in 0..plane {
+                    let im = if b < nz { f[q + plane * b] } else { 0.0 };
+                    w[q] = Complex::new(f[q + plane * a], im);
+                }
             }
-        }
+        });
         // x rows are contiguous: one batched transform. Then each plane is transposed so that y
         // rows are contiguous too.
         batched(&*self.fx.0, &mut self.work[..half * plane], nx, threads);
@@ -126,16 +128,20 @@ impl PoissonSolver {
             let (i, j) = (q / ny, q % ny);
             (ny - j) % ny + ny * ((nx - i) % nx)
         };
-        for m in 0..half {
-            let z = &self.packed[plane * m..plane * (m + 1)];
-            for q in 0..plane {
-                let (zq, zm) = (z[q], z[mirror(q)].conj());
-                self.transposed[q + plane * 2 * m] = (zq + zm) * 0.5;
-                if 2 * m + 1 < nz {
-                    self.transposed[q + plane * (2 * m + 1)] = (zq - zm) * Complex::new(0.0, -0.5);
+        let packed = &self.packed;
+        super::parallel::by_chunks(&mut self.transposed, 2 * plane, threads, |m0, chunk| {
+            for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
+                let z = &packed[plane * (m0 + n)..plane * (m0 + n + 1)];
+                let (a, b) = pair.split_at_mut(plane);
+                for q in 0..plane {
+                    let (zq, zm) = (z[q], z[mirror(q)].conj());
+                    a[q] = (zq + zm) * 0.5;
+                    if let Some(b) = b.get_mut(q) {
+                        *b = (zq - zm) * Complex::new(0.0, -0.5);
+                    }
                 }
             }
-        }
+        });
         // All wavenumber pairs at once, plane by plane: the Thomas sweeps with the factors of
         // [`PoissonSolver::new`]. The mean mode's first row is pinned to zero.
         self.transposed[0] = Complex::new(0.0, 0.0);
@@ -155,34 +161,42 @@ impl PoissonSolver {
         if n == 1 {
             sweep_columns(&mut blocks[0], 0, plane, lower, inv_pivot, sweep);
         } else {
-            std::thread::scope(|s| {
+            rayon::scope(|s| {
                 for (t, mut block) in blocks.into_iter().enumerate() {
-                    s.spawn(move || sweep_columns(&mut block, t * plane / n, plane, lower, inv_pivot, sweep));
+                    s.spawn(move |_| sweep_columns(&mut block, t * plane / n, plane, lower, inv_pivot, sweep));
                 }
             });
         }
         // Pack again: the solutions are real too, so a + i b inverts to both at once.
-        for m in 0..half {
-            for q in 0..plane {
-                let a = self.transposed[q + plane * 2 * m];
-                let b = if 2 * m + 1 < nz { self.transposed[q + plane * (2 * m + 1)] } else { Complex::new(0.0, 0.0) };
-                self.packed[q + plane * m] = a + b * Complex::new(0.0, 1.0);
+        let transposed = &self.transposed;
+        super::parallel::by_chunks(&mut self.packed, plane, threads, |m0, chunk| {
+            for (n, out) in chunk.chunks_exact_mut(plane).enumerate() {
+                let m = m0 + n;
+                for q in 0..plane {
+                    let a = transposed[q + plane * 2 * m];
+                    let b = if 2 * m + 1 < nz { transposed[q + plane * (2 * m + 1)] } else { Complex::new(0.0, 0.0) };
+                    out[q] = a + b * Complex::new(0.0, 1.0);
+                }
             }
-        }
+        });
         batched(&*self.fy.1, &mut self.packed, ny, threads);
         transpose_planes(&self.packed, &mut self.work[..half * plane], ny, nx, threads);
         batched(&*self.fx.1, &mut self.work[..half * plane], nx, threads);
         let norm = 1.0 / (nx * ny) as f64;
         let mut p = vec![0.0; g.cells()];
-        for m in 0..half {
-            for q in 0..plane {
-                let w = self.work[q + plane * m];
-                p[q + plane * 2 * m] = w.re * norm;
-                if 2 * m + 1 < nz {
-                    p[q + plane * (2 * m + 1)] = w.im * norm;
+        let work = &self.work;
+        super::parallel::by_chunks(&mut p, 2 * plane, threads, |m0, chunk| {
+            for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
+                let w = &work[plane * (m0 + n)..plane * (m0 + n + 1)];
+                let (a, b) = pair.split_at_mut(plane);
+                for q in 0..plane {
+                    a[q] = w[q].re * norm;
+                    if let Some(b) = b.get_mut(q) {
+                        *b = w[q].im * norm;
+                    }
                 }
             }
-        }
+        });
         // Zero volume mean.
         let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * plane as f64;
         let mean = (0..g.cells()).map(|c| p[c] * g.dz(c / plane)).sum::<f64>() / volume;
@@ -263,7 +277,7 @@ mod tests {
     #[test]
     fn direct_solver_inverts_the_discrete_laplacian_to_1e_minus_12() {
         // An odd level count too: the last level travels alone through the packed transforms.
-        for (n, stretch) in [([16, 8, 12], 0.0), ([12, 10, 16], 2.0), ([10, 6, 15], 1.0), ([32, 32, 32], 1.5)] {
+        for (n, stretch) in [([16, 8, 12], 0.0), ([12, 10, 16], 2.0), ([48, 40, 15], 1.0), ([32, 32, 32], 1.5)] {
             let g = Grid::channel(n, [2.0 * PI, PI, 2.0], stretch);
             let mut rng = SplitMix64::new(7);
             let mut p: Vec<f64> = (0..g.cells()).map(|_| rng.uniform(-1.0, 1.0)).collect();
@@ -271,6 +285,8 @@ mod tests {
             let f = laplacian(&g, &p);
             let mut solver = PoissonSolver::new(&g);
             let q = solver.solve(&f, 1);
+            // Any thread count gives the same bits (here the odd level count splits unevenly).
+            assert!(solver.solve(&f, 3) == q, "{n:?}: threads change the solution");
             let err = p.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             let residual = laplacian(&g, &q).iter().zip(&f).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             let scale = f.iter().map(|v| v.abs()).fold(0.0, f64::max);
