@@ -1,5 +1,5 @@
 //! Hertz–Mindlin forces from the pairs Rapier detected, with the tangential springs kept in our
-//! own per-grain lists keyed by the partner (Rapier keeps only a `u32` per manifold).
+//! own map keyed by the pair (Rapier keeps only a `u32` per manifold).
 
 use super::bridge::{RapierScene, Tag, pair_accepted};
 use super::periodic::Periodic;
@@ -11,6 +11,8 @@ use crate::systems::components::{Fixed, Force, ParticleId, Position, Sphere, Spi
 use crate::systems::resources::{Clock, Fault, FaultKind};
 use crate::systems::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// A plane wall.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,60 +42,42 @@ pub fn moduli(a: &ElasticMaterial, b: Option<&ElasticMaterial>) -> (f64, f64) {
     (effective_youngs(a, b), effective_shear(a, b))
 }
 
-/// One tangential spring: the partner (grain id, or [`WALL_KEY`] | wall index), the spring
-/// [m], and the step it was last in contact.
-#[derive(Clone, Copy, Debug)]
-struct Spring {
-    partner: u32,
-    spring: Vec3,
-    last: u64,
+/// Multiply-shift hasher for the pair keys: fast, and the same on every run.
+#[derive(Default)]
+pub struct PairHasher(u64);
+
+impl Hasher for PairHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 ^ *b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_u64(&mut self, k: u64) {
+        self.0 = (k ^ (k >> 29)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    }
 }
 
-/// Tangential springs [m], per grain: each pair's spring is held by its lower-numbered grain (or
-/// by the grain, for a wall), in a short list scanned linearly — a grain touches a dozen
-/// partners at most, so this beats hashing every contact every step.
+/// Tangential springs [m] by pair, with the step each was last in contact.
 #[derive(Resource, Default)]
 pub struct SpringHistory {
-    springs: Vec<Vec<Spring>>,
+    springs: HashMap<u64, (Vec3, u64), BuildHasherDefault<PairHasher>>,
 }
 
 impl SpringHistory {
     /// Springs currently held (one per open contact).
     pub fn len(&self) -> usize {
-        self.springs.iter().map(Vec::len).sum()
+        self.springs.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The spring of `owner` with `partner`, created (zero) at first touch and stamped `step`.
-    fn touch(&mut self, owner: u32, partner: u32, step: u64) -> &mut Vec3 {
-        let owner = owner as usize;
-        if owner >= self.springs.len() {
-            self.springs.resize_with(owner + 1, Vec::new);
-        }
-        let list = &mut self.springs[owner];
-        let at = match list.iter().position(|s| s.partner == partner) {
-            Some(at) => at,
-            None => {
-                list.push(Spring { partner, spring: Vec3::zeros(), last: step });
-                list.len() - 1
-            }
-        };
-        list[at].last = step;
-        &mut list[at].spring
-    }
-
-    /// Forgets the springs of contacts that were not touched at `step` (they opened).
-    fn prune(&mut self, step: u64) {
-        for list in &mut self.springs {
-            list.retain(|s| s.last == step);
-        }
+        self.springs.is_empty()
     }
 }
 
-const WALL_KEY: u32 = 1 << 31;
+const WALL_KEY: u64 = 1 << 63;
 
 /// One contact in one step, for tests and diagnostics (recorded only when the resource exists).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -189,7 +173,7 @@ pub fn hertz_mindlin_system(
                     relative_velocity: -(b.u + b.w.cross(&(normal * arm_i))),
                     relative_spin: b.w,
                 };
-                (props, state, grain.index, None, (grain.index, WALL_KEY | wall.index))
+                (props, state, grain.index, None, WALL_KEY | (wall.index as u64) << 32 | grain.index as u64)
             }
             (false, false) => {
                 let (real, other): (Tag, Tag) = if ta.image == 0 { (ta, tb) } else { (tb, ta) };
@@ -220,8 +204,8 @@ pub fn hertz_mindlin_system(
                     relative_velocity: vj - vi,
                     relative_spin: bi.w - bj.w,
                 };
-                let (lo, hi) = (real.index.min(other.index), real.index.max(other.index));
-                (props, state, real.index, Some(other.index), (lo, hi))
+                let (lo, hi) = (real.index.min(other.index) as u64, real.index.max(other.index) as u64);
+                (props, state, real.index, Some(other.index), lo << 32 | hi)
             }
         };
         let r_min = j.map_or(s.bodies[i as usize].r, |j| s.bodies[i as usize].r.min(s.bodies[j as usize].r));
@@ -239,8 +223,9 @@ pub fn hertz_mindlin_system(
                 ),
             });
         }
-        let spring = springs.touch(key.0, key.1, step);
-        let f = model.law.pair_force(&props, &state, spring, dt);
+        let entry = springs.springs.entry(key).or_insert((Vec3::zeros(), step));
+        entry.1 = step;
+        let f = model.law.pair_force(&props, &state, &mut entry.0, dt);
         s.force[i as usize] += f.on_i;
         s.torque[i as usize] += f.torque_i;
         if let Some(j) = j {
@@ -259,7 +244,7 @@ pub fn hertz_mindlin_system(
         }
     }
     // A contact that opened this step forgets its spring.
-    springs.prune(step);
+    springs.springs.retain(|_, (_, last)| *last == step);
     for (id, _, _, _, _, _, mut force, mut torque) in &mut q {
         force.0 += s.force[id.0 as usize];
         torque.0 += s.torque[id.0 as usize];
