@@ -225,7 +225,7 @@ fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
         };
         let nu = les.flow.nu;
         let ut = means.friction_velocity();
-        let profile = means.wall_units(nu, spec.size[2], closed);
+        let profile = means.wall_units(nu, closed);
         let re_tau = ut * spec.shear_height() / nu;
         let kind = if closed { "closed" } else { "open" };
         println!();

@@ -7,7 +7,7 @@
 //! as a uniform-in-time source. The fluid thus lags the grains by at most one interval.
 
 use super::components::{Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
-use super::resources::{Clock, Fault, FaultKind, FluidProperties};
+use super::resources::{Clock, Fault, FaultKind};
 use crate::case::{ClosureKind, CouplingKind, InitialKind, LesSpec, TopKind};
 use crate::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
 use crate::les::initial::{laminar_profile, perturbed, reichardt_u_plus};
@@ -206,8 +206,7 @@ pub fn fluid_interval_ends(clock: Res<Clock>) -> bool {
 
 /// Advances the flow over one fluid interval, with the grains' impulse as a source, and
 /// refreshes what the grains sample. A non-finite field stops the run naming the cell.
-pub fn advance_les(clock: Res<Clock>, props: Res<FluidProperties>, mut les: ResMut<LesFlow>, mut fault: ResMut<Fault>) {
-    let _ = props;
+pub fn advance_les(clock: Res<Clock>, mut les: ResMut<LesFlow>, mut fault: ResMut<Fault>) {
     let les = &mut *les;
     let interval = clock.dt * clock.fluid_every as f64;
     if les.two_way {

@@ -97,19 +97,8 @@ mod tests {
 
     #[test]
     fn smooth_wall_profile_is_within_four_percent_of_mkm_channel_data() {
-        // Moser, Kim & Mansour (1999), Re_tau = 178 (anchors section 5).
-        let mkm = [
-            (1.0, 0.997),
-            (2.0, 1.985),
-            (5.0, 4.81),
-            (10.0, 8.52),
-            (15.0, 10.86),
-            (20.0, 12.29),
-            (30.0, 13.87),
-            (50.0, 15.31),
-            (100.0, 17.15),
-            (150.0, 18.13),
-        ];
+        // Moser, Kim & Mansour (1999), Re_tau = 178 (anchors section 5), up to y+ = 150.
+        let mkm = crate::validation::MKM_U_PLUS.iter().copied().filter(|(y, _)| *y <= 150.0);
         let (us, nu) = (0.02, 1e-6);
         let l = smooth(us, nu);
         for (yp, up) in mkm {

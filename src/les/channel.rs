@@ -162,7 +162,7 @@ impl ChannelFlow {
     /// limits [`ADVECTIVE_LIMIT`] and [`DIFFUSIVE_LIMIT`]).
     pub fn stable_dt(&self, cfl: f64) -> f64 {
         let g = &self.grid;
-        let [nx, ny, nz] = g.n;
+        let nz = g.n[2];
         let plane = g.plane();
         let mut rate: f64 = 0.0;
         for k in 0..nz {
@@ -179,7 +179,6 @@ impl ChannelFlow {
         let diffusive =
             DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
         let advective = if rate > 0.0 { ADVECTIVE_LIMIT / rate } else { f64::INFINITY };
-        let _ = (nx, ny);
         cfl * advective.min(diffusive)
     }
 

@@ -8,52 +8,6 @@ use super::projection::Velocity;
 use super::walls::Walls;
 use nalgebra::Matrix3;
 
-/// The gradient tensor at the centre of cell (i, j, k).
-pub fn velocity_gradient(
-    g: &Grid,
-    nb: &Neighbours,
-    walls: &Walls,
-    vel: &Velocity,
-    i: usize,
-    j: usize,
-    k: usize,
-) -> Matrix3<f64> {
-    let [nx, ny, nz] = g.n;
-    let plane = g.plane();
-    let id = |i: usize, j: usize, k: usize| i + nx * (j + ny * k);
-    let (ie, iw, jn, js) = (nb.xp[i], nb.xm[i], nb.yp[j], nb.ym[j]);
-    let (u, v, w) = (&vel.u, &vel.v, &vel.w);
-    // Velocity components averaged to the centre of cell (i, j, k).
-    let uc = |i: usize, j: usize, k: usize| 0.5 * (u[id(i, j, k)] + u[id(nb.xp[i], j, k)]);
-    let vc = |i: usize, j: usize, k: usize| 0.5 * (v[id(i, j, k)] + v[id(i, nb.yp[j], k)]);
-    let wc = |i: usize, j: usize, k: usize| 0.5 * (w[id(i, j, k)] + w[id(i, j, k) + plane]);
-    let c = id(i, j, k);
-    // d/dz of a horizontal component from the centres above and below (ghosts at the walls).
-    let ddz = |comp: usize, f: &dyn Fn(usize, usize, usize) -> f64| {
-        let here = f(i, j, k);
-        let zc = g.z_centre(k);
-        let (above, z_above) = if k + 1 < nz {
-            (f(i, j, k + 1), g.z_centre(k + 1))
-        } else {
-            (walls.top.ghost(comp, here), 2.0 * g.z_faces[nz] - zc)
-        };
-        let (below, z_below) =
-            if k > 0 { (f(i, j, k - 1), g.z_centre(k - 1)) } else { (walls.bottom.ghost(comp, here), -zc) };
-        (above - below) / (z_above - z_below)
-    };
-    Matrix3::new(
-        (u[id(ie, j, k)] - u[c]) / g.dx,
-        (uc(i, jn, k) - uc(i, js, k)) / (2.0 * g.dy),
-        ddz(0, &uc),
-        (vc(ie, j, k) - vc(iw, j, k)) / (2.0 * g.dx),
-        (v[id(i, jn, k)] - v[c]) / g.dy,
-        ddz(1, &vc),
-        (wc(ie, j, k) - wc(iw, j, k)) / (2.0 * g.dx),
-        (wc(i, jn, k) - wc(i, js, k)) / (2.0 * g.dy),
-        (w[c + plane] - w[c]) / g.dz(k),
-    )
-}
-
 /// Vorticity `curl u` [1/s] from a gradient tensor.
 pub fn vorticity(gr: &Matrix3<f64>) -> nalgebra::Vector3<f64> {
     nalgebra::Vector3::new(gr[(2, 1)] - gr[(1, 2)], gr[(0, 2)] - gr[(2, 0)], gr[(1, 0)] - gr[(0, 1)])
@@ -86,8 +40,9 @@ impl Centred {
         c
     }
 
-    /// The gradient tensor at the centre of cell (i, j, k); the same values as
-    /// [`velocity_gradient`], from the precomputed averages.
+    /// The gradient tensor at the centre of cell (i, j, k): diagonal terms as exact differences
+    /// across the cell, off-diagonal ones as central differences of the centre averages, with
+    /// the wall ghosts at the ends of each column.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn gradient(
@@ -137,26 +92,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn precomputed_centres_give_the_same_gradient_bit_for_bit() {
-        let g = Grid::channel([6, 5, 7], [1.0, 0.7, 0.4], 1.3);
+    fn gradient_of_couette_shear_is_exact_up_to_both_walls() {
+        // u = U z / H between a resting bed and a lid moving at U: du/dz = U/H in every cell,
+        // the wall cells included (their ghosts lie on the same line).
+        let (h, top) = (0.4, 0.3);
+        let g = Grid::channel([6, 5, 7], [1.0, 0.7, h], 1.3);
         let nb = g.neighbours();
-        let mut rng = crate::rng::SplitMix64::new(2);
+        let walls = Walls { bottom: crate::les::Wall::RESTING, top: crate::les::Wall::NoSlip { velocity: [top, 0.0] } };
         let mut vel = Velocity::zeros(&g);
-        for x in vel.u.iter_mut().chain(vel.v.iter_mut()).chain(vel.w.iter_mut()) {
-            *x = rng.uniform(-1.0, 1.0);
+        for c in 0..g.cells() {
+            vel.u[c] = top * g.z_centre(c / g.plane()) / h;
         }
-        let walls =
-            Walls { bottom: crate::les::Wall::RESTING, top: crate::les::Wall::NoSlip { velocity: [0.3, -0.1] } };
-        let c = Centred::of(&g, &nb, &vel);
+        let centred = Centred::of(&g, &nb, &vel);
         for k in 0..7 {
-            for j in 0..5 {
-                for i in 0..6 {
-                    assert_eq!(
-                        c.gradient(&g, &nb, &walls, &vel, i, j, k),
-                        velocity_gradient(&g, &nb, &walls, &vel, i, j, k)
-                    );
-                }
-            }
+            let gr = centred.gradient(&g, &nb, &walls, &vel, 2, 3, k);
+            let mut expected = Matrix3::zeros();
+            expected[(0, 2)] = top / h;
+            assert!((gr - expected).abs().max() < 1e-13, "level {k}: {gr}");
+            assert!((vorticity(&gr) - nalgebra::Vector3::new(0.0, top / h, 0.0)).norm() < 1e-13);
         }
     }
 }

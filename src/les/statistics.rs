@@ -140,13 +140,12 @@ impl MeanProfiles {
 
     /// Mean velocity in wall units against the distance from the bottom wall in wall units,
     /// folding the two halves of a closed channel together (`closed`).
-    pub fn wall_units(&self, nu: f64, height: f64, closed: bool) -> Vec<(f64, f64)> {
+    pub fn wall_units(&self, nu: f64, closed: bool) -> Vec<(f64, f64)> {
         let ut = self.friction_velocity();
         let nz = self.z.len();
         if closed {
             (0..nz / 2).map(|k| (self.z[k] * ut / nu, 0.5 * (self.u[k] + self.u[nz - 1 - k]) / ut)).collect()
         } else {
-            let _ = height;
             (0..nz).map(|k| (self.z[k] * ut / nu, self.u[k] / ut)).collect()
         }
     }
