@@ -9,6 +9,7 @@
 use super::components::{Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
 use super::resources::{Clock, Fault, FaultKind};
 use crate::case::{ClosureKind, CouplingKind, InitialKind, LesSpec, TopKind};
+use crate::les::channel::ADVECTIVE_LIMIT;
 use crate::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
 use crate::les::initial::{laminar_profile, perturbed, reichardt_u_plus};
 use crate::les::interpolation::{Kernel, Location, spread, stencil};
@@ -222,15 +223,20 @@ pub fn advance_les(clock: Res<Clock>, mut les: ResMut<LesFlow>, mut fault: ResMu
             }
         }
     }
-    les.steps += les.flow.advance(interval, les.cfl);
-    if let Some((cell, component)) = les.flow.first_non_finite() {
-        fault.raise(FaultKind::FluidUnstable {
-            cell,
-            step: clock.step + 1,
-            time: clock.time + clock.dt,
-            cause: format!("{component} is not finite: lower fluid.les.cfl or refine the grid"),
-        });
-        return;
+    match les.flow.advance(interval, les.cfl) {
+        Ok(n) => les.steps += n,
+        Err(b) => {
+            fault.raise(FaultKind::FluidUnstable {
+                cell: b.cell,
+                step: clock.step + 1,
+                time: b.time,
+                cause: format!(
+                    "Courant number {:.3e} there exceeds twice the RK3 limit {ADVECTIVE_LIMIT:.4} within the fluid step: a momentum source or an acceleration faster than the step (lower time.step or fluid.les.cfl, or refine the grid)",
+                    b.courant
+                ),
+            });
+            return;
+        }
     }
     les.derived = Derived::of(&les.flow);
     if les.flow.time >= les.statistics_from {

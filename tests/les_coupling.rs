@@ -198,3 +198,26 @@ fn les_runs_are_bit_reproducible_and_a_saved_field_loads_exactly() {
     let sim = Simulation::new(&load, None).unwrap();
     assert_eq!(sim.world().resource::<LesFlow>().flow.vel, a, "loaded field equals the saved one");
 }
+
+#[test]
+fn a_flow_driven_past_its_stability_limit_stops_naming_the_cell_and_step() {
+    // A point source far beyond anything the step can carry, put into the built world.
+    let case = laminar_case("", 5.0);
+    let mut sim = Simulation::new(&case, None).unwrap();
+    {
+        let mut les = sim.world_mut().resource_mut::<LesFlow>();
+        let c = les.flow.grid.idx(2, 1, 20);
+        les.flow.source.u[c] = 1e9;
+    }
+    match sim.run(|_| {}) {
+        Err(saltus::systems::run::RunError::FluidUnstable { cell, step, cause, .. }) => {
+            println!("stopped at step {step}: cell {cell:?}: {cause}");
+            // The source cell or a neighbour (the projection spreads the source to them).
+            let near = |a: usize, b: usize, n: usize| (a + n - b) % n <= 1 || (b + n - a) % n <= 1;
+            assert!(near(cell[0], 2, 4) && near(cell[1], 1, 4) && near(cell[2], 20, 64), "{cell:?}");
+            assert_eq!(step, 1);
+            assert!(cause.contains("Courant number"), "{cause}");
+        }
+        other => panic!("expected a fluid fault, got {other:?}"),
+    }
+}

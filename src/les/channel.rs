@@ -25,6 +25,17 @@ const ZETA: [f64; 3] = [0.0, -17.0 / 60.0, -5.0 / 12.0];
 pub const ADVECTIVE_LIMIT: f64 = 1.732_050_807_568_877_2;
 pub const DIFFUSIVE_LIMIT: f64 = 1.65;
 
+/// Where and when a flow left the stability region.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Blowup {
+    /// Cell (i, j, k) of the largest Courant number.
+    pub cell: [usize; 3],
+    /// That Courant number (NaN for a non-finite velocity).
+    pub courant: f64,
+    /// Time of the step that found it [s].
+    pub time: f64,
+}
+
 /// How the flow is driven along x.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Driving {
@@ -329,14 +340,44 @@ impl ChannelFlow {
     }
 
     /// Advances by `interval` [s] in as many equal steps as the Courant number `cfl` requires;
-    /// returns the number of steps.
-    pub fn advance(&mut self, interval: f64, cfl: f64) -> u64 {
+    /// returns the number of steps. Stops early if the field leaves the scheme's stability
+    /// region within the interval (a source or a growth faster than the step allows), naming
+    /// the cell where the Courant number is largest.
+    pub fn advance(&mut self, interval: f64, cfl: f64) -> Result<u64, Blowup> {
         let n = (interval / self.stable_dt(cfl)).ceil().max(1.0) as u64;
         let dt = interval / n as f64;
         for _ in 0..n {
             self.step(dt);
+            let (courant, cell) = self.largest_courant(dt);
+            // Twice the limit: a field that far out grows by orders of magnitude per step.
+            if !(courant <= 2.0 * ADVECTIVE_LIMIT) {
+                return Err(Blowup { cell, courant, time: self.time });
+            }
         }
-        n
+        Ok(n)
+    }
+
+    /// The largest advective Courant number `dt (|u|/dx + |v|/dy + |w|/dz)` and its cell (NaN
+    /// wins, so a non-finite cell is the one named).
+    pub fn largest_courant(&self, dt: f64) -> (f64, [usize; 3]) {
+        let g = &self.grid;
+        let plane = g.plane();
+        let (mut worst, mut at) = (0.0f64, 0);
+        for k in 0..g.n[2] {
+            let idz = dt / g.dz(k);
+            for c in plane * k..plane * (k + 1) {
+                let r = self.vel.u[c].abs() * dt / g.dx
+                    + self.vel.v[c].abs() * dt / g.dy
+                    + 0.5 * (self.vel.w[c].abs() + self.vel.w[c + plane].abs()) * idz;
+                if r.is_nan() {
+                    return (f64::NAN, [c % g.n[0], (c / g.n[0]) % g.n[1], c / plane]);
+                }
+                if r > worst {
+                    (worst, at) = (r, c);
+                }
+            }
+        }
+        (worst, [at % g.n[0], (at / g.n[0]) % g.n[1], at / plane])
     }
 
     /// The first cell whose velocity is not finite, as (i, j, k) and the component.
