@@ -12,7 +12,7 @@ use super::closures::{Closure, effective_viscosity};
 use super::grid::{Grid, Neighbours};
 use super::parallel::by_levels;
 use super::poisson::PoissonSolver;
-use super::projection::Velocity;
+use super::projection::{Velocity, divergence_into, subtract_gradient};
 use super::stress::{StressWork, stress_divergence};
 use super::walls::Walls;
 
@@ -289,51 +289,15 @@ impl ChannelFlow {
     /// the seconds spent in the Poisson solve and in the divergence and correction around it.
     fn project(&mut self, alpha_dt: f64) -> (f64, f64) {
         let g = &self.grid;
-        let [nx, ny, nz] = g.n;
         let t0 = std::time::Instant::now();
-        let plane = g.plane();
-        let threads = self.threads;
-        let nb = &self.nb;
-        let inv = 1.0 / alpha_dt;
         let mut d = std::mem::take(&mut self.divergence);
         d.resize(g.cells(), 0.0);
-        {
-            let (u, v, w) = (&self.vel.u, &self.vel.v, &self.vel.w);
-            by_levels(nz, plane, threads, [&mut d[..]], |k0, k1, [d]| {
-                for k in k0..k1 {
-                    let idz = 1.0 / g.dz(k);
-                    for j in 0..ny {
-                        for i in 0..nx {
-                            let c = i + nx * (j + ny * k);
-                            d[c - k0 * plane] = ((u[nb.xp[i] + nx * (j + ny * k)] - u[c]) / g.dx
-                                + (v[i + nx * (nb.yp[j] + ny * k)] - v[c]) / g.dy
-                                + (w[c + plane] - w[c]) * idz)
-                                * inv;
-                        }
-                    }
-                }
-            });
-        }
+        divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut d, self.threads);
         let t1 = std::time::Instant::now();
-        let p = self.solver.solve(&d, threads);
+        let p = self.solver.solve(&d, self.threads);
         self.divergence = d;
         let t2 = std::time::Instant::now();
-        let Velocity { u, v, w } = &mut self.vel;
-        by_levels(nz, plane, threads, [&mut u[..], &mut v[..], &mut w[..]], |k0, k1, [u, v, w]| {
-            for k in k0..k1 {
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let c = i + nx * (j + ny * k);
-                        let l = c - k0 * plane;
-                        u[l] -= alpha_dt * (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
-                        v[l] -= alpha_dt * (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
-                        if k > 0 {
-                            w[l] -= alpha_dt * (p[c] - p[c - plane]) / g.dz_centres(k);
-                        }
-                    }
-                }
-            }
-        });
+        subtract_gradient(g, &self.nb, &p, alpha_dt, &mut self.vel, self.threads);
         self.pressure = p;
         let t3 = std::time::Instant::now();
         ((t2 - t1).as_secs_f64(), (t1 - t0 + (t3 - t2)).as_secs_f64())
@@ -378,17 +342,5 @@ impl ChannelFlow {
             }
         }
         (worst, [at % g.n[0], (at / g.n[0]) % g.n[1], at / plane])
-    }
-
-    /// The first cell whose velocity is not finite, as (i, j, k) and the component.
-    pub fn first_non_finite(&self) -> Option<([usize; 3], char)> {
-        let g = &self.grid;
-        let at = |c: usize| [c % g.n[0], (c / g.n[0]) % g.n[1], c / g.plane()];
-        for (name, a) in [('u', &self.vel.u), ('v', &self.vel.v), ('w', &self.vel.w)] {
-            if let Some(c) = a.iter().position(|x| !x.is_finite()) {
-                return Some((at(c), name));
-            }
-        }
-        None
     }
 }

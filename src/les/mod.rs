@@ -17,7 +17,6 @@ pub mod restart;
 pub mod sample;
 pub mod statistics;
 pub mod stress;
-pub mod tridiagonal;
 pub mod walls;
 
 pub use channel::{ChannelFlow, Driving};

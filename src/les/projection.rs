@@ -3,7 +3,8 @@
 //! the solver inverts is exactly the divergence of the discrete gradient (with no flux through the
 //! walls), the projected field is divergence-free to round-off.
 
-use super::grid::Grid;
+use super::grid::{Grid, Neighbours};
+use super::parallel::by_levels;
 use super::poisson::PoissonSolver;
 
 /// A staggered velocity field [m/s]: `u` on x faces (the face at the low-x side of cell i), `v` on
@@ -22,45 +23,63 @@ impl Velocity {
     }
 }
 
-/// Index of the z face below cell (i, j, k) (k = n_z is the top wall).
-fn wi(g: &Grid, i: usize, j: usize, k: usize) -> usize {
-    i + g.n[0] * (j + g.n[1] * k)
+/// Writes `scale` times the divergence at the cell centres [1/s times scale] into `out`.
+pub fn divergence_into(g: &Grid, nb: &Neighbours, vel: &Velocity, scale: f64, out: &mut [f64], threads: usize) {
+    let [nx, ny, nz] = g.n;
+    let plane = g.plane();
+    let (u, v, w) = (&vel.u, &vel.v, &vel.w);
+    by_levels(nz, plane, threads, [out], |k0, k1, [d]| {
+        for k in k0..k1 {
+            let idz = 1.0 / g.dz(k);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = i + nx * (j + ny * k);
+                    d[c - k0 * plane] = ((u[nb.xp[i] + nx * (j + ny * k)] - u[c]) / g.dx
+                        + (v[i + nx * (nb.yp[j] + ny * k)] - v[c]) / g.dy
+                        + (w[c + plane] - w[c]) * idz)
+                        * scale;
+                }
+            }
+        }
+    });
 }
 
 /// Divergence at the cell centres [1/s].
 pub fn divergence(g: &Grid, vel: &Velocity) -> Vec<f64> {
-    let [nx, ny, nz] = g.n;
     let mut d = vec![0.0; g.cells()];
-    for k in 0..nz {
-        for j in 0..ny {
-            for i in 0..nx {
-                let c = g.idx(i, j, k);
-                d[c] = (vel.u[g.idx((i + 1) % nx, j, k)] - vel.u[c]) / g.dx
-                    + (vel.v[g.idx(i, (j + 1) % ny, k)] - vel.v[c]) / g.dy
-                    + (vel.w[wi(g, i, j, k + 1)] - vel.w[wi(g, i, j, k)]) / g.dz(k);
+    divergence_into(g, &g.neighbours(), vel, 1.0, &mut d, 1);
+    d
+}
+
+/// Subtracts `factor` times the gradient of the cell-centred `p` from the staggered `vel`
+/// (interior faces of w only; no flux through the walls). With `factor = -1` on a zero field it
+/// writes the gradient itself.
+pub fn subtract_gradient(g: &Grid, nb: &Neighbours, p: &[f64], factor: f64, vel: &mut Velocity, threads: usize) {
+    let [nx, ny, nz] = g.n;
+    let plane = g.plane();
+    let Velocity { u, v, w } = vel;
+    by_levels(nz, plane, threads, [&mut u[..], &mut v[..], &mut w[..]], |k0, k1, [u, v, w]| {
+        for k in k0..k1 {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = i + nx * (j + ny * k);
+                    let l = c - k0 * plane;
+                    u[l] -= factor * (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
+                    v[l] -= factor * (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
+                    if k > 0 {
+                        w[l] -= factor * (p[c] - p[c - plane]) / g.dz_centres(k);
+                    }
+                }
             }
         }
-    }
-    d
+    });
 }
 
 /// Projects `vel` onto divergence-free fields; returns the potential `phi` [m^2/s] whose
 /// gradient was removed (the pressure times dt/rho in a projection step).
 pub fn project(g: &Grid, solver: &mut PoissonSolver, vel: &mut Velocity) -> Vec<f64> {
-    let [nx, ny, nz] = g.n;
     let phi = solver.solve(&divergence(g, vel), 1);
-    for k in 0..nz {
-        for j in 0..ny {
-            for i in 0..nx {
-                let c = g.idx(i, j, k);
-                vel.u[c] -= (phi[c] - phi[g.idx((i + nx - 1) % nx, j, k)]) / g.dx;
-                vel.v[c] -= (phi[c] - phi[g.idx(i, (j + ny - 1) % ny, k)]) / g.dy;
-                if k > 0 {
-                    vel.w[wi(g, i, j, k)] -= (phi[c] - phi[g.idx(i, j, k - 1)]) / g.dz_centres(k);
-                }
-            }
-        }
-    }
+    subtract_gradient(g, &g.neighbours(), &phi, 1.0, vel, 1);
     phi
 }
 

@@ -6,7 +6,7 @@
 use super::channel::ChannelFlow;
 use super::gradient::{Centred, vorticity};
 use super::interpolation::{Kernel, Location, Mirror, interpolate, stencil};
-use super::projection::Velocity;
+use super::projection::{Velocity, subtract_gradient};
 use super::stress::{StressWork, stress_divergence};
 use crate::fluid::FluidSample;
 use crate::math::Vec3;
@@ -29,21 +29,8 @@ impl Derived {
         let g = &flow.grid;
         let nb = flow.neighbours();
         let [nx, ny, nz] = g.n;
-        let plane = g.plane();
-        let p = &flow.pressure;
         let mut grad_p = Velocity::zeros(g);
-        for k in 0..nz {
-            for j in 0..ny {
-                for i in 0..nx {
-                    let c = i + nx * (j + ny * k);
-                    grad_p.u[c] = (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
-                    grad_p.v[c] = (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
-                    if k > 0 {
-                        grad_p.w[c] = (p[c] - p[c - plane]) / g.dz_centres(k);
-                    }
-                }
-            }
-        }
+        subtract_gradient(g, nb, &flow.pressure, -1.0, &mut grad_p, flow.threads);
         let mut div_tau = Velocity::zeros(g);
         stress_divergence(
             g,
