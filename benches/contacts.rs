@@ -110,9 +110,9 @@ fn main() {
         let c = case(n);
         let n = c.grains().len();
         let mut sim = Simulation::new(&c, None).unwrap();
-        println!("pairs held by Rapier at start: {}", pair_count(&sim));
+        println!("candidate pairs at start: {}", pair_count(&sim));
         measure(&mut sim, steps, "collapse", n);
-        println!("pairs held by Rapier: {}", pair_count(&sim));
+        println!("candidate pairs: {}", pair_count(&sim));
         if collapse_only {
             continue;
         }
@@ -126,5 +126,5 @@ fn main() {
 
 #[allow(dead_code)]
 fn pair_count(sim: &Simulation) -> usize {
-    sim.world().resource::<saltus::systems::contacts::RapierScene>().narrow.contact_pairs().count()
+    sim.world().resource::<saltus::systems::contacts::RapierScene>().pairs.len()
 }

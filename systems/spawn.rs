@@ -2,7 +2,7 @@
 //! components that the case's forces need.
 
 use super::components::*;
-use super::contacts::{ContactModel, Periodic, RapierScene, SpringHistory};
+use super::contacts::{ContactModel, Periodic, RapierScene};
 use super::resources::*;
 use crate::case::{Case, ContactsSpec, FluidKind, FluidSpec};
 use crate::contact::{ContactLaw, Damping, ElasticMaterial, Rolling, Tangential};
@@ -117,7 +117,6 @@ pub fn populate(world: &mut World, case: &Case) {
             .collect();
         let walls: Vec<_> = case.walls.iter().map(|w| (vec3(w.point), vec3(w.normal).normalize())).collect();
         world.insert_resource(RapierScene::new(&bodies, &walls, &periodic));
-        world.insert_resource(SpringHistory::default());
     }
     for (i, g) in grains.iter().enumerate() {
         let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };

@@ -1,10 +1,17 @@
 //! The Rapier bridge: the one place where glam vectors (Rapier's math types) meet the project's
 //! nalgebra vectors, and where Rapier's state lives.
 //!
+//! Rapier detects: its broad phase (a BVH of boxes with change detection) holds one box per grain,
+//! periodic image and wall, and reports a pair when two boxes come to overlap and again when they
+//! part. Those events feed the [`PairList`]; the Hertz–Mindlin system then computes exact sphere
+//! geometry and forces for each candidate. Rapier's narrow phase is not run: with every pair
+//! refused to it by a contact hook (its manifolds would never be read), it still visited every
+//! pair every step to ask the hook, which was a quarter of the step (see the README's contact
+//! benchmark); its solver and integrator are never used.
+//!
 //! Rapier sees the scene in units of the smallest grain diameter. Its broad phase fattens every
-//! box by a skin of 4 % of its length unit, which is fixed at 1 for the collision-only pipeline:
-//! in metres, millimetre grains would all sit within one skin of each other and every pair of
-//! colliders would be tracked. Scaled, the skin is 4 % of a diameter.
+//! box by a skin of 4 % of its length unit (1 here): in metres, millimetre grains would all sit
+//! within one skin of each other and every pair would be a candidate.
 
 use super::periodic::Periodic;
 use crate::math::Vec3;
@@ -12,9 +19,11 @@ use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
 use crate::systems::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
 use rapier3d_f64::math::Vector as GlamVec;
+use super::pair_list::{PairKey, PairList};
+use rapier3d_f64::parry::bounding_volume::BoundingVolume;
 use rapier3d_f64::prelude::{
-    ActiveCollisionTypes, ActiveHooks, BroadPhaseBvh, ColliderBuilder, ColliderHandle, ColliderSet, CollisionPipeline,
-    IslandManager, NarrowPhase, PairFilterContext, PhysicsHooks, RigidBodySet, SharedShape, SolverFlags,
+    Aabb, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle, ColliderSet, IntegrationParameters,
+    ActiveCollisionTypes, RigidBodySet, SharedShape,
 };
 
 /// A position [m] in Rapier's units (`scale` = 1 / smallest diameter [1/m]).
@@ -48,63 +57,44 @@ impl Tag {
     }
 }
 
-/// Whether a pair of colliders can be a DEM contact: not two walls, not a wall with an image or
-/// a fixed grain, not two images, not two fixed grains, and of the two copies of a pair across a
-/// periodic face only the one whose real grain has the smaller id.
-pub fn pair_accepted(a: Tag, b: Tag) -> bool {
+/// The candidate a pair of colliders stands for, if it can be a DEM contact: not two walls, not
+/// a wall with an image or a fixed grain, not two images, not two fixed grains, not a grain with
+/// its own image.
+pub fn candidate_of(a: Tag, b: Tag) -> Option<PairKey> {
     match (a.wall, b.wall) {
-        (true, true) => false,
-        (true, false) => b.image == 0 && !b.fixed,
-        (false, true) => a.image == 0 && !a.fixed,
+        (true, true) => None,
+        (true, false) => (b.image == 0 && !b.fixed).then_some(PairKey::Wall { grain: b.index, wall: a.index }),
+        (false, true) => (a.image == 0 && !a.fixed).then_some(PairKey::Wall { grain: a.index, wall: b.index }),
         (false, false) => {
-            let both_fixed = a.fixed && b.fixed;
-            match (a.image, b.image) {
-                (0, 0) => !both_fixed,
-                // A pair across a periodic face shows up twice (i with j's image, j with i's):
-                // keep the one whose real grain has the smaller id.
-                (0, _) => !both_fixed && a.index < b.index,
-                (_, 0) => !both_fixed && b.index < a.index,
-                _ => false,
-            }
+            let accepted = !(a.fixed && b.fixed) && (a.image == 0 || b.image == 0) && a.index != b.index;
+            accepted.then(|| PairKey::grains(a.index, b.index))
         }
     }
 }
 
-/// Rapier's broad phase finds the candidate pairs (boxes within the detection margin) and keeps
-/// them in its contact graph; this hook then refuses every pair its narrow phase and solver: the
-/// Hertz–Mindlin system recomputes the exact geometry of each sphere pair itself (applying
-/// [`pair_accepted`] to the tags), so a manifold would be built and never read. Refusing them
-/// cut detection time by about a fifth.
-struct DemHooks;
-
-impl PhysicsHooks for DemHooks {
-    fn filter_contact_pair(&self, _: &PairFilterContext) -> Option<SolverFlags> {
-        None
-    }
-}
-
-/// Rapier's collision state: one collider per grain (and per periodic image), one per wall.
+/// Rapier's detection state: one collider per grain (and per periodic image), one per wall.
 #[derive(Resource)]
 pub struct RapierScene {
     bodies: RigidBodySet,
-    pub colliders: ColliderSet,
-    islands: IslandManager,
+    colliders: ColliderSet,
     broad: BroadPhaseBvh,
-    pub narrow: NarrowPhase,
-    pipeline: CollisionPipeline,
+    params: IntegrationParameters,
+    events: Vec<BroadPhasePairEvent>,
+    /// Candidate pairs from the broad phase's events.
+    pub pairs: PairList,
     /// Collider handles per particle id: the grain, then its images.
     handles: Vec<Vec<ColliderHandle>>,
-    /// Extra reach of the detection, in Rapier's units, so pairs are found before they touch.
-    prediction: f64,
+    /// Half the detection margin, in Rapier's units: each box reaches this far beyond its sphere.
+    reach: f64,
     /// Distance from a periodic face within which a grain's images are live [m].
     image_reach: f64,
     /// Rapier length unit per metre: 1 / smallest diameter [1/m].
     scale: f64,
-    /// Where each grain was when its colliders last moved [m].
+    /// Where each grain was when its boxes last moved [m].
     synced: Vec<Vec3>,
-    /// How far a grain may move before its colliders follow [m].
+    /// How far a grain may move before its boxes follow [m].
     lag: f64,
-    /// Tags by collider index: a compact copy of `user_data`, read for every pair every step.
+    /// Tags by collider index: a compact copy of `user_data`.
     tags: Vec<Tag>,
 }
 
@@ -112,73 +102,121 @@ impl RapierScene {
     /// Colliders for `grains` (id, centre, diameter, fixed) and the walls `(point, unit normal)`.
     pub fn new(grains: &[(u32, Vec3, f64, bool)], walls: &[(Vec3, Vec3)], periodic: &Periodic) -> Self {
         let mut colliders = ColliderSet::new();
-        let flags = |c: ColliderBuilder| {
-            c.active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS).active_collision_types(ActiveCollisionTypes::all())
-        };
         let mut handles = vec![Vec::new(); grains.len()];
         let d_min = grains.iter().map(|g| g.2).fold(f64::MAX, f64::min);
         let d_max = grains.iter().map(|g| g.2).fold(0.0, f64::max);
         let scale = 1.0 / d_min;
         let prediction = DETECTION_MARGIN * d_min;
+        let lag = LAG_FRACTION * prediction;
         // An image can touch a grain across the face only if its own grain lies within one
-        // largest diameter (plus the margin) of that face.
-        let image_reach = d_max + 2.0 * prediction;
-        for &(id, x, d, fixed) in grains {
-            let mut hs = Vec::new();
-            for image in std::iter::once(0).chain(periodic.images().iter().copied()) {
-                let at = x + periodic.image_offset(x, image);
-                let tag = Tag { index: id, image, wall: false, fixed };
-                let live = image == 0 || image_live(periodic, x, image, image_reach);
-                let c = flags(ColliderBuilder::ball(0.5 * d * scale))
-                    .translation(to_rapier(at, scale))
-                    .user_data(tag.encode())
-                    .enabled(live);
-                hs.push(colliders.insert(c.build()));
-            }
-            handles[id as usize] = hs;
+        // largest diameter (plus the margin and both lags) of that face.
+        let image_reach = d_max + 2.0 * prediction + 2.0 * lag;
+        let mut scene = RapierScene {
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            broad: BroadPhaseBvh::new(),
+            params: IntegrationParameters { length_unit: 1.0, ..Default::default() },
+            events: Vec::new(),
+            pairs: PairList::default(),
+            handles: Vec::new(),
+            reach: 0.5 * prediction * scale,
+            image_reach,
+            scale,
+            synced: grains.iter().map(|g| g.1).collect(),
+            lag,
+            tags: Vec::new(),
+        };
+        for &(id, _, d, fixed) in grains {
+            let images = std::iter::once(0).chain(periodic.images().iter().copied());
+            handles[id as usize] = images
+                .map(|image| {
+                    let tag = Tag { index: id, image, wall: false, fixed };
+                    colliders.insert(detectable(ColliderBuilder::ball(0.5 * d * scale)).user_data(tag.encode()).build())
+                })
+                .collect();
         }
+        let mut wall_handles = Vec::new();
         for (w, &(p, n)) in walls.iter().enumerate() {
             let tag = Tag { index: w as u32, image: 0, wall: true, fixed: true };
             let c = ColliderBuilder::new(SharedShape::halfspace(direction(n)))
                 .translation(to_rapier(p, scale))
                 .user_data(tag.encode());
-            colliders.insert(flags(c).build());
+            wall_handles.push(colliders.insert(detectable(c).build()));
         }
-        let tags = {
-            let mut t = vec![Tag { index: u32::MAX, image: 0, wall: true, fixed: true }; colliders.len() + 1];
-            for (h, c) in colliders.iter() {
-                let i = h.into_raw_parts().0 as usize;
-                if i >= t.len() {
-                    t.resize(i + 1, t[0]);
-                }
-                t[i] = Tag::decode(c.user_data);
+        let mut tags = vec![Tag { index: u32::MAX, image: 0, wall: true, fixed: true }; colliders.len() + 1];
+        for (h, c) in colliders.iter() {
+            let i = h.into_raw_parts().0 as usize;
+            if i >= tags.len() {
+                tags.resize(i + 1, tags[0]);
             }
-            t
-        };
-        RapierScene {
-            bodies: RigidBodySet::new(),
-            colliders,
-            islands: IslandManager::new(),
-            broad: BroadPhaseBvh::new(),
-            narrow: NarrowPhase::new(),
-            pipeline: CollisionPipeline::new(),
-            handles,
-            prediction: prediction * scale,
-            image_reach: image_reach + 2.0 * LAG_FRACTION * prediction,
-            scale,
-            tags,
-            synced: grains.iter().map(|g| g.1).collect(),
-            lag: LAG_FRACTION * prediction,
+            tags[i] = Tag::decode(c.user_data);
         }
+        for h in wall_handles {
+            let aabb = colliders[h].compute_aabb().loosened(scene.reach);
+            scene.broad.set_aabb(&scene.params, h, aabb);
+        }
+        scene.colliders = colliders;
+        scene.handles = handles;
+        scene.tags = tags;
+        for &(id, x, _, _) in grains {
+            scene.place(id as usize, x, periodic);
+        }
+        scene.detect();
+        scene
     }
 
     /// The tag of a collider.
     pub fn tag(&self, h: ColliderHandle) -> Tag {
         self.tags[h.into_raw_parts().0 as usize]
     }
+
+    /// Moves grain `i`'s boxes (and its live images' boxes) to a grain at `x`.
+    fn place(&mut self, i: usize, x: Vec3, periodic: &Periodic) {
+        self.synced[i] = x;
+        for slot in 0..self.handles[i].len() {
+            let h = self.handles[i][slot];
+            let image = periodic_image(periodic, slot);
+            // Images far from a face could touch nothing and would only crowd the broad phase
+            // (each other, mostly): their boxes are parked, each at a spot of its own far below
+            // the scene, where they overlap nothing. Parking, unlike removing a box, lets Rapier
+            // report the parked box's pairs as gone and keeps its tree from a full refit.
+            let centre = if image == 0 || image_live(periodic, x, image, self.image_reach) {
+                to_rapier(x + periodic.image_offset(x, image), self.scale)
+            } else {
+                GlamVec::new(0.0, 0.0, PARKING_DEPTH - 4.0 * h.into_raw_parts().0 as f64)
+            };
+            let r = self.colliders[h].shape().as_ball().map_or(0.0, |b| b.radius) + self.reach;
+            self.broad.set_aabb(&self.params, h, Aabb::new(centre - GlamVec::splat(r), centre + GlamVec::splat(r)));
+        }
+    }
+
+    /// Runs the broad phase over the boxes moved since the last call and applies its pair
+    /// events to the candidate list.
+    fn detect(&mut self) {
+        self.events.clear();
+        self.broad.update(&self.params, &self.colliders, &self.bodies, &[], &[], &mut self.events);
+        for e in &self.events {
+            let (pair, added) = match e {
+                BroadPhasePairEvent::AddPair(p) => (p, true),
+                BroadPhasePairEvent::DeletePair(p) => (p, false),
+            };
+            let Some(key) = candidate_of(self.tag(pair.collider1), self.tag(pair.collider2)) else { continue };
+            if added {
+                self.pairs.add(key);
+            } else {
+                self.pairs.remove(key);
+            }
+        }
+    }
 }
 
-/// Moves every mobile grain's colliders to its current position.
+/// Rapier pairs only colliders whose body types may collide; ours have no bodies (Rapier takes
+/// them for fixed), and fixed-fixed pairs are off by default.
+fn detectable(c: ColliderBuilder) -> ColliderBuilder {
+    c.active_collision_types(ActiveCollisionTypes::all())
+}
+
+/// Moves the boxes of every mobile grain that strayed from where Rapier last saw it.
 pub fn sync_colliders(
     mut scene: ResMut<RapierScene>,
     periodic: Res<Periodic>,
@@ -187,46 +225,32 @@ pub fn sync_colliders(
 ) {
     let begun = start(&mut times);
     let scene = &mut *scene;
-    let scale = scene.scale;
     for (id, x) in &q {
         let i = id.0 as usize;
-        // Lazy sync: a collider moves only once its grain has strayed `lag` from where Rapier
-        // last saw it (or crossed the box middle, which flips its images). Rapier then re-checks
-        // only the pairs of moved colliders. Exactness is untouched: forces use the true positions,
-        // and Rapier finds every pair within `prediction - 2 lag` of touching.
+        // Lazy sync: a box moves only once its grain has strayed `lag` from where Rapier last
+        // saw it (or crossed the box middle, which flips its images). Exactness is untouched:
+        // forces use the true positions, and Rapier finds every pair within
+        // `prediction - 2 lag` of touching.
         let last = scene.synced[i];
         let flipped = periodic.image_offset(x.0, 3) != periodic.image_offset(last, 3);
         if (x.0 - last).norm_squared() <= scene.lag * scene.lag && !flipped {
             continue;
         }
-        scene.synced[i] = x.0;
-        for (slot, h) in scene.handles[i].iter().enumerate() {
-            let image = periodic_image(&periodic, slot);
-            let c = &mut scene.colliders[*h];
-            if image != 0 {
-                // Images far from a face are switched off: they could touch nothing, and would
-                // only crowd Rapier's pair lists (each other, mostly).
-                let live = image_live(&periodic, x.0, image, scene.image_reach);
-                if live != c.is_enabled() {
-                    c.set_enabled(live);
-                }
-                if !live {
-                    continue;
-                }
-            }
-            c.set_translation(to_rapier(x.0 + periodic.image_offset(x.0, image), scale));
-        }
+        scene.place(i, x.0, &periodic);
     }
     stop(&mut times, begun, |t| &mut t.sync);
 }
 
 /// Detection margin as a fraction of the smallest diameter: pairs are found this much before they
-/// touch. Small, because every pair Rapier holds costs time every step.
-const DETECTION_MARGIN: f64 = 0.02;
+/// touch.
+const DETECTION_MARGIN: f64 = 0.05;
 
 /// Lag of the lazy sync as a fraction of the detection margin: two lagging grains close the gap
 /// Rapier sees by at most twice this, which must stay below the margin.
 const LAG_FRACTION: f64 = 0.25;
+
+/// Height (in Rapier's units) below which parked image boxes sit, far from any scene.
+const PARKING_DEPTH: f64 = -1.0e7;
 
 /// Whether image `image` of a grain at `x` can reach a grain on the other side of its faces.
 fn image_live(p: &Periodic, x: Vec3, image: u8, reach: f64) -> bool {
@@ -238,19 +262,9 @@ fn periodic_image(p: &Periodic, slot: usize) -> u8 {
     if slot == 0 { 0 } else { p.images()[slot - 1] }
 }
 
-/// Runs Rapier's broad and narrow phase on the current collider positions.
+/// Runs Rapier's broad phase on the moved boxes and updates the candidate pairs.
 pub fn detect_contacts(mut scene: ResMut<RapierScene>, mut times: Option<ResMut<StageTimes>>) {
     let begun = start(&mut times);
-    let s = &mut *scene;
-    s.pipeline.step(
-        s.prediction,
-        &mut s.islands,
-        &mut s.broad,
-        &mut s.narrow,
-        &mut s.bodies,
-        &mut s.colliders,
-        &DemHooks,
-        &(),
-    );
+    scene.detect();
     stop(&mut times, begun, |t| &mut t.detect);
 }

@@ -1,7 +1,8 @@
-//! Hertz–Mindlin forces from the pairs Rapier detected, with the tangential springs kept in our
-//! own map keyed by the pair (Rapier keeps only a `u32` per manifold).
+//! Hertz–Mindlin forces of the candidate pairs Rapier's broad phase found, with each pair's
+//! tangential spring kept beside it in the [`super::PairList`].
 
-use super::bridge::{RapierScene, Tag, pair_accepted};
+use super::bridge::RapierScene;
+use super::pair_list::PairKey;
 use super::periodic::Periodic;
 use crate::contact::{
     ContactLaw, ContactState, ElasticMaterial, PairProperties, effective_shear, effective_youngs, harmonic,
@@ -11,8 +12,6 @@ use crate::systems::components::{Fixed, Force, ParticleId, Position, Sphere, Spi
 use crate::systems::resources::{Clock, Fault, FaultKind};
 use crate::systems::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
 /// A plane wall.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,43 +40,6 @@ pub struct ContactModel {
 pub fn moduli(a: &ElasticMaterial, b: Option<&ElasticMaterial>) -> (f64, f64) {
     (effective_youngs(a, b), effective_shear(a, b))
 }
-
-/// Multiply-shift hasher for the pair keys: fast, and the same on every run.
-#[derive(Default)]
-pub struct PairHasher(u64);
-
-impl Hasher for PairHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = (self.0 ^ *b as u64).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-    fn write_u64(&mut self, k: u64) {
-        self.0 = (k ^ (k >> 29)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    }
-}
-
-/// Tangential springs [m] by pair, with the step each was last in contact.
-#[derive(Resource, Default)]
-pub struct SpringHistory {
-    springs: HashMap<u64, (Vec3, u64), BuildHasherDefault<PairHasher>>,
-}
-
-impl SpringHistory {
-    /// Springs currently held (one per open contact).
-    pub fn len(&self) -> usize {
-        self.springs.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.springs.is_empty()
-    }
-}
-
-const WALL_KEY: u64 = 1 << 63;
 
 /// One contact in one step, for tests and diagnostics (recorded only when the resource exists).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,9 +83,8 @@ pub struct Scratch {
 pub fn hertz_mindlin_system(
     clock: Res<Clock>,
     model: Res<ContactModel>,
-    scene: Res<RapierScene>,
+    mut scene: ResMut<RapierScene>,
     periodic: Res<Periodic>,
-    mut springs: ResMut<SpringHistory>,
     mut log: Option<ResMut<ContactLog>>,
     mut fault: ResMut<Fault>,
     mut scratch: Local<Scratch>,
@@ -145,21 +106,15 @@ pub fn hertz_mindlin_system(
     let (pp_youngs, pp_shear) = model.moduli;
     let mass_of = |b: &Body| (!b.fixed).then_some(b.m);
 
-    for pair in scene.narrow.contact_pairs() {
-        // Pairs the hook refused stay in Rapier's graph (with no manifold): apply the same rule
-        // from the tags rather than reading the manifolds, which costs two cache misses a pair.
-        let (ta, tb) = (scene.tag(pair.collider1), scene.tag(pair.collider2));
-        if !pair_accepted(ta, tb) {
-            continue;
-        }
-        let (props, state, i, j, key) = match (ta.wall, tb.wall) {
-            (true, true) => continue,
-            (true, false) | (false, true) => {
-                let (wall, grain) = if ta.wall { (ta, tb) } else { (tb, ta) };
-                let wm = &model.walls[wall.index as usize];
-                let b = s.bodies[grain.index as usize];
+    for pair in scene.pairs.iter_mut() {
+        let (props, state, i, j) = match pair.key {
+            PairKey::Wall { grain, wall } => {
+                let wm = &model.walls[wall as usize];
+                let b = s.bodies[grain as usize];
                 let overlap = b.r - (b.x - wm.point).dot(&wm.normal);
                 if overlap <= 0.0 {
+                    // Apart: a contact that opened forgets its spring.
+                    pair.spring = Vec3::zeros();
                     continue;
                 }
                 let normal = -wm.normal;
@@ -173,18 +128,19 @@ pub fn hertz_mindlin_system(
                     relative_velocity: -(b.u + b.w.cross(&(normal * arm_i))),
                     relative_spin: b.w,
                 };
-                (props, state, grain.index, None, WALL_KEY | (wall.index as u64) << 32 | grain.index as u64)
+                (props, state, grain, None)
             }
-            (false, false) => {
-                let (real, other): (Tag, Tag) = if ta.image == 0 { (ta, tb) } else { (tb, ta) };
-                let (bi, bj) = (s.bodies[real.index as usize], s.bodies[other.index as usize]);
-                let xj = bj.x + periodic.image_offset(bj.x, other.image);
-                let d = xj - bi.x;
-                let dist = d.norm();
-                let overlap = bi.r + bj.r - dist;
-                if overlap <= 0.0 {
+            PairKey::Grains(i, j) => {
+                let (bi, bj) = (s.bodies[i as usize], s.bodies[j as usize]);
+                let d = periodic.nearest(bj.x - bi.x);
+                let dist2 = d.norm_squared();
+                let reach = bi.r + bj.r;
+                if dist2 >= reach * reach {
+                    pair.spring = Vec3::zeros();
                     continue;
                 }
+                let dist = dist2.sqrt();
+                let overlap = reach - dist;
                 let normal = d / dist;
                 let (arm_i, arm_j) = (bi.r - 0.5 * overlap, bj.r - 0.5 * overlap);
                 let vi = bi.u + bi.w.cross(&(normal * arm_i));
@@ -204,8 +160,7 @@ pub fn hertz_mindlin_system(
                     relative_velocity: vj - vi,
                     relative_spin: bi.w - bj.w,
                 };
-                let (lo, hi) = (real.index.min(other.index) as u64, real.index.max(other.index) as u64);
-                (props, state, real.index, Some(other.index), lo << 32 | hi)
+                (props, state, i, Some(j))
             }
         };
         let r_min = j.map_or(s.bodies[i as usize].r, |j| s.bodies[i as usize].r.min(s.bodies[j as usize].r));
@@ -223,9 +178,7 @@ pub fn hertz_mindlin_system(
                 ),
             });
         }
-        let entry = springs.springs.entry(key).or_insert((Vec3::zeros(), step));
-        entry.1 = step;
-        let f = model.law.pair_force(&props, &state, &mut entry.0, dt);
+        let f = model.law.pair_force(&props, &state, &mut pair.spring, dt);
         s.force[i as usize] += f.on_i;
         s.torque[i as usize] += f.torque_i;
         if let Some(j) = j {
@@ -243,8 +196,6 @@ pub fn hertz_mindlin_system(
             });
         }
     }
-    // A contact that opened this step forgets its spring.
-    springs.springs.retain(|_, (_, last)| *last == step);
     for (id, _, _, _, _, _, mut force, mut torque) in &mut q {
         force.0 += s.force[id.0 as usize];
         torque.0 += s.torque[id.0 as usize];

@@ -42,6 +42,24 @@ impl Periodic {
         }
     }
 
+    /// The periodic copy of the separation `d` [m] nearest to zero: valid for any pair closer
+    /// than half a box length, which a contact is (the box is more than two diameters long).
+    pub fn nearest(&self, mut d: Vec3) -> Vec3 {
+        let fold = |b: Option<(f64, f64)>, c: &mut f64| {
+            if let Some((lo, hi)) = b {
+                let l = hi - lo;
+                if *c > 0.5 * l {
+                    *c -= l;
+                } else if *c < -0.5 * l {
+                    *c += l;
+                }
+            }
+        };
+        fold(self.x, &mut d.x);
+        fold(self.y, &mut d.y);
+        d
+    }
+
     /// Wraps a position into the box.
     pub fn wrap(&self, mut x: Vec3) -> Vec3 {
         if let Some((lo, hi)) = self.x {

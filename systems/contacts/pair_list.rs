@@ -1,0 +1,171 @@
+//! Candidate contact pairs, kept from Rapier's broad-phase pair events, with each pair's
+//! tangential spring stored beside it.
+//!
+//! A candidate is a pair of grains, or a grain and a wall, whose boxes overlap in Rapier's broad
+//! phase. Rapier reports a pair once when it appears and once when it goes, so the list changes
+//! only at those events and the force loop walks a flat array. Grain pairs are keyed by the two
+//! grain ids, not by colliders: a pair that touches across a periodic face is found twice (each
+//! grain with the other's image), and again as a pair of real grains once one of them wraps; all
+//! of these are one candidate, so its spring survives the wrap. The force loop takes the nearest
+//! periodic copy of the partner.
+
+use crate::math::Vec3;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// What a candidate pair is: grains `i < j`, or grain `i` against wall `j`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PairKey {
+    Grains(u32, u32),
+    Wall { grain: u32, wall: u32 },
+}
+
+impl PairKey {
+    /// The key of grains `a` and `b`, in either order.
+    pub fn grains(a: u32, b: u32) -> PairKey {
+        PairKey::Grains(a.min(b), a.max(b))
+    }
+
+    fn packed(self) -> u64 {
+        match self {
+            PairKey::Grains(i, j) => (i as u64) << 32 | j as u64,
+            PairKey::Wall { grain, wall } => 1 << 63 | (wall as u64) << 32 | grain as u64,
+        }
+    }
+}
+
+/// One candidate pair and its contact history.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    pub key: PairKey,
+    /// Accumulated tangential displacement [m]; zero while the pair is apart.
+    pub spring: Vec3,
+    /// How many of Rapier's collider pairs stand for this candidate (1 or 2; see the module doc).
+    refs: u8,
+}
+
+/// Multiply-shift hasher for the packed keys: fast, and the same on every run.
+#[derive(Default)]
+pub struct PairHasher(u64);
+
+impl Hasher for PairHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 ^ *b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_u64(&mut self, k: u64) {
+        self.0 = (k ^ (k >> 29)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    }
+}
+
+/// The candidate pairs of the scene.
+#[derive(Default, Debug)]
+pub struct PairList {
+    pairs: Vec<Candidate>,
+    /// Slot in `pairs` of each packed key.
+    slots: HashMap<u64, u32, BuildHasherDefault<PairHasher>>,
+}
+
+impl PairList {
+    /// A collider pair standing for `key` appeared.
+    pub fn add(&mut self, key: PairKey) {
+        let n = self.pairs.len() as u32;
+        let slot = *self.slots.entry(key.packed()).or_insert(n);
+        if slot == n {
+            self.pairs.push(Candidate { key, spring: Vec3::zeros(), refs: 1 });
+        } else {
+            self.pairs[slot as usize].refs += 1;
+        }
+    }
+
+    /// A collider pair standing for `key` went; the candidate goes with its last one. Unknown
+    /// keys are ignored (Rapier deletes pairs we never took).
+    pub fn remove(&mut self, key: PairKey) {
+        let Some(&slot) = self.slots.get(&key.packed()) else { return };
+        let c = &mut self.pairs[slot as usize];
+        c.refs -= 1;
+        if c.refs > 0 {
+            return;
+        }
+        self.slots.remove(&key.packed());
+        self.pairs.swap_remove(slot as usize);
+        if let Some(moved) = self.pairs.get(slot as usize) {
+            self.slots.insert(moved.key.packed(), slot);
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    /// Candidates, in a fixed order for a given history of events.
+    pub fn iter(&self) -> impl Iterator<Item = &Candidate> {
+        self.pairs.iter()
+    }
+
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut Candidate> {
+        self.pairs.iter_mut()
+    }
+
+    /// Whether `key` is a candidate.
+    pub fn contains(&self, key: PairKey) -> bool {
+        self.slots.contains_key(&key.packed())
+    }
+
+    /// Springs held: candidates whose spring is not zero (only touching pairs hold one).
+    pub fn springs_held(&self) -> usize {
+        self.pairs.iter().filter(|c| c.spring != Vec3::zeros()).count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn removal_keeps_every_remaining_key_findable() {
+        let mut list = PairList::default();
+        for j in 1..6 {
+            list.add(PairKey::grains(0, j));
+        }
+        list.add(PairKey::Wall { grain: 3, wall: 0 });
+        list.remove(PairKey::grains(2, 0));
+        list.remove(PairKey::grains(0, 1));
+        assert_eq!(list.len(), 4);
+        for c in list.iter() {
+            assert!(list.contains(c.key));
+        }
+        assert!(!list.contains(PairKey::grains(0, 2)));
+        for (slot, c) in list.pairs.iter().enumerate() {
+            assert_eq!(list.slots[&c.key.packed()] as usize, slot);
+        }
+    }
+
+    #[test]
+    fn a_pair_seen_through_two_collider_pairs_goes_with_the_second_removal() {
+        let mut list = PairList::default();
+        list.add(PairKey::grains(4, 7));
+        list.add(PairKey::grains(7, 4));
+        list.remove(PairKey::grains(4, 7));
+        assert!(list.contains(PairKey::grains(4, 7)));
+        list.remove(PairKey::grains(4, 7));
+        assert!(list.is_empty());
+        // A deletion Rapier reports for a pair never taken changes nothing.
+        list.remove(PairKey::grains(1, 2));
+        assert!(list.is_empty());
+    }
+
+    #[test]
+    fn wall_and_grain_keys_do_not_collide() {
+        assert_ne!(PairKey::grains(0, 1).packed(), PairKey::Wall { grain: 1, wall: 0 }.packed());
+        assert_eq!(PairKey::grains(3, 9), PairKey::grains(9, 3));
+    }
+}
