@@ -115,8 +115,7 @@ pub fn populate(world: &mut World, case: &Case) {
             .enumerate()
             .map(|(i, g)| (i as u32, periodic.wrap(vec3(g.position)), g.diameter, g.fixed))
             .collect();
-        let walls: Vec<_> = case.walls.iter().map(|w| (vec3(w.point), vec3(w.normal).normalize())).collect();
-        world.insert_resource(RapierScene::new(&bodies, &walls, &periodic));
+        world.insert_resource(RapierScene::new(&bodies, case.walls.len(), &periodic));
     }
     for (i, g) in grains.iter().enumerate() {
         let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };

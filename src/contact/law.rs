@@ -130,25 +130,46 @@ impl ContactLaw {
     }
 
     /// Force of one contact (supplement eqs. 22–30), advancing its tangential spring `spring` [m]
+    /// by the step `dt` [s]; see [`PreparedLaw::pair_force`].
+    pub fn pair_force(&self, p: &PairProperties, c: &ContactState, spring: &mut Vec3, dt: f64) -> PairForce {
+        self.prepare().pair_force(p, c, spring, dt)
+    }
+
+    /// The law with its damping ratio worked out once, for loops over many contacts.
+    pub fn prepare(&self) -> PreparedLaw {
+        PreparedLaw { law: *self, beta: self.beta() }
+    }
+}
+
+/// A [`ContactLaw`] with beta (supplement eq. 30) computed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedLaw {
+    law: ContactLaw,
+    beta: f64,
+}
+
+impl PreparedLaw {
+    /// Force of one contact (supplement eqs. 22–30), advancing its tangential spring `spring` [m]
     /// by the step `dt` [s]. The spring is first rotated onto the current tangent plane (keeping
     /// its length, as LAMMPS does), then grows by `v_t dt`; at the Coulomb limit it is reset to
     /// the length whose elastic force alone is the limited force.
+    #[inline]
     pub fn pair_force(&self, p: &PairProperties, c: &ContactState, spring: &mut Vec3, dt: f64) -> PairForce {
         let n = c.normal;
         let root = (p.radius * c.overlap).sqrt();
-        let beta = self.beta();
+        let beta = self.beta;
         // Normal: Hertz spring (eq. 24) and dashpot (eqs. 26, 28).
         let k_n = 4.0 / 3.0 * p.youngs * root;
         let gamma_n = -DAMPING_PREFACTOR * beta * (2.0 * p.youngs * root * p.mass).sqrt();
         let v_n = c.relative_velocity.dot(&n);
         let mut f_n = k_n * c.overlap - gamma_n * v_n;
-        if self.floor == NormalFloor::Zero {
+        if self.law.floor == NormalFloor::Zero {
             f_n = f_n.max(0.0);
         }
         let mut on_i = -n * f_n;
         let (mut torque_i, mut torque_j) = (Vec3::zeros(), Vec3::zeros());
 
-        if let Some(t) = self.tangential {
+        if let Some(t) = self.law.tangential {
             let v_t = c.relative_velocity - n * v_n;
             let old_len = spring.norm();
             *spring -= n * spring.dot(&n);
@@ -177,7 +198,7 @@ impl ContactLaw {
             torque_i += lever * c.arm_i;
             torque_j += lever * c.arm_j;
         }
-        if let Some(r) = self.rolling {
+        if let Some(r) = self.law.rolling {
             let w = c.relative_spin;
             let wn = w.norm();
             if wn > 0.0 {

@@ -1,13 +1,18 @@
 //! The Rapier bridge: the one place where glam vectors (Rapier's math types) meet the project's
 //! nalgebra vectors, and where Rapier's state lives.
 //!
-//! Rapier detects: its broad phase (a BVH of boxes with change detection) holds one box per grain,
-//! periodic image and wall, and reports a pair when two boxes come to overlap and again when they
-//! part. Those events feed the [`PairList`]; the Hertz–Mindlin system then computes exact sphere
+//! Rapier detects: its broad phase (a BVH of boxes with change detection) holds one box per grain
+//! and periodic image, and reports a pair when two boxes come to overlap and again when they part.
+//! Those events feed the [`PairList`]; the Hertz–Mindlin system then computes exact sphere
 //! geometry and forces for each candidate. Rapier's narrow phase is not run: with every pair
 //! refused to it by a contact hook (its manifolds would never be read), it still visited every
 //! pair every step to ask the hook, which was a quarter of the step (see the README's contact
 //! benchmark); its solver and integrator are never used.
+//!
+//! Walls are not in the tree. A plane's box spans all space, so it would sit in every branch of
+//! the tree and every moved box would be tested down to it (a quarter of a collapse's step went
+//! there); and every grain is a candidate of every wall anyway. Each mobile grain is a
+//! permanent candidate of each wall instead.
 //!
 //! Rapier sees the scene in units of the smallest grain diameter. Its broad phase fattens every
 //! box by a skin of 4 % of its length unit (1 here): in metres, millimetre grains would all sit
@@ -20,10 +25,9 @@ use crate::systems::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
 use rapier3d_f64::math::Vector as GlamVec;
 use super::pair_list::{PairKey, PairList};
-use rapier3d_f64::parry::bounding_volume::BoundingVolume;
 use rapier3d_f64::prelude::{
-    Aabb, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle, ColliderSet, IntegrationParameters,
-    ActiveCollisionTypes, RigidBodySet, SharedShape,
+    ActiveCollisionTypes, Aabb, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle, ColliderSet,
+    IntegrationParameters, RigidBodySet,
 };
 
 /// A position [m] in Rapier's units (`scale` = 1 / smallest diameter [1/m]).
@@ -31,48 +35,34 @@ fn to_rapier(v: Vec3, scale: f64) -> GlamVec {
     GlamVec::new(v.x * scale, v.y * scale, v.z * scale)
 }
 
-/// A direction (unitless) for Rapier.
-fn direction(v: Vec3) -> GlamVec {
-    GlamVec::new(v.x, v.y, v.z)
-}
-
 /// What a collider stands for, packed into Rapier's `user_data`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Tag {
-    /// Particle id, or wall index.
+    /// Particle id.
     pub index: u32,
     /// 0 for the grain itself, 1..=3 for a periodic image.
     pub image: u8,
-    pub wall: bool,
     pub fixed: bool,
 }
 
 impl Tag {
     fn encode(self) -> u128 {
-        self.index as u128 | (self.image as u128) << 32 | (self.wall as u128) << 40 | (self.fixed as u128) << 41
+        self.index as u128 | (self.image as u128) << 32 | (self.fixed as u128) << 41
     }
 
     pub fn decode(d: u128) -> Tag {
-        Tag { index: d as u32, image: (d >> 32) as u8, wall: (d >> 40) & 1 == 1, fixed: (d >> 41) & 1 == 1 }
+        Tag { index: d as u32, image: (d >> 32) as u8, fixed: (d >> 41) & 1 == 1 }
     }
 }
 
-/// The candidate a pair of colliders stands for, if it can be a DEM contact: not two walls, not
-/// a wall with an image or a fixed grain, not two images, not two fixed grains, not a grain with
-/// its own image.
+/// The candidate a pair of colliders stands for, if it can be a DEM contact: not two images, not
+/// two fixed grains, not a grain with its own image.
 pub fn candidate_of(a: Tag, b: Tag) -> Option<PairKey> {
-    match (a.wall, b.wall) {
-        (true, true) => None,
-        (true, false) => (b.image == 0 && !b.fixed).then_some(PairKey::Wall { grain: b.index, wall: a.index }),
-        (false, true) => (a.image == 0 && !a.fixed).then_some(PairKey::Wall { grain: a.index, wall: b.index }),
-        (false, false) => {
-            let accepted = !(a.fixed && b.fixed) && (a.image == 0 || b.image == 0) && a.index != b.index;
-            accepted.then(|| PairKey::grains(a.index, b.index))
-        }
-    }
+    let accepted = !(a.fixed && b.fixed) && (a.image == 0 || b.image == 0) && a.index != b.index;
+    accepted.then(|| PairKey::grains(a.index, b.index))
 }
 
-/// Rapier's detection state: one collider per grain (and per periodic image), one per wall.
+/// Rapier's detection state: one collider per grain and per periodic image.
 #[derive(Resource)]
 pub struct RapierScene {
     bodies: RigidBodySet,
@@ -84,8 +74,6 @@ pub struct RapierScene {
     pub pairs: PairList,
     /// Collider handles per particle id: the grain, then its images.
     handles: Vec<Vec<ColliderHandle>>,
-    /// Half the detection margin, in Rapier's units: each box reaches this far beyond its sphere.
-    reach: f64,
     /// Distance from a periodic face within which a grain's images are live [m].
     image_reach: f64,
     /// Rapier length unit per metre: 1 / smallest diameter [1/m].
@@ -96,11 +84,14 @@ pub struct RapierScene {
     lag: f64,
     /// Tags by collider index: a compact copy of `user_data`.
     tags: Vec<Tag>,
+    /// Half-width of each grain's box [Rapier's units]: radius plus half the margin.
+    half_width: Vec<f64>,
 }
 
 impl RapierScene {
-    /// Colliders for `grains` (id, centre, diameter, fixed) and the walls `(point, unit normal)`.
-    pub fn new(grains: &[(u32, Vec3, f64, bool)], walls: &[(Vec3, Vec3)], periodic: &Periodic) -> Self {
+    /// Colliders for `grains` (id, centre, diameter, fixed), and a candidate of each wall (of
+    /// `wall_count`) for each mobile grain.
+    pub fn new(grains: &[(u32, Vec3, f64, bool)], wall_count: usize, periodic: &Periodic) -> Self {
         let mut colliders = ColliderSet::new();
         let mut handles = vec![Vec::new(); grains.len()];
         let d_min = grains.iter().map(|g| g.2).fold(f64::MAX, f64::min);
@@ -115,35 +106,27 @@ impl RapierScene {
             bodies: RigidBodySet::new(),
             colliders: ColliderSet::new(),
             broad: BroadPhaseBvh::new(),
-            params: IntegrationParameters { length_unit: 1.0, ..Default::default() },
+            params: IntegrationParameters { length_unit: RAPIER_SKIN_UNIT, ..Default::default() },
             events: Vec::new(),
             pairs: PairList::default(),
             handles: Vec::new(),
-            reach: 0.5 * prediction * scale,
             image_reach,
             scale,
             synced: grains.iter().map(|g| g.1).collect(),
             lag,
             tags: Vec::new(),
+            half_width: grains.iter().map(|g| 0.5 * (g.2 + prediction) * scale).collect(),
         };
         for &(id, _, d, fixed) in grains {
             let images = std::iter::once(0).chain(periodic.images().iter().copied());
             handles[id as usize] = images
                 .map(|image| {
-                    let tag = Tag { index: id, image, wall: false, fixed };
+                    let tag = Tag { index: id, image, fixed };
                     colliders.insert(detectable(ColliderBuilder::ball(0.5 * d * scale)).user_data(tag.encode()).build())
                 })
                 .collect();
         }
-        let mut wall_handles = Vec::new();
-        for (w, &(p, n)) in walls.iter().enumerate() {
-            let tag = Tag { index: w as u32, image: 0, wall: true, fixed: true };
-            let c = ColliderBuilder::new(SharedShape::halfspace(direction(n)))
-                .translation(to_rapier(p, scale))
-                .user_data(tag.encode());
-            wall_handles.push(colliders.insert(detectable(c).build()));
-        }
-        let mut tags = vec![Tag { index: u32::MAX, image: 0, wall: true, fixed: true }; colliders.len() + 1];
+        let mut tags = vec![Tag { index: u32::MAX, image: 0, fixed: true }; colliders.len() + 1];
         for (h, c) in colliders.iter() {
             let i = h.into_raw_parts().0 as usize;
             if i >= tags.len() {
@@ -151,15 +134,16 @@ impl RapierScene {
             }
             tags[i] = Tag::decode(c.user_data);
         }
-        for h in wall_handles {
-            let aabb = colliders[h].compute_aabb().loosened(scene.reach);
-            scene.broad.set_aabb(&scene.params, h, aabb);
-        }
         scene.colliders = colliders;
         scene.handles = handles;
         scene.tags = tags;
-        for &(id, x, _, _) in grains {
+        for &(id, x, _, fixed) in grains {
             scene.place(id as usize, x, periodic);
+            for wall in 0..wall_count as u32 {
+                if !fixed {
+                    scene.pairs.add(PairKey::Wall { grain: id, wall });
+                }
+            }
         }
         scene.detect();
         scene
@@ -185,7 +169,7 @@ impl RapierScene {
             } else {
                 GlamVec::new(0.0, 0.0, PARKING_DEPTH - 4.0 * h.into_raw_parts().0 as f64)
             };
-            let r = self.colliders[h].shape().as_ball().map_or(0.0, |b| b.radius) + self.reach;
+            let r = self.half_width[i];
             self.broad.set_aabb(&self.params, h, Aabb::new(centre - GlamVec::splat(r), centre + GlamVec::splat(r)));
         }
     }
@@ -207,6 +191,7 @@ impl RapierScene {
                 self.pairs.remove(key);
             }
         }
+        self.pairs.tidy();
     }
 }
 
@@ -241,13 +226,21 @@ pub fn sync_colliders(
     stop(&mut times, begun, |t| &mut t.sync);
 }
 
-/// Detection margin as a fraction of the smallest diameter: pairs are found this much before they
-/// touch.
-const DETECTION_MARGIN: f64 = 0.05;
+/// Detection margin as a fraction of the smallest diameter: each box reaches half this beyond
+/// its sphere. Wider, grains move further between box updates (Rapier's tree work falls) but
+/// more candidates are checked each step; 0.2 was the fastest of 0.05, 0.1, 0.2, 0.3 on the
+/// collapse benchmark (N = 10164; within 10 % of each other, the bed the same for all).
+const DETECTION_MARGIN: f64 = 0.2;
 
 /// Lag of the lazy sync as a fraction of the detection margin: two lagging grains close the gap
-/// Rapier sees by at most twice this, which must stay below the margin.
-const LAG_FRACTION: f64 = 0.25;
+/// Rapier sees by at most twice this, which must stay below the margin (touching grains are then
+/// always candidates: their boxes, where Rapier saw them, are less than a margin apart).
+const LAG_FRACTION: f64 = 0.45;
+
+/// Rapier's length unit in its units (diameters): it fattens every tree leaf by 4 % of it. Our
+/// lazy sync already holds each box until its grain has moved a lag, so Rapier's own fattening
+/// is made negligible (4e-4 D) and the candidates are the pairs of our boxes.
+const RAPIER_SKIN_UNIT: f64 = 0.01;
 
 /// Height (in Rapier's units) below which parked image boxes sit, far from any scene.
 const PARKING_DEPTH: f64 = -1.0e7;

@@ -105,6 +105,7 @@ pub fn hertz_mindlin_system(
     let (step, dt) = (clock.step, clock.dt);
     let (pp_youngs, pp_shear) = model.moduli;
     let mass_of = |b: &Body| (!b.fixed).then_some(b.m);
+    let law = model.law.prepare();
 
     for pair in scene.pairs.iter_mut() {
         let (props, state, i, j) = match pair.key {
@@ -178,7 +179,7 @@ pub fn hertz_mindlin_system(
                 ),
             });
         }
-        let f = model.law.pair_force(&props, &state, &mut pair.spring, dt);
+        let f = law.pair_force(&props, &state, &mut pair.spring, dt);
         s.force[i as usize] += f.on_i;
         s.torque[i as usize] += f.torque_i;
         if let Some(j) = j {

@@ -68,6 +68,8 @@ pub struct PairList {
     pairs: Vec<Candidate>,
     /// Slot in `pairs` of each packed key.
     slots: HashMap<u64, u32, BuildHasherDefault<PairHasher>>,
+    /// Candidates added or moved since the list was last sorted.
+    shuffled: usize,
 }
 
 impl PairList {
@@ -77,6 +79,7 @@ impl PairList {
         let slot = *self.slots.entry(key.packed()).or_insert(n);
         if slot == n {
             self.pairs.push(Candidate { key, spring: Vec3::zeros(), refs: 1 });
+            self.shuffled += 1;
         } else {
             self.pairs[slot as usize].refs += 1;
         }
@@ -95,7 +98,23 @@ impl PairList {
         self.pairs.swap_remove(slot as usize);
         if let Some(moved) = self.pairs.get(slot as usize) {
             self.slots.insert(moved.key.packed(), slot);
+            self.shuffled += 1;
         }
+    }
+
+    /// Sorts the candidates by grain once enough of them arrived out of order, so the force
+    /// loop walks the grains' data in memory order: in a bed the list is otherwise in the order
+    /// the pairs first met, and the loop spends its time waiting on memory. Sorting only after
+    /// a quarter of the list changed keeps its cost a small share of the steps between.
+    pub fn tidy(&mut self) {
+        if self.shuffled * 4 < self.pairs.len() {
+            return;
+        }
+        self.pairs.sort_unstable_by_key(|c| c.key.packed());
+        for (slot, c) in self.pairs.iter().enumerate() {
+            *self.slots.get_mut(&c.key.packed()).expect("every candidate has a slot") = slot as u32;
+        }
+        self.shuffled = 0;
     }
 
     pub fn len(&self) -> usize {
@@ -146,6 +165,38 @@ mod tests {
         assert!(!list.contains(PairKey::grains(0, 2)));
         for (slot, c) in list.pairs.iter().enumerate() {
             assert_eq!(list.slots[&c.key.packed()] as usize, slot);
+        }
+    }
+
+    #[test]
+    fn tidying_sorts_by_grain_and_keeps_springs_with_their_pairs() {
+        let mut list = PairList::default();
+        for (a, b) in [(5, 9), (0, 3), (2, 7), (0, 1)] {
+            list.add(PairKey::grains(a, b));
+        }
+        list.add(PairKey::Wall { grain: 1, wall: 0 });
+        for c in list.iter_mut() {
+            if let PairKey::Grains(i, j) = c.key {
+                c.spring = Vec3::new(i as f64, j as f64, 0.0);
+            }
+        }
+        list.tidy();
+        let keys: Vec<_> = list.iter().map(|c| c.key).collect();
+        assert_eq!(
+            keys,
+            [
+                PairKey::Grains(0, 1),
+                PairKey::Grains(0, 3),
+                PairKey::Grains(2, 7),
+                PairKey::Grains(5, 9),
+                PairKey::Wall { grain: 1, wall: 0 }
+            ]
+        );
+        for c in list.iter() {
+            if let PairKey::Grains(i, j) = c.key {
+                assert_eq!(c.spring, Vec3::new(i as f64, j as f64, 0.0));
+            }
+            assert_eq!(list.pairs[list.slots[&c.key.packed()] as usize].key, c.key);
         }
     }
 
