@@ -14,19 +14,19 @@
 //! there); and every grain is a candidate of every wall anyway. Each mobile grain is a
 //! permanent candidate of each wall instead.
 //!
-//! Rapier sees the scene in units of the smallest grain diameter. Its broad phase fattens every
-//! box by a skin of 4 % of its length unit (1 here): in metres, millimetre grains would all sit
-//! within one skin of each other and every pair would be a candidate.
+//! Rapier sees the scene in units of the smallest grain diameter, and its own fattening of the
+//! tree's leaves is set negligible (see [`RAPIER_SKIN_UNIT`]): the boxes we give it already carry
+//! the detection margin.
 
+use super::pair_list::{PairKey, PairList};
 use super::periodic::Periodic;
 use crate::math::Vec3;
 use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
 use crate::systems::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
 use rapier3d_f64::math::Vector as GlamVec;
-use super::pair_list::{PairKey, PairList};
 use rapier3d_f64::prelude::{
-    ActiveCollisionTypes, Aabb, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle, ColliderSet,
+    Aabb, ActiveCollisionTypes, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle, ColliderSet,
     IntegrationParameters, RigidBodySet,
 };
 

@@ -2,10 +2,11 @@
 //! tangential spring kept beside it in the [`super::PairList`].
 
 use super::bridge::RapierScene;
-use super::pair_list::PairKey;
+use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use crate::contact::{
-    ContactLaw, ContactState, ElasticMaterial, PairProperties, effective_shear, effective_youngs, harmonic,
+    ContactLaw, ContactState, ElasticMaterial, PairForce, PairProperties, PreparedLaw, effective_shear,
+    effective_youngs, harmonic,
 };
 use crate::math::Vec3;
 use crate::systems::components::{Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
@@ -77,7 +78,88 @@ pub struct Scratch {
     torque: Vec<Vec3>,
 }
 
-/// Computes the Hertz–Mindlin force of every detected contact (supplement eqs. 22–30) and adds it
+/// What one touching pair gives this step.
+#[derive(Clone, Copy, Debug)]
+struct Contact {
+    i: u32,
+    /// The partner grain, or `None` for a wall.
+    j: Option<u32>,
+    /// Overlap [m].
+    overlap: f64,
+    /// The smaller radius of the two [m].
+    r_min: f64,
+    force: PairForce,
+}
+
+/// What every pair's force needs to know of the step.
+struct Setting<'a> {
+    model: &'a ContactModel,
+    law: PreparedLaw,
+    periodic: Periodic,
+    dt: f64,
+}
+
+/// The contact of candidate `pair` (supplement eqs. 22–30) and its advanced spring, or `None`
+/// (its spring zeroed: a contact that opened forgets it) when the two are apart.
+#[inline]
+fn contact(pair: &mut Candidate, bodies: &[Body], set: &Setting) -> Option<Contact> {
+    let model = set.model;
+    let (props, state, i, j, r_min) = match pair.key {
+        PairKey::Wall { grain, wall } => {
+            let wm = &model.walls[wall as usize];
+            let b = bodies[grain as usize];
+            let overlap = b.r - (b.x - wm.point).dot(&wm.normal);
+            if overlap <= 0.0 {
+                pair.spring = Vec3::zeros();
+                return None;
+            }
+            let normal = -wm.normal;
+            let arm_i = b.r - 0.5 * overlap;
+            let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
+            let state = ContactState {
+                normal,
+                overlap,
+                arm_i,
+                arm_j: 0.0,
+                relative_velocity: -(b.u + b.w.cross(&(normal * arm_i))),
+                relative_spin: b.w,
+            };
+            (props, state, grain, None, b.r)
+        }
+        PairKey::Grains(i, j) => {
+            let (bi, bj) = (&bodies[i as usize], &bodies[j as usize]);
+            let d = set.periodic.nearest(bj.x - bi.x);
+            let dist2 = d.norm_squared();
+            let reach = bi.r + bj.r;
+            if dist2 >= reach * reach {
+                pair.spring = Vec3::zeros();
+                return None;
+            }
+            let dist = dist2.sqrt();
+            let overlap = reach - dist;
+            let normal = d / dist;
+            let (arm_i, arm_j) = (bi.r - 0.5 * overlap, bj.r - 0.5 * overlap);
+            let vi = bi.u + bi.w.cross(&(normal * arm_i));
+            let vj = bj.u + bj.w.cross(&(-normal * arm_j));
+            // Fixed grains move with no mass of their own: the pair's mass is the mobile one's.
+            let mass = match (bi.fixed, bj.fixed) {
+                (false, false) => harmonic(bi.m, Some(bj.m)),
+                (false, true) => bi.m,
+                (true, false) => bj.m,
+                (true, true) => return None,
+            };
+            let (youngs, shear) = model.moduli;
+            let props = PairProperties { youngs, shear, radius: harmonic(bi.r, Some(bj.r)), mass };
+            let state =
+                ContactState { normal, overlap, arm_i, arm_j, relative_velocity: vj - vi, relative_spin: bi.w - bj.w };
+            (props, state, i, Some(j), bi.r.min(bj.r))
+        }
+    };
+    let force = set.law.pair_force(&props, &state, &mut pair.spring, set.dt);
+    Some(Contact { i, j, overlap: state.overlap, r_min, force })
+}
+
+/// Computes the Hertz–Mindlin force of every candidate pair (supplement eqs. 22–30) and adds it
 /// into the grains' force and torque accumulators.
 #[allow(clippy::too_many_arguments)]
 pub fn hertz_mindlin_system(
@@ -102,99 +184,44 @@ pub fn hertz_mindlin_system(
     for (id, x, u, w, sph, fixed, _, _) in &q {
         s.bodies[id.0 as usize] = Body { x: x.0, u: u.0, w: w.0, r: 0.5 * sph.diameter, m: sph.mass, fixed };
     }
-    let (step, dt) = (clock.step, clock.dt);
-    let (pp_youngs, pp_shear) = model.moduli;
-    let mass_of = |b: &Body| (!b.fixed).then_some(b.m);
-    let law = model.law.prepare();
-
-    for pair in scene.pairs.iter_mut() {
-        let (props, state, i, j) = match pair.key {
-            PairKey::Wall { grain, wall } => {
-                let wm = &model.walls[wall as usize];
-                let b = s.bodies[grain as usize];
-                let overlap = b.r - (b.x - wm.point).dot(&wm.normal);
-                if overlap <= 0.0 {
-                    // Apart: a contact that opened forgets its spring.
-                    pair.spring = Vec3::zeros();
-                    continue;
-                }
-                let normal = -wm.normal;
-                let arm_i = b.r - 0.5 * overlap;
-                let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
-                let state = ContactState {
-                    normal,
-                    overlap,
-                    arm_i,
-                    arm_j: 0.0,
-                    relative_velocity: -(b.u + b.w.cross(&(normal * arm_i))),
-                    relative_spin: b.w,
-                };
-                (props, state, grain, None)
-            }
-            PairKey::Grains(i, j) => {
-                let (bi, bj) = (s.bodies[i as usize], s.bodies[j as usize]);
-                let d = periodic.nearest(bj.x - bi.x);
-                let dist2 = d.norm_squared();
-                let reach = bi.r + bj.r;
-                if dist2 >= reach * reach {
-                    pair.spring = Vec3::zeros();
-                    continue;
-                }
-                let dist = dist2.sqrt();
-                let overlap = reach - dist;
-                let normal = d / dist;
-                let (arm_i, arm_j) = (bi.r - 0.5 * overlap, bj.r - 0.5 * overlap);
-                let vi = bi.u + bi.w.cross(&(normal * arm_i));
-                let vj = bj.u + bj.w.cross(&(-normal * arm_j));
-                let mass = match (mass_of(&bi), mass_of(&bj)) {
-                    (Some(a), b) => harmonic(a, b),
-                    (None, Some(b)) => b,
-                    (None, None) => continue,
-                };
-                let props =
-                    PairProperties { youngs: pp_youngs, shear: pp_shear, radius: harmonic(bi.r, Some(bj.r)), mass };
-                let state = ContactState {
-                    normal,
-                    overlap,
-                    arm_i,
-                    arm_j,
-                    relative_velocity: vj - vi,
-                    relative_spin: bi.w - bj.w,
-                };
-                (props, state, i, Some(j))
-            }
-        };
-        let r_min = j.map_or(s.bodies[i as usize].r, |j| s.bodies[i as usize].r.min(s.bodies[j as usize].r));
-        if state.overlap > model.max_overlap_ratio * r_min {
+    let step = clock.step;
+    let set = Setting { model: &model, law: model.law.prepare(), periodic: *periodic, dt: clock.dt };
+    let mut add = |c: Contact| {
+        if c.overlap > model.max_overlap_ratio * c.r_min {
             fault.raise(FaultKind::Unstable {
-                particle: i,
+                particle: c.i,
                 step,
                 time: clock.time,
                 cause: format!(
                     "contact overlap {:.3e} m is {:.0} % of the radius {:.3e} m (with {}): grains placed overlapping, or the DEM step too long for these speeds and this stiffness (lower time.step or raise time.dem_substeps)",
-                    state.overlap,
-                    100.0 * state.overlap / r_min,
-                    r_min,
-                    j.map_or("a wall".to_string(), |j| format!("particle {j}"))
+                    c.overlap,
+                    100.0 * c.overlap / c.r_min,
+                    c.r_min,
+                    c.j.map_or("a wall".to_string(), |j| format!("particle {j}"))
                 ),
             });
         }
-        let f = law.pair_force(&props, &state, &mut pair.spring, dt);
-        s.force[i as usize] += f.on_i;
-        s.torque[i as usize] += f.torque_i;
-        if let Some(j) = j {
+        let f = c.force;
+        s.force[c.i as usize] += f.on_i;
+        s.torque[c.i as usize] += f.torque_i;
+        if let Some(j) = c.j {
             s.force[j as usize] -= f.on_i;
             s.torque[j as usize] += f.torque_j;
         }
         if let Some(log) = log.as_deref_mut() {
             log.0.push(ContactRecord {
                 step,
-                i,
-                j,
-                overlap: state.overlap,
+                i: c.i,
+                j: c.j,
+                overlap: c.overlap,
                 normal_force: f.normal,
                 force_on_i: f.on_i,
             });
+        }
+    };
+    for pair in scene.pairs.iter_mut() {
+        if let Some(c) = contact(pair, &s.bodies, &set) {
+            add(c);
         }
     }
     for (id, _, _, _, _, _, mut force, mut torque) in &mut q {
