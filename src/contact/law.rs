@@ -171,11 +171,14 @@ impl PreparedLaw {
 
         if let Some(t) = self.law.tangential {
             let v_t = c.relative_velocity - n * v_n;
-            let old_len = spring.norm();
-            *spring -= n * spring.dot(&n);
-            let new_len = spring.norm();
-            if new_len > 0.0 {
-                *spring *= old_len / new_len;
+            // Squared lengths: one square root for the rescaling, none for a fresh spring.
+            let old_len2 = spring.norm_squared();
+            if old_len2 > 0.0 {
+                *spring -= n * spring.dot(&n);
+                let new_len2 = spring.norm_squared();
+                if new_len2 > 0.0 {
+                    *spring *= (old_len2 / new_len2).sqrt();
+                }
             }
             *spring += v_t * dt;
             // Tangential spring and dashpot (eqs. 23, 25, 27, 29).
@@ -184,9 +187,9 @@ impl PreparedLaw {
             let mut f_t = *spring * k_t + v_t * gamma_t;
             // No adhesion: a pulling normal force (attractive mode) carries no friction.
             let limit = t.friction * f_n.max(0.0);
-            let mag = f_t.norm();
-            if mag > limit {
-                f_t *= if mag > 0.0 { limit / mag } else { 0.0 };
+            let mag2 = f_t.norm_squared();
+            if mag2 > limit * limit {
+                f_t *= limit / mag2.sqrt();
                 // In sliding the spring holds the whole limited force. Storing `f_t - gamma_t v_t`
                 // instead (LIGGGHTS, LAMMPS) leaves the spring pointing against the slip when the
                 // dashpot dominates, as at first touch; the stiffness then grows with the overlap

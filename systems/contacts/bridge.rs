@@ -86,6 +86,8 @@ pub struct RapierScene {
     tags: Vec<Tag>,
     /// Half-width of each grain's box [Rapier's units]: radius plus half the margin.
     half_width: Vec<f64>,
+    /// Whether each collider's box is parked (an image away from the faces), by collider index.
+    parked: Vec<bool>,
 }
 
 impl RapierScene {
@@ -116,6 +118,7 @@ impl RapierScene {
             lag,
             tags: Vec::new(),
             half_width: grains.iter().map(|g| 0.5 * (g.2 + prediction) * scale).collect(),
+            parked: Vec::new(),
         };
         for &(id, _, d, fixed) in grains {
             let images = std::iter::once(0).chain(periodic.images().iter().copied());
@@ -134,6 +137,7 @@ impl RapierScene {
             }
             tags[i] = Tag::decode(c.user_data);
         }
+        scene.parked = vec![false; tags.len()];
         scene.colliders = colliders;
         scene.handles = handles;
         scene.tags = tags;
@@ -164,7 +168,13 @@ impl RapierScene {
             // (each other, mostly): their boxes are parked, each at a spot of its own far below
             // the scene, where they overlap nothing. Parking, unlike removing a box, lets Rapier
             // report the parked box's pairs as gone and keeps its tree from a full refit.
-            let centre = if image == 0 || image_live(periodic, x, image, self.image_reach) {
+            let live = image == 0 || image_live(periodic, x, image, self.image_reach);
+            let parked = &mut self.parked[h.into_raw_parts().0 as usize];
+            if !live && *parked {
+                continue;
+            }
+            *parked = !live;
+            let centre = if live {
                 to_rapier(x + periodic.image_offset(x, image), self.scale)
             } else {
                 GlamVec::new(0.0, 0.0, PARKING_DEPTH - 4.0 * h.into_raw_parts().0 as f64)

@@ -62,7 +62,6 @@ pub struct ContactLog(pub Vec<ContactRecord>);
 
 #[derive(Clone, Copy, Default)]
 struct Body {
-    x: Vec3,
     u: Vec3,
     w: Vec3,
     r: f64,
@@ -73,6 +72,8 @@ struct Body {
 /// Accumulators of one step, reused between steps.
 #[derive(Default)]
 pub struct Scratch {
+    /// Centre [m] and radius [m] of each grain, packed for the test of whether a pair touches.
+    centres: Vec<[f64; 4]>,
     bodies: Vec<Body>,
     force: Vec<Vec3>,
     torque: Vec<Vec3>,
@@ -102,17 +103,18 @@ struct Setting<'a> {
 /// The contact of candidate `pair` (supplement eqs. 22–30) and its advanced spring, or `None`
 /// (its spring zeroed: a contact that opened forgets it) when the two are apart.
 #[inline]
-fn contact(pair: &mut Candidate, bodies: &[Body], set: &Setting) -> Option<Contact> {
+fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Setting) -> Option<Contact> {
     let model = set.model;
     let (props, state, i, j, r_min) = match pair.key {
         PairKey::Wall { grain, wall } => {
             let wm = &model.walls[wall as usize];
-            let b = bodies[grain as usize];
-            let overlap = b.r - (b.x - wm.point).dot(&wm.normal);
+            let c = &centres[grain as usize];
+            let overlap = c[3] - (Vec3::new(c[0], c[1], c[2]) - wm.point).dot(&wm.normal);
             if overlap <= 0.0 {
                 pair.spring = Vec3::zeros();
                 return None;
             }
+            let b = bodies[grain as usize];
             let normal = -wm.normal;
             let arm_i = b.r - 0.5 * overlap;
             let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
@@ -127,14 +129,16 @@ fn contact(pair: &mut Candidate, bodies: &[Body], set: &Setting) -> Option<Conta
             (props, state, grain, None, b.r)
         }
         PairKey::Grains(i, j) => {
-            let (bi, bj) = (&bodies[i as usize], &bodies[j as usize]);
-            let d = set.periodic.nearest(bj.x - bi.x);
+            // Most candidates are apart: decide that from the compact centres alone.
+            let (ci, cj) = (&centres[i as usize], &centres[j as usize]);
+            let d = set.periodic.nearest(Vec3::new(cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]));
             let dist2 = d.norm_squared();
-            let reach = bi.r + bj.r;
+            let reach = ci[3] + cj[3];
             if dist2 >= reach * reach {
                 pair.spring = Vec3::zeros();
                 return None;
             }
+            let (bi, bj) = (&bodies[i as usize], &bodies[j as usize]);
             let dist = dist2.sqrt();
             let overlap = reach - dist;
             let normal = d / dist;
@@ -177,12 +181,14 @@ pub fn hertz_mindlin_system(
     let s = &mut *scratch;
     let n = q.iter().len();
     s.bodies.resize(n, Body::default());
+    s.centres.resize(n, [0.0; 4]);
     s.force.clear();
     s.force.resize(n, Vec3::zeros());
     s.torque.clear();
     s.torque.resize(n, Vec3::zeros());
     for (id, x, u, w, sph, fixed, _, _) in &q {
-        s.bodies[id.0 as usize] = Body { x: x.0, u: u.0, w: w.0, r: 0.5 * sph.diameter, m: sph.mass, fixed };
+        s.bodies[id.0 as usize] = Body { u: u.0, w: w.0, r: 0.5 * sph.diameter, m: sph.mass, fixed };
+        s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, 0.5 * sph.diameter];
     }
     let step = clock.step;
     let set = Setting { model: &model, law: model.law.prepare(), periodic: *periodic, dt: clock.dt };
@@ -220,7 +226,7 @@ pub fn hertz_mindlin_system(
         }
     };
     for pair in scene.pairs.iter_mut() {
-        if let Some(c) = contact(pair, &s.bodies, &set) {
+        if let Some(c) = contact(pair, &s.centres, &s.bodies, &set) {
             add(c);
         }
     }
