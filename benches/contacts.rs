@@ -4,10 +4,12 @@
 //! nu = 0.25, e = 0.95, mu = 0.9, dt = 1e-5 s. "collapse" starts from the lattice, "bed" from the
 //! settled state. Prints particle-steps per CPU-second and where the time goes.
 //!
-//! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--collapse-only]` (defaults:
-//! N = 1000 10000 50000, S = 5000).
+//! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--threads 1,2] [--collapse-only]`
+//! (defaults: N = 1000 10000 50000, S = 5000, one thread). With several thread counts the
+//! collapse runs from the lattice at each, and the bed at each in turn from the same settled state.
 
 use saltus::case::Case;
+use saltus::systems::contacts::ContactModel;
 use saltus::systems::run::Simulation;
 use saltus::systems::stage_times::StageTimes;
 use std::time::Instant;
@@ -67,7 +69,8 @@ fn cpu_seconds() -> f64 {
         .unwrap_or(0.0)
 }
 
-fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize) {
+fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize, threads: usize) {
+    sim.world_mut().resource_mut::<ContactModel>().threads = threads;
     sim.world_mut().insert_resource(StageTimes::default());
     let (w0, c0) = (Instant::now(), cpu_seconds());
     for _ in 0..steps {
@@ -79,8 +82,9 @@ fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize) {
     let t = sim.world().resource::<StageTimes>().clone();
     let ps = (n as f64 * steps as f64) / cpu.max(1e-9);
     let total = t.total().max(1e-12);
+    let per_wall = (n as f64 * steps as f64) / wall.max(1e-9);
     println!(
-        "{label:<9} N = {n:>6}: {ps:>10.3e} particle-steps per CPU-second ({wall:.1} s wall, {cpu:.1} s CPU); sync {:.0} %, detection {:.0} %, contact forces {:.0} %, integration {:.0} %, rest (other systems, ECS) {:.0} %",
+        "{label:<9} N = {n:>6}, {threads} thread(s): {ps:>10.3e} particle-steps per CPU-second, {per_wall:.3e} per wall-second ({wall:.1} s wall, {cpu:.1} s CPU); sync {:.0} %, detection {:.0} %, contact forces {:.0} %, integration {:.0} %, rest (other systems, ECS) {:.0} %",
         100.0 * t.sync / total,
         100.0 * t.detect / total,
         100.0 * t.forces / total,
@@ -92,12 +96,18 @@ fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize) {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let mut steps = 5000u64;
+    let mut thread_counts = vec![1usize];
     let collapse_only = args.iter().any(|a| a == "--collapse-only");
     let mut sizes = Vec::new();
     let mut it = args.iter();
     while let Some(a) = it.next() {
         if a == "--steps" {
             steps = it.next().and_then(|s| s.parse().ok()).expect("--steps S");
+        } else if a == "--threads" {
+            thread_counts = it
+                .next()
+                .map(|s| s.split(',').map(|t| t.parse().expect("--threads 1,2")).collect())
+                .expect("--threads 1,2");
         } else if let Ok(n) = a.parse::<usize>() {
             sizes.push(n);
         }
@@ -105,22 +115,32 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1000, 10_000, 50_000];
     }
-    println!("saltus DEM benchmark, one thread, {steps} steps per workload");
+    println!("saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}");
     for n in sizes {
         let c = case(n);
         let n = c.grains().len();
-        let mut sim = Simulation::new(&c, None).unwrap();
-        println!("candidate pairs at start: {}", pair_count(&sim));
-        measure(&mut sim, steps, "collapse", n);
-        println!("candidate pairs: {}", pair_count(&sim));
+        let mut settling = None;
+        for &t in &thread_counts {
+            let mut sim = Simulation::new(&c, None).unwrap();
+            println!("candidate pairs at start: {}", pair_count(&sim));
+            measure(&mut sim, steps, "collapse", n, t);
+            println!("candidate pairs after the collapse: {}", pair_count(&sim));
+            settling.get_or_insert(sim);
+        }
         if collapse_only {
             continue;
         }
-        // Settle until still, then measure the bed.
+        // Settle until still (40000 steps from the lattice in all), then measure the bed at each
+        // thread count in turn: it is at rest, so each sees the same work.
+        let mut sim = settling.expect("at least one thread count");
+        sim.world_mut().resource_mut::<ContactModel>().threads = *thread_counts.iter().max().unwrap();
         for _ in 0..(40_000u64.saturating_sub(steps)) {
             sim.step_once();
         }
-        measure(&mut sim, steps, "bed", n);
+        println!("candidate pairs in the bed: {}", pair_count(&sim));
+        for &t in &thread_counts {
+            measure(&mut sim, steps, "bed", n, t);
+        }
     }
 }
 

@@ -155,6 +155,15 @@ fn contact_times(w: &mut String, case: &Case, k: &ContactsSpec, d: f64, rho_p: f
             100.0 * h.max_overlap / d
         );
     }
+    let _ = writeln!(
+        w,
+        "  contact forces on {} (from 4096 candidate pairs per thread)",
+        match k.threads {
+            0 => "every available core".to_string(),
+            1 => "one thread".to_string(),
+            n => format!("{n} threads"),
+        }
+    );
     if k.youngs_modulus < SOFTENED_BELOW {
         let _ = writeln!(
             w,

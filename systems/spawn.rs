@@ -37,7 +37,11 @@ pub fn contact_model(case: &Case, k: &ContactsSpec) -> ContactModel {
             }
         })
         .collect();
-    ContactModel { law, moduli: moduli(&grain, Some(&grain)), walls, max_overlap_ratio: MAX_OVERLAP_RATIO }
+    let threads = match k.threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
+    ContactModel { law, moduli: moduli(&grain, Some(&grain)), walls, max_overlap_ratio: MAX_OVERLAP_RATIO, threads }
 }
 
 /// Overlap, as a fraction of the smaller radius, at which a run is stopped as unstable.

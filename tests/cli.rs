@@ -176,3 +176,11 @@ fn les_field_of_another_grid_is_refused_on_load() {
     let text = les_text().replace("seed = 2", &format!("seed = 2\nload = {:?}", field.to_str().unwrap()));
     assert_refused("les_load", &text, "fluid.les.load");
 }
+
+#[test]
+fn contact_threads_beyond_256_are_refused_with_the_allowed_range() {
+    let text = std::fs::read_to_string(repo_path("cases/bed_pour.toml"))
+        .unwrap()
+        .replace("friction = 0.5", "friction = 0.5\nthreads = 1000");
+    assert_refused("contact_threads", &text, "contacts.threads");
+}

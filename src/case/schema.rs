@@ -389,6 +389,13 @@ pub struct ContactsSpec {
     /// Run even if the DEM step exceeds that fraction.
     #[serde(default)]
     pub allow_large_step: bool,
+    /// Threads computing the contact forces: 1 (default), 0 = every available core.
+    #[serde(default = "default_contact_threads")]
+    pub threads: usize,
+}
+
+fn default_contact_threads() -> usize {
+    1
 }
 
 fn default_youngs() -> f64 {

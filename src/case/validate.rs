@@ -158,6 +158,9 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
     if !(k.restitution > 0.0 && k.restitution <= 1.0) {
         c.fail("contacts.restitution", k.restitution, "0 < e <= 1");
     }
+    if k.threads > 256 {
+        c.fail("contacts.threads", k.threads, "0 (every available core) to 256");
+    }
     c.non_negative("contacts.friction", k.friction, "");
     c.non_negative("contacts.rolling_friction", k.rolling_friction, "");
     if k.rolling_friction > 0.0 && k.friction == 0.0 {

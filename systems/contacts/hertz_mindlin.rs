@@ -34,7 +34,12 @@ pub struct ContactModel {
     pub walls: Vec<WallModel>,
     /// A run stops when an overlap exceeds this fraction of the smaller radius.
     pub max_overlap_ratio: f64,
+    /// Threads computing the contact forces (1: this one only).
+    pub threads: usize,
 }
+
+/// Below this many candidate pairs per thread, starting a thread costs more than it saves.
+const MIN_PAIRS_PER_THREAD: usize = 4096;
 
 /// Effective moduli (E*, G*) [Pa] of a grain of material `a` against `b` (`None`: rigid),
 /// computed once when the scene is built rather than per contact.
@@ -69,14 +74,63 @@ struct Body {
     fixed: bool,
 }
 
-/// Accumulators of one step, reused between steps.
+/// What the system keeps between steps.
 #[derive(Default)]
 pub struct Scratch {
     /// Centre [m] and radius [m] of each grain, packed for the test of whether a pair touches.
     centres: Vec<[f64; 4]>,
     bodies: Vec<Body>,
+    /// One set of sums per thread.
+    sums: Vec<Sums>,
+}
+
+/// Force and torque sums of one walk through (part of) the candidate list.
+#[derive(Default)]
+struct Sums {
+    /// [N] by grain.
     force: Vec<Vec3>,
+    /// [N m] by grain.
     torque: Vec<Vec3>,
+    /// The walk's contacts, when a [`ContactLog`] is kept.
+    log: Vec<ContactRecord>,
+    /// The first contact deeper than the model allows.
+    too_deep: Option<Contact>,
+}
+
+impl Sums {
+    /// Walks `pairs`, adding each contact's force and torques into the sums (zeroed first).
+    fn walk(&mut self, pairs: &mut [Candidate], centres: &[[f64; 4]], bodies: &[Body], set: &Setting, step: u64) {
+        let n = bodies.len();
+        self.force.clear();
+        self.force.resize(n, Vec3::zeros());
+        self.torque.clear();
+        self.torque.resize(n, Vec3::zeros());
+        self.log.clear();
+        self.too_deep = None;
+        for pair in pairs {
+            let Some(c) = contact(pair, centres, bodies, set) else { continue };
+            if self.too_deep.is_none() && c.overlap > set.model.max_overlap_ratio * c.r_min {
+                self.too_deep = Some(c);
+            }
+            let f = c.force;
+            self.force[c.i as usize] += f.on_i;
+            self.torque[c.i as usize] += f.torque_i;
+            if let Some(j) = c.j {
+                self.force[j as usize] -= f.on_i;
+                self.torque[j as usize] += f.torque_j;
+            }
+            if set.logging {
+                self.log.push(ContactRecord {
+                    step,
+                    i: c.i,
+                    j: c.j,
+                    overlap: c.overlap,
+                    normal_force: f.normal,
+                    force_on_i: f.on_i,
+                });
+            }
+        }
+    }
 }
 
 /// What one touching pair gives this step.
@@ -98,6 +152,8 @@ struct Setting<'a> {
     law: PreparedLaw,
     periodic: Periodic,
     dt: f64,
+    /// Whether each contact is recorded.
+    logging: bool,
 }
 
 /// The contact of candidate `pair` (supplement eqs. 22–30) and its advanced spring, or `None`
@@ -182,57 +238,71 @@ pub fn hertz_mindlin_system(
     let n = q.iter().len();
     s.bodies.resize(n, Body::default());
     s.centres.resize(n, [0.0; 4]);
-    s.force.clear();
-    s.force.resize(n, Vec3::zeros());
-    s.torque.clear();
-    s.torque.resize(n, Vec3::zeros());
     for (id, x, u, w, sph, fixed, _, _) in &q {
         s.bodies[id.0 as usize] = Body { u: u.0, w: w.0, r: 0.5 * sph.diameter, m: sph.mass, fixed };
         s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, 0.5 * sph.diameter];
     }
     let step = clock.step;
-    let set = Setting { model: &model, law: model.law.prepare(), periodic: *periodic, dt: clock.dt };
-    let mut add = |c: Contact| {
-        if c.overlap > model.max_overlap_ratio * c.r_min {
-            fault.raise(FaultKind::Unstable {
-                particle: c.i,
-                step,
-                time: clock.time,
-                cause: format!(
-                    "contact overlap {:.3e} m is {:.0} % of the radius {:.3e} m (with {}): grains placed overlapping, or the DEM step too long for these speeds and this stiffness (lower time.step or raise time.dem_substeps)",
-                    c.overlap,
-                    100.0 * c.overlap / c.r_min,
-                    c.r_min,
-                    c.j.map_or("a wall".to_string(), |j| format!("particle {j}"))
-                ),
-            });
-        }
-        let f = c.force;
-        s.force[c.i as usize] += f.on_i;
-        s.torque[c.i as usize] += f.torque_i;
-        if let Some(j) = c.j {
-            s.force[j as usize] -= f.on_i;
-            s.torque[j as usize] += f.torque_j;
-        }
-        if let Some(log) = log.as_deref_mut() {
-            log.0.push(ContactRecord {
-                step,
-                i: c.i,
-                j: c.j,
-                overlap: c.overlap,
-                normal_force: f.normal,
-                force_on_i: f.on_i,
-            });
-        }
-    };
-    for pair in scene.pairs.iter_mut() {
-        if let Some(c) = contact(pair, &s.centres, &s.bodies, &set) {
-            add(c);
+    let set =
+        Setting { model: &model, law: model.law.prepare(), periodic: *periodic, dt: clock.dt, logging: log.is_some() };
+    let pairs = scene.pairs.as_mut_slice();
+    let threads = model.threads.min(pairs.len() / MIN_PAIRS_PER_THREAD).max(1);
+    s.sums.resize_with(threads, Sums::default);
+    let (centres, bodies) = (&s.centres, &s.bodies);
+    if threads == 1 {
+        s.sums[0].walk(pairs, centres, bodies, &set, step);
+    } else {
+        // Each thread walks a contiguous share of the list into sums of its own (each pair owns
+        // its spring, so no two threads write the same one); the shares are then added in
+        // order. A given thread count gives the same result to the bit; another count changes
+        // the order of the additions, so the last bits.
+        let chunk = pairs.len().div_ceil(threads);
+        let set = &set;
+        // Scoped threads, this one taking the first share: a share lasts a few hundred
+        // microseconds, about what a sleeping rayon worker took here to wake and steal it.
+        std::thread::scope(|sc| {
+            let mut shares = pairs.chunks_mut(chunk).zip(s.sums.iter_mut());
+            let first = shares.next();
+            for (p, sums) in shares {
+                sc.spawn(move || sums.walk(p, centres, bodies, set, step));
+            }
+            if let Some((p, sums)) = first {
+                sums.walk(p, centres, bodies, set, step);
+            }
+        });
+        let (total, rest) = s.sums.split_first_mut().expect("at least one share");
+        for part in rest.iter() {
+            for (a, b) in total.force.iter_mut().zip(&part.force) {
+                *a += b;
+            }
+            for (a, b) in total.torque.iter_mut().zip(&part.torque) {
+                *a += b;
+            }
         }
     }
+    if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
+        fault.raise(FaultKind::Unstable {
+            particle: c.i,
+            step,
+            time: clock.time,
+            cause: format!(
+                "contact overlap {:.3e} m is {:.0} % of the radius {:.3e} m (with {}): grains placed overlapping, or the DEM step too long for these speeds and this stiffness (lower time.step or raise time.dem_substeps)",
+                c.overlap,
+                100.0 * c.overlap / c.r_min,
+                c.r_min,
+                c.j.map_or("a wall".to_string(), |j| format!("particle {j}"))
+            ),
+        });
+    }
+    if let Some(log) = log.as_deref_mut() {
+        for part in &mut s.sums {
+            log.0.append(&mut part.log);
+        }
+    }
+    let total = &s.sums[0];
     for (id, _, _, _, _, _, mut force, mut torque) in &mut q {
-        force.0 += s.force[id.0 as usize];
-        torque.0 += s.torque[id.0 as usize];
+        force.0 += total.force[id.0 as usize];
+        torque.0 += total.torque[id.0 as usize];
     }
     stop(&mut times, begun, |t| &mut t.forces);
 }

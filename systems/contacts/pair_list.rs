@@ -134,6 +134,11 @@ impl PairList {
         self.pairs.iter_mut()
     }
 
+    /// The candidates as a slice, to share between threads.
+    pub fn as_mut_slice(&mut self) -> &mut [Candidate] {
+        &mut self.pairs
+    }
+
     /// Whether `key` is a candidate.
     pub fn contains(&self, key: PairKey) -> bool {
         self.slots.contains_key(&key.packed())
