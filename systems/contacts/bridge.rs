@@ -143,8 +143,8 @@ impl RapierScene {
         scene.tags = tags;
         for &(id, x, _, fixed) in grains {
             scene.place(id as usize, x, periodic);
-            for wall in 0..wall_count as u32 {
-                if !fixed {
+            if !fixed {
+                for wall in 0..wall_count as u32 {
                     scene.pairs.add(PairKey::Wall { grain: id, wall });
                 }
             }
@@ -238,8 +238,8 @@ pub fn sync_colliders(
 
 /// Detection margin as a fraction of the smallest diameter: each box reaches half this beyond
 /// its sphere. Wider, grains move further between box updates (Rapier's tree work falls) but
-/// more candidates are checked each step; 0.2 was the fastest of 0.05, 0.1, 0.2, 0.3 on the
-/// collapse benchmark (N = 10164; within 10 % of each other, the bed the same for all).
+/// more candidates are checked each step; on the collapse benchmark (N = 10164) 0.1, 0.2 and
+/// 0.3 gave 5.2e6, 5.6e6 and 4.9e6 particle-steps per CPU-second.
 const DETECTION_MARGIN: f64 = 0.2;
 
 /// Lag of the lazy sync as a fraction of the detection margin: two lagging grains close the gap
