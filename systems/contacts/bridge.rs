@@ -104,22 +104,6 @@ impl RapierScene {
         // An image can touch a grain across the face only if its own grain lies within one
         // largest diameter (plus the margin and both lags) of that face.
         let image_reach = d_max + 2.0 * prediction + 2.0 * lag;
-        let mut scene = RapierScene {
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            broad: BroadPhaseBvh::new(),
-            params: IntegrationParameters { length_unit: RAPIER_SKIN_UNIT, ..Default::default() },
-            events: Vec::new(),
-            pairs: PairList::default(),
-            handles: Vec::new(),
-            image_reach,
-            scale,
-            synced: grains.iter().map(|g| g.1).collect(),
-            lag,
-            tags: Vec::new(),
-            half_width: grains.iter().map(|g| 0.5 * (g.2 + prediction) * scale).collect(),
-            parked: Vec::new(),
-        };
         for &(id, _, d, fixed) in grains {
             let images = std::iter::once(0).chain(periodic.images().iter().copied());
             handles[id as usize] = images
@@ -137,10 +121,22 @@ impl RapierScene {
             }
             tags[i] = Tag::decode(c.user_data);
         }
-        scene.parked = vec![false; tags.len()];
-        scene.colliders = colliders;
-        scene.handles = handles;
-        scene.tags = tags;
+        let mut scene = RapierScene {
+            bodies: RigidBodySet::new(),
+            colliders,
+            broad: BroadPhaseBvh::new(),
+            params: IntegrationParameters { length_unit: RAPIER_SKIN_UNIT, ..Default::default() },
+            events: Vec::new(),
+            pairs: PairList::default(),
+            handles,
+            image_reach,
+            scale,
+            synced: grains.iter().map(|g| g.1).collect(),
+            lag,
+            parked: vec![false; tags.len()],
+            tags,
+            half_width: grains.iter().map(|g| 0.5 * (g.2 + prediction) * scale).collect(),
+        };
         for &(id, x, _, fixed) in grains {
             scene.place(id as usize, x, periodic);
             if !fixed {

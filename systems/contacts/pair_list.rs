@@ -13,7 +13,7 @@ use crate::math::Vec3;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
-/// What a candidate pair is: grains `i < j`, or grain `i` against wall `j`.
+/// What a candidate pair is: grains `i < j`, or a grain against a wall.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PairKey {
     Grains(u32, u32),
@@ -40,7 +40,8 @@ pub struct Candidate {
     pub key: PairKey,
     /// Accumulated tangential displacement [m]; zero while the pair is apart.
     pub spring: Vec3,
-    /// How many of Rapier's collider pairs stand for this candidate (1 or 2; see the module doc).
+    /// How many of Rapier's collider pairs stand for this candidate (one or more: a grain and
+    /// an image, the other way round, the two real grains; see the module doc).
     refs: u8,
 }
 
@@ -130,10 +131,6 @@ impl PairList {
         self.pairs.iter()
     }
 
-    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut Candidate> {
-        self.pairs.iter_mut()
-    }
-
     /// The candidates as a slice, to share between threads.
     pub fn as_mut_slice(&mut self) -> &mut [Candidate] {
         &mut self.pairs
@@ -180,7 +177,7 @@ mod tests {
             list.add(PairKey::grains(a, b));
         }
         list.add(PairKey::Wall { grain: 1, wall: 0 });
-        for c in list.iter_mut() {
+        for c in list.as_mut_slice() {
             if let PairKey::Grains(i, j) = c.key {
                 c.spring = Vec3::new(i as f64, j as f64, 0.0);
             }
