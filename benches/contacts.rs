@@ -4,9 +4,10 @@
 //! nu = 0.25, e = 0.95, mu = 0.9, dt = 1e-5 s. "collapse" starts from the lattice, "bed" from the
 //! settled state. Prints particle-steps per CPU-second and where the time goes.
 //!
-//! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--threads 1,2] [--collapse-only]`
-//! (defaults: N = 1000 10000 50000, S = 5000, one thread). With several thread counts the
-//! collapse runs from the lattice at each, and the bed at each in turn from the same settled state.
+//! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--threads 1,2] [--detection rapier,cells]
+//! [--collapse-only]` (defaults: N = 1000 10000 50000, S = 5000, one thread, both detectors).
+//! With several thread counts the collapse runs from the lattice at each, and the bed at each in
+//! turn from the same settled state; each detector settles its own bed.
 
 use saltus::case::Case;
 use saltus::systems::contacts::ContactModel;
@@ -14,7 +15,7 @@ use saltus::systems::run::Simulation;
 use saltus::systems::stage_times::StageTimes;
 use std::time::Instant;
 
-fn case(n: usize) -> Case {
+fn case(n: usize, detection: &str) -> Case {
     let side = (n as f64).cbrt().round() as u32;
     let (nx, ny) = (side, side);
     let nz = (n as u32).div_ceil(nx * ny);
@@ -30,6 +31,7 @@ youngs_modulus = 5.0e6
 poisson_ratio = 0.25
 restitution = 0.95
 friction = 0.9
+detection = "{detection}"
 [[walls]]
 point = [0.0, 0.0, 0.0]
 normal = [0.0, 0.0, 1.0]
@@ -97,6 +99,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let mut steps = 5000u64;
     let mut thread_counts = vec![1usize];
+    let mut detections = vec!["rapier".to_string(), "cells".to_string()];
     let collapse_only = args.iter().any(|a| a == "--collapse-only");
     let mut sizes = Vec::new();
     let mut it = args.iter();
@@ -108,6 +111,8 @@ fn main() {
                 .next()
                 .map(|s| s.split(',').map(|t| t.parse().expect("--threads 1,2")).collect())
                 .expect("--threads 1,2");
+        } else if a == "--detection" {
+            detections = it.next().map(|s| s.split(',').map(str::to_string).collect()).expect("--detection rapier,cells");
         } else if let Ok(n) = a.parse::<usize>() {
             sizes.push(n);
         }
@@ -115,9 +120,10 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1000, 10_000, 50_000];
     }
-    println!("saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}");
-    for n in sizes {
-        let c = case(n);
+    println!("saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}, detection {detections:?}");
+    for (n, detection) in sizes.iter().flat_map(|&n| detections.iter().map(move |d| (n, d.as_str()))) {
+        println!("detection {detection}");
+        let c = case(n, detection);
         let n = c.grains().len();
         let mut settling = None;
         for &t in &thread_counts {
@@ -144,7 +150,6 @@ fn main() {
     }
 }
 
-#[allow(dead_code)]
 fn pair_count(sim: &Simulation) -> usize {
-    sim.world().resource::<saltus::systems::contacts::RapierScene>().pairs.len()
+    saltus::systems::contacts::detector(sim.world()).map_or(0, |d| d.candidates().len())
 }

@@ -1,7 +1,9 @@
 //! The step schedule, built from a case: one ordered set per stage, and in each set only the
 //! systems the case switched on.
 
-use super::contacts::{detect_contacts, hertz_mindlin_system, sync_colliders, wrap_periodic};
+use super::contacts::{
+    CellList, RapierScene, detect_contacts, hertz_mindlin_system, refresh_cell_list, sync_colliders, wrap_periodic,
+};
 use super::forces::*;
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
 use super::les_flow::{advance_les, fluid_interval_ends, sample_les, spread_reactions, sum_reactions};
@@ -122,8 +124,16 @@ pub fn particle_step(case: &Case) -> Schedule {
     if f.rotational_drag.is_some() {
         s.add_systems(rotational_drag_system.in_set(ForceSet::RotationalDrag));
     }
-    if case.contacts.is_some() {
-        s.add_systems((sync_colliders, detect_contacts, hertz_mindlin_system).chain().in_set(StepSet::Contacts));
+    match case.contacts.as_ref().map(|k| k.detection) {
+        Some(crate::case::Detection::Rapier) => {
+            s.add_systems(
+                (sync_colliders, detect_contacts, hertz_mindlin_system::<RapierScene>).chain().in_set(StepSet::Contacts),
+            );
+        }
+        Some(crate::case::Detection::Cells) => {
+            s.add_systems((refresh_cell_list, hertz_mindlin_system::<CellList>).chain().in_set(StepSet::Contacts));
+        }
+        None => {}
     }
     s.add_systems(integrate_particles.in_set(StepSet::Integrate));
     // Spin changes only where something exerts a torque.

@@ -2,9 +2,9 @@
 //! components that the case's forces need.
 
 use super::components::*;
-use super::contacts::{ContactModel, Periodic, RapierScene};
+use super::contacts::{CellList, ContactModel, Periodic, RapierScene};
 use super::resources::*;
-use crate::case::{Case, ContactsSpec, FluidKind, FluidSpec};
+use crate::case::{Case, ContactsSpec, Detection, FluidKind, FluidSpec};
 use crate::contact::{ContactLaw, Damping, ElasticMaterial, Rolling, Tangential};
 use crate::fluid::{FluidField, LogLaw, UniformHistory};
 use crate::forces::added_mass::added_mass;
@@ -119,7 +119,13 @@ pub fn populate(world: &mut World, case: &Case) {
             .enumerate()
             .map(|(i, g)| (i as u32, periodic.wrap(vec3(g.position)), g.diameter, g.fixed))
             .collect();
-        world.insert_resource(RapierScene::new(&bodies, case.walls.len(), &periodic));
+        match k.detection {
+            Detection::Rapier => world.insert_resource(RapierScene::new(&bodies, case.walls.len(), &periodic)),
+            Detection::Cells => {
+                let walls: Vec<_> = case.walls.iter().map(|w| (vec3(w.point), vec3(w.normal).normalize())).collect();
+                world.insert_resource(CellList::new(&bodies, &walls, &periodic))
+            }
+        }
     }
     for (i, g) in grains.iter().enumerate() {
         let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };

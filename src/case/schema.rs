@@ -392,6 +392,21 @@ pub struct ContactsSpec {
     /// Threads computing the contact forces: 1 (default), 0 = every available core.
     #[serde(default = "default_contact_threads")]
     pub threads: usize,
+    /// Which detector lists the candidate pairs: `rapier` (default) or `cells`.
+    #[serde(default)]
+    pub detection: Detection,
+}
+
+/// The contact detector. Both list every touching pair (`tests/contact_detection.rs`) and give
+/// the same forces; they differ in speed (the README's contact benchmark).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Detection {
+    /// Rapier's broad phase (a tree of boxes with change detection), fed moved boxes each step.
+    #[default]
+    Rapier,
+    /// Saltus's Verlet list on a cell grid, rebuilt once a grain has moved half its skin.
+    Cells,
 }
 
 fn default_contact_threads() -> usize {

@@ -18,7 +18,8 @@
 //! tree's leaves is set negligible (see [`RAPIER_SKIN_UNIT`]): the boxes we give it already carry
 //! the detection margin.
 
-use super::pair_list::{PairKey, PairList};
+use super::candidates::Candidates;
+use super::pair_list::{Candidate, PairKey, PairList};
 use super::periodic::Periodic;
 use crate::math::Vec3;
 use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
@@ -198,6 +199,20 @@ impl RapierScene {
             }
         }
         self.pairs.tidy();
+    }
+}
+
+impl Candidates for RapierScene {
+    fn candidates(&self) -> &[Candidate] {
+        self.pairs.as_slice()
+    }
+
+    fn candidates_mut(&mut self) -> &mut [Candidate] {
+        self.pairs.as_mut_slice()
+    }
+
+    fn is_candidate(&self, key: PairKey) -> bool {
+        self.pairs.contains(key)
     }
 }
 

@@ -1,7 +1,7 @@
-//! Hertz–Mindlin forces of the candidate pairs Rapier's broad phase found, with each pair's
-//! tangential spring kept beside it in the [`super::PairList`].
+//! Hertz–Mindlin forces of the candidate pairs the case's detector found, with each pair's
+//! tangential spring kept beside it.
 
-use super::bridge::RapierScene;
+use super::candidates::Candidates;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use crate::contact::{
@@ -12,6 +12,7 @@ use crate::math::Vec3;
 use crate::systems::components::{Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
 use crate::systems::resources::{Clock, Fault, FaultKind};
 use crate::systems::stage_times::{StageTimes, start, stop};
+use bevy_ecs::component::Mutable;
 use bevy_ecs::prelude::*;
 
 /// A plane wall.
@@ -220,12 +221,12 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
 }
 
 /// Computes the Hertz–Mindlin force of every candidate pair (supplement eqs. 22–30) and adds it
-/// into the grains' force and torque accumulators.
+/// into the grains' force and torque accumulators; `D` is the case's detector.
 #[allow(clippy::too_many_arguments)]
-pub fn hertz_mindlin_system(
+pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mutable>>(
     clock: Res<Clock>,
     model: Res<ContactModel>,
-    mut scene: ResMut<RapierScene>,
+    mut detector: ResMut<D>,
     periodic: Res<Periodic>,
     mut log: Option<ResMut<ContactLog>>,
     mut fault: ResMut<Fault>,
@@ -245,7 +246,7 @@ pub fn hertz_mindlin_system(
     let step = clock.step;
     let set =
         Setting { model: &model, law: model.law.prepare(), periodic: *periodic, dt: clock.dt, logging: log.is_some() };
-    let pairs = scene.pairs.as_mut_slice();
+    let pairs = detector.as_mut().candidates_mut();
     let threads = model.threads.min(pairs.len() / MIN_PAIRS_PER_THREAD).max(1);
     s.sums.resize_with(threads, Sums::default);
     let (centres, bodies) = (&s.centres, &s.bodies);

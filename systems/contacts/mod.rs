@@ -1,13 +1,19 @@
-//! Contacts: Rapier detects (its broad phase, on the current positions, reporting candidate
-//! pairs as they appear and go), our Hertz–Mindlin system computes the forces from the exact
-//! sphere geometry. Rapier's narrow phase, solver and integrator are never run.
+//! Contacts: a detector lists candidate pairs on the current positions, our Hertz–Mindlin
+//! system computes the forces from the exact sphere geometry. The case chooses the detector:
+//! Rapier's broad phase (default; its narrow phase, solver and integrator are never run), or
+//! saltus's own Verlet list on a cell grid.
 
 mod bridge;
+mod candidates;
+mod cell_grid;
+mod cell_list;
 pub mod hertz_mindlin;
 mod pair_list;
 mod periodic;
 
 pub use bridge::{RapierScene, detect_contacts, sync_colliders};
+pub use candidates::{Candidates, detector};
+pub use cell_list::{CellList, SKIN_FRACTION, refresh_cell_list};
 pub use hertz_mindlin::{ContactLog, ContactModel, ContactRecord, hertz_mindlin_system};
 pub use pair_list::{Candidate, PairKey, PairList};
 pub use periodic::{Periodic, wrap_periodic};

@@ -26,7 +26,8 @@ impl PairKey {
         PairKey::Grains(a.min(b), a.max(b))
     }
 
-    fn packed(self) -> u64 {
+    /// The key as one number: the list's sort order (grain pairs by i then j, then walls).
+    pub(super) fn packed(self) -> u64 {
         match self {
             PairKey::Grains(i, j) => (i as u64) << 32 | j as u64,
             PairKey::Wall { grain, wall } => 1 << 63 | (wall as u64) << 32 | grain as u64,
@@ -43,6 +44,13 @@ pub struct Candidate {
     /// How many of Rapier's collider pairs stand for this candidate (one or more: a grain and
     /// an image, the other way round, the two real grains; see the module doc).
     refs: u8,
+}
+
+impl Candidate {
+    /// A pair with no spring yet.
+    pub(super) fn new(key: PairKey) -> Self {
+        Candidate { key, spring: Vec3::zeros(), refs: 1 }
+    }
 }
 
 /// Multiply-shift hasher for the packed keys: fast, and the same on every run.
@@ -79,7 +87,7 @@ impl PairList {
         let n = self.pairs.len() as u32;
         let slot = *self.slots.entry(key.packed()).or_insert(n);
         if slot == n {
-            self.pairs.push(Candidate { key, spring: Vec3::zeros(), refs: 1 });
+            self.pairs.push(Candidate::new(key));
             self.shuffled += 1;
         } else {
             self.pairs[slot as usize].refs += 1;
@@ -129,6 +137,10 @@ impl PairList {
     /// Candidates, in a fixed order for a given history of events.
     pub fn iter(&self) -> impl Iterator<Item = &Candidate> {
         self.pairs.iter()
+    }
+
+    pub fn as_slice(&self) -> &[Candidate] {
+        &self.pairs
     }
 
     /// The candidates as a slice, to share between threads.

@@ -1,0 +1,188 @@
+//! Saltus's own detector (`contacts.detection = "cells"`): a Verlet list built on a cell grid.
+//!
+//! Every pair of grains closer than their radii plus a skin is listed, and the list is rebuilt
+//! from the grid once some grain has moved half the skin since the last build (the test of
+//! Verlet (1967), as LAMMPS's `neighbor ... check yes` makes it): until then no unlisted pair
+//! can have closed the skin, so every touching pair is a candidate. Walls list the mobile grains
+//! within a skin of their plane the same way. Between builds a step costs one pass over the
+//! positions; a build is a counting sort into cells and a search of each grain's 27 cells.
+//!
+//! The list is kept sorted by key, so a build carries each spring over to the new list by
+//! walking the two lists side by side, and the force loop walks the grains in memory order.
+
+use super::candidates::Candidates;
+use super::cell_grid::CellGrid;
+use super::pair_list::{Candidate, PairKey};
+use super::periodic::Periodic;
+use crate::math::Vec3;
+use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
+use crate::systems::stage_times::{StageTimes, start, stop};
+use bevy_ecs::prelude::*;
+
+/// Skin as a fraction of the largest diameter. Wider, builds are rarer but the force loop
+/// tests more pairs that are apart; see the README's contact benchmark for the figures.
+pub const SKIN_FRACTION: f64 = 0.2;
+
+/// The Verlet list and what its builds need.
+#[derive(Resource)]
+pub struct CellList {
+    /// Grain pairs sorted by (i, j), then wall pairs sorted by (wall, grain).
+    pairs: Vec<Candidate>,
+    /// Latest centre of each grain [m], by particle id.
+    x: Vec<Vec3>,
+    /// Centre of each grain at the last build [m].
+    built_at: Vec<Vec3>,
+    /// Radius of each grain [m].
+    radius: Vec<f64>,
+    fixed: Vec<bool>,
+    /// Reach beyond touching within which pairs are listed [m].
+    skin: f64,
+    /// A point [m] and the unit normal into the domain of each wall.
+    walls: Vec<(Vec3, Vec3)>,
+    grid: CellGrid,
+    /// Scratch of a build.
+    found: Vec<(u32, u32)>,
+    next: Vec<Candidate>,
+    /// Builds so far.
+    pub builds: u64,
+}
+
+impl CellList {
+    /// The list of `grains` (id, centre [m], diameter [m], fixed) with `walls` (point [m], unit
+    /// normal into the domain).
+    pub fn new(grains: &[(u32, Vec3, f64, bool)], walls: &[(Vec3, Vec3)], periodic: &Periodic) -> Self {
+        let n = grains.len();
+        let mut x = vec![Vec3::zeros(); n];
+        let mut radius = vec![0.0; n];
+        let mut fixed = vec![false; n];
+        for &(id, c, d, f) in grains {
+            x[id as usize] = c;
+            radius[id as usize] = 0.5 * d;
+            fixed[id as usize] = f;
+        }
+        let d_max = grains.iter().map(|g| g.2).fold(0.0, f64::max);
+        let mut list = CellList {
+            pairs: Vec::new(),
+            built_at: x.clone(),
+            x,
+            radius,
+            fixed,
+            skin: SKIN_FRACTION * d_max,
+            walls: walls.to_vec(),
+            grid: CellGrid::default(),
+            found: Vec::new(),
+            next: Vec::new(),
+            builds: 0,
+        };
+        list.build(periodic);
+        list
+    }
+
+    /// Rebuilds the list from the latest centres, carrying each listed pair's spring over.
+    fn build(&mut self, periodic: &Periodic) {
+        let fixed = &self.fixed;
+        self.grid.close_pairs(&self.x, &self.radius, self.skin, periodic, |i, j| fixed[i] && fixed[j], &mut self.found);
+        self.next.clear();
+        self.next.extend(self.found.iter().map(|&(i, j)| Candidate::new(PairKey::Grains(i, j))));
+        for (w, &(point, normal)) in self.walls.iter().enumerate() {
+            for (i, x) in self.x.iter().enumerate() {
+                if !fixed[i] && (x - point).dot(&normal) - self.radius[i] < self.skin {
+                    self.next.push(Candidate::new(PairKey::Wall { grain: i as u32, wall: w as u32 }));
+                }
+            }
+        }
+        // Both lists are in key order: one pass finds each new pair's old spring. A pair that
+        // touched is always still listed (it is within the skin), so no spring is lost.
+        let mut old = self.pairs.iter().peekable();
+        for c in &mut self.next {
+            while old.next_if(|o| o.key.packed() < c.key.packed()).is_some() {}
+            if let Some(o) = old.next_if(|o| o.key == c.key) {
+                c.spring = o.spring;
+            }
+        }
+        std::mem::swap(&mut self.pairs, &mut self.next);
+        self.built_at.copy_from_slice(&self.x);
+        self.builds += 1;
+    }
+}
+
+impl Candidates for CellList {
+    fn candidates(&self) -> &[Candidate] {
+        &self.pairs
+    }
+
+    fn candidates_mut(&mut self) -> &mut [Candidate] {
+        &mut self.pairs
+    }
+
+    fn is_candidate(&self, key: PairKey) -> bool {
+        self.pairs.binary_search_by_key(&key.packed(), |c| c.key.packed()).is_ok()
+    }
+}
+
+/// Takes the grains' new centres and rebuilds the list once one has moved half the skin.
+pub fn refresh_cell_list(
+    mut list: ResMut<CellList>,
+    periodic: Res<Periodic>,
+    mut times: Option<ResMut<StageTimes>>,
+    q: Query<(&ParticleId, &Position), (With<Sphere>, Without<Fixed>)>,
+) {
+    let begun = start(&mut times);
+    let list = &mut *list;
+    let mut farthest = 0.0f64;
+    for (id, x) in &q {
+        let i = id.0 as usize;
+        list.x[i] = x.0;
+        farthest = farthest.max(periodic.nearest(x.0 - list.built_at[i]).norm_squared());
+    }
+    stop(&mut times, begun, |t| &mut t.sync);
+    // Two grains that each moved less than half the skin have closed the gap between them by
+    // less than the skin, so a pair that was not listed cannot touch yet.
+    if 4.0 * farthest >= list.skin * list.skin {
+        let begun = start(&mut times);
+        list.build(&periodic);
+        stop(&mut times, begun, |t| &mut t.detect);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rebuild_keeps_the_springs_of_pairs_still_listed_and_drops_the_rest() {
+        let d = 1e-3;
+        let grains = [
+            (0, Vec3::new(0.0, 0.0, 0.6e-3), d, false),
+            (1, Vec3::new(0.99e-3, 0.0, 0.6e-3), d, false),
+            (2, Vec3::new(5e-3, 0.0, 0.6e-3), d, false),
+            (3, Vec3::new(5.9e-3, 0.0, 4e-3), d, false),
+        ];
+        let floor = [(Vec3::zeros(), Vec3::z())];
+        let periodic = Periodic::default();
+        let mut list = CellList::new(&grains, &floor, &periodic);
+        let keys = |l: &CellList| l.pairs.iter().map(|c| c.key).collect::<Vec<_>>();
+        assert_eq!(
+            keys(&list),
+            [
+                PairKey::Grains(0, 1),
+                PairKey::Wall { grain: 0, wall: 0 },
+                PairKey::Wall { grain: 1, wall: 0 },
+                PairKey::Wall { grain: 2, wall: 0 },
+            ]
+        );
+        for c in &mut list.pairs {
+            c.spring = Vec3::new(1e-6, 0.0, 0.0);
+        }
+        // Grain 3 comes down beside 2 and grain 1 leaves 0.
+        list.x[3] = Vec3::new(5.9e-3, 0.0, 0.6e-3);
+        list.x[1] = Vec3::new(3e-3, 0.0, 0.6e-3);
+        list.build(&periodic);
+        for c in &list.pairs {
+            let kept = matches!(c.key, PairKey::Wall { grain: 0 | 1 | 2, .. });
+            assert_eq!(c.spring != Vec3::zeros(), kept, "{:?}", c.key);
+        }
+        assert!(list.is_candidate(PairKey::Grains(2, 3)) && !list.is_candidate(PairKey::Grains(0, 1)));
+        assert!(list.is_candidate(PairKey::Wall { grain: 3, wall: 0 }));
+    }
+}
