@@ -5,7 +5,8 @@
 //! settled state. Prints particle-steps per CPU-second and where the time goes.
 //!
 //! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--threads 1,2] [--detection rapier,cells]
-//! [--collapse-only]` (defaults: N = 1000 10000 50000, S = 5000, one thread, both detectors).
+//! [--skin 0.2] [--collapse-only]` (defaults: N = 1000 10000 50000, S = 5000, one thread, both
+//! detectors, skin 0.2 of the diameter).
 //! With several thread counts the collapse runs from the lattice at each, and the bed at each in
 //! turn from the same settled state; each detector settles its own bed.
 
@@ -15,7 +16,7 @@ use saltus::systems::run::Simulation;
 use saltus::systems::stage_times::StageTimes;
 use std::time::Instant;
 
-fn case(n: usize, detection: &str) -> Case {
+fn case(n: usize, detection: &str, skin: f64) -> Case {
     let side = (n as f64).cbrt().round() as u32;
     let (nx, ny) = (side, side);
     let nz = (n as u32).div_ceil(nx * ny);
@@ -32,6 +33,7 @@ poisson_ratio = 0.25
 restitution = 0.95
 friction = 0.9
 detection = "{detection}"
+skin = {skin}
 [[walls]]
 point = [0.0, 0.0, 0.0]
 normal = [0.0, 0.0, 1.0]
@@ -100,6 +102,7 @@ fn main() {
     let mut steps = 5000u64;
     let mut thread_counts = vec![1usize];
     let mut detections = vec!["rapier".to_string(), "cells".to_string()];
+    let mut skins = vec![0.2f64];
     let collapse_only = args.iter().any(|a| a == "--collapse-only");
     let mut sizes = Vec::new();
     let mut it = args.iter();
@@ -111,6 +114,8 @@ fn main() {
                 .next()
                 .map(|s| s.split(',').map(|t| t.parse().expect("--threads 1,2")).collect())
                 .expect("--threads 1,2");
+        } else if a == "--skin" {
+            skins = it.next().map(|s| s.split(',').map(|t| t.parse().expect("--skin 0.2")).collect()).expect("--skin 0.2");
         } else if a == "--detection" {
             detections = it.next().map(|s| s.split(',').map(str::to_string).collect()).expect("--detection rapier,cells");
         } else if let Ok(n) = a.parse::<usize>() {
@@ -120,10 +125,18 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1000, 10_000, 50_000];
     }
-    println!("saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}, detection {detections:?}");
-    for (n, detection) in sizes.iter().flat_map(|&n| detections.iter().map(move |d| (n, d.as_str()))) {
-        println!("detection {detection}");
-        let c = case(n, detection);
+    println!(
+        "saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}, detection {detections:?}, skin {skins:?}"
+    );
+    let mut runs = Vec::new();
+    for &n in &sizes {
+        for d in &detections {
+            runs.extend(skins.iter().map(|&k| (n, d.as_str(), k)));
+        }
+    }
+    for (n, detection, skin) in runs {
+        println!("detection {detection}, skin {skin} D");
+        let c = case(n, detection, skin);
         let n = c.grains().len();
         let mut settling = None;
         for &t in &thread_counts {

@@ -157,6 +157,15 @@ fn contact_times(w: &mut String, case: &Case, k: &ContactsSpec, d: f64, rho_p: f
     }
     let _ = writeln!(
         w,
+        "  detection     {} with a skin of {} D_min",
+        match k.detection {
+            saltus::case::Detection::Rapier => "Rapier's broad phase",
+            saltus::case::Detection::Cells => "Verlet list on a cell grid",
+        },
+        k.skin
+    );
+    let _ = writeln!(
+        w,
         "  contact forces on {} (from 4096 candidate pairs per thread)",
         match k.threads {
             0 => "every available core".to_string(),

@@ -120,10 +120,10 @@ pub fn populate(world: &mut World, case: &Case) {
             .map(|(i, g)| (i as u32, periodic.wrap(vec3(g.position)), g.diameter, g.fixed))
             .collect();
         match k.detection {
-            Detection::Rapier => world.insert_resource(RapierScene::new(&bodies, case.walls.len(), &periodic)),
+            Detection::Rapier => world.insert_resource(RapierScene::new(&bodies, case.walls.len(), &periodic, k.skin)),
             Detection::Cells => {
                 let walls: Vec<_> = case.walls.iter().map(|w| (vec3(w.point), vec3(w.normal).normalize())).collect();
-                world.insert_resource(CellList::new(&bodies, &walls, &periodic))
+                world.insert_resource(CellList::new(&bodies, &walls, &periodic, k.skin))
             }
         }
     }

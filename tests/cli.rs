@@ -184,3 +184,14 @@ fn contact_threads_beyond_256_are_refused_with_the_allowed_range() {
         .replace("friction = 0.5", "friction = 0.5\nthreads = 1000");
     assert_refused("contact_threads", &text, "contacts.threads");
 }
+
+#[test]
+fn unknown_contact_detector_is_refused_naming_the_key_and_the_choices() {
+    let text = std::fs::read_to_string(repo_path("cases/bed_pour.toml"))
+        .unwrap()
+        .replace("friction = 0.5", "friction = 0.5\ndetection = \"octree\"");
+    assert_refused("contact_detection", &text, "detection");
+    let dir = scratch_dir("bad_contact_detection");
+    let (_, _, stderr) = saltus(&["check", dir.join("case.toml").to_str().unwrap()], &dir);
+    assert!(stderr.contains("rapier") && stderr.contains("cells"), "the choices are named:\n{stderr}");
+}

@@ -395,6 +395,15 @@ pub struct ContactsSpec {
     /// Which detector lists the candidate pairs: `rapier` (default) or `cells`.
     #[serde(default)]
     pub detection: Detection,
+    /// Detection skin as a fraction of the smallest grain diameter: pairs closer than touching
+    /// plus this are candidates. A speed knob only (every touching pair is found at any skin):
+    /// wider, the detector works less often and the force loop tests more pairs that are apart.
+    #[serde(default = "default_skin")]
+    pub skin: f64,
+}
+
+fn default_skin() -> f64 {
+    0.2
 }
 
 /// The contact detector. Both list every touching pair (`tests/contact_detection.rs`) and give

@@ -161,6 +161,9 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
     if k.threads > 256 {
         c.fail("contacts.threads", k.threads, "0 (every available core) to 256");
     }
+    // Below a hundredth the detector works at nearly every step; above one diameter each grain
+    // lists more than its neighbours' neighbours. Neither is wrong, both only slow.
+    c.within("contacts.skin", k.skin, 0.01, 1.0, "(fraction of the smallest diameter)");
     c.non_negative("contacts.friction", k.friction, "");
     c.non_negative("contacts.rolling_friction", k.rolling_friction, "");
     if k.rolling_friction > 0.0 && k.friction == 0.0 {

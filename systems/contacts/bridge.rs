@@ -92,15 +92,16 @@ pub struct RapierScene {
 }
 
 impl RapierScene {
-    /// Colliders for `grains` (id, centre, diameter, fixed), and a candidate of each wall (of
-    /// `wall_count`) for each mobile grain.
-    pub fn new(grains: &[(u32, Vec3, f64, bool)], wall_count: usize, periodic: &Periodic) -> Self {
+    /// Colliders for `grains` (id, centre [m], diameter [m], fixed), and a candidate of each wall
+    /// (of `wall_count`) for each mobile grain; boxes reach half of `skin` (a fraction of the
+    /// smallest diameter) beyond their spheres.
+    pub fn new(grains: &[(u32, Vec3, f64, bool)], wall_count: usize, periodic: &Periodic, skin: f64) -> Self {
         let mut colliders = ColliderSet::new();
         let mut handles = vec![Vec::new(); grains.len()];
         let d_min = grains.iter().map(|g| g.2).fold(f64::MAX, f64::min);
         let d_max = grains.iter().map(|g| g.2).fold(0.0, f64::max);
         let scale = 1.0 / d_min;
-        let prediction = DETECTION_MARGIN * d_min;
+        let prediction = skin * d_min;
         let lag = LAG_FRACTION * prediction;
         // An image can touch a grain across the face only if its own grain lies within one
         // largest diameter (plus the margin and both lags) of that face.
@@ -247,13 +248,7 @@ pub fn sync_colliders(
     stop(&mut times, begun, |t| &mut t.sync);
 }
 
-/// Detection margin as a fraction of the smallest diameter: each box reaches half this beyond
-/// its sphere. Wider, grains move further between box updates (Rapier's tree work falls) but
-/// more candidates are checked each step; on the collapse benchmark (N = 10164) 0.1, 0.2 and
-/// 0.3 gave 5.2e6, 5.6e6 and 4.9e6 particle-steps per CPU-second.
-const DETECTION_MARGIN: f64 = 0.2;
-
-/// Lag of the lazy sync as a fraction of the detection margin: two lagging grains close the gap
+/// Lag of the lazy sync as a fraction of the detection margin (`contacts.skin`): two lagging grains close the gap
 /// Rapier sees by at most twice this, which must stay below the margin (touching grains are then
 /// always candidates: their boxes, where Rapier saw them, are less than a margin apart).
 const LAG_FRACTION: f64 = 0.45;

@@ -184,7 +184,7 @@ impl Around {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::Rng;
+    use crate::rng::SplitMix64 as Rng;
 
     /// Every pair within reach, by testing all of them.
     fn brute_force(x: &[Vec3], radius: &[f64], skin: f64, periodic: &Periodic) -> Vec<(u32, u32)> {

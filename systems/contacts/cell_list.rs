@@ -19,10 +19,6 @@ use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
 use crate::systems::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
 
-/// Skin as a fraction of the largest diameter. Wider, builds are rarer but the force loop
-/// tests more pairs that are apart; see the README's contact benchmark for the figures.
-pub const SKIN_FRACTION: f64 = 0.2;
-
 /// The Verlet list and what its builds need.
 #[derive(Resource)]
 pub struct CellList {
@@ -49,8 +45,9 @@ pub struct CellList {
 
 impl CellList {
     /// The list of `grains` (id, centre [m], diameter [m], fixed) with `walls` (point [m], unit
-    /// normal into the domain).
-    pub fn new(grains: &[(u32, Vec3, f64, bool)], walls: &[(Vec3, Vec3)], periodic: &Periodic) -> Self {
+    /// normal into the domain), listing pairs within `skin` (a fraction of the smallest
+    /// diameter) of touching.
+    pub fn new(grains: &[(u32, Vec3, f64, bool)], walls: &[(Vec3, Vec3)], periodic: &Periodic, skin: f64) -> Self {
         let n = grains.len();
         let mut x = vec![Vec3::zeros(); n];
         let mut radius = vec![0.0; n];
@@ -60,14 +57,14 @@ impl CellList {
             radius[id as usize] = 0.5 * d;
             fixed[id as usize] = f;
         }
-        let d_max = grains.iter().map(|g| g.2).fold(0.0, f64::max);
+        let d_min = grains.iter().map(|g| g.2).fold(f64::INFINITY, f64::min);
         let mut list = CellList {
             pairs: Vec::new(),
             built_at: x.clone(),
             x,
             radius,
             fixed,
-            skin: SKIN_FRACTION * d_max,
+            skin: skin * d_min,
             walls: walls.to_vec(),
             grid: CellGrid::default(),
             found: Vec::new(),
@@ -160,7 +157,7 @@ mod tests {
         ];
         let floor = [(Vec3::zeros(), Vec3::z())];
         let periodic = Periodic::default();
-        let mut list = CellList::new(&grains, &floor, &periodic);
+        let mut list = CellList::new(&grains, &floor, &periodic, 0.2);
         let keys = |l: &CellList| l.pairs.iter().map(|c| c.key).collect::<Vec<_>>();
         assert_eq!(
             keys(&list),
