@@ -191,7 +191,18 @@ fn unknown_contact_detector_is_refused_naming_the_key_and_the_choices() {
         .unwrap()
         .replace("friction = 0.5", "friction = 0.5\ndetection = \"octree\"");
     assert_refused("contact_detection", &text, "detection");
-    let dir = scratch_dir("bad_contact_detection");
+    let dir = scratch_dir("bad_contact_detection_choices");
+    std::fs::write(dir.join("case.toml"), &text).unwrap();
     let (_, _, stderr) = saltus(&["check", dir.join("case.toml").to_str().unwrap()], &dir);
     assert!(stderr.contains("rapier") && stderr.contains("cells"), "the choices are named:\n{stderr}");
+}
+
+#[test]
+fn contact_skin_outside_its_range_is_refused_with_the_allowed_range() {
+    for skin in ["0.0", "3.0"] {
+        let text = std::fs::read_to_string(repo_path("cases/bed_pour.toml"))
+            .unwrap()
+            .replace("friction = 0.5", &format!("friction = 0.5\nskin = {skin}"));
+        assert_refused("contact_skin", &text, "contacts.skin");
+    }
 }
