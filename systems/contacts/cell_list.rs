@@ -176,7 +176,7 @@ mod tests {
         list.x[1] = Vec3::new(3e-3, 0.0, 0.6e-3);
         list.build(&periodic);
         for c in &list.pairs {
-            let kept = matches!(c.key, PairKey::Wall { grain: 0 | 1 | 2, .. });
+            let kept = matches!(c.key, PairKey::Wall { grain: 0..=2, .. });
             assert_eq!(c.spring != Vec3::zeros(), kept, "{:?}", c.key);
         }
         assert!(list.is_candidate(PairKey::Grains(2, 3)) && !list.is_candidate(PairKey::Grains(0, 1)));

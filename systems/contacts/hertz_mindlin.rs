@@ -2,6 +2,7 @@
 //! tangential spring kept beside it.
 
 use super::candidates::Candidates;
+use super::workers::Workers;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use crate::contact::{
@@ -41,6 +42,12 @@ pub struct ContactModel {
 
 /// Below this many candidate pairs per thread, starting a thread costs more than it saves.
 const MIN_PAIRS_PER_THREAD: usize = 4096;
+
+/// Candidates per block when the list is dealt to several threads, block by block in turn. The
+/// list is sorted by grain, and how many pairs of a stretch of it touch (the costly ones)
+/// depends on where its grains are: in a collapse the bottom layers touch while the top ones
+/// still fall free, so halves of the list would leave one thread most of the work.
+const BLOCK: usize = 512;
 
 /// Effective moduli (E*, G*) [Pa] of a grain of material `a` against `b` (`None`: rigid),
 /// computed once when the scene is built rather than per contact.
@@ -83,6 +90,8 @@ pub struct Scratch {
     bodies: Vec<Body>,
     /// One set of sums per thread.
     sums: Vec<Sums>,
+    /// Threads besides this one, kept between steps.
+    workers: Workers,
 }
 
 /// Force and torque sums of one walk through (part of) the candidate list.
@@ -99,8 +108,9 @@ struct Sums {
 }
 
 impl Sums {
-    /// Walks `pairs`, adding each contact's force and torques into the sums (zeroed first).
-    fn walk(&mut self, pairs: &mut [Candidate], centres: &[[f64; 4]], bodies: &[Body], set: &Setting, step: u64) {
+    /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums
+    /// (zeroed first).
+    fn walk(&mut self, blocks: &mut [&mut [Candidate]], centres: &[[f64; 4]], bodies: &[Body], set: &Setting, step: u64) {
         let n = bodies.len();
         self.force.clear();
         self.force.resize(n, Vec3::zeros());
@@ -108,7 +118,7 @@ impl Sums {
         self.torque.resize(n, Vec3::zeros());
         self.log.clear();
         self.too_deep = None;
-        for pair in pairs {
+        for pair in blocks.iter_mut().flat_map(|b| b.iter_mut()) {
             let Some(c) = contact(pair, centres, bodies, set) else { continue };
             if self.too_deep.is_none() && c.overlap > set.model.max_overlap_ratio * c.r_min {
                 self.too_deep = Some(c);
@@ -251,26 +261,26 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     s.sums.resize_with(threads, Sums::default);
     let (centres, bodies) = (&s.centres, &s.bodies);
     if threads == 1 {
-        s.sums[0].walk(pairs, centres, bodies, &set, step);
+        s.sums[0].walk(&mut [pairs], centres, bodies, &set, step);
     } else {
-        // Each thread walks a contiguous share of the list into sums of its own (each pair owns
+        // Each thread walks its share of the list's blocks into sums of its own (each pair owns
         // its spring, so no two threads write the same one); the shares are then added in
         // order. A given thread count gives the same result to the bit; another count changes
         // the order of the additions, so the last bits.
-        let chunk = pairs.len().div_ceil(threads);
+        let mut shares: Vec<Vec<&mut [Candidate]>> = (0..threads).map(|_| Vec::new()).collect();
+        for (b, block) in pairs.chunks_mut(BLOCK).enumerate() {
+            shares[b % threads].push(block);
+        }
+        if s.workers.len() != threads - 1 {
+            s.workers = Workers::new(threads - 1);
+        }
         let set = &set;
-        // Scoped threads, this one taking the first share: a share lasts a few hundred
-        // microseconds, about what a sleeping rayon worker took here to wake and steal it.
-        std::thread::scope(|sc| {
-            let mut shares = pairs.chunks_mut(chunk).zip(s.sums.iter_mut());
-            let first = shares.next();
-            for (p, sums) in shares {
-                sc.spawn(move || sums.walk(p, centres, bodies, set, step));
-            }
-            if let Some((p, sums)) = first {
-                sums.walk(p, centres, bodies, set, step);
-            }
-        });
+        let mut shares = shares.iter_mut().zip(s.sums.iter_mut());
+        let (first, first_sums) = shares.next().expect("at least one share");
+        let jobs = shares
+            .map(|(p, sums)| Box::new(move || sums.walk(p, centres, bodies, set, step)) as Box<dyn FnOnce() + Send + '_>)
+            .collect();
+        s.workers.scope(jobs, || first_sums.walk(first, centres, bodies, set, step));
         let (total, rest) = s.sums.split_first_mut().expect("at least one share");
         for part in rest.iter() {
             for (a, b) in total.force.iter_mut().zip(&part.force) {

@@ -10,6 +10,7 @@ mod cell_list;
 pub mod hertz_mindlin;
 mod pair_list;
 mod periodic;
+mod workers;
 
 pub use bridge::{RapierScene, detect_contacts, sync_colliders};
 pub use candidates::{Candidates, detector};

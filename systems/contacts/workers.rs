@@ -1,0 +1,175 @@
+//! Worker threads kept from step to step for the contact forces' shares.
+//!
+//! On the 2-core machine the benchmark ran on, starting a thread for each step's share cost about
+//! 100 us, and a worker asleep between steps woke 70 to 140 us after its job was sent and then
+//! ran its share slower than this thread ran the same work; a share lasts a few hundred us. So
+//! the threads are started once, and a worker spins waiting for its next job for up to `SPIN`
+//! (longer than a step of 50000 grains takes) before it sleeps on its channel: it then starts a
+//! job within a microsecond, at the price of keeping its core busy while the step runs. The
+//! calling thread spins too while it waits for the shares to finish.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc::{Sender, channel};
+use std::thread::JoinHandle;
+
+/// How long a worker spins waiting for its next job before it sleeps: a run that stops stepping
+/// (or has too few candidates for two threads) gives its cores back after this.
+const SPIN: std::time::Duration = std::time::Duration::from_millis(2);
+
+/// A job borrowing from the caller's frame, passed to a worker as if it did not (see `scope`).
+type Job = Box<dyn FnOnce() + Send + 'static>;
+
+/// How many jobs are still running, and whether one panicked.
+#[derive(Default)]
+struct Latch {
+    pending: AtomicUsize,
+    panicked: AtomicBool,
+}
+
+struct Worker {
+    tasks: Sender<(Job, Arc<Latch>)>,
+    handle: Option<JoinHandle<()>>,
+}
+
+/// Threads that run jobs handed to them by [`Workers::scope`].
+#[derive(Default)]
+pub struct Workers {
+    threads: Vec<Worker>,
+}
+
+impl Workers {
+    /// `n` sleeping worker threads.
+    pub fn new(n: usize) -> Self {
+        let threads = (0..n)
+            .map(|k| {
+                let (tasks, inbox) = channel::<(Job, Arc<Latch>)>();
+                let handle = std::thread::Builder::new()
+                    .name(format!("saltus-contacts-{k}"))
+                    .spawn(move || {
+                        loop {
+                            let spin_from = std::time::Instant::now();
+                            let next = loop {
+                                match inbox.try_recv() {
+                                    Ok(t) => break Some(t),
+                                    Err(std::sync::mpsc::TryRecvError::Disconnected) => break None,
+                                    Err(_) if spin_from.elapsed() < SPIN => std::hint::spin_loop(),
+                                    Err(_) => break inbox.recv().ok(),
+                                }
+                            };
+                            let Some((job, latch)) = next else { break };
+                            if catch_unwind(AssertUnwindSafe(job)).is_err() {
+                                latch.panicked.store(true, Ordering::Release);
+                            }
+                            latch.pending.fetch_sub(1, Ordering::AcqRel);
+                        }
+                    })
+                    .expect("a worker thread starts");
+                Worker { tasks, handle: Some(handle) }
+            })
+            .collect();
+        Workers { threads }
+    }
+
+    #[allow(clippy::len_without_is_empty)]
+    pub fn len(&self) -> usize {
+        self.threads.len()
+    }
+
+    /// Runs each of `jobs` on a worker of its own (at most [`Self::len`] of them) and `mine` on
+    /// this thread, and returns once all have finished.
+    pub fn scope<'a>(&self, jobs: Vec<Box<dyn FnOnce() + Send + 'a>>, mine: impl FnOnce()) {
+        assert!(jobs.len() <= self.threads.len(), "more jobs than workers");
+        let latch = Arc::new(Latch::default());
+        latch.pending.store(jobs.len(), Ordering::Release);
+        // Waits for every job when dropped, so that even if `mine` panics this frame (which the
+        // jobs borrow from) outlives them.
+        let _wait = WaitFor(&latch);
+        for (job, worker) in jobs.into_iter().zip(&self.threads) {
+            // SAFETY: the job borrows data of lifetime 'a; `_wait` keeps this call from
+            // returning or unwinding until the job has run (or was run here), so the borrow
+            // outlives every use of it.
+            let job: Job = unsafe { std::mem::transmute::<Box<dyn FnOnce() + Send + 'a>, Job>(job) };
+            if let Err(returned) = worker.tasks.send((job, latch.clone())) {
+                // The worker is gone: run its job here instead.
+                let (job, latch) = returned.0;
+                job();
+                latch.pending.fetch_sub(1, Ordering::AcqRel);
+            }
+        }
+        mine();
+        drop(_wait);
+        assert!(!latch.panicked.load(Ordering::Acquire), "a contact-force worker panicked");
+    }
+}
+
+struct WaitFor<'l>(&'l Latch);
+
+impl Drop for WaitFor<'_> {
+    fn drop(&mut self) {
+        let mut spins = 0u32;
+        while self.0.pending.load(Ordering::Acquire) > 0 {
+            spins += 1;
+            if spins < 1 << 20 {
+                std::hint::spin_loop();
+            } else {
+                std::thread::yield_now();
+            }
+        }
+    }
+}
+
+impl Drop for Workers {
+    fn drop(&mut self) {
+        for w in &mut self.threads {
+            // Closing the channel ends the worker's loop.
+            let (closed, _) = channel();
+            drop(std::mem::replace(&mut w.tasks, closed));
+            if let Some(h) = w.handle.take() {
+                let _ = h.join();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_job_runs_once_and_sees_the_callers_data() {
+        let workers = Workers::new(3);
+        let data: Vec<u64> = (1..=1000).collect();
+        for round in 0..50u64 {
+            let mut sums = [0u64; 4];
+            let (mine, rest) = sums.split_first_mut().unwrap();
+            let jobs: Vec<Box<dyn FnOnce() + Send + '_>> = rest
+                .iter_mut()
+                .enumerate()
+                .map(|(k, s)| {
+                    let data = &data;
+                    Box::new(move || *s = data.iter().skip(k + 1).step_by(4).sum::<u64>() + round) as Box<_>
+                })
+                .collect();
+            workers.scope(jobs, || *mine = data.iter().step_by(4).sum::<u64>() + round);
+            assert_eq!(sums.iter().sum::<u64>(), 500_500 + 4 * round);
+        }
+    }
+
+    #[test]
+    fn a_panicking_job_is_reported_after_all_jobs_finished() {
+        let workers = Workers::new(1);
+        let finished = AtomicBool::new(false);
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            let jobs: Vec<Box<dyn FnOnce() + Send + '_>> = vec![Box::new(|| panic!("job fails"))];
+            workers.scope(jobs, || finished.store(true, Ordering::Release));
+        }));
+        assert!(outcome.is_err() && finished.load(Ordering::Acquire));
+        // The worker survives its job's panic and takes the next one.
+        let mut ran = false;
+        let jobs: Vec<Box<dyn FnOnce() + Send + '_>> = vec![Box::new(|| ran = true)];
+        workers.scope(jobs, || {});
+        assert!(ran);
+    }
+}
