@@ -11,7 +11,7 @@
 //! turn from the same settled state; each detector settles its own bed.
 
 use saltus::case::Case;
-use saltus::systems::contacts::ContactModel;
+use saltus::systems::contacts::{CellList, ContactModel};
 use saltus::systems::run::Simulation;
 use saltus::systems::stage_times::StageTimes;
 use std::time::Instant;
@@ -76,6 +76,8 @@ fn cpu_seconds() -> f64 {
 fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize, threads: usize) {
     sim.world_mut().resource_mut::<ContactModel>().threads = threads;
     sim.world_mut().insert_resource(StageTimes::default());
+    let builds = |sim: &Simulation| sim.world().get_resource::<CellList>().map(|c| c.builds);
+    let builds_before = builds(sim);
     let (w0, c0) = (Instant::now(), cpu_seconds());
     for _ in 0..steps {
         if let Some(f) = sim.step_once() {
@@ -95,6 +97,9 @@ fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize, threads: usi
         100.0 * t.integrate / total,
         100.0 * (total - t.sync - t.detect - t.forces - t.integrate).max(0.0) / total
     );
+    if let (Some(a), Some(b)) = (builds_before, builds(sim)) {
+        println!("cell-list builds: {} in {steps} steps", b - a);
+    }
 }
 
 fn main() {
