@@ -1,12 +1,15 @@
 //! Contact forces on several threads: the same physics as on one, and the same bits on a rerun.
 
 use saltus::case::Case;
-use saltus::systems::contacts::RapierScene;
+use saltus::systems::contacts::detector;
 use saltus::systems::run::{ParticleSnapshot, Simulation};
 
 /// 14 x 14 x 12 grains (D = 1 mm) close-packed enough, and driven hard enough, that they collide
 /// within a few dozen steps, in a box periodic in x and y with gravity tilted across the faces.
-fn crowded_fall(threads: usize) -> Case {
+fn crowded_fall(threads: usize, detection: &str) -> Case {
+    // The cell list's default skin lists about 3 pairs a grain here, too few for two shares of
+    // 4096; a skin of half a diameter reaches the 12 diagonal neighbours of the lattice as well.
+    let skin = if detection == "cells" { 0.5 } else { 0.2 };
     let text = format!(
         r#"
 name = "threads"
@@ -18,6 +21,8 @@ poisson_ratio = 0.25
 restitution = 0.5
 friction = 0.5
 threads = {threads}
+detection = "{detection}"
+skin = {skin}
 [[walls]]
 point = [0.0, 0.0, 0.0]
 normal = [0.0, 0.0, 1.0]
@@ -41,21 +46,30 @@ output_interval = 4.0e-3
     Case::from_toml_str(&text, "threads").unwrap()
 }
 
-fn run(threads: usize) -> (Vec<ParticleSnapshot>, usize) {
-    let mut sim = Simulation::new(&crowded_fall(threads), None).unwrap();
+fn run(threads: usize, detection: &str) -> (Vec<ParticleSnapshot>, usize) {
+    let mut sim = Simulation::new(&crowded_fall(threads, detection), None).unwrap();
     let mut fewest = usize::MAX;
     for _ in 0..sim.total_steps() {
         assert!(sim.step_once().is_none());
-        fewest = fewest.min(sim.world().resource::<RapierScene>().pairs.len());
+        fewest = fewest.min(detector(sim.world()).unwrap().candidates().len());
     }
     (sim.particles(), fewest)
 }
 
 #[test]
 fn two_threads_give_one_threads_motion_to_round_off_and_repeat_to_the_bit() {
-    let (one, fewest) = run(1);
-    let (two, _) = run(2);
-    let (again, _) = run(2);
+    two_threads_agree_with_one("rapier");
+}
+
+#[test]
+fn two_threads_on_the_cell_list_give_one_threads_motion_and_repeat_to_the_bit() {
+    two_threads_agree_with_one("cells");
+}
+
+fn two_threads_agree_with_one(detection: &str) {
+    let (one, fewest) = run(1, detection);
+    let (two, _) = run(2, detection);
+    let (again, _) = run(2, detection);
     // Two shares of at least 4096 candidates each: the threaded walk ran at every step.
     assert!(fewest >= 8192, "only {fewest} candidates: the list was walked on one thread");
     let d = 1e-3;
@@ -63,7 +77,7 @@ fn two_threads_give_one_threads_motion_to_round_off_and_repeat_to_the_bit() {
     let du = one.iter().zip(&two).map(|(a, b)| (a.velocity - b.velocity).norm()).fold(0.0, f64::max);
     let moved = one.iter().map(|p| p.velocity.norm()).fold(0.0, f64::max);
     println!(
-        "{} grains, 400 steps, >= {fewest} candidates: max |x_1 - x_2| = {dx:.2e} D, max |u_1 - u_2| = {du:.2e} m/s (grains up to {moved:.2} m/s)",
+        "{detection}: {} grains, 400 steps, >= {fewest} candidates: max |x_1 - x_2| = {dx:.2e} D, max |u_1 - u_2| = {du:.2e} m/s (grains up to {moved:.2} m/s)",
         one.len()
     );
     // Sums in another order differ in the last bits; 400 steps of collisions amplify that
