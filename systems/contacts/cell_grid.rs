@@ -19,6 +19,8 @@ pub struct CellGrid {
     start: Vec<u32>,
     /// Grain indices by cell, in index order within a cell.
     members: Vec<u32>,
+    /// Centre [m] and radius [m] of each of `members`, in the same order.
+    packed: Vec<[f64; 4]>,
     /// Cell of each grain.
     cell_of: Vec<u32>,
     /// Partners of one grain, before they are sorted.
@@ -47,38 +49,43 @@ impl CellGrid {
             return;
         }
         let width = 2.0 * radius.iter().copied().fold(0.0, f64::max) + skin;
-        self.bin(x, width, periodic);
+        self.bin(x, radius, width, periodic);
         let [nx, ny, _] = self.counts;
         for i in 0..x.len() {
             let c = self.cell_of[i] as usize;
             let (cx, cy, cz) = (c % nx, (c / nx) % ny, c / (nx * ny));
-            let (ox, oy, oz) = (self.around(0, cx), self.around(1, cy), self.around(2, cz));
-            self.partners.clear();
+            let (runs, oy, oz) = (self.runs_along_x(cx), self.around(1, cy), self.around(2, cz));
+            let (xi, reach_i) = (x[i], radius[i] + skin);
+            // Neighbouring cells along x are neighbours in `members` too: a row of up to three
+            // cells is one run of grains, tested without a branch per grain (whether a grain is
+            // kept is as good as random, and a mispredicted branch cost more than the test).
+            let mut kept = 0;
             for &z in oz.as_slice() {
                 for &y in oy.as_slice() {
-                    for &xx in ox.as_slice() {
-                        let cell = xx + nx * (y + ny * z);
-                        let (a, b) = (self.start[cell] as usize, self.start[cell + 1] as usize);
-                        for &j in &self.members[a..b] {
-                            let j = j as usize;
-                            if j <= i || skip(i, j) {
-                                continue;
-                            }
-                            let reach = radius[i] + radius[j] + skin;
-                            if periodic.nearest(x[j] - x[i]).norm_squared() < reach * reach {
-                                self.partners.push(j as u32);
-                            }
+                    let row = nx * (y + ny * z);
+                    for &(lo, hi) in runs.as_slice() {
+                        let (a, b) = (self.start[row + lo] as usize, self.start[row + hi] as usize);
+                        self.partners.resize(kept + b - a, 0);
+                        for k in a..b {
+                            let j = self.members[k];
+                            let p = &self.packed[k];
+                            let d = periodic.nearest(Vec3::new(p[0] - xi.x, p[1] - xi.y, p[2] - xi.z));
+                            let reach = reach_i + p[3];
+                            self.partners[kept] = j;
+                            kept += ((j as usize > i) & (d.norm_squared() < reach * reach)) as usize;
                         }
                     }
                 }
             }
+            self.partners.truncate(kept);
             self.partners.sort_unstable();
-            out.extend(self.partners.iter().map(|&j| (i as u32, j)));
+            out.extend(self.partners.iter().filter(|&&j| !skip(i, j as usize)).map(|&j| (i as u32, j)));
         }
     }
 
-    /// Sorts the grains into cells at least `width` [m] on a side (counting sort by cell).
-    fn bin(&mut self, x: &[Vec3], width: f64, periodic: &Periodic) {
+    /// Sorts the grains into cells at least `width` [m] on a side (counting sort by cell), with
+    /// their centres and radii in the same order.
+    fn bin(&mut self, x: &[Vec3], radius: &[f64], width: f64, periodic: &Periodic) {
         let bounds = [periodic.x, periodic.y, None];
         for axis in 0..3 {
             let (lo, hi, wraps) = match bounds[axis] {
@@ -122,8 +129,12 @@ impl CellGrid {
         self.members.clear();
         self.members.resize(x.len(), 0);
         let mut next = self.start[..cells].to_vec();
+        self.packed.clear();
+        self.packed.resize(x.len(), [0.0; 4]);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            self.members[next[c as usize] as usize] = i as u32;
+            let k = next[c as usize] as usize;
+            self.members[k] = i as u32;
+            self.packed[k] = [x[i].x, x[i].y, x[i].z, radius[i]];
             next[c as usize] += 1;
         }
     }
@@ -140,6 +151,24 @@ impl CellGrid {
             };
         }
         index[0] + self.counts[0] * (index[1] + self.counts[1] * index[2])
+    }
+
+    /// The cells next to cell `c` along x, itself included, as runs of consecutive cells
+    /// `[lo, hi)`: one run inside the grid, two where it wraps.
+    fn runs_along_x(&self, c: usize) -> Runs {
+        let mut cells = self.around(0, c);
+        cells.cells[..cells.len].sort_unstable();
+        let mut runs = Runs::default();
+        for &k in cells.as_slice() {
+            match runs.len {
+                n if n > 0 && runs.runs[n - 1].1 == k => runs.runs[n - 1].1 = k + 1,
+                n => {
+                    runs.runs[n] = (k, k + 1);
+                    runs.len += 1;
+                }
+            }
+        }
+        runs
     }
 
     /// The cells next to cell `c` along `axis`, itself included, each once.
@@ -178,6 +207,19 @@ impl Around {
 
     fn as_slice(&self) -> &[usize] {
         &self.cells[..self.len]
+    }
+}
+
+/// Up to three runs of consecutive cell indices along x.
+#[derive(Default, Clone, Copy)]
+struct Runs {
+    runs: [(usize, usize); 3],
+    len: usize,
+}
+
+impl Runs {
+    fn as_slice(&self) -> &[(usize, usize)] {
+        &self.runs[..self.len]
     }
 }
 
