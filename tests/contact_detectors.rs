@@ -1,50 +1,14 @@
 //! The two contact detectors give the same motion: they list the same touching pairs, in another
 //! order, so the forces agree to round-off.
 
-use saltus::case::Case;
+mod common;
+use common::crowded_fall;
 use saltus::systems::contacts::{CellList, detector};
 use saltus::systems::run::{ParticleSnapshot, Simulation};
 
-/// 14 x 14 x 12 grains (D = 1 mm) packed closely enough, and driven hard enough, that they collide
-/// within a few dozen steps, in a box periodic in x and y with gravity tilted across the faces.
-fn crowded_fall(detection: &str) -> Case {
-    let text = format!(
-        r#"
-name = "detectors"
-gravity = [30.0, 20.0, -300.0]
-[forces.buoyancy_gravity]
-[contacts]
-youngs_modulus = 5.0e6
-poisson_ratio = 0.25
-restitution = 0.5
-friction = 0.5
-detection = "{detection}"
-[[walls]]
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[domain]
-periodic_x = [0.0, 14.7e-3]
-periodic_y = [0.0, 14.7e-3]
-[particles.lattice]
-counts = [14, 14, 12]
-spacing = 1.05e-3
-origin = [0.525e-3, 0.525e-3, 0.55e-3]
-jitter = 0.02e-3
-seed = 3
-diameter = 1.0e-3
-density = 2650.0
-[time]
-step = 1.0e-5
-end = 4.0e-3
-output_interval = 4.0e-3
-"#
-    );
-    Case::from_toml_str(&text, "detectors").unwrap()
-}
-
 /// The final state, the most candidates listed at once, and the cell list's builds (0 for Rapier).
 fn run(detection: &str) -> (Vec<ParticleSnapshot>, usize, u64) {
-    let mut sim = Simulation::new(&crowded_fall(detection), None).unwrap();
+    let mut sim = Simulation::new(&crowded_fall(&format!("detection = \"{detection}\"")), None).unwrap();
     let mut most = 0;
     for _ in 0..sim.total_steps() {
         assert!(sim.step_once().is_none());

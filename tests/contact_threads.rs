@@ -1,53 +1,20 @@
 //! Contact forces on several threads: the same physics as on one, and the same bits on a rerun.
 
-use saltus::case::Case;
+mod common;
+use common::crowded_fall;
 use saltus::systems::contacts::detector;
 use saltus::systems::run::{ParticleSnapshot, Simulation};
 
-/// 14 x 14 x 12 grains (D = 1 mm) close-packed enough, and driven hard enough, that they collide
-/// within a few dozen steps, in a box periodic in x and y with gravity tilted across the faces.
-fn crowded_fall(threads: usize, detection: &str) -> Case {
-    // The cell list's default skin lists about 3 pairs a grain here, too few for two shares of
-    // 4096; a skin of half a diameter reaches the 12 diagonal neighbours of the lattice as well.
+/// The crowded fall on `threads` threads. The cell list's default skin lists about 3 pairs a
+/// grain there, too few for two shares of 4096; a skin of half a diameter reaches the 12
+/// diagonal neighbours of the lattice as well.
+fn case(threads: usize, detection: &str) -> saltus::case::Case {
     let skin = if detection == "cells" { 0.5 } else { 0.2 };
-    let text = format!(
-        r#"
-name = "threads"
-gravity = [30.0, 20.0, -300.0]
-[forces.buoyancy_gravity]
-[contacts]
-youngs_modulus = 5.0e6
-poisson_ratio = 0.25
-restitution = 0.5
-friction = 0.5
-threads = {threads}
-detection = "{detection}"
-skin = {skin}
-[[walls]]
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[domain]
-periodic_x = [0.0, 14.7e-3]
-periodic_y = [0.0, 14.7e-3]
-[particles.lattice]
-counts = [14, 14, 12]
-spacing = 1.05e-3
-origin = [0.525e-3, 0.525e-3, 0.55e-3]
-jitter = 0.02e-3
-seed = 3
-diameter = 1.0e-3
-density = 2650.0
-[time]
-step = 1.0e-5
-end = 4.0e-3
-output_interval = 4.0e-3
-"#
-    );
-    Case::from_toml_str(&text, "threads").unwrap()
+    crowded_fall(&format!("threads = {threads}\ndetection = \"{detection}\"\nskin = {skin}"))
 }
 
 fn run(threads: usize, detection: &str) -> (Vec<ParticleSnapshot>, usize) {
-    let mut sim = Simulation::new(&crowded_fall(threads, detection), None).unwrap();
+    let mut sim = Simulation::new(&case(threads, detection), None).unwrap();
     let mut fewest = usize::MAX;
     for _ in 0..sim.total_steps() {
         assert!(sim.step_once().is_none());
