@@ -60,14 +60,18 @@ impl Periodic {
         d
     }
 
-    /// Wraps a position into the box.
+    /// Wraps a position into the box. A position inside is returned untouched: the remainder
+    /// (a library call, and a rounding of `lo + (x - lo)`) is paid only by a grain that left.
     pub fn wrap(&self, mut x: Vec3) -> Vec3 {
-        if let Some((lo, hi)) = self.x {
-            x.x = lo + (x.x - lo).rem_euclid(hi - lo);
-        }
-        if let Some((lo, hi)) = self.y {
-            x.y = lo + (x.y - lo).rem_euclid(hi - lo);
-        }
+        let fold = |b: Option<(f64, f64)>, c: &mut f64| {
+            if let Some((lo, hi)) = b {
+                if *c < lo || *c >= hi {
+                    *c = lo + (*c - lo).rem_euclid(hi - lo);
+                }
+            }
+        };
+        fold(self.x, &mut x.x);
+        fold(self.y, &mut x.y);
         x
     }
 }
@@ -78,6 +82,25 @@ pub fn wrap_periodic(p: Res<Periodic>, mut q: Query<&mut Position, Without<Fixed
         let w = p.wrap(x.0);
         if w != x.0 {
             x.0 = w;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrapping_leaves_a_grain_inside_untouched_and_brings_one_outside_back_by_whole_lengths() {
+        let p = Periodic { x: Some((-0.3e-3, 7.1e-3)), y: Some((0.1e-3, 2.3e-3)) };
+        let inside = Vec3::new(0.7e-3 + 1e-19, 2.29999e-3, -4.0);
+        assert_eq!(p.wrap(inside), inside, "bit for bit");
+        for x in [Vec3::new(7.1e-3, 0.1e-3, 1.0), Vec3::new(-0.31e-3, 2.31e-3, 0.0), Vec3::new(30e-3, -9e-3, 0.5)] {
+            let w = p.wrap(x);
+            assert!((-0.3e-3..7.1e-3).contains(&w.x) && (0.1e-3..2.3e-3).contains(&w.y), "{w:?}");
+            let (nx, ny) = ((x.x - w.x) / 7.4e-3, (x.y - w.y) / 2.2e-3);
+            assert!((nx - nx.round()).abs() < 1e-9 && (ny - ny.round()).abs() < 1e-9, "{x:?} -> {w:?}");
+            assert_eq!(w.z, x.z);
         }
     }
 }
