@@ -120,9 +120,11 @@ fn main() {
                 .map(|s| s.split(',').map(|t| t.parse().expect("--threads 1,2")).collect())
                 .expect("--threads 1,2");
         } else if a == "--skin" {
-            skins = it.next().map(|s| s.split(',').map(|t| t.parse().expect("--skin 0.2")).collect()).expect("--skin 0.2");
+            skins =
+                it.next().map(|s| s.split(',').map(|t| t.parse().expect("--skin 0.2")).collect()).expect("--skin 0.2");
         } else if a == "--detection" {
-            detections = it.next().map(|s| s.split(',').map(str::to_string).collect()).expect("--detection rapier,cells");
+            detections =
+                it.next().map(|s| s.split(',').map(str::to_string).collect()).expect("--detection rapier,cells");
         } else if let Ok(n) = a.parse::<usize>() {
             sizes.push(n);
         }

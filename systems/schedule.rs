@@ -127,7 +127,9 @@ pub fn particle_step(case: &Case) -> Schedule {
     match case.contacts.as_ref().map(|k| k.detection) {
         Some(crate::case::Detection::Rapier) => {
             s.add_systems(
-                (sync_colliders, detect_contacts, hertz_mindlin_system::<RapierScene>).chain().in_set(StepSet::Contacts),
+                (sync_colliders, detect_contacts, hertz_mindlin_system::<RapierScene>)
+                    .chain()
+                    .in_set(StepSet::Contacts),
             );
         }
         Some(crate::case::Detection::Cells) => {

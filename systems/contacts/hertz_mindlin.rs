@@ -2,9 +2,9 @@
 //! tangential spring kept beside it.
 
 use super::candidates::Candidates;
-use super::workers::Workers;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
+use super::workers::Workers;
 use crate::contact::{
     ContactLaw, ContactState, ElasticMaterial, PairForce, PairProperties, PreparedLaw, effective_shear,
     effective_youngs, harmonic,
@@ -110,7 +110,14 @@ struct Sums {
 impl Sums {
     /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums
     /// (zeroed first).
-    fn walk(&mut self, blocks: &mut [&mut [Candidate]], centres: &[[f64; 4]], bodies: &[Body], set: &Setting, step: u64) {
+    fn walk(
+        &mut self,
+        blocks: &mut [&mut [Candidate]],
+        centres: &[[f64; 4]],
+        bodies: &[Body],
+        set: &Setting,
+        step: u64,
+    ) {
         let n = bodies.len();
         self.force.clear();
         self.force.resize(n, Vec3::zeros());
@@ -278,7 +285,9 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         let mut shares = shares.iter_mut().zip(s.sums.iter_mut());
         let (first, first_sums) = shares.next().expect("at least one share");
         let jobs = shares
-            .map(|(p, sums)| Box::new(move || sums.walk(p, centres, bodies, set, step)) as Box<dyn FnOnce() + Send + '_>)
+            .map(|(p, sums)| {
+                Box::new(move || sums.walk(p, centres, bodies, set, step)) as Box<dyn FnOnce() + Send + '_>
+            })
             .collect();
         s.workers.scope(jobs, || first_sums.walk(first, centres, bodies, set, step));
         let (total, rest) = s.sums.split_first_mut().expect("at least one share");
