@@ -113,19 +113,17 @@ pub fn populate(world: &mut World, case: &Case) {
     let needs_fluid = forces.needs_fluid_sample();
     let grains = case.grains();
     if let Some(k) = &case.contacts {
-        world.insert_resource(contact_model(case, k));
+        let model = contact_model(case, k);
         let bodies: Vec<_> = grains
             .iter()
             .enumerate()
             .map(|(i, g)| (i as u32, periodic.wrap(vec3(g.position)), g.diameter, g.fixed))
             .collect();
         match k.detection {
-            Detection::Rapier => world.insert_resource(RapierScene::new(&bodies, case.walls.len(), &periodic, k.skin)),
-            Detection::Cells => {
-                let walls: Vec<_> = case.walls.iter().map(|w| (vec3(w.point), vec3(w.normal).normalize())).collect();
-                world.insert_resource(CellList::new(&bodies, &walls, &periodic, k.skin))
-            }
+            Detection::Rapier => world.insert_resource(RapierScene::new(&bodies, model.walls.len(), &periodic, k.skin)),
+            Detection::Cells => world.insert_resource(CellList::new(&bodies, &model.walls, &periodic, k.skin)),
         }
+        world.insert_resource(model);
     }
     for (i, g) in grains.iter().enumerate() {
         let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };

@@ -11,6 +11,7 @@
 //! walking the two lists side by side, and the force loop walks the grains in memory order.
 
 use super::candidates::Candidates;
+use super::hertz_mindlin::WallModel;
 use super::cell_grid::CellGrid;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
@@ -33,8 +34,8 @@ pub struct CellList {
     fixed: Vec<bool>,
     /// Reach beyond touching within which pairs are listed [m].
     skin: f64,
-    /// A point [m] and the unit normal into the domain of each wall.
-    walls: Vec<(Vec3, Vec3)>,
+    /// The walls: a point [m] and the unit normal into the domain of each.
+    walls: Vec<WallModel>,
     grid: CellGrid,
     /// Scratch of a build.
     found: Vec<(u32, u32)>,
@@ -44,10 +45,9 @@ pub struct CellList {
 }
 
 impl CellList {
-    /// The list of `grains` (id, centre [m], diameter [m], fixed) with `walls` (point [m], unit
-    /// normal into the domain), listing pairs within `skin` (a fraction of the smallest
-    /// diameter) of touching.
-    pub fn new(grains: &[(u32, Vec3, f64, bool)], walls: &[(Vec3, Vec3)], periodic: &Periodic, skin: f64) -> Self {
+    /// The list of `grains` (id, centre [m], diameter [m], fixed) with `walls`, listing pairs
+    /// within `skin` (a fraction of the smallest diameter) of touching.
+    pub fn new(grains: &[(u32, Vec3, f64, bool)], walls: &[WallModel], periodic: &Periodic, skin: f64) -> Self {
         let n = grains.len();
         let mut x = vec![Vec3::zeros(); n];
         let mut radius = vec![0.0; n];
@@ -81,9 +81,9 @@ impl CellList {
         self.grid.close_pairs(&self.x, &self.radius, self.skin, periodic, |i, j| fixed[i] && fixed[j], &mut self.found);
         self.next.clear();
         self.next.extend(self.found.iter().map(|&(i, j)| Candidate::new(PairKey::Grains(i, j))));
-        for (w, &(point, normal)) in self.walls.iter().enumerate() {
+        for (w, wall) in self.walls.iter().enumerate() {
             for (i, x) in self.x.iter().enumerate() {
-                if !fixed[i] && (x - point).dot(&normal) - self.radius[i] < self.skin {
+                if !fixed[i] && (x - wall.point).dot(&wall.normal) - self.radius[i] < self.skin {
                     self.next.push(Candidate::new(PairKey::Wall { grain: i as u32, wall: w as u32 }));
                 }
             }
@@ -155,7 +155,7 @@ mod tests {
             (2, Vec3::new(5e-3, 0.0, 0.6e-3), d, false),
             (3, Vec3::new(5.9e-3, 0.0, 4e-3), d, false),
         ];
-        let floor = [(Vec3::zeros(), Vec3::z())];
+        let floor = [WallModel { point: Vec3::zeros(), normal: Vec3::z(), moduli: (1e6, 4e5) }];
         let periodic = Periodic::default();
         let mut list = CellList::new(&grains, &floor, &periodic, 0.2);
         let keys = |l: &CellList| l.pairs.iter().map(|c| c.key).collect::<Vec<_>>();
