@@ -11,8 +11,8 @@
 //! walking the two lists side by side, and the force loop walks the grains in memory order.
 
 use super::candidates::Candidates;
-use super::hertz_mindlin::WallModel;
 use super::cell_grid::CellGrid;
+use super::hertz_mindlin::WallModel;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use crate::math::Vec3;

@@ -64,10 +64,8 @@ impl Periodic {
     /// (a library call, and a rounding of `lo + (x - lo)`) is paid only by a grain that left.
     pub fn wrap(&self, mut x: Vec3) -> Vec3 {
         let fold = |b: Option<(f64, f64)>, c: &mut f64| {
-            if let Some((lo, hi)) = b {
-                if *c < lo || *c >= hi {
-                    *c = lo + (*c - lo).rem_euclid(hi - lo);
-                }
+            if let Some((lo, hi)) = b.filter(|&(lo, hi)| *c < lo || *c >= hi) {
+                *c = lo + (*c - lo).rem_euclid(hi - lo);
             }
         };
         fold(self.x, &mut x.x);
