@@ -3,11 +3,15 @@
 //! writes every run's `<name>.summary.json` and `.hops.csv` to `target/saltation/` and the
 //! report (`report.md`, SVG plots) beside them, with the cost per simulated second of each run.
 //!
-//! `cargo bench --bench saltation -- [--family loglaw_hex|loglaw_mobile] [--stages 0.5,1,2,3,4]
-//!  [--ablate 2] [--end S] [--start S] [--threads N]`
+//! `cargo bench --bench saltation -- [--family loglaw_hex|loglaw_mobile|les_hex] [--stages 0.5,1,2,3,4]
+//!  [--ablate 2] [--end S] [--start S] [--spin-up S] [--threads N]`
 //!
 //! `--end` and `--start` override the cases' `time.end` and `statistics.start` (shorter runs for
-//! a first look; the cases' own values for the record).
+//! a first look; the cases' own values for the record). For a resolved flow (`fluid.kind =
+//! "les"`), `--spin-up S` (default 3 s) first develops the flow over the bed alone for S
+//! seconds, once per stage, saves it to `target/saltation/<case>.flow.les`, and starts every
+//! run of that stage from it (the grains released into developed turbulence); the mean
+//! profiles for the near-bed check are averaged from `statistics.start` on.
 
 use saltus::case::Case;
 use saltus::contact::RestitutionModel;
@@ -22,7 +26,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let list = |s: &str| s.split(',').map(str::to_string).collect::<Vec<_>>();
     let (mut family, mut stages, mut ablate) = ("loglaw_hex".to_string(), list("0.5,1,2,3,4"), Vec::new());
-    let (mut end, mut start, mut threads) = (None::<f64>, None::<f64>, 2usize);
+    let (mut end, mut start, mut threads, mut spin_up) = (None::<f64>, None::<f64>, 2usize, 3.0);
     let mut it = args.iter();
     // Every option takes one value.
     while let Some(a) = it.next() {
@@ -34,6 +38,7 @@ fn main() {
             "--end" => end = v.parse().ok(),
             "--start" => start = v.parse().ok(),
             "--threads" => threads = v.parse().unwrap_or(2),
+            "--spin-up" => spin_up = v.parse().expect("--spin-up takes seconds"),
             other => panic!("unknown argument {other}"),
         }
     }
@@ -44,6 +49,7 @@ fn main() {
     let out = root.join("target/saltation");
     std::fs::create_dir_all(&out).expect("target/saltation");
     let mut jobs: Vec<Case> = Vec::new();
+    let mut flows: Vec<Case> = Vec::new();
     for t in &stages {
         let path = root.join(format!("cases/saltation_{family}_t{t}.toml"));
         let mut case = Case::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -52,6 +58,30 @@ fn main() {
         }
         if let (Some(s), Some(st)) = (start, case.statistics.as_mut()) {
             st.start = s;
+        }
+        if case.fluid.les.is_some() {
+            let saved = out.join(format!("{}.flow.les", case.name)).display().to_string();
+            let mut flow = case.clone();
+            flow.name = format!("{}_flow", case.name);
+            flow.particles.lattice = None;
+            flow.statistics = None;
+            flow.time.end = spin_up;
+            flow.time.dem_substeps = 1;
+            // No moving grains: the fluid step is bounded only by the flow's Courant number, which
+            // the LES keeps by taking several steps per fluid step where it must.
+            flow.time.step = 4.0 * case.time.step;
+            let averaging_from = case.statistics.as_ref().map_or(0.0, |s| s.start);
+            for (les, load) in [(flow.fluid.les.as_mut(), None), (case.fluid.les.as_mut(), Some(saved.clone()))] {
+                let les = les.expect("les");
+                // The runs share the cores already: one solver thread each.
+                if threads > 1 {
+                    les.threads = 1;
+                }
+                les.save = load.is_none().then(|| saved.clone());
+                les.statistics_from = averaging_from;
+                les.load = load;
+            }
+            flows.push(flow);
         }
         if ablate.iter().any(|a| a == t) {
             for (tag, off) in ABLATIONS {
@@ -63,6 +93,21 @@ fn main() {
         }
         jobs.push(case);
     }
+    // Each stage's flow first, then the runs that start from it.
+    let flow_queue = Mutex::new(flows);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    let Some(case) = flow_queue.lock().unwrap().pop() else { break };
+                    let began = Instant::now();
+                    let mut sim = Simulation::new(&case, None).expect("the flow case builds");
+                    sim.run(|_| {}).unwrap_or_else(|e| panic!("{}: {e}", case.name));
+                    println!("{:<44} flow developed over {} s in {:.0} s", case.name, case.time.end, began.elapsed().as_secs_f64());
+                }
+            });
+        }
+    });
     println!("{} runs on {threads} threads -> {}", jobs.len(), out.display());
     let queue = Mutex::new(jobs);
     let done = Mutex::new(Vec::new());

@@ -26,11 +26,14 @@ struct Cli {
 enum Command {
     /// Run a case and record trajectories to MCAP.
     Run {
-        /// Case file (TOML). Without it, the embedded default case (cases/settling_grain.toml).
+        /// Case file (TOML). Without it, the embedded default case (cases/saltation_demo.toml).
         case: Option<PathBuf>,
         /// Output MCAP file; overrides the case's output.path.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// End time [s]; overrides the case's time.end (validated as it is).
+        #[arg(long)]
+        end: Option<f64>,
     },
     /// Run a channel-flow case (`[fluid.les]`) and compare its mean profile and skin friction
     /// with Moser, Kim & Mansour (1999) at Re_tau = 178; writes the profile CSV and an SVG plot.
@@ -74,31 +77,38 @@ enum Command {
 fn load(path: Option<&Path>) -> Result<(Case, String), CaseError> {
     match path {
         None => Ok((Case::from_toml_str(DEFAULT_CASE, DEFAULT_CASE_ORIGIN)?, DEFAULT_CASE.to_string())),
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| CaseError::Io { path: p.display().to_string(), message: e.to_string() })?;
-            Ok((Case::from_toml_str(&text, &p.display().to_string())?, text))
-        }
+        Some(p) => Case::load_with_text(p),
     }
 }
 
-fn run(case_path: Option<&Path>, out: Option<&Path>) -> ExitCode {
-    run_then(case_path, out, |_, _, _| ExitCode::SUCCESS)
+fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>) -> ExitCode {
+    run_then(case_path, out, end, |_, _, _| ExitCode::SUCCESS)
 }
 
 /// Runs a case and, when it succeeds, hands the finished simulation to `after`.
 fn run_then(
     case_path: Option<&Path>,
     out: Option<&Path>,
+    end: Option<f64>,
     after: impl FnOnce(&Case, &Simulation, f64) -> ExitCode,
 ) -> ExitCode {
-    let (case, text) = match load(case_path) {
+    let (mut case, text) = match load(case_path) {
         Ok(c) => c,
         Err(e) => return refuse(&e),
     };
+    if let Some(end) = end {
+        case.time.end = end;
+        if let Err(e) = case.validate() {
+            return refuse(&e);
+        }
+    }
     let out = out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from(case.output_path()));
     let mut sim = match Simulation::new(&case, Some((&out, &text))) {
         Ok(s) => s,
+        Err(e @ RunError::Input(_)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::FAILURE;
@@ -164,6 +174,16 @@ fn run_then(
             }
             if let Some(stats) = sim.world().get_resource::<saltus::systems::statistics::Saltation>() {
                 println!("hops        {}", stats.summary(wall).headline());
+                if let Some(n) = &stats.near_bed {
+                    println!(
+                        "near bed    mean u against the rough-wall log law (ks = 2.5 D) at {} levels: rms {:.1} %, largest {:+.1} %; fitted u*/u* {:.2}, ks/D {:.2}",
+                        n.levels,
+                        100.0 * n.rms_deviation,
+                        100.0 * n.max_deviation,
+                        n.fitted_friction_velocity / n.friction_velocity,
+                        n.fitted_roughness / stats.scene.diameter
+                    );
+                }
             }
             after(&case, &sim, wall)
         }
@@ -232,7 +252,7 @@ fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
         Err(e) => return refuse(&e),
         Ok(_) => {}
     }
-    run_then(Some(case_path), out, |case, sim, wall| {
+    run_then(Some(case_path), out, None, |case, sim, wall| {
         let les = sim.world().resource::<saltus::systems::les_flow::LesFlow>();
         let spec = case.fluid.les.as_ref().expect("checked above");
         let closed = spec.top == saltus::case::TopKind::NoSlip;
@@ -385,7 +405,7 @@ fn refuse(e: &CaseError) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
-        Command::Run { case, out } => run(case.as_deref(), out.as_deref()),
+        Command::Run { case, out, end } => run(case.as_deref(), out.as_deref(), *end),
         Command::Validate { case, out, from_csv: None } => validate(case, out.as_deref()),
         Command::Validate { case, from_csv: Some(csv), .. } => compare_csv(case, csv),
         Command::Bed { case, out } => bed(case, out),

@@ -92,6 +92,11 @@ pub struct RotationalDrag {
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Fixed;
 
+/// A fixed grain's velocity stencils (u, v, w locations) in a two-way coupled LES, built on
+/// first use and kept: the grain never moves, so its sampling and spreading weights never change.
+#[derive(Component, Clone, Debug, Default, PartialEq)]
+pub struct BedStencils(pub Option<[Vec<crate::les::interpolation::Entry>; 3]>);
+
 /// The fluid force on a grain that the resolved flow feels back in two-way coupling [N]:
 /// drag, lift, added mass and Basset history, as realised by the update. The undisturbed-flow
 /// forces (pressure gradient, viscous stress, buoyancy) are left out: without a volume fraction

@@ -6,13 +6,13 @@
 //! impulses; at the last substep the flow advances over the interval with that impulse spread
 //! as a uniform-in-time source. The fluid thus lags the grains by at most one interval.
 
-use super::components::{Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
+use super::components::{BedStencils, Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
 use super::resources::{Clock, Fault, FaultKind};
 use crate::case::{ClosureKind, CouplingKind, InitialKind, LesSpec, TopKind};
 use crate::les::channel::ADVECTIVE_LIMIT;
 use crate::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
 use crate::les::initial::{laminar_profile, perturbed, reichardt_u_plus};
-use crate::les::interpolation::{Kernel, Location, spread, stencil};
+use crate::les::interpolation::{Kernel, Location, Mirror, interpolate, spread, stencil};
 use crate::les::sample::{Derived, sample};
 use crate::les::statistics::Profiles;
 use crate::les::{ChannelFlow, Closure, Driving, Grid, Velocity, Wall, Walls};
@@ -72,8 +72,9 @@ impl LesFlow {
     }
 }
 
-/// Builds the flow of a case's `[fluid.les]` table (validated).
-pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> LesFlow {
+/// Builds the flow of a case's `[fluid.les]` table (validated). The field to load is read here,
+/// once more after validation checked it: a file removed or changed since is refused, not trusted.
+pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String> {
     let grid = Grid::channel(spec.cells, spec.size, spec.stretch);
     let walls = Walls {
         bottom: Wall::RESTING,
@@ -97,13 +98,14 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> LesFlow {
         _ => Driving::None,
     };
     let mut flow = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
-    flow.threads = match spec.threads {
-        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        n => n,
-    };
+    flow.threads = crate::case::Case::thread_count(spec.threads);
     let h = spec.size[2];
     if let Some(path) = &spec.load {
-        let snap = crate::les::restart::load(std::path::Path::new(path)).expect("validated: the field loads");
+        let snap = crate::les::restart::load(std::path::Path::new(path))
+            .map_err(|e| format!("`fluid.les.load` = {path}: {e}"))?;
+        if snap.grid.n != grid.n {
+            return Err(format!("`fluid.les.load` = {path}: its grid {:?} is not the case's {:?}", snap.grid.n, grid.n));
+        }
         flow.vel = snap.vel;
         flow.pressure = snap.pressure;
         flow.time = 0.0;
@@ -135,7 +137,7 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> LesFlow {
         }
     }
     let kernel = spec.kernel_width.map_or(Kernel::Trilinear, |w| Kernel::Cosine { radius: 0.5 * w });
-    LesFlow {
+    Ok(LesFlow {
         derived: Derived::of(&flow),
         impulse: Velocity::zeros(&grid),
         returned: nalgebra::Vector3::zeros(),
@@ -150,28 +152,60 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> LesFlow {
         save: spec.save.clone(),
         profiles: spec.profiles.clone(),
         slice_height: spec.slice_height.unwrap_or(0.1 * spec.size[2]),
-    }
+    })
 }
 
-/// Samples the flow at every grain that needs it (once per fluid step).
-pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtParticle)>) {
+/// Samples the flow at every moving grain that needs it (once per fluid step).
+pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtParticle), Without<Fixed>>) {
     for (x, mut s) in &mut q {
         s.0 = sample(&les.flow, &les.derived, x.0, les.kernel, les.density);
     }
 }
 
-/// Adds each grain's reaction impulse of this step, `F dt`, to its running sum over the fluid
-/// interval (two-way coupling only). Fixed bed grains return their steady drag, so that the
-/// flow feels the roughness of the bed.
-pub fn sum_reactions(
-    clock: Res<Clock>,
-    mut q: Query<(&mut FluidReaction, Option<&Fixed>, Option<&Drag>, &FluidAtParticle)>,
+/// The velocity stencils of a grain that never moves, built on first use.
+fn bed_stencils<'a>(les: &LesFlow, x: Position, cache: &'a mut BedStencils) -> &'a [Vec<crate::les::interpolation::Entry>; 3] {
+    cache.0.get_or_insert_with(|| {
+        let g = &les.flow.grid;
+        [Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, x.0, les.kernel))
+    })
+}
+
+/// Samples the flow velocity at every fixed bed grain of a two-way coupled flow (once per fluid
+/// step): all its drag needs, from stencils built once since the grain never moves.
+pub fn sample_bed_les(
+    les: Res<LesFlow>,
+    mut q: Query<(&Position, &mut FluidAtParticle, &mut BedStencils), With<Fixed>>,
 ) {
-    for (mut r, fixed, drag, sample) in &mut q {
-        if fixed.is_some() {
-            r.force = drag.map_or(Vec3::zeros(), |d| sample.0.velocity * d.beta);
-        }
+    let walls = &les.flow.walls;
+    let vel = &les.flow.vel;
+    for (x, mut s, mut cache) in &mut q {
+        let [su, sv, sw] = bed_stencils(&les, *x, &mut cache);
+        s.0.velocity = Vec3::new(
+            interpolate(su, &vel.u, walls, Mirror::Velocity(0)),
+            interpolate(sv, &vel.v, walls, Mirror::Velocity(1)),
+            interpolate(sw, &vel.w, walls, Mirror::Even),
+        );
+    }
+}
+
+/// Adds each moving grain's reaction impulse of this step, `F dt`, to its running sum over the
+/// fluid interval (two-way coupling only).
+pub fn sum_reactions(clock: Res<Clock>, mut q: Query<&mut FluidReaction, Without<Fixed>>) {
+    for mut r in &mut q {
         let step = r.force * clock.dt;
+        r.impulse += step;
+    }
+}
+
+/// Adds each fixed bed grain's reaction over the whole fluid interval at its end: its drag is
+/// steady over the interval (the grain is at rest and the flow it samples is that of the
+/// interval's start), so one product replaces a sum over the substeps, and the flow feels the
+/// roughness of the bed.
+pub fn sum_bed_reactions(clock: Res<Clock>, mut q: Query<(&mut FluidReaction, &Drag, &FluidAtParticle), With<Fixed>>) {
+    let interval = clock.dt * clock.fluid_every as f64;
+    for (mut r, drag, sample) in &mut q {
+        r.force = sample.0.velocity * drag.beta;
+        let step = r.force * interval;
         r.impulse += step;
     }
 }
@@ -179,23 +213,29 @@ pub fn sum_reactions(
 /// Spreads the interval's reaction impulses `-sum F dt` onto the flow with the sampling stencil
 /// at the grains' current positions, once per fluid interval: the sum is what the grains
 /// received, so momentum is returned exactly, and the stencils are built once per interval
-/// instead of once per DEM substep.
-pub fn spread_reactions(mut les: ResMut<LesFlow>, mut q: Query<(&ParticleId, &Position, &mut FluidReaction)>) {
+/// instead of once per DEM substep (once per run for fixed grains).
+pub fn spread_reactions(
+    mut les: ResMut<LesFlow>,
+    mut q: Query<(&ParticleId, &Position, &mut FluidReaction, Option<&mut BedStencils>)>,
+) {
     let les = &mut *les;
-    let g = &les.flow.grid;
     // Sum in particle order so that the same case gives the same field to the bit.
     let mut grains: Vec<_> = q.iter_mut().collect();
-    grains.sort_unstable_by_key(|(id, _, _)| **id);
-    for (_, x, mut r) in grains {
+    grains.sort_unstable_by_key(|(id, _, _, _)| **id);
+    for (_, x, mut r, cache) in grains {
         let p = -r.impulse / les.density;
         r.impulse = Vec3::zeros();
-        for (d, loc, field) in [
-            (0, Location::U, &mut les.impulse.u),
-            (1, Location::V, &mut les.impulse.v),
-            (2, Location::W, &mut les.impulse.w),
-        ] {
-            let s = stencil(g, loc, x.0, les.kernel);
-            les.returned[d] += spread(&s, field, p[d]);
+        let built;
+        let stencils = match cache {
+            Some(c) => bed_stencils(les, *x, c.into_inner()),
+            None => {
+                let g = &les.flow.grid;
+                built = [Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, x.0, les.kernel));
+                &built
+            }
+        };
+        for (d, (s, field)) in stencils.iter().zip([&mut les.impulse.u, &mut les.impulse.v, &mut les.impulse.w]).enumerate() {
+            les.returned[d] += spread(s, field, p[d]);
         }
     }
 }

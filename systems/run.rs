@@ -49,6 +49,8 @@ pub struct Summary {
 /// Why a run stopped before its end time. The output written so far is closed and readable.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RunError {
+    /// An input the case names could not be used (a file changed or removed since validation).
+    Input(String),
     /// The output file could not be created or written.
     Output(String),
     /// A particle's state became non-finite.
@@ -60,6 +62,7 @@ pub enum RunError {
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
+            RunError::Input(e) => write!(f, "input error: {e}"),
             RunError::Output(e) => write!(f, "output error: {e}"),
             RunError::Unstable { particle, step, time, cause, output } => {
                 write!(f, "run went unstable at step {step} (t = {time:.6e} s): particle {particle}: {cause}")?;
@@ -97,7 +100,7 @@ impl Simulation {
     /// `case_text` is attached to it so the file says how it was made.
     pub fn new(case: &Case, output: Option<(&Path, &str)>) -> Result<Simulation, RunError> {
         let mut world = World::new();
-        populate(&mut world, case);
+        populate(&mut world, case).map_err(RunError::Input)?;
         let output = match output {
             Some((path, case_text)) => {
                 let rec = Recorder::create(
@@ -214,6 +217,15 @@ impl Simulation {
             if !matches!(outcome, Err(FaultKind::FluidUnstable { .. })) {
                 les.write_outputs().map_err(RunError::Output)?;
             }
+        }
+        let profile = self.world.get_resource::<super::les_flow::LesFlow>().and_then(|les| {
+            let m = les.statistics.means(&les.flow)?;
+            Some((m.z, m.u, les.flow.grid.z_faces.last().copied().unwrap_or(0.0)))
+        });
+        if let (Some((z, u, h)), Some(mut stats)) =
+            (profile, self.world.get_resource_mut::<super::statistics::Saltation>())
+        {
+            stats.measure_near_bed(&z, &u, h);
         }
         // Statistics too: a run stopped by a fault leaves what it measured up to the fault.
         let mut written = Vec::new();

@@ -6,7 +6,9 @@ use super::contacts::{
 };
 use super::forces::*;
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
-use super::les_flow::{advance_les, fluid_interval_ends, sample_les, spread_reactions, sum_reactions};
+use super::les_flow::{
+    advance_les, fluid_interval_ends, sample_bed_les, sample_les, spread_reactions, sum_bed_reactions, sum_reactions,
+};
 use super::sample_fluid::{fluid_due, sample_fluid};
 use super::stability::check_finite;
 use super::statistics::track_saltation;
@@ -94,6 +96,10 @@ pub fn particle_step(case: &Case) -> Schedule {
             s.add_systems(sample_fluid.run_if(fluid_due).in_set(StepSet::SampleFluid));
         }
     }
+    // Fixed bed grains couple to a two-way flow through their drag alone, once per fluid step.
+    let bed_coupled = les.is_some_and(|l| l.coupling == crate::case::CouplingKind::TwoWay)
+        && f.drag.is_some()
+        && case.grains().iter().any(|g| g.fixed);
     if let Some(spec) = les {
         if spec.coupling == crate::case::CouplingKind::TwoWay && f.needs_fluid_sample() {
             s.add_systems(
@@ -103,10 +109,19 @@ pub fn particle_step(case: &Case) -> Schedule {
                     .in_set(StepSet::Fluid),
             );
         }
+        if bed_coupled {
+            s.add_systems(sample_bed_les.run_if(fluid_due).in_set(StepSet::SampleFluid));
+            s.add_systems(
+                sum_bed_reactions.run_if(fluid_interval_ends).after(sum_reactions).before(spread_reactions).in_set(StepSet::Fluid),
+            );
+        }
         s.add_systems(advance_les.run_if(fluid_interval_ends).in_set(StepSet::Fluid));
     }
     if f.drag.is_some() {
         s.add_systems(drag_system.in_set(ForceSet::Drag));
+    }
+    if bed_coupled {
+        s.add_systems(bed_drag_system.run_if(fluid_due).in_set(ForceSet::Drag));
     }
     if f.pressure_gradient.is_some() {
         s.add_systems(pressure_gradient_system.in_set(ForceSet::PressureGradient));

@@ -37,10 +37,7 @@ pub fn contact_model(case: &Case, k: &ContactsSpec) -> ContactModel {
             }
         })
         .collect();
-    let threads = match k.threads {
-        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        n => n,
-    };
+    let threads = crate::case::Case::thread_count(k.threads);
     let wet = (k.restitution_model == crate::contact::RestitutionModel::Stokes).then(|| WetDamping {
         dry: k.restitution,
         viscosity: case.fluid.density * case.fluid.nu(),
@@ -94,8 +91,9 @@ pub fn fluid_field(f: &FluidSpec) -> FluidField {
     }
 }
 
-/// Inserts the resources and spawns the particles of `case` into `world`.
-pub fn populate(world: &mut World, case: &Case) {
+/// Inserts the resources and spawns the particles of `case` into `world`. Fails only where a
+/// file the case names can no longer be read (a field to load), with a message naming its key.
+pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
     let rho_f = case.fluid.density;
     world.insert_resource(Clock { fluid_every: case.time.dem_substeps.max(1) as u64, ..Clock::new(case.dem_step()) });
     world.insert_resource(Gravity(vec3(case.gravity)));
@@ -110,7 +108,7 @@ pub fn populate(world: &mut World, case: &Case) {
     world.insert_resource(Fault::default());
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == FluidKind::Les);
     match les {
-        Some(spec) => world.insert_resource(super::les_flow::les_flow(spec, rho_f, case.fluid.nu())),
+        Some(spec) => world.insert_resource(super::les_flow::les_flow(spec, rho_f, case.fluid.nu())?),
         None => world.insert_resource(Fluid(fluid_field(&case.fluid))),
     }
     let two_way = les.is_some_and(|s| s.coupling == crate::case::CouplingKind::TwoWay);
@@ -157,7 +155,12 @@ pub fn populate(world: &mut World, case: &Case) {
             // two-way coupled flow, and nothing else (no history, lift, added mass or spin).
             e.insert(Fixed);
             if let (true, Some(drag)) = (two_way, &forces.drag) {
-                e.insert((FluidAtParticle::default(), FluidReaction::default(), Drag { law: drag.law, beta: 0.0 }));
+                e.insert((
+                    FluidAtParticle::default(),
+                    FluidReaction::default(),
+                    Drag { law: drag.law, beta: 0.0 },
+                    BedStencils::default(),
+                ));
             }
             continue;
         }
@@ -186,4 +189,5 @@ pub fn populate(world: &mut World, case: &Case) {
             e.insert(RotationalDrag::default());
         }
     }
+    Ok(())
 }

@@ -13,6 +13,7 @@ use crate::saltation::flume::{
 };
 use crate::saltation::hops::{GrainSample, Hop, HopRules, HopTracker, Landing, Unwrapper};
 use crate::saltation::moments::{Moments, batch_means};
+use crate::saltation::near_bed::{NearBedFlow, compare_with_log_law};
 use crate::saltation::summary::{Scene, Stat, Summary};
 use crate::saltation::transport::TransportRate;
 use bevy_ecs::prelude::*;
@@ -68,6 +69,8 @@ pub struct Saltation {
     /// Flights after `spec.start` that stayed below the lift-off threshold.
     pub bounces: u64,
     pub transport: TransportRate,
+    /// The resolved flow's mean profile against the rough-wall log law, once measured.
+    pub near_bed: Option<NearBedFlow>,
 }
 
 impl Saltation {
@@ -85,6 +88,7 @@ impl Saltation {
             hops: Vec::new(),
             bounces: 0,
             transport: TransportRate::default(),
+            near_bed: None,
         })
     }
 
@@ -154,7 +158,21 @@ impl Saltation {
             meyer_peter_muller: theta.map(meyer_peter_muller),
             wong_parker: theta.map(wong_parker),
             run_seconds,
+            near_bed_flow: self.near_bed.clone(),
         }
+    }
+
+    /// Compares the resolved flow's mean profile (heights `z` [m], velocities `u` [m/s]) in a
+    /// channel of height `height` [m] with the rough-wall log law that the log-law flavour
+    /// prescribes: zero plane a quarter diameter below the bed top, ks = 2.5 D, over heights from
+    /// one diameter above the zero plane to a fifth of the depth above it (the log layer of an
+    /// open channel; Nezu & Nakagawa 1993 put its top at 0.2 h).
+    pub fn measure_near_bed(&mut self, z: &[f64], u: &[f64], height: f64) {
+        let (d, Some(u_star)) = (self.scene.diameter, self.scene.friction_velocity) else { return };
+        let zero_plane = self.spec.bed_top - 0.25 * d;
+        let range = [d, 0.2 * (height - zero_plane)];
+        self.near_bed =
+            compare_with_log_law(z, u, zero_plane, range, u_star, 2.5 * d, self.scene.kinematic_viscosity);
     }
 
     /// Writes `<stem>.hops.csv` and `<stem>.summary.json` beside `output` (an MCAP path).

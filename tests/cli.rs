@@ -89,16 +89,37 @@ fn missing_case_file_is_refused_with_exit_code_2() {
 }
 
 #[test]
-fn run_without_arguments_runs_the_embedded_default_case_and_writes_its_file() {
-    let dir = scratch_dir("default_run");
-    let (code, stdout, stderr) = saltus(&["run"], &dir);
-    assert_eq!(code, 0, "{stdout}\n{stderr}");
-    let file = dir.join("settling_grain.mcap");
-    let meta = std::fs::metadata(&file).expect("default run writes settling_grain.mcap");
-    assert!(meta.len() > 1000, "file has content");
-    assert!(stdout.contains("frames      301"), "{stdout}");
+fn the_embedded_default_case_is_the_saltation_demo_and_runs_to_its_files() {
     // The embedded case is the repository's file, byte for byte.
-    assert_eq!(saltus::case::DEFAULT_CASE, settling_text());
+    let demo = std::fs::read_to_string(repo_path("cases/saltation_demo.toml")).unwrap();
+    assert_eq!(saltus::case::DEFAULT_CASE, demo);
+    // Its full minute is too long for the suite: the same case with statistics from 1 ms and an
+    // end at 4 ms (8 fluid steps, 4000 DEM steps) runs every system the demo runs.
+    let dir = scratch_dir("default_run");
+    let short = demo.replace("start = 0.15 ", "start = 0.001").replace("end = 0.5 ", "end = 0.004");
+    assert_ne!(short, demo, "the demo's start and end lines");
+    std::fs::write(dir.join("demo.toml"), short).unwrap();
+    let (code, stdout, stderr) = saltus(&["run", "demo.toml"], &dir);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let meta = std::fs::metadata(dir.join("saltation_demo.mcap")).expect("the demo writes saltation_demo.mcap");
+    assert!(meta.len() > 1000, "file has content");
+    for f in ["saltation_demo.hops.csv", "saltation_demo.summary.json"] {
+        assert!(dir.join(f).exists(), "{f} written beside the MCAP: {stdout}");
+    }
+    assert!(stdout.contains("hops        "), "{stdout}");
+}
+
+#[test]
+fn run_without_a_case_refuses_an_end_before_the_demos_statistics_start() {
+    // `--end` overrides time.end and is validated with the rest of the case.
+    let dir = scratch_dir("default_run_short_end");
+    let (code, stdout, stderr) = saltus(&["run", "--end", "0.002"], &dir);
+    assert_eq!(code, 2, "{stdout}\n{stderr}");
+    assert!(stderr.contains("statistics.start") && stderr.contains("time.end = 0.002"), "{stderr}");
+    assert!(!dir.join("saltation_demo.mcap").exists(), "a refused run writes no output");
+    let (code, _, stderr) = saltus(&["run", "--end=-1"], &dir);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("time.end"), "{stderr}");
 }
 
 #[test]

@@ -197,6 +197,13 @@ fn les_runs_are_bit_reproducible_and_a_saved_field_loads_exactly() {
     let load = laminar_case(&format!("load = {:?}", saved.to_str().unwrap()), 1.0);
     let sim = Simulation::new(&load, None).unwrap();
     assert_eq!(sim.world().resource::<LesFlow>().flow.vel, a, "loaded field equals the saved one");
+    // A field removed after the case was validated is refused naming the key, not trusted.
+    std::fs::remove_file(&saved).unwrap();
+    match Simulation::new(&load, None) {
+        Err(saltus::systems::run::RunError::Input(e)) => assert!(e.contains("fluid.les.load"), "{e}"),
+        Err(e) => panic!("expected an input error, got {e}"),
+        Ok(_) => panic!("a missing field must not load"),
+    }
 }
 
 #[test]

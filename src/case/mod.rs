@@ -14,10 +14,10 @@ pub use schema::*;
 use crate::rng::SplitMix64;
 use std::path::Path;
 
-/// The case `saltus run` uses when given none: the same file as `cases/settling_grain.toml`.
-pub const DEFAULT_CASE: &str = include_str!("../../cases/settling_grain.toml");
+/// The case `saltus run` uses when given none: the same file as `cases/saltation_demo.toml`.
+pub const DEFAULT_CASE: &str = include_str!("../../cases/saltation_demo.toml");
 /// Name under which [`DEFAULT_CASE`] is reported.
-pub const DEFAULT_CASE_ORIGIN: &str = "cases/settling_grain.toml (embedded)";
+pub const DEFAULT_CASE_ORIGIN: &str = "cases/saltation_demo.toml (embedded)";
 
 impl Case {
     /// Parses and validates a case from TOML text; `origin` names it in error messages.
@@ -50,9 +50,23 @@ impl Case {
 
     /// Reads, parses and validates a case file.
     pub fn load(path: &Path) -> Result<Case, CaseError> {
+        Case::load_with_text(path).map(|(case, _)| case)
+    }
+
+    /// Reads, parses and validates a case file; returns the case and the text it was read from
+    /// (attached to the run's output).
+    pub fn load_with_text(path: &Path) -> Result<(Case, String), CaseError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CaseError::Io { path: path.display().to_string(), message: e.to_string() })?;
-        Case::from_toml_str(&text, &path.display().to_string())
+        Ok((Case::from_toml_str(&text, &path.display().to_string())?, text))
+    }
+
+    /// Threads a `threads` key asks for: 0 means every core.
+    pub fn thread_count(threads: usize) -> usize {
+        match threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        }
     }
 
     /// The embedded default case.

@@ -6,7 +6,7 @@
 mod log_law;
 mod uniform;
 
-pub use log_law::LogLaw;
+pub use log_law::{KARMAN, LogLaw};
 pub use uniform::UniformHistory;
 
 use crate::math::Vec3;

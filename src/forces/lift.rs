@@ -44,11 +44,19 @@ pub fn lift_j_star(eps: f64) -> f64 {
     }
 }
 
-/// Shear-lift coefficient `(12.92/pi) epsilon J*(epsilon)`, `epsilon = sqrt(omega*/Re_p)` (eq. 9,
-/// first term).
+/// `(12.92/pi) J*(epsilon)`: the shear-lift coefficient per unit `epsilon` (eq. 9, first term,
+/// over `epsilon`). Finite for every `epsilon >= 0`, infinity included (`J* -> 1`), so the force
+/// can be formed as `|w| sqrt(|omega| nu)` times it without the `|w|^2 epsilon` product that is
+/// 0/0 at zero slip.
+pub fn shear_lift_per_epsilon(eps: f64) -> f64 {
+    12.92 / PI * lift_j_star(eps)
+}
+
+/// Shear-lift coefficient `C_L,shear = (12.92/pi) epsilon J*(epsilon)`, `epsilon =
+/// sqrt(omega*/Re_p)` (eq. 9, first term).
 pub fn shear_lift_coefficient(re_p: f64, omega_star: f64) -> f64 {
     let eps = (omega_star / re_p).sqrt();
-    12.92 / PI * eps * lift_j_star(eps)
+    eps * shear_lift_per_epsilon(eps)
 }
 
 /// Spin-lift coefficient `C_L,Omega` (eq. 14, Loth & Dorgan after Rubinow & Keller 1961).
@@ -56,10 +64,16 @@ pub fn spin_lift_coefficient(re_p: f64, spin_star: f64) -> f64 {
     1.0 - (0.675 + 0.15 * (1.0 + (0.28 * (spin_star - 2.0)).tanh())) * (0.18 * re_p.sqrt()).tanh()
 }
 
+/// The Reynolds-number factors of eq. 15, `(1 - 0.0075 Re_omega)(1 - 0.062 Re_p^1/2 - 0.001 Re_p)`,
+/// each clipped at zero beyond its fitted range, where it would reverse the lift.
+pub fn equilibrium_spin_factors(re_p: f64, re_omega: f64) -> f64 {
+    (1.0 - 0.0075 * re_omega).max(0.0) * (1.0 - 0.062 * re_p.sqrt() - 0.001 * re_p).max(0.0)
+}
+
 /// Equilibrium spin `Omega*_eq = (omega*/2)(1 - 0.0075 Re_omega)(1 - 0.062 Re_p^1/2 - 0.001 Re_p)`
 /// (eq. 15), each factor clipped at zero.
 pub fn equilibrium_spin(re_p: f64, omega_star: f64, re_omega: f64) -> f64 {
-    0.5 * omega_star * (1.0 - 0.0075 * re_omega).max(0.0) * (1.0 - 0.062 * re_p.sqrt() - 0.001 * re_p).max(0.0)
+    0.5 * omega_star * equilibrium_spin_factors(re_p, re_omega)
 }
 
 /// Total lift coefficient of a sphere spinning at its equilibrium rate (eq. 9 with
@@ -67,6 +81,13 @@ pub fn equilibrium_spin(re_p: f64, omega_star: f64, re_omega: f64) -> f64 {
 pub fn equilibrium_lift_coefficient(re_p: f64, omega_star: f64) -> f64 {
     let spin = equilibrium_spin(re_p, omega_star, omega_star * re_p);
     shear_lift_coefficient(re_p, omega_star) + spin * spin_lift_coefficient(re_p, spin)
+}
+
+/// The dimensionless rates of eq. 13: `omega* = |omega| D/|w|` and `Omega*_p = |Omega_p| D/|w|`,
+/// from the slip `|w|` [m/s], vorticity and spin magnitudes [1/s] and diameter [m]. Infinite at
+/// zero slip; they enter the force only through functions that saturate there.
+pub fn rotation_numbers(slip: f64, vorticity: f64, spin: f64, diameter: f64) -> (f64, f64) {
+    (vorticity * diameter / slip, spin * diameter / slip)
 }
 
 fn unit_or_zero(v: Vec3) -> Vec3 {
@@ -77,6 +98,12 @@ fn unit_or_zero(v: Vec3) -> Vec3 {
 /// Lift force [N] (supplement eq. 8 with the corrections above) on a sphere of `diameter` [m]
 /// with slip `w = U_f - u_p` [m/s], fluid vorticity [1/s] and particle spin [rad/s], in fluid of
 /// density `rho` [kg/m^3] and kinematic viscosity `nu` [m^2/s].
+///
+/// Eq. 8 is `(pi/8) rho D^2 |w|^2 C_L` along the lift directions; each part of `|w|^2 C_L` is
+/// formed so that it stays finite as `|w| -> 0` (eqs. 9, 13 and 15 combined):
+/// `|w|^2 C_L,shear = |w| sqrt(|omega| nu) (12.92/pi) J*(epsilon)` with `epsilon =
+/// sqrt(omega*/Re_p) = sqrt(|omega| nu)/|w|`; `|w|^2 Omega*_eq = |w| |omega| D / 2` times the
+/// factors of eq. 15; `|w|^2 Omega*_p = |w| |Omega_p| D`.
 pub fn loth_dorgan_lift(
     w: Vec3,
     vorticity: Vec3,
@@ -90,26 +117,18 @@ pub fn loth_dorgan_lift(
     if slip == 0.0 {
         return Vec3::zeros();
     }
-    let vort = vorticity.norm();
-    let d = diameter;
+    let (vort, spin_mag, d) = (vorticity.norm(), spin.norm(), diameter);
     let re_p = slip * d / nu;
     let prefactor = PI / 8.0 * rho * d * d;
-    // Shear part: |w|^2 (12.92/pi) eps J* = |w| sqrt(|omega| nu) (12.92/pi) J*.
     let eps = (vort * nu).sqrt() / slip;
-    let shear = prefactor * slip * (vort * nu).sqrt() * (12.92 / PI) * lift_j_star(eps);
+    let shear = prefactor * slip * (vort * nu).sqrt() * shear_lift_per_epsilon(eps);
     let mut f = unit_or_zero(w.cross(&vorticity)) * shear;
-    // Spin part, sized by |w|^2 Omega* C_L,Omega.
-    let spin_mag = spin.norm();
     let spin_dir = unit_or_zero(w.cross(&spin));
     if spin_dir != Vec3::zeros() {
-        let spin_star = spin_mag * d / slip;
+        let (_, spin_star) = rotation_numbers(slip, vort, spin_mag, d);
         let c_omega = spin_lift_coefficient(re_p, spin_star);
         let slip_sq_times_spin = match mode {
-            SpinLift::Equilibrium => {
-                let re_omega = vort * d * d / nu;
-                let factors = (1.0 - 0.0075 * re_omega).max(0.0) * (1.0 - 0.062 * re_p.sqrt() - 0.001 * re_p).max(0.0);
-                slip * vort * d * 0.5 * factors
-            }
+            SpinLift::Equilibrium => 0.5 * slip * vort * d * equilibrium_spin_factors(re_p, vort * d * d / nu),
             SpinLift::Tracked => slip * spin_mag * d,
         };
         f += spin_dir * (prefactor * slip_sq_times_spin * c_omega);
@@ -214,6 +233,40 @@ mod tests {
                 SpinLift::Equilibrium,
             );
             assert!(f.norm().is_finite() && f.norm() < 1e-9, "vorticity {v}: {f:?}");
+        }
+    }
+
+    #[test]
+    fn the_force_is_eq_8_with_the_named_coefficients() {
+        // Away from zero slip, the finite forms equal (pi/8) rho D^2 |w|^2 C_L built from
+        // eqs. 9, 13, 14, 15 as the named functions state them.
+        let (d, w, omega) = (5e-4, Vec3::new(0.02, 0.0, 0.003), Vec3::new(0.0, -40.0, 5.0));
+        let spin = Vec3::new(1.0, -150.0, 2.0);
+        let slip = w.norm();
+        let re_p = slip * d / NU;
+        let (omega_star, spin_star) = rotation_numbers(slip, omega.norm(), spin.norm(), d);
+        let q = PI / 8.0 * RHO * d * d * slip * slip;
+        let shear = unit_or_zero(w.cross(&omega)) * q * shear_lift_coefficient(re_p, omega_star);
+        let dir = unit_or_zero(w.cross(&spin));
+        let eq = equilibrium_spin(re_p, omega_star, omega.norm() * d * d / NU);
+        let c_omega = spin_lift_coefficient(re_p, spin_star);
+        for (mode, spin_number) in [(SpinLift::Equilibrium, eq), (SpinLift::Tracked, spin_star)] {
+            let want = shear + dir * q * spin_number * c_omega;
+            let got = loth_dorgan_lift(w, omega, spin, d, RHO, NU, mode);
+            assert!((got - want).norm() <= 1e-13 * want.norm(), "{mode:?}: {got:?} vs {want:?}");
+        }
+    }
+
+    #[test]
+    fn lift_is_finite_down_to_the_smallest_slips() {
+        // Subnormal slips: epsilon and the rotation numbers overflow to infinity, the force does
+        // not (it tends to zero like |w|).
+        let omega = Vec3::new(0.0, 0.0, -1.0e4);
+        for &s in &[1e-150, 1e-300, 1e-310, f64::MIN_POSITIVE * 1e-10] {
+            for mode in [SpinLift::Equilibrium, SpinLift::Tracked] {
+                let f = loth_dorgan_lift(Vec3::new(s, 0.0, 0.0), omega, omega * 0.5, 5e-4, RHO, NU, mode);
+                assert!(f.iter().all(|c| c.is_finite()) && f.norm() < 1e-100, "slip {s:e} {mode:?}: {f:?}");
+            }
         }
     }
 

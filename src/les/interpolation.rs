@@ -135,12 +135,14 @@ pub fn stencil(g: &Grid, loc: Location, x: Vec3, kernel: Kernel) -> Vec<Entry> {
             let (ia, ib) = span(xs, g.dx);
             let (ja, jb) = span(ys, g.dy);
             let ks: Vec<usize> = (0..nzn).filter(|&k| (z_of(k) - x.z).abs() < radius).collect();
+            // The kernel is a product of one bell per axis: each axis's weights once, not per node.
+            let wxs: Vec<f64> = (ia..=ib).map(|i| bell((i as f64 - xs) * g.dx)).collect();
+            let wys: Vec<f64> = (ja..=jb).map(|j| bell((j as f64 - ys) * g.dy)).collect();
             for &k in &ks {
                 let wz = bell(z_of(k) - x.z) * z_volume(k);
-                for j in ja..=jb {
-                    let wy = bell((j as f64 - ys) * g.dy);
-                    for i in ia..=ib {
-                        let w = bell((i as f64 - xs) * g.dx) * wy * wz;
+                for (j, &wy) in (ja..=jb).zip(&wys) {
+                    for (i, &wx) in (ia..=ib).zip(&wxs) {
+                        let w = wx * wy * wz;
                         if w > 0.0 {
                             out.push(Entry {
                                 index: wrap(i, nx) + nx * (wrap(j, ny) + ny * k),

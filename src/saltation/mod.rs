@@ -6,6 +6,7 @@
 pub mod flume;
 pub mod hops;
 pub mod moments;
+pub mod near_bed;
 pub mod report;
 pub mod summary;
 pub mod transport;

@@ -84,6 +84,27 @@ pub fn markdown(runs: &[Summary]) -> String {
             r.run_seconds
         );
     }
+    let resolved: Vec<_> = runs.iter().filter_map(|r| r.near_bed_flow.as_ref().map(|n| (r, n))).collect();
+    if !resolved.is_empty() {
+        md += "\nNear-bed flow of the resolved runs: the mean velocity against the rough-wall log law the \
+               log-law flavour prescribes (ks = 2.5 D, zero plane D/4 below the bed top), over the levels \
+               from 1 D above the zero plane to a fifth of the depth; and the log law fitted to those levels.\n\n";
+        md += "| case | levels | heights above zero plane [mm] | rms deviation | largest | fitted u*/u* | fitted ks/D |\n";
+        md += "|---|---|---|---|---|---|---|\n";
+        for (r, n) in resolved {
+            md += &format!(
+                "| {} | {} | {:.2}–{:.2} | {:.1} % | {:+.1} % | {:.2} | {:.2} |\n",
+                r.scene.case,
+                n.levels,
+                1e3 * n.range[0],
+                1e3 * n.range[1],
+                100.0 * n.rms_deviation,
+                100.0 * n.max_deviation,
+                n.fitted_friction_velocity / n.friction_velocity,
+                n.fitted_roughness / r.scene.diameter,
+            );
+        }
+    }
     md
 }
 

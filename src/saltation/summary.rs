@@ -2,6 +2,7 @@
 //! back by `saltus report`.
 
 use crate::saltation::moments::Moments;
+use crate::saltation::near_bed::NearBedFlow;
 use serde::{Deserialize, Deserializer, Serialize};
 
 /// JSON has no NaN: a mean of no values is written as `null` and read back as NaN.
@@ -130,6 +131,9 @@ pub struct Summary {
     /// Wall time of the run [s].
     #[serde(deserialize_with = "nullable")]
     pub run_seconds: f64,
+    /// The resolved flow's mean profile against the rough-wall log law (LES runs only).
+    #[serde(default)]
+    pub near_bed_flow: Option<NearBedFlow>,
 }
 
 impl Summary {

@@ -1,12 +1,24 @@
-use crate::systems::components::{Drag, FluidAtParticle, Sphere, Velocity};
+use crate::systems::components::{Drag, Fixed, FluidAtParticle, Sphere, Velocity};
 use crate::systems::resources::FluidProperties;
 use bevy_ecs::prelude::*;
 
 /// Drag (supplement eqs. 2–4): evaluates the linear coefficient `beta` at the slip at the start
 /// of the step. The force itself is applied implicitly by the integrator.
-pub fn drag_system(fluid: Res<FluidProperties>, mut q: Query<(&Sphere, &Velocity, &FluidAtParticle, &mut Drag)>) {
+pub fn drag_system(
+    fluid: Res<FluidProperties>,
+    mut q: Query<(&Sphere, &Velocity, &FluidAtParticle, &mut Drag), Without<Fixed>>,
+) {
     for (sphere, u, sample, mut drag) in &mut q {
         let slip = (sample.0.velocity - u.0).norm();
+        drag.beta = drag.law.beta(slip, sphere.diameter, fluid.density, fluid.kinematic_viscosity);
+    }
+}
+
+/// The same law for fixed bed grains (two-way coupling only), once per fluid step: a grain at
+/// rest in the flow sampled at the interval's start has one drag over the whole interval.
+pub fn bed_drag_system(fluid: Res<FluidProperties>, mut q: Query<(&Sphere, &FluidAtParticle, &mut Drag), With<Fixed>>) {
+    for (sphere, sample, mut drag) in &mut q {
+        let slip = sample.0.velocity.norm();
         drag.beta = drag.law.beta(slip, sphere.diameter, fluid.density, fluid.kinematic_viscosity);
     }
 }

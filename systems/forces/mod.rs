@@ -13,7 +13,7 @@ mod viscous_stress;
 pub use added_mass::added_mass_system;
 pub use basset::basset_system;
 pub use buoyancy_gravity::buoyancy_gravity_system;
-pub use drag::drag_system;
+pub use drag::{bed_drag_system, drag_system};
 pub use lift::lift_system;
 pub use pressure_gradient::pressure_gradient_system;
 pub use rotational_drag::rotational_drag_system;
