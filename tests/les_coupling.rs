@@ -131,6 +131,7 @@ coupling = "two_way"
 grains = [
   {{ diameter = 1e-3, density = 2650.0, position = [0.0031, 0.0117, 0.006], velocity = [0.3, -0.1, 0.0] }},
   {{ diameter = 1e-3, density = 2650.0, position = [0.0152, 0.0042, 0.004], velocity = [-0.1, 0.25, 0.0] }},
+  {{ diameter = 1e-3, density = 2650.0, position = [0.0100, 0.0100, 0.005], fixed = true }},
 ]
 [time]
 step = 1.0e-3
@@ -150,15 +151,28 @@ output_interval = 1.0
         let m0 = fluid_momentum(sim.world().resource::<LesFlow>());
         let dt = sim.clock().dt;
         let mut given = [0.0; 2];
+        let substeps = case.time.dem_substeps as u64;
+        let mut bed_drag = 0.0f64;
         for _ in 0..sim.total_steps() {
             assert!(sim.step_once().is_none());
+            let interval_ended = sim.clock().step % substeps == 0;
             let world = sim.world_mut();
-            let mut q = world.query::<&FluidReaction>();
-            for r in q.iter(world) {
-                given[0] -= r.force.x * dt / 1000.0;
-                given[1] -= r.force.y * dt / 1000.0;
+            let mut q = world.query::<(&FluidReaction, Option<&saltus::systems::components::Fixed>)>();
+            for (r, fixed) in q.iter(world) {
+                // A fixed grain returns its steady drag once per fluid interval, for the interval.
+                let span = match fixed {
+                    None => dt,
+                    Some(_) if interval_ended => dt * substeps as f64,
+                    Some(_) => continue,
+                };
+                if fixed.is_some() {
+                    bed_drag = bed_drag.max(r.force.norm());
+                }
+                given[0] -= r.force.x * span / 1000.0;
+                given[1] -= r.force.y * span / 1000.0;
             }
         }
+        assert!(bed_drag > 0.0, "the fixed grain feels the flow the others stir");
         let les = sim.world().resource::<LesFlow>();
         let m1 = fluid_momentum(les);
         let gained = [m1[0] - m0[0], m1[1] - m0[1]];
