@@ -3,12 +3,13 @@
 //! writes every run's `<name>.summary.json` and `.hops.csv` to `target/saltation/` and the
 //! report (`report.md`, SVG plots) beside them, with the cost per simulated second of each run.
 //!
-//! `cargo bench --bench saltation -- [--family loglaw_hex|loglaw_mobile|les_hex] [--stages 0.5,1,2,3,4]
+//! `cargo bench --bench saltation -- [--family loglaw_hex|loglaw_mobile|les_hex|les_mobile] [--stages 0.5,1,2,3,4]
 //!  [--ablate 2] [--end S] [--start S] [--spin-up S] [--threads N]`
 //!
 //! `--end` and `--start` override the cases' `time.end` and `statistics.start` (shorter runs for
 //! a first look; the cases' own values for the record). For a resolved flow (`fluid.kind =
-//! "les"`), `--spin-up S` (default 3 s) first develops the flow over the bed alone for S
+//! "les"`), `--spin-up S` (default 3 s) first develops the flow over the bed alone (released
+//! grains left out, a loaded bed frozen) for S
 //! seconds, once per stage, saves it to `target/saltation/<case>.flow.les`, and starts every
 //! run of that stage from it (the grains released into developed turbulence); the mean
 //! profiles for the near-bed check are averaged from `statistics.start` on.
@@ -63,7 +64,9 @@ fn main() {
             let saved = out.join(format!("{}.flow.les", case.name)).display().to_string();
             let mut flow = case.clone();
             flow.name = format!("{}_flow", case.name);
+            // The bed frozen and the released grains left out: the flow develops over the bed.
             flow.particles.lattice = None;
+            flow.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
             flow.statistics = None;
             flow.time.end = spin_up;
             flow.time.dem_substeps = 1;

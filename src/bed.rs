@@ -14,14 +14,7 @@ pub fn lattice_grains(l: &LatticeSpec) -> Vec<GrainSpec> {
                 let ijk = [i, j, k];
                 let position =
                     [0, 1, 2].map(|a| l.origin[a] + ijk[a] as f64 * l.spacing + rng.uniform(-l.jitter, l.jitter));
-                out.push(GrainSpec {
-                    diameter: l.diameter,
-                    density: l.density,
-                    position,
-                    velocity: [0.0; 3],
-                    spin: [0.0; 3],
-                    fixed: false,
-                });
+                out.push(GrainSpec::at_rest(l.diameter, l.density, position, false));
             }
         }
     }
@@ -52,14 +45,7 @@ pub fn hex_bed_grains(h: &HexBedSpec) -> Vec<GrainSpec> {
                     (y + rng.uniform(-jit, jit)).rem_euclid(h.extent[1]),
                     z + rng.uniform(-jit, jit),
                 ];
-                out.push(GrainSpec {
-                    diameter: d,
-                    density: h.density,
-                    position,
-                    velocity: [0.0; 3],
-                    spin: [0.0; 3],
-                    fixed: true,
-                });
+                out.push(GrainSpec::at_rest(d, h.density, position, true));
             }
         }
     }
@@ -110,7 +96,7 @@ pub fn read_bed_csv(text: &str, fixed_below: Option<f64>) -> Result<Vec<GrainSpe
             return Err(format!("line {}: diameter and density must be > 0", n + 1));
         }
         let fixed = v[5].trim() == "1" || fixed_below.is_some_and(|z| position[2] < z);
-        out.push(GrainSpec { diameter, density, position, velocity: [0.0; 3], spin: [0.0; 3], fixed });
+        out.push(GrainSpec::at_rest(diameter, density, position, fixed));
     }
     Ok(out)
 }

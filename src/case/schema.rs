@@ -276,6 +276,14 @@ pub struct GrainSpec {
     pub fixed: bool,
 }
 
+impl GrainSpec {
+    /// A grain at rest (no velocity, no spin) of `diameter` [m] and `density` [kg/m^3] centred at
+    /// `position` [m].
+    pub fn at_rest(diameter: f64, density: f64, position: [f64; 3], fixed: bool) -> GrainSpec {
+        GrainSpec { diameter, density, position, velocity: [0.0; 3], spin: [0.0; 3], fixed }
+    }
+}
+
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeneratorSpec {

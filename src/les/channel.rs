@@ -173,18 +173,8 @@ impl ChannelFlow {
     /// limits [`ADVECTIVE_LIMIT`] and [`DIFFUSIVE_LIMIT`]).
     pub fn stable_dt(&self, cfl: f64) -> f64 {
         let g = &self.grid;
-        let nz = g.n[2];
-        let plane = g.plane();
-        let mut rate: f64 = 0.0;
-        for k in 0..nz {
-            let idz = 1.0 / g.dz(k);
-            for c in plane * k..plane * (k + 1) {
-                let r = self.vel.u[c].abs() / g.dx
-                    + self.vel.v[c].abs() / g.dy
-                    + 0.5 * (self.vel.w[c].abs() + self.vel.w[c + plane].abs()) * idz;
-                rate = rate.max(r);
-            }
-        }
+        // A non-finite field has no stable step; the Courant check after the step names its cell.
+        let rate = Some(self.largest_advective_rate().0).filter(|r| r.is_finite()).unwrap_or(0.0);
         let nu_max = self.nu_e.iter().copied().fold(self.nu, f64::max);
         let dz = g.dz_min();
         let diffusive =
@@ -324,23 +314,31 @@ impl ChannelFlow {
     /// The largest advective Courant number `dt (|u|/dx + |v|/dy + |w|/dz)` and its cell (NaN
     /// wins, so a non-finite cell is the one named).
     pub fn largest_courant(&self, dt: f64) -> (f64, [usize; 3]) {
+        let (rate, cell) = self.largest_advective_rate();
+        (rate * dt, cell)
+    }
+
+    /// The largest advective rate `|u|/dx + |v|/dy + |w|/dz` [1/s] over the cells and its cell;
+    /// the first non-finite cell, if any, wins.
+    fn largest_advective_rate(&self) -> (f64, [usize; 3]) {
         let g = &self.grid;
         let plane = g.plane();
+        let cell = |c: usize| [c % g.n[0], (c / g.n[0]) % g.n[1], c / plane];
         let (mut worst, mut at) = (0.0f64, 0);
         for k in 0..g.n[2] {
-            let idz = dt / g.dz(k);
+            let idz = 1.0 / g.dz(k);
             for c in plane * k..plane * (k + 1) {
-                let r = self.vel.u[c].abs() * dt / g.dx
-                    + self.vel.v[c].abs() * dt / g.dy
+                let r = self.vel.u[c].abs() / g.dx
+                    + self.vel.v[c].abs() / g.dy
                     + 0.5 * (self.vel.w[c].abs() + self.vel.w[c + plane].abs()) * idz;
                 if r.is_nan() {
-                    return (f64::NAN, [c % g.n[0], (c / g.n[0]) % g.n[1], c / plane]);
+                    return (f64::NAN, cell(c));
                 }
                 if r > worst {
                     (worst, at) = (r, c);
                 }
             }
         }
-        (worst, [at % g.n[0], (at / g.n[0]) % g.n[1], at / plane])
+        (worst, cell(at))
     }
 }
