@@ -1,7 +1,7 @@
 //! The saltation sweep: each stage of a case family, and at chosen stages each ablation (lift,
 //! Basset, added mass, pressure gradient, wet restitution off in turn), run on two threads;
 //! writes every run's `<name>.summary.json` and `.hops.csv` to `target/saltation/` and the
-//! report (`report.md`, SVG plots) beside them, with the cost per simulated second of each run.
+//! report (`report.md`, SVG and PNG plots) beside them, with the cost per simulated second of each run.
 //!
 //! `cargo bench --bench saltation -- [--family loglaw_hex|loglaw_mobile|les_hex|les_mobile] [--stages 0.5,1,2,3,4]
 //!  [--ablate 2] [--end S] [--start S] [--spin-up S] [--threads N]`
@@ -144,8 +144,9 @@ fn main() {
     let mut runs = done.into_inner().unwrap();
     runs.sort_by(|a, b| a.scene.case.cmp(&b.scene.case));
     std::fs::write(out.join("report.md"), report::markdown(&runs)).expect("report.md");
-    for (stem, svg) in report::plots(&runs) {
+    for (stem, svg, png) in report::plots(&runs) {
         std::fs::write(out.join(format!("{stem}.svg")), svg).expect("plot");
+        std::fs::write(out.join(format!("{stem}.png")), png).expect("plot");
     }
     println!("report: {}", out.join("report.md").display());
 }

@@ -354,45 +354,22 @@ fn report(summaries: &[PathBuf], out: &Path) -> ExitCode {
             }
         }
     }
-    let write = |name: String, text: String| {
-        let path = out.join(name);
-        std::fs::write(&path, text).map(|_| path.clone()).map_err(|e| format!("{}: {e}", path.display()))
-    };
     if let Err(e) = std::fs::create_dir_all(out) {
         eprintln!("error: --out {}: {e}", out.display());
         return ExitCode::FAILURE;
     }
-    let mut files = vec![(String::from("report.md"), saltus::saltation::report::markdown(&runs))];
-    files.extend(saltus::saltation::report::plots(&runs).into_iter().map(|(stem, svg)| (format!("{stem}.svg"), svg)));
-    let mut png_note = None;
-    for (name, text) in files {
-        match write(name, text) {
-            Ok(p) => {
-                println!("wrote       {}", p.display());
-                // PNG copies by librsvg's converter where it is installed (saltus draws SVG only).
-                if p.extension().is_some_and(|e| e == "svg") && png_note.is_none() {
-                    let png = p.with_extension("png");
-                    let made = std::process::Command::new("rsvg-convert")
-                        .arg(&p)
-                        .arg("-o")
-                        .arg(&png)
-                        .status()
-                        .is_ok_and(|s| s.success());
-                    if made {
-                        println!("wrote       {}", png.display());
-                    } else {
-                        png_note = Some("no PNG copies: rsvg-convert (Debian package librsvg2-bin) is not installed");
-                    }
-                }
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::FAILURE;
-            }
-        }
+    let mut files = vec![(String::from("report.md"), saltus::saltation::report::markdown(&runs).into_bytes())];
+    for (stem, svg, png) in saltus::saltation::report::plots(&runs) {
+        files.push((format!("{stem}.svg"), svg.into_bytes()));
+        files.push((format!("{stem}.png"), png));
     }
-    if let Some(note) = png_note {
-        println!("note        {note}");
+    for (name, bytes) in files {
+        let path = out.join(name);
+        if let Err(e) = std::fs::write(&path, bytes) {
+            eprintln!("error: {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+        println!("wrote       {}", path.display());
     }
     ExitCode::SUCCESS
 }

@@ -62,6 +62,19 @@ fn grains_hop_over_the_bed_with_finite_physical_statistics() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("small.summary.json")).unwrap()).unwrap();
     assert_eq!(json["hops"].as_u64(), Some(s.hops));
     assert!((json["transport_stage"].as_f64().unwrap() - 2.0).abs() < 1e-3);
+    // The report reads the summary back: its table names the run, with the Sklar & Dietrich fit
+    // at the run's stage, and every plot comes as SVG and as PNG.
+    let (code, stdout, stderr) = saltus(&["report", "small.summary.json", "--out", "report"], &dir);
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let md = std::fs::read_to_string(dir.join("report/report.md")).unwrap();
+    let fit = saltus::saltation::flume::SklarDietrich::at(s.transport_stage_comparison.unwrap());
+    assert!(md.contains(&format!("| {} |", s.scene.case)) && md.contains(&format!("| {:.2} |", fit.height)), "{md}");
+    for stem in ["height", "length", "velocity", "transport"] {
+        let svg = std::fs::read_to_string(dir.join(format!("report/{stem}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.ends_with("</svg>\n"), "{stem}.svg");
+        let png = std::fs::read(dir.join(format!("report/{stem}.png"))).unwrap();
+        assert!(png.starts_with(&[0x89, b'P', b'N', b'G']) && png.len() > 1000, "{stem}.png");
+    }
 }
 
 #[test]

@@ -7,6 +7,8 @@ pub mod flume;
 pub mod hops;
 pub mod moments;
 pub mod near_bed;
+pub mod plot;
+pub mod raster;
 pub mod report;
 pub mod summary;
 pub mod transport;

@@ -4,6 +4,8 @@
 //! rate against Meyer-Peter & Müller and Wong & Parker at the run's Shields number.
 
 use super::flume::{SklarDietrich, meyer_peter_muller, wong_parker};
+use super::plot::{Anchor, Shape};
+use super::raster::Canvas;
 use super::summary::{Stat, Summary};
 
 /// The series a summary belongs to in the plots: its case name without the stage token
@@ -122,9 +124,13 @@ pub struct Panel<'a> {
     pub x_range: (f64, f64),
 }
 
-/// A linear-axes SVG plot of `panel`.
-pub fn svg(panel: &Panel) -> String {
-    let (w, h, ml, mr, mt, mb) = (560.0, 400.0, 64.0, 16.0, 36.0, 48.0);
+/// Size of a plot [px].
+const WIDTH: f64 = 560.0;
+const HEIGHT: f64 = 400.0;
+
+/// The drawing of a linear-axes plot of `panel`, in pixels of a `WIDTH` x `HEIGHT` image.
+pub fn shapes(panel: &Panel) -> Vec<Shape> {
+    let (w, h, ml, mr, mt, mb) = (WIDTH, HEIGHT, 64.0, 16.0, 36.0, 48.0);
     let (x0, x1) = panel.x_range;
     let xs: Vec<f64> = (0..=100).map(|k| x0 + (x1 - x0) * k as f64 / 100.0).collect();
     let mut y1: f64 = 0.0;
@@ -141,45 +147,45 @@ pub fn svg(panel: &Panel) -> String {
     let y1 = nice_ceiling(y1.max(1e-12));
     let sx = |x: f64| ml + (x - x0) / (x1 - x0) * (w - ml - mr);
     let sy = |y: f64| h - mb - (y / y1).clamp(-0.02, 1.02) * (h - mt - mb);
-    let mut s = format!(
-        "<svg xmlns='http://www.w3.org/2000/svg' width='{w}' height='{h}' font-family='sans-serif' font-size='12'>\n<rect width='{w}' height='{h}' fill='white'/>\n"
-    );
-    s += &format!("<text x='{}' y='20' text-anchor='middle' font-size='14'>{}</text>\n", w / 2.0, esc(panel.title));
+    let text = |x: f64, y: f64, t: String, size: f64, anchor: Anchor, fill: &'static str| Shape::Text {
+        x,
+        y,
+        text: t,
+        size,
+        anchor,
+        rotate: false,
+        fill,
+    };
+    let mut s = vec![Shape::Rect { x: 0.0, y: 0.0, w, h, fill: Some("#ffffff"), stroke: None }];
+    s.push(text(w / 2.0, 20.0, panel.title.to_string(), 14.0, Anchor::Middle, "#000000"));
     for (i, (label, f, band)) in panel.curves.iter().enumerate() {
         let c = if i == 0 { "#444444" } else { "#999999" };
         if *band {
-            let upper: Vec<String> = xs.iter().map(|&x| format!("{:.1},{:.1}", sx(x), sy(2.0 * f(x)))).collect();
-            let lower: Vec<String> = xs.iter().rev().map(|&x| format!("{:.1},{:.1}", sx(x), sy(0.5 * f(x)))).collect();
-            s += &format!("<polygon points='{} {}' fill='#dddddd' stroke='none'/>\n", upper.join(" "), lower.join(" "));
+            let mut points: Vec<(f64, f64)> = xs.iter().map(|&x| (sx(x), sy(2.0 * f(x)))).collect();
+            points.extend(xs.iter().rev().map(|&x| (sx(x), sy(0.5 * f(x)))));
+            s.push(Shape::Polygon { points, fill: "#dddddd" });
         }
-        let line: Vec<String> = xs.iter().map(|&x| format!("{:.1},{:.1}", sx(x), sy(f(x)))).collect();
-        let dash = if i == 0 { "" } else { " stroke-dasharray='6 4'" };
-        s += &format!("<polyline points='{}' fill='none' stroke='{c}' stroke-width='2'{dash}/>\n", line.join(" "));
-        s += &format!(
-            "<text x='{}' y='{}' fill='{c}'>{}{}</text>\n",
-            ml + 8.0,
-            mt + 16.0 + 14.0 * i as f64,
-            esc(label),
-            if *band { " (shaded: factor 2)" } else { "" }
-        );
+        let points = xs.iter().map(|&x| (sx(x), sy(f(x)))).collect();
+        s.push(Shape::Polyline { points, stroke: c, width: 2.0, dashed: i > 0 });
+        let label = format!("{label}{}", if *band { " (shaded: factor 2)" } else { "" });
+        s.push(text(ml + 8.0, mt + 16.0 + 14.0 * i as f64, label, 12.0, Anchor::Start, c));
     }
-    s += &format!(
-        "<rect x='{ml}' y='{mt}' width='{}' height='{}' fill='none' stroke='black'/>\n",
-        w - ml - mr,
-        h - mt - mb
-    );
+    s.push(Shape::Rect { x: ml, y: mt, w: w - ml - mr, h: h - mt - mb, fill: None, stroke: Some("#000000") });
     for k in 0..=5 {
         let (x, y) = (x0 + (x1 - x0) * k as f64 / 5.0, y1 * k as f64 / 5.0);
-        s += &format!("<text x='{:.1}' y='{}' text-anchor='middle'>{}</text>\n", sx(x), h - mb + 16.0, trim(x));
-        s += &format!("<text x='{}' y='{:.1}' text-anchor='end'>{}</text>\n", ml - 6.0, sy(y) + 4.0, trim(y));
+        s.push(text(sx(x), h - mb + 16.0, trim(x), 12.0, Anchor::Middle, "#000000"));
+        s.push(text(ml - 6.0, sy(y) + 4.0, trim(y), 12.0, Anchor::End, "#000000"));
     }
-    s += &format!("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", w / 2.0, h - 10.0, esc(panel.x_label));
-    s += &format!(
-        "<text x='16' y='{}' text-anchor='middle' transform='rotate(-90 16 {})'>{}</text>\n",
-        h / 2.0,
-        h / 2.0,
-        esc(panel.y_label)
-    );
+    s.push(text(w / 2.0, h - 10.0, panel.x_label.to_string(), 12.0, Anchor::Middle, "#000000"));
+    s.push(Shape::Text {
+        x: 16.0,
+        y: h / 2.0,
+        text: panel.y_label.to_string(),
+        size: 12.0,
+        anchor: Anchor::Middle,
+        rotate: true,
+        fill: "#000000",
+    });
     let mut names: Vec<&String> = panel.points.iter().map(|p| &p.0).collect();
     names.sort();
     names.dedup();
@@ -189,29 +195,31 @@ pub fn svg(panel: &Panel) -> String {
         }
         let c = COLOURS[names.iter().position(|n| *n == name).unwrap_or(0) % COLOURS.len()];
         let e = if e.is_finite() { *e } else { 0.0 };
-        s += &format!(
-            "<line x1='{0:.1}' x2='{0:.1}' y1='{1:.1}' y2='{2:.1}' stroke='{c}'/>\n<circle cx='{0:.1}' cy='{3:.1}' r='4' fill='{c}'/>\n",
-            sx(*x),
-            sy(m - e),
-            sy(m + e),
-            sy(*m)
-        );
+        s.push(Shape::Line { a: (sx(*x), sy(m - e)), b: (sx(*x), sy(m + e)), stroke: c });
+        s.push(Shape::Circle { centre: (sx(*x), sy(*m)), r: 4.0, fill: c });
     }
     for (i, name) in names.iter().enumerate() {
         let c = COLOURS[i % COLOURS.len()];
-        s += &format!(
-            "<text x='{}' y='{}' fill='{c}' text-anchor='end'>● {}</text>\n",
-            w - mr - 8.0,
-            h - mb - 10.0 - 14.0 * (names.len() - 1 - i) as f64,
-            esc(name)
-        );
+        let y = h - mb - 10.0 - 14.0 * (names.len() - 1 - i) as f64;
+        // The marker after the name: its place does not depend on how wide the font sets it.
+        s.push(text(w - mr - 20.0, y, name.to_string(), 12.0, Anchor::End, c));
+        s.push(Shape::Circle { centre: (w - mr - 10.0, y - 4.0), r: 4.0, fill: c });
     }
-    s + "</svg>\n"
+    s
 }
 
-/// Text made safe for XML.
-fn esc(t: &str) -> String {
-    t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+/// A linear-axes SVG plot of `panel`.
+pub fn svg(panel: &Panel) -> String {
+    super::plot::svg(WIDTH, HEIGHT, &shapes(panel))
+}
+
+/// The same plot as PNG bytes.
+pub fn png(panel: &Panel) -> Vec<u8> {
+    let mut canvas = Canvas::new(WIDTH as usize, HEIGHT as usize);
+    for shape in shapes(panel) {
+        canvas.draw(&shape);
+    }
+    canvas.png()
 }
 
 /// 1, 2 or 5 times a power of ten, at or above `y`.
@@ -225,8 +233,8 @@ fn trim(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The four plots of a report: (file stem, SVG).
-pub fn plots(runs: &[Summary]) -> Vec<(&'static str, String)> {
+/// The four plots of a report: (file stem, SVG, PNG).
+pub fn plots(runs: &[Summary]) -> Vec<(&'static str, String, Vec<u8>)> {
     let stage = |r: &Summary| r.transport_stage_comparison.unwrap_or(f64::NAN);
     let x_max = runs.iter().map(stage).filter(|t| t.is_finite()).fold(4.0, f64::max).ceil();
     let pts = |f: &dyn Fn(&Summary) -> Stat| {
@@ -262,31 +270,36 @@ pub fn plots(runs: &[Summary]) -> Vec<(&'static str, String)> {
         ],
         x_range: (0.0, (theta_max * 20.0).ceil() / 20.0),
     };
-    vec![
+    let both = |p: Panel| (svg(&p), png(&p));
+    let panels = [
         (
             "height",
-            svg(&hop(
+            hop(
                 "Saltation height (centroid above resting level)",
                 "Hs / D",
                 pts(&|r| r.height_centroid),
                 Box::new(|t| SklarDietrich::at(t).height),
-            )),
+            ),
         ),
-        (
-            "length",
-            svg(&hop("Saltation length", "Ls / D", pts(&|r| r.length), Box::new(|t| SklarDietrich::at(t).length))),
-        ),
+        ("length", hop("Saltation length", "Ls / D", pts(&|r| r.length), Box::new(|t| SklarDietrich::at(t).length))),
         (
             "velocity",
-            svg(&hop(
+            hop(
                 "Mean particle velocity over a hop",
                 "Up / sqrt(R g D)",
                 pts(&|r| r.velocity),
                 Box::new(|t| SklarDietrich::at(t).velocity),
-            )),
+            ),
         ),
-        ("transport", svg(&q)),
-    ]
+        ("transport", q),
+    ];
+    panels
+        .into_iter()
+        .map(|(stem, p)| {
+            let (s, b) = both(p);
+            (stem, s, b)
+        })
+        .collect()
 }
 
 #[cfg(test)]
