@@ -3,9 +3,11 @@
 //! writes every run's `<name>.summary.json` and `.hops.csv` to `target/saltation/` and the
 //! report (`report.md`, SVG and PNG plots) beside them, with the cost per simulated second of each run.
 //!
-//! `cargo bench --bench saltation -- [--family loglaw_hex|loglaw_mobile|les_hex|les_mobile] [--stages 0.5,1,2,3,4]
-//!  [--ablate 2] [--end S] [--start S] [--spin-up S] [--threads N]`
+//! `cargo bench --bench saltation -- [--family all|loglaw_hex|loglaw_mobile|les_hex|les_mobile]
+//!  [--stages 0.5,1,2,3,4] [--ablate 2] [--end S] [--start S] [--spin-up S] [--threads N]`
 //!
+//! Without options, the full sweep: every family at its stages with its ablations (`FAMILIES`);
+//! `--stages` and `--ablate` replace a family's own lists (an empty `--ablate ""`: none).
 //! `--end` and `--start` override the cases' `time.end` and `statistics.start` (shorter runs for
 //! a first look; the cases' own values for the record). For a resolved flow (`fluid.kind =
 //! "les"`), `--spin-up S` (default 3 s) first develops the flow over the bed alone (released
@@ -26,7 +28,7 @@ use std::time::Instant;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let list = |s: &str| s.split(',').map(str::to_string).collect::<Vec<_>>();
-    let (mut family, mut stages, mut ablate) = ("loglaw_hex".to_string(), list("0.5,1,2,3,4"), Vec::new());
+    let (mut family, mut stages, mut ablate) = ("all".to_string(), None, None);
     let (mut end, mut start, mut threads, mut spin_up) = (None::<f64>, None::<f64>, 2usize, 3.0);
     let mut it = args.iter();
     // Every option takes one value.
@@ -34,8 +36,8 @@ fn main() {
         let v = it.next().cloned().unwrap_or_default();
         match a.as_str() {
             "--family" => family = v,
-            "--stages" => stages = list(&v),
-            "--ablate" => ablate = list(&v),
+            "--stages" => stages = Some(list(&v)),
+            "--ablate" => ablate = Some(list(&v)),
             "--end" => end = v.parse().ok(),
             "--start" => start = v.parse().ok(),
             "--threads" => threads = v.parse().unwrap_or(2),
@@ -51,7 +53,13 @@ fn main() {
     std::fs::create_dir_all(&out).expect("target/saltation");
     let mut jobs: Vec<Case> = Vec::new();
     let mut flows: Vec<Case> = Vec::new();
-    for t in &stages {
+    let families: Vec<_> = FAMILIES.iter().filter(|f| family == "all" || f.0 == family).collect();
+    assert!(!families.is_empty(), "--family {family}: one of all, loglaw_hex, loglaw_mobile, les_hex, les_mobile");
+    let runs = families.iter().flat_map(|(family, s, a)| {
+        let (stages, ablate) = (stages.clone().unwrap_or(list(s)), ablate.clone().unwrap_or(list(a)));
+        stages.into_iter().map(move |t| (family, ablate.contains(&t), t))
+    });
+    for (family, ablated, t) in runs {
         let path = root.join(format!("cases/saltation_{family}_t{t}.toml"));
         let mut case = Case::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         if let Some(e) = end {
@@ -86,7 +94,7 @@ fn main() {
             }
             flows.push(flow);
         }
-        if ablate.iter().any(|a| a == t) {
+        if ablated {
             for (tag, off) in ABLATIONS {
                 let mut c = case.clone();
                 off(&mut c);
@@ -150,6 +158,16 @@ fn main() {
     }
     println!("report: {}", out.join("report.md").display());
 }
+
+/// Each family's stages and the stages ablated, as the full sweep runs them: every stage of the
+/// log-law flavour on both beds with the ablations at T* = 2; the LES flavour at two stages, on
+/// the hex bed with the ablations at both.
+const FAMILIES: [(&str, &str, &str); 4] = [
+    ("loglaw_hex", "0.5,1,2,3,4", "2"),
+    ("loglaw_mobile", "0.5,1,2,3,4", "2"),
+    ("les_hex", "2,4", "2,4"),
+    ("les_mobile", "2,4", ""),
+];
 
 /// Each ablation: its tag and what it switches off.
 const ABLATIONS: [(&str, fn(&mut Case)); 5] = [
