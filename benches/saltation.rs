@@ -105,49 +105,33 @@ fn main() {
         jobs.push(case);
     }
     // Each stage's flow first, then the runs that start from it.
-    let flow_queue = Mutex::new(flows);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
-                loop {
-                    let Some(case) = flow_queue.lock().unwrap().pop() else { break };
-                    let began = Instant::now();
-                    let mut sim = Simulation::new(&case, None).expect("the flow case builds");
-                    sim.run(|_| {}).unwrap_or_else(|e| panic!("{}: {e}", case.name));
-                    println!("{:<44} flow developed over {} s in {:.0} s", case.name, case.time.end, began.elapsed().as_secs_f64());
-                }
-            });
-        }
+    on_threads(threads, flows, |case| {
+        let began = Instant::now();
+        let mut sim = Simulation::new(&case, None).expect("the flow case builds");
+        sim.run(|_| {}).unwrap_or_else(|e| panic!("{}: {e}", case.name));
+        println!("{:<44} flow developed over {} s in {:.0} s", case.name, case.time.end, began.elapsed().as_secs_f64());
     });
     println!("{} runs on {threads} threads -> {}", jobs.len(), out.display());
-    let queue = Mutex::new(jobs);
     let done = Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
-                loop {
-                    let Some(case) = queue.lock().unwrap().pop() else { break };
-                    let began = Instant::now();
-                    let mut sim = Simulation::new(&case, None).expect("the case builds");
-                    if let Err(e) = sim.run(|_| {}) {
-                        println!("{}: {e}", case.name);
-                    }
-                    let wall = began.elapsed().as_secs_f64();
-                    let stats = sim.world().resource::<Saltation>();
-                    let mcap = out.join(format!("{}.mcap", case.name));
-                    stats.write(&mcap, wall).expect("summary written");
-                    let s = stats.summary(wall);
-                    println!(
-                        "{:<44} {}; {wall:.0} s wall for {} s ({:.0} s per simulated s)",
-                        case.name,
-                        s.headline(),
-                        case.time.end,
-                        wall / case.time.end
-                    );
-                    done.lock().unwrap().push(s);
-                }
-            });
+    on_threads(threads, jobs, |case| {
+        let began = Instant::now();
+        let mut sim = Simulation::new(&case, None).expect("the case builds");
+        if let Err(e) = sim.run(|_| {}) {
+            println!("{}: {e}", case.name);
         }
+        let wall = began.elapsed().as_secs_f64();
+        let stats = sim.world().resource::<Saltation>();
+        let mcap = out.join(format!("{}.mcap", case.name));
+        stats.write(&mcap, wall).expect("summary written");
+        let s = stats.summary(wall);
+        println!(
+            "{:<44} {}; {wall:.0} s wall for {} s ({:.0} s per simulated s)",
+            case.name,
+            s.headline(),
+            case.time.end,
+            wall / case.time.end
+        );
+        done.lock().unwrap().push(s);
     });
     let mut runs = done.into_inner().unwrap();
     runs.sort_by(|a, b| a.scene.case.cmp(&b.scene.case));
@@ -157,6 +141,24 @@ fn main() {
         std::fs::write(out.join(format!("{stem}.png")), png).expect("plot");
     }
     println!("report: {}", out.join("report.md").display());
+}
+
+/// Runs `work` on every case of `jobs`, `threads` at a time, each thread taking the next case
+/// as it finishes one.
+fn on_threads(threads: usize, jobs: Vec<Case>, work: impl Fn(Case) + Sync) {
+    let queue = Mutex::new(jobs);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                while let Some(case) = {
+                    let next = queue.lock().unwrap().pop();
+                    next
+                } {
+                    work(case);
+                }
+            });
+        }
+    });
 }
 
 /// Each family's stages and the stages ablated, as the full sweep runs them: every stage of the
