@@ -104,7 +104,10 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
         let snap = crate::les::restart::load(std::path::Path::new(path))
             .map_err(|e| format!("`fluid.les.load` = {path}: {e}"))?;
         if snap.grid.n != grid.n {
-            return Err(format!("`fluid.les.load` = {path}: its grid {:?} is not the case's {:?}", snap.grid.n, grid.n));
+            return Err(format!(
+                "`fluid.les.load` = {path}: its grid {:?} is not the case's {:?}",
+                snap.grid.n, grid.n
+            ));
         }
         flow.vel = snap.vel;
         flow.pressure = snap.pressure;
@@ -163,7 +166,11 @@ pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtPartic
 }
 
 /// The velocity stencils of a grain that never moves, built on first use.
-fn bed_stencils<'a>(les: &LesFlow, x: Position, cache: &'a mut BedStencils) -> &'a [Vec<crate::les::interpolation::Entry>; 3] {
+fn bed_stencils<'a>(
+    les: &LesFlow,
+    x: Position,
+    cache: &'a mut BedStencils,
+) -> &'a [Vec<crate::les::interpolation::Entry>; 3] {
     cache.0.get_or_insert_with(|| {
         let g = &les.flow.grid;
         [Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, x.0, les.kernel))
@@ -234,7 +241,9 @@ pub fn spread_reactions(
                 &built
             }
         };
-        for (d, (s, field)) in stencils.iter().zip([&mut les.impulse.u, &mut les.impulse.v, &mut les.impulse.w]).enumerate() {
+        for (d, (s, field)) in
+            stencils.iter().zip([&mut les.impulse.u, &mut les.impulse.v, &mut les.impulse.w]).enumerate()
+        {
             les.returned[d] += spread(s, field, p[d]);
         }
     }

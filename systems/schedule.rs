@@ -112,7 +112,11 @@ pub fn particle_step(case: &Case) -> Schedule {
         if bed_coupled {
             s.add_systems(sample_bed_les.run_if(fluid_due).in_set(StepSet::SampleFluid));
             s.add_systems(
-                sum_bed_reactions.run_if(fluid_interval_ends).after(sum_reactions).before(spread_reactions).in_set(StepSet::Fluid),
+                sum_bed_reactions
+                    .run_if(fluid_interval_ends)
+                    .after(sum_reactions)
+                    .before(spread_reactions)
+                    .in_set(StepSet::Fluid),
             );
         }
         s.add_systems(advance_les.run_if(fluid_interval_ends).in_set(StepSet::Fluid));

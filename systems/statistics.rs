@@ -171,8 +171,7 @@ impl Saltation {
         let (d, Some(u_star)) = (self.scene.diameter, self.scene.friction_velocity) else { return };
         let zero_plane = self.spec.bed_top - 0.25 * d;
         let range = [d, 0.2 * (height - zero_plane)];
-        self.near_bed =
-            compare_with_log_law(z, u, zero_plane, range, u_star, 2.5 * d, self.scene.kinematic_viscosity);
+        self.near_bed = compare_with_log_law(z, u, zero_plane, range, u_star, 2.5 * d, self.scene.kinematic_viscosity);
     }
 
     /// Writes `<stem>.hops.csv` and `<stem>.summary.json` beside `output` (an MCAP path).

@@ -83,7 +83,10 @@ impl Case {
             let mut rng = SplitMix64::new(g.seed);
             for _ in 0..g.count {
                 let position = [0, 1, 2].map(|k| rng.uniform(g.region_min[k], g.region_max[k]));
-                out.push(GrainSpec { velocity: g.velocity, ..GrainSpec::at_rest(g.diameter, g.density, position, false) });
+                out.push(GrainSpec {
+                    velocity: g.velocity,
+                    ..GrainSpec::at_rest(g.diameter, g.density, position, false)
+                });
             }
         }
         if let Some(l) = &case.particles.lattice {

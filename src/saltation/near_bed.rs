@@ -51,12 +51,8 @@ pub fn compare_with_log_law(
         nu,
         density: 1.0,
     };
-    let pts: Vec<(f64, f64)> = z
-        .iter()
-        .zip(u)
-        .map(|(&z, &u)| (z - zero_plane, u))
-        .filter(|&(y, _)| y >= range[0] && y <= range[1])
-        .collect();
+    let pts: Vec<(f64, f64)> =
+        z.iter().zip(u).map(|(&z, &u)| (z - zero_plane, u)).filter(|&(y, _)| y >= range[0] && y <= range[1]).collect();
     if pts.len() < 2 {
         return None;
     }

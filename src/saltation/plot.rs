@@ -12,13 +12,44 @@ pub enum Anchor {
 /// One drawing primitive; colours are `#rrggbb`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    Rect { x: f64, y: f64, w: f64, h: f64, fill: Option<&'static str>, stroke: Option<&'static str> },
-    Polygon { points: Vec<(f64, f64)>, fill: &'static str },
-    Polyline { points: Vec<(f64, f64)>, stroke: &'static str, width: f64, dashed: bool },
-    Line { a: (f64, f64), b: (f64, f64), stroke: &'static str },
-    Circle { centre: (f64, f64), r: f64, fill: &'static str },
+    Rect {
+        x: f64,
+        y: f64,
+        w: f64,
+        h: f64,
+        fill: Option<&'static str>,
+        stroke: Option<&'static str>,
+    },
+    Polygon {
+        points: Vec<(f64, f64)>,
+        fill: &'static str,
+    },
+    Polyline {
+        points: Vec<(f64, f64)>,
+        stroke: &'static str,
+        width: f64,
+        dashed: bool,
+    },
+    Line {
+        a: (f64, f64),
+        b: (f64, f64),
+        stroke: &'static str,
+    },
+    Circle {
+        centre: (f64, f64),
+        r: f64,
+        fill: &'static str,
+    },
     /// Text with its baseline at `y`; `rotate` turns it a quarter anticlockwise about (x, y).
-    Text { x: f64, y: f64, text: String, size: f64, anchor: Anchor, rotate: bool, fill: &'static str },
+    Text {
+        x: f64,
+        y: f64,
+        text: String,
+        size: f64,
+        anchor: Anchor,
+        rotate: bool,
+        fill: &'static str,
+    },
 }
 
 /// Text made safe for XML.
