@@ -6,6 +6,7 @@ use saltus::case::{Case, CaseError, DEFAULT_CASE, DEFAULT_CASE_ORIGIN};
 use saltus::systems::run::{RunError, Simulation};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 use std::time::Instant;
 
 mod check;
@@ -14,6 +15,29 @@ mod check;
 const EXIT_BAD_INPUT: u8 = 2;
 /// Exit code for a run that went unstable.
 const EXIT_UNSTABLE: u8 = 3;
+
+/// Set by the SIGINT / SIGTERM handler; the run stops at the end of the current step.
+static STOP: AtomicBool = AtomicBool::new(false);
+/// The signal that set [`STOP`].
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
+
+extern "C" fn on_signal(signal: libc::c_int) {
+    // Only atomic stores: all that is safe in a signal handler.
+    SIGNAL.store(signal, Ordering::Relaxed);
+    STOP.store(true, Ordering::Relaxed);
+}
+
+/// Routes SIGINT and SIGTERM to [`on_signal`], so that an interrupted run closes its output
+/// (MCAP summary and index, statistics) and exits with 128 + the signal number (130, 143).
+fn stop_on_signals() {
+    let handler = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+    // SAFETY: `on_signal` only stores to atomics, which is async-signal-safe; `signal` is given
+    // a valid handler for signals that may be caught.
+    unsafe {
+        libc::signal(libc::SIGINT, handler);
+        libc::signal(libc::SIGTERM, handler);
+    }
+}
 
 #[derive(Parser)]
 #[command(name = "saltus", version, about = "LES-DEM simulator of sediment transport")]
@@ -114,6 +138,8 @@ fn run_then(
             return ExitCode::FAILURE;
         }
     };
+    stop_on_signals();
+    sim.stop_when(&STOP);
     eprintln!(
         "saltus: running {} ({} steps of {:e} s) -> {}",
         case.name,
@@ -186,6 +212,10 @@ fn run_then(
                 }
             }
             after(&case, &sim, wall)
+        }
+        Err(e @ RunError::Interrupted { .. }) => {
+            eprintln!("saltus: {e}");
+            ExitCode::from(128 + SIGNAL.load(Ordering::Relaxed).clamp(1, 127) as u8)
         }
         Err(e @ (RunError::Unstable { .. } | RunError::FluidUnstable { .. })) => {
             eprintln!("error: {e}");

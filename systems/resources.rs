@@ -63,6 +63,8 @@ pub enum FaultKind {
     FluidUnstable { cell: [usize; 3], step: u64, time: f64, cause: String },
     /// The recorder could not write.
     Output(String),
+    /// The run was asked to stop (a signal); `step` is the last step completed.
+    Interrupted { step: u64, time: f64 },
 }
 
 impl Fault {

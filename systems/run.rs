@@ -57,6 +57,8 @@ pub enum RunError {
     Unstable { particle: u32, step: u64, time: f64, cause: String, output: Option<PathBuf> },
     /// The resolved flow became non-finite in cell (i, j, k).
     FluidUnstable { cell: [usize; 3], step: u64, time: f64, cause: String, output: Option<PathBuf> },
+    /// Stopped on request after `step`; the output written up to it is complete.
+    Interrupted { step: u64, time: f64, output: Option<PathBuf> },
 }
 
 impl std::fmt::Display for RunError {
@@ -64,6 +66,13 @@ impl std::fmt::Display for RunError {
         match self {
             RunError::Input(e) => write!(f, "input error: {e}"),
             RunError::Output(e) => write!(f, "output error: {e}"),
+            RunError::Interrupted { step, time, output } => {
+                write!(f, "interrupted after step {step} (t = {time:.6e} s)")?;
+                if let Some(p) = output {
+                    write!(f, "; the output up to it is complete in {}", p.display())?;
+                }
+                Ok(())
+            }
             RunError::Unstable { particle, step, time, cause, output } => {
                 write!(f, "run went unstable at step {step} (t = {time:.6e} s): particle {particle}: {cause}")?;
                 if let Some(p) = output {
@@ -93,6 +102,8 @@ pub struct Simulation {
     step: Schedule,
     output: Option<Schedule>,
     steps: u64,
+    /// Set from outside (a signal handler) to stop the run at the end of the current step.
+    interrupt: Option<&'static std::sync::atomic::AtomicBool>,
 }
 
 impl Simulation {
@@ -118,7 +129,7 @@ impl Simulation {
             }
             None => None,
         };
-        Ok(Simulation { world, step: particle_step(case), output, steps: case.step_count() })
+        Ok(Simulation { world, step: particle_step(case), output, steps: case.step_count(), interrupt: None })
     }
 
     pub fn world(&self) -> &World {
@@ -186,6 +197,12 @@ impl Simulation {
         self.fault()
     }
 
+    /// Stops `run` at the end of the step during which `flag` becomes true, closing the output
+    /// as at the end.
+    pub fn stop_when(&mut self, flag: &'static std::sync::atomic::AtomicBool) {
+        self.interrupt = Some(flag);
+    }
+
     /// Runs to the end time, calling `progress` now and then, and closes the output.
     pub fn run(&mut self, mut progress: impl FnMut(Progress)) -> Result<Summary, RunError> {
         let began = std::time::Instant::now();
@@ -204,6 +221,10 @@ impl Simulation {
                 break;
             }
             let clock = self.clock();
+            if self.interrupt.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+                outcome = Err(FaultKind::Interrupted { step: clock.step, time: clock.time });
+                break;
+            }
             if clock.step % report_every == 0 || clock.step == self.steps {
                 progress(Progress { step: clock.step, steps: self.steps, time: clock.time });
             }
@@ -240,6 +261,7 @@ impl Simulation {
             Err(FaultKind::FluidUnstable { cell, step, time, cause }) => {
                 Err(RunError::FluidUnstable { cell, step, time, cause, output: path })
             }
+            Err(FaultKind::Interrupted { step, time }) => Err(RunError::Interrupted { step, time, output: path }),
             Ok(()) => {
                 let frames = self.world.get_resource::<Recorder>().map_or(0, |r| r.frames);
                 let clock = self.clock();

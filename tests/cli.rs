@@ -245,3 +245,40 @@ fn stokes_restitution_in_vacuum_is_refused_naming_the_key() {
     let text = text.replace("[contacts]\n", "[contacts]\nrestitution_model = \"stokes\"\n");
     assert_refused("stokes_in_vacuum", &text, "contacts.restitution_model");
 }
+
+#[test]
+fn sigint_stops_a_run_at_a_step_with_its_output_complete() {
+    // The embedded demo runs for about a minute: interrupted a second after it started writing,
+    // it must exit with 128 + SIGINT and leave a complete file (summary and index) that the
+    // independent reader decodes, with the statistics beside it.
+    let dir = scratch_dir("sigint");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_saltus"))
+        .arg("run")
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("saltus starts");
+    let file = dir.join("saltation_demo.mcap");
+    let began = std::time::Instant::now();
+    while !file.exists() && began.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted after step") && stderr.contains("complete"), "{stderr}");
+    let reader = std::process::Command::new("python3")
+        .arg(repo_path("tests/read_mcap.py"))
+        .arg(&file)
+        .output()
+        .expect("python3 runs");
+    assert!(reader.status.success(), "indexed read: {}", String::from_utf8_lossy(&reader.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&reader.stdout).unwrap();
+    assert!(summary["topics"]["/particles"]["count"].as_u64().unwrap() >= 1, "{summary}");
+    assert!(summary["stream_error"].is_null(), "{summary}");
+    assert!(dir.join("saltation_demo.summary.json").exists(), "statistics written on interrupt");
+}
