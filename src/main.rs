@@ -144,7 +144,7 @@ fn run_then(
         "saltus: running {} ({} steps of {:e} s) -> {}",
         case.name,
         sim.total_steps(),
-        case.time.step,
+        case.dem_step(),
         out.display()
     );
     let bar = ProgressBar::new(sim.total_steps());
