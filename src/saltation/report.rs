@@ -213,11 +213,11 @@ pub fn svg(panel: &Panel) -> String {
     super::plot::svg(WIDTH, HEIGHT, &shapes(panel))
 }
 
-/// The same plot as PNG bytes.
-pub fn png(panel: &Panel) -> Vec<u8> {
+/// A plot's drawing as PNG bytes.
+fn png(shapes: &[Shape]) -> Vec<u8> {
     let mut canvas = Canvas::new(WIDTH as usize, HEIGHT as usize);
-    for shape in shapes(panel) {
-        canvas.draw(&shape);
+    for shape in shapes {
+        canvas.draw(shape);
     }
     canvas.png()
 }
@@ -270,7 +270,6 @@ pub fn plots(runs: &[Summary]) -> Vec<(&'static str, String, Vec<u8>)> {
         ],
         x_range: (0.0, (theta_max * 20.0).ceil() / 20.0),
     };
-    let both = |p: Panel| (svg(&p), png(&p));
     let panels = [
         (
             "height",
@@ -293,11 +292,12 @@ pub fn plots(runs: &[Summary]) -> Vec<(&'static str, String, Vec<u8>)> {
         ),
         ("transport", q),
     ];
+    // One drawing per plot, written both ways.
     panels
         .into_iter()
         .map(|(stem, p)| {
-            let (s, b) = both(p);
-            (stem, s, b)
+            let drawing = shapes(&p);
+            (stem, super::plot::svg(WIDTH, HEIGHT, &drawing), png(&drawing))
         })
         .collect()
 }
