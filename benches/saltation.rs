@@ -150,10 +150,9 @@ fn on_threads(threads: usize, jobs: Vec<Case>, work: impl Fn(Case) + Sync) {
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| {
-                while let Some(case) = {
-                    let next = queue.lock().unwrap().pop();
-                    next
-                } {
+                loop {
+                    // The lock is released at the end of this statement, before the work.
+                    let Some(case) = queue.lock().unwrap().pop() else { break };
                     work(case);
                 }
             });
