@@ -96,6 +96,8 @@ pub struct PairForce {
     pub torque_j: Vec3,
     /// Normal force magnitude, positive when repulsive [N].
     pub normal: f64,
+    /// Normal and tangential dashpot coefficients `gamma_n`, `gamma_t` the force used [kg/s].
+    pub dashpots: (f64, f64),
 }
 
 /// `2 sqrt(5/6)`, the damping prefactor of eqs. 26–27.
@@ -158,6 +160,11 @@ impl PreparedLaw {
         self.pair_force_damped(p, c, spring, dt, self.beta)
     }
 
+    /// The damping ratio beta of the law's damping slot (supplement eq. 30), 0 without one.
+    pub fn beta(&self) -> f64 {
+        self.beta
+    }
+
     /// [`Self::pair_force`] with this contact's own damping ratio `beta` (eq. 30's, in [-1, 0]
     /// or beyond for a film-damped contact in a liquid) instead of the law's.
     #[inline]
@@ -181,6 +188,7 @@ impl PreparedLaw {
         }
         let mut on_i = -n * f_n;
         let (mut torque_i, mut torque_j) = (Vec3::zeros(), Vec3::zeros());
+        let mut gamma_tangential = 0.0;
 
         if let Some(t) = self.law.tangential {
             let v_t = c.relative_velocity - n * v_n;
@@ -197,6 +205,7 @@ impl PreparedLaw {
             // Tangential spring and dashpot (eqs. 23, 25, 27, 29).
             let k_t = 8.0 * p.shear * root;
             let gamma_t = -DAMPING_PREFACTOR * beta * (8.0 * p.shear * root * p.mass).sqrt();
+            gamma_tangential = gamma_t;
             let mut f_t = *spring * k_t + v_t * gamma_t;
             // No adhesion: a pulling normal force (attractive mode) carries no friction.
             let limit = t.friction * f_n.max(0.0);
@@ -223,7 +232,7 @@ impl PreparedLaw {
                 torque_j -= m;
             }
         }
-        PairForce { on_i, torque_i, torque_j, normal: f_n }
+        PairForce { on_i, torque_i, torque_j, normal: f_n, dashpots: (gamma_n, gamma_tangential) }
     }
 }
 

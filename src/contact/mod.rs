@@ -7,10 +7,12 @@
 
 mod law;
 mod material;
+mod stable_damping;
 mod timestep;
 mod wet;
 
 pub use law::*;
 pub use material::*;
+pub use stable_damping::*;
 pub use timestep::*;
 pub use wet::*;

@@ -7,7 +7,8 @@ use super::periodic::Periodic;
 use super::workers::Workers;
 use crate::contact::{
     ContactLaw, ContactState, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution,
-    effective_shear, effective_youngs, harmonic, impact_stokes_number, legendre_restitution_log,
+    dashpot_rate, dashpot_scale, effective_shear, effective_youngs, harmonic, impact_stokes_number,
+    legendre_restitution_log,
 };
 use crate::math::Vec3;
 use crate::systems::components::{AddedMass, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
@@ -111,9 +112,21 @@ struct Body {
     w: Vec3,
     r: f64,
     m: f64,
-    /// Mass with the added mass of the liquid it drags [kg] (the wet Stokes number's).
+    /// Mass with the added mass of the liquid it drags [kg] (the wet Stokes number's, and the
+    /// translational inertia its dashpots act on).
     m_wet: f64,
     fixed: bool,
+}
+
+impl Body {
+    /// Summed dashpot rate times the step [-] that one contact at lever arm `arm` [m] adds to
+    /// this grain (zero for a fixed grain, which does not move).
+    fn dashpot_rate_step(&self, dashpots: (f64, f64), arm: f64, dt: f64) -> f64 {
+        if self.fixed {
+            return 0.0;
+        }
+        dt * dashpot_rate(dashpots.0, dashpots.1, self.m_wet, 0.4 * self.m * self.r * self.r, arm)
+    }
 }
 
 /// What the system keeps between steps.
@@ -122,6 +135,9 @@ pub struct Scratch {
     /// Centre [m] and radius [m] of each grain, packed for the test of whether a pair touches.
     centres: Vec<[f64; 4]>,
     bodies: Vec<Body>,
+    /// Each grain's summed dashpot rate times the step at the last step [-]
+    /// (see [`crate::contact::dashpot_scale`]).
+    rates: Vec<f64>,
     /// One set of sums per thread.
     sums: Vec<Sums>,
     /// Threads besides this one, kept between steps.
@@ -135,6 +151,8 @@ struct Sums {
     force: Vec<Vec3>,
     /// [N m] by grain.
     torque: Vec<Vec3>,
+    /// Summed dashpot rate times the step [-] by grain.
+    rate: Vec<f64>,
     /// The walk's contacts, when a [`ContactLog`] is kept.
     log: Vec<ContactRecord>,
     /// The first contact deeper than the model allows.
@@ -159,6 +177,8 @@ impl Sums {
         self.force.resize(n, Vec3::zeros());
         self.torque.clear();
         self.torque.resize(n, Vec3::zeros());
+        self.rate.clear();
+        self.rate.resize(n, 0.0);
         self.log.clear();
         self.too_deep = None;
         self.lowest.clear();
@@ -173,9 +193,11 @@ impl Sums {
             let f = c.force;
             self.force[c.i as usize] += f.on_i;
             self.torque[c.i as usize] += f.torque_i;
+            self.rate[c.i as usize] += c.rates.0;
             if let Some(j) = c.j {
                 self.force[j as usize] -= f.on_i;
                 self.torque[j as usize] += f.torque_j;
+                self.rate[j as usize] += c.rates.1;
             }
             if set.tally {
                 let low = |k: Option<u32>| match k {
@@ -213,6 +235,8 @@ struct Contact {
     /// The smaller radius of the two [m].
     r_min: f64,
     force: PairForce,
+    /// The contact's unscaled dashpot rates times the step on i and on j [-].
+    rates: (f64, f64),
 }
 
 /// What every pair's force needs to know of the step.
@@ -221,6 +245,8 @@ struct Setting<'a> {
     law: PreparedLaw,
     periodic: Periodic,
     dt: f64,
+    /// Each grain's summed dashpot rate times the step at the last step [-].
+    rates: &'a [f64],
     /// Whether each contact is recorded.
     logging: bool,
     /// Whether each grain's lowest partner is kept.
@@ -286,17 +312,26 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
             (props, state, i, Some(j), bi.r.min(bj.r), m_wet)
         }
     };
-    let force = match &model.wet {
-        None => set.law.pair_force(&props, &state, &mut pair.spring, set.dt),
+    let beta = match &model.wet {
+        None => set.law.beta(),
         Some(wet) => {
             if pair.damping.is_nan() {
                 let approach = (-state.relative_velocity.dot(&state.normal)).max(0.0);
                 pair.damping = wet.beta(m_wet, approach, props.radius);
             }
-            set.law.pair_force_damped(&props, &state, &mut pair.spring, set.dt, pair.damping)
+            pair.damping
         }
     };
-    Some(Contact { i, j, overlap: state.overlap, r_min, force })
+    // Dashpots are linear in beta: scaling beta scales both (see `crate::contact::stable_damping`).
+    let rate_of = |k: Option<u32>| k.map_or(0.0, |k| set.rates[k as usize]);
+    let scale = dashpot_scale(rate_of(Some(i)), rate_of(j));
+    let force = set.law.pair_force_damped(&props, &state, &mut pair.spring, set.dt, beta * scale);
+    let unscaled = (force.dashpots.0 / scale, force.dashpots.1 / scale);
+    let rates = (
+        bodies[i as usize].dashpot_rate_step(unscaled, state.arm_i, set.dt),
+        j.map_or(0.0, |j| bodies[j as usize].dashpot_rate_step(unscaled, state.arm_j, set.dt)),
+    );
+    Some(Contact { i, j, overlap: state.overlap, r_min, force, rates })
 }
 
 /// Computes the Hertz–Mindlin force of every candidate pair (supplement eqs. 22–30) and adds it
@@ -338,11 +373,13 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
     }
     let step = clock.step;
+    s.rates.resize(n, 0.0);
     let set = Setting {
         model: &model,
         law: model.law.prepare(),
         periodic: *periodic,
         dt: clock.dt,
+        rates: &s.rates,
         logging: log.is_some(),
         tally: tally.is_some(),
     };
@@ -381,8 +418,12 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             for (a, b) in total.torque.iter_mut().zip(&part.torque) {
                 *a += b;
             }
+            for (a, b) in total.rate.iter_mut().zip(&part.rate) {
+                *a += b;
+            }
         }
     }
+    s.rates.copy_from_slice(&s.sums[0].rate);
     if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
         fault.raise(FaultKind::Unstable {
             particle: c.i,

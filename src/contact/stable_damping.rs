@@ -1,0 +1,123 @@
+//! Keeping the explicit dashpots stable when a grain's contacts are heavily damped.
+//!
+//! The contact forces are explicit: the dashpots of eqs. 26–27 act on the relative velocities at
+//! the start of the step. A grain whose dashpots sum to a rate `Gamma / m` above about `2 / dt`
+//! overshoots: its relative velocity reverses and grows each step until the Coulomb limit caps
+//! the tangential force, and the grain then chatters at that cap (a spin of
+//! `mu F_n dt R / I`, about 100 rad/s for a 0.5 mm grain under three layers at a 1 us step) and
+//! can break out of a packing. Dry contacts never come near (beta of e = 0.95 is -0.016), but
+//! a contact made slowly in water is film-damped far past critical (beta about -3.6 at the wet
+//! table's edge), and a buried grain has four to six of them; through its small moment of
+//! inertia (`I = 0.4 m R^2`) the tangential dashpots reach the limit first.
+//!
+//! Each contact's dashpots are therefore scaled by `min(1, 0.8 / max(r_i, r_j))`, with `r` the
+//! grain's summed dashpot rate times the step ([`dashpot_rate`]), taken from the step before (a
+//! contact's damping grows smoothly from zero overlap, so the lag is harmless). The scale is
+//! the same for both grains of a contact, which still pushes them equally and oppositely
+//! (momentum is kept to round-off). A grain's scaled rates then sum to at most 0.8 per step, so
+//! the eigenvalues of the damping's update matrix (real, by symmetry under the mass weighting)
+//! lie in `[0, 1.6]` by Gershgorin's theorem, counting each contact once for the grain and once
+//! for its partner: the update cannot grow (that takes an eigenvalue above 2), whatever the
+//! damping. Where the step resolves the dashpots (`r <= 0.8`: dry contacts, e.g. 0.62 at most in
+//! `cases/bed_pour.toml` with e = 0.5, and film-damped ones at small steps) nothing changes;
+//! where it does not (2.6 for the median loose grain of a settled bed in water at a 1 us step),
+//! the contact loses the damping that the step cannot carry, and a film-damped contact (whose
+//! rebound is nearly nil anyway) stops a little less abruptly.
+
+/// Rate `gamma_n / m + gamma_t (1/m + a^2 / I)` [1/s] at which one contact's normal and
+/// tangential dashpots `gamma_n`, `gamma_t` [kg/s] damp a grain of translational inertia `m`
+/// [kg] (added mass included) and moment of inertia `I` [kg m^2], touching at lever arm `a` [m]:
+/// the largest eigenvalue of the contact's damping matrix for that grain, bounded by the sum.
+pub fn dashpot_rate(gamma_n: f64, gamma_t: f64, mass: f64, moment: f64, arm: f64) -> f64 {
+    gamma_n / mass + gamma_t * (1.0 / mass + arm * arm / moment)
+}
+
+/// Largest summed dashpot rate times the step that a grain keeps [-].
+pub const RESOLVED_DASHPOT_RATE: f64 = 0.8;
+
+/// Factor `min(1, 0.8 / max(r_i, r_j))` on the dashpots of a contact between grains whose
+/// summed dashpot rates times the step are `r_i`, `r_j` (zero for a fixed grain or a wall).
+pub fn dashpot_scale(rate_step_i: f64, rate_step_j: f64) -> f64 {
+    let r = rate_step_i.max(rate_step_j);
+    if r <= RESOLVED_DASHPOT_RATE { 1.0 } else { RESOLVED_DASHPOT_RATE / r }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Explicit steps of `m v' = -gamma v` for a grain with `n` identical contacts to walls,
+    /// their dashpots scaled or not; returns |v| after `steps` from v = 1.
+    fn damp(rate_step: f64, contacts: usize, scaled: bool, steps: usize) -> f64 {
+        let total = rate_step * contacts as f64;
+        let s = if scaled { dashpot_scale(total, 0.0) } else { 1.0 };
+        let mut v = 1.0f64;
+        for _ in 0..steps {
+            v -= total * s * v;
+        }
+        v.abs()
+    }
+
+    #[test]
+    fn scaled_dashpots_decay_at_any_damping_where_explicit_ones_grow() {
+        for &(r, n) in &[(0.5, 5), (1.0, 4), (10.0, 6), (1e4, 3)] {
+            let unscaled = damp(r, n, false, 50);
+            let scaled = damp(r, n, true, 50);
+            assert!(unscaled > 1e3, "rate {r} x {n}: unscaled |v| = {unscaled} should have grown");
+            // A fifth of the velocity left each step, never reversed.
+            assert!((scaled - 0.2f64.powi(50)).abs() < 1e-40, "rate {r} x {n}: scaled |v| = {scaled}");
+        }
+    }
+
+    #[test]
+    fn resolved_dashpots_are_left_alone_and_unresolved_ones_are_cut_to_the_resolved_rate() {
+        for r in [0.0, 1e-4, 0.5, 0.8] {
+            assert_eq!(dashpot_scale(r, 0.5 * r), 1.0);
+            assert_eq!(dashpot_scale(0.0, r), 1.0);
+        }
+        for r in [0.81, 2.0, 1e6] {
+            assert!((dashpot_scale(r, 0.3) * r - 0.8).abs() < 1e-15);
+            assert!((dashpot_scale(0.3, r) * r - 0.8).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn a_grain_pair_chain_keeps_its_damped_update_bounded() {
+        // A row of grains joined by equal dashpots, each pushing its two grains equally and
+        // oppositely: the update matrix is I - s r L with L the chain's Laplacian, whose
+        // eigenvalues reach 4, so unscaled steps grow for r > 1/2; scaled ones never do, and
+        // the alternating start loses energy at every step.
+        let (n, r) = (12, 5.0);
+        let rate = |k: usize| if k == 0 || k == n - 1 { r } else { 2.0 * r };
+        let mut v: Vec<f64> = (0..n).map(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let energy0: f64 = v.iter().map(|x| x * x).sum();
+        for _ in 0..200 {
+            let mut dv = vec![0.0; n];
+            for k in 0..n - 1 {
+                let s = dashpot_scale(rate(k), rate(k + 1));
+                let f = -r * s * (v[k] - v[k + 1]);
+                dv[k] += f;
+                dv[k + 1] -= f;
+            }
+            let momentum_before: f64 = v.iter().sum();
+            let energy_before: f64 = v.iter().map(|x| x * x).sum();
+            for k in 0..n {
+                v[k] += dv[k];
+            }
+            let momentum_after: f64 = v.iter().sum();
+            let energy_after: f64 = v.iter().map(|x| x * x).sum();
+            assert!((momentum_after - momentum_before).abs() < 1e-12);
+            assert!(energy_after <= energy_before, "energy rose from {energy_before} to {energy_after}");
+        }
+        let energy: f64 = v.iter().map(|x| x * x).sum();
+        assert!(energy < 1e-3 * energy0, "energy {energy} from {energy0}");
+    }
+
+    #[test]
+    fn tangential_dashpots_damp_a_sphere_three_and_a_half_times_faster_than_its_translation() {
+        // Solid sphere, contact at its surface: 1/m + R^2/(0.4 m R^2) = 3.5/m.
+        let (m, r) = (2.0, 0.5);
+        let rate = dashpot_rate(0.0, 1.0, m, 0.4 * m * r * r, r);
+        assert!((rate - 3.5 / m).abs() < 1e-15);
+    }
+}
