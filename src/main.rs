@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use saltus::case::{Case, CaseError, DEFAULT_CASE, DEFAULT_CASE_ORIGIN};
+use saltus::systems::resources::FaultKind;
 use saltus::systems::run::{RunError, Simulation};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -213,11 +214,11 @@ fn run_then(
             }
             after(&case, &sim, wall)
         }
-        Err(e @ RunError::Interrupted { .. }) => {
+        Err(e @ RunError::Stopped { fault: FaultKind::Interrupted { .. }, .. }) => {
             eprintln!("saltus: {e}");
             ExitCode::from(128 + SIGNAL.load(Ordering::Relaxed).clamp(1, 127) as u8)
         }
-        Err(e @ (RunError::Unstable { .. } | RunError::FluidUnstable { .. })) => {
+        Err(e @ RunError::Stopped { fault: FaultKind::Unstable { .. } | FaultKind::FluidUnstable { .. }, .. }) => {
             eprintln!("error: {e}");
             ExitCode::from(EXIT_UNSTABLE)
         }

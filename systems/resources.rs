@@ -67,6 +67,21 @@ pub enum FaultKind {
     Interrupted { step: u64, time: f64 },
 }
 
+impl std::fmt::Display for FaultKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FaultKind::Output(e) => write!(f, "output error: {e}"),
+            FaultKind::Interrupted { step, time } => write!(f, "interrupted after step {step} (t = {time:.6e} s)"),
+            FaultKind::Unstable { particle, step, time, cause } => {
+                write!(f, "run went unstable at step {step} (t = {time:.6e} s): particle {particle}: {cause}")
+            }
+            FaultKind::FluidUnstable { cell, step, time, cause } => {
+                write!(f, "flow went unstable at step {step} (t = {time:.6e} s): cell {cell:?}: {cause}")
+            }
+        }
+    }
+}
+
 impl Fault {
     pub fn raise(&mut self, kind: FaultKind) {
         if self.0.is_none() {

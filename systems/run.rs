@@ -46,46 +46,35 @@ pub struct Summary {
     pub written: Vec<PathBuf>,
 }
 
-/// Why a run stopped before its end time. The output written so far is closed and readable.
+/// Why a run did not reach its end time.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RunError {
     /// An input the case names could not be used (a file changed or removed since validation).
     Input(String),
-    /// The output file could not be created or written.
-    Output(String),
-    /// A particle's state became non-finite.
-    Unstable { particle: u32, step: u64, time: f64, cause: String, output: Option<PathBuf> },
-    /// The resolved flow became non-finite in cell (i, j, k).
-    FluidUnstable { cell: [usize; 3], step: u64, time: f64, cause: String, output: Option<PathBuf> },
-    /// Stopped on request after `step`; the output written up to it is complete.
-    Interrupted { step: u64, time: f64, output: Option<PathBuf> },
+    /// The run stopped on `fault` (an output that could not be written is one); `output` is the
+    /// file holding what was recorded up to it, closed and readable.
+    Stopped { fault: FaultKind, output: Option<PathBuf> },
+}
+
+impl RunError {
+    fn output(e: String) -> RunError {
+        RunError::Stopped { fault: FaultKind::Output(e), output: None }
+    }
 }
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             RunError::Input(e) => write!(f, "input error: {e}"),
-            RunError::Output(e) => write!(f, "output error: {e}"),
-            RunError::Interrupted { step, time, output } => {
-                write!(f, "interrupted after step {step} (t = {time:.6e} s)")?;
-                if let Some(p) = output {
-                    write!(f, "; the output up to it is complete in {}", p.display())?;
+            RunError::Stopped { fault, output } => {
+                write!(f, "{fault}")?;
+                match (fault, output) {
+                    (FaultKind::Output(_), _) | (_, None) => Ok(()),
+                    (FaultKind::Interrupted { .. }, Some(p)) => {
+                        write!(f, "; the output up to it is complete in {}", p.display())
+                    }
+                    (_, Some(p)) => write!(f, "; frames up to the previous output time are in {}", p.display()),
                 }
-                Ok(())
-            }
-            RunError::Unstable { particle, step, time, cause, output } => {
-                write!(f, "run went unstable at step {step} (t = {time:.6e} s): particle {particle}: {cause}")?;
-                if let Some(p) = output {
-                    write!(f, "; frames up to the previous output time are in {}", p.display())?;
-                }
-                Ok(())
-            }
-            RunError::FluidUnstable { cell, step, time, cause, output } => {
-                write!(f, "flow went unstable at step {step} (t = {time:.6e} s): cell {cell:?}: {cause}")?;
-                if let Some(p) = output {
-                    write!(f, "; frames up to the previous output time are in {}", p.display())?;
-                }
-                Ok(())
             }
         }
     }
@@ -121,7 +110,7 @@ impl Simulation {
                     case_text,
                     case.fluid.kind == crate::case::FluidKind::Les,
                 )
-                .map_err(RunError::Output)?;
+                .map_err(RunError::output)?;
                 world.insert_resource(rec);
                 let mut s = Schedule::new(Output);
                 s.add_systems(record_frame);
@@ -231,12 +220,12 @@ impl Simulation {
         }
         let path = self.world.get_resource::<Recorder>().map(|r| r.path().to_path_buf());
         if let Some(mut rec) = self.world.get_resource_mut::<Recorder>() {
-            rec.finish().map_err(RunError::Output)?;
+            rec.finish().map_err(RunError::output)?;
         }
         // The field and profiles are written even after a particle fault: they are what was reached.
         if let Some(les) = self.world.get_resource::<super::les_flow::LesFlow>() {
             if !matches!(outcome, Err(FaultKind::FluidUnstable { .. })) {
-                les.write_outputs().map_err(RunError::Output)?;
+                les.write_outputs().map_err(RunError::output)?;
             }
         }
         let profile = self.world.get_resource::<super::les_flow::LesFlow>().and_then(|les| {
@@ -251,17 +240,10 @@ impl Simulation {
         // Statistics too: a run stopped by a fault leaves what it measured up to the fault.
         let mut written = Vec::new();
         if let (Some(stats), Some(p)) = (self.world.get_resource::<super::statistics::Saltation>(), &path) {
-            written = stats.write(p, began.elapsed().as_secs_f64()).map_err(RunError::Output)?;
+            written = stats.write(p, began.elapsed().as_secs_f64()).map_err(RunError::output)?;
         }
         match outcome {
-            Err(FaultKind::Output(e)) => Err(RunError::Output(e)),
-            Err(FaultKind::Unstable { particle, step, time, cause }) => {
-                Err(RunError::Unstable { particle, step, time, cause, output: path })
-            }
-            Err(FaultKind::FluidUnstable { cell, step, time, cause }) => {
-                Err(RunError::FluidUnstable { cell, step, time, cause, output: path })
-            }
-            Err(FaultKind::Interrupted { step, time }) => Err(RunError::Interrupted { step, time, output: path }),
+            Err(fault) => Err(RunError::Stopped { fault, output: path }),
             Ok(()) => {
                 let frames = self.world.get_resource::<Recorder>().map_or(0, |r| r.frames);
                 let clock = self.clock();

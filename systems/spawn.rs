@@ -5,7 +5,7 @@ use super::components::*;
 use super::contacts::{CellList, ContactModel, Periodic, RapierScene};
 use super::resources::*;
 use crate::case::{Case, ContactsSpec, Detection, FluidKind, FluidSpec};
-use crate::contact::{ContactLaw, Damping, ElasticMaterial, Rolling, Tangential};
+use crate::contact::{ContactLaw, ElasticMaterial};
 use crate::fluid::{FluidField, LogLaw, UniformHistory};
 use crate::forces::added_mass::added_mass;
 use crate::forces::basset::{BassetKernel, basset_prefactor};
@@ -15,12 +15,9 @@ use bevy_ecs::prelude::*;
 
 /// The contact law and walls of a case.
 pub fn contact_model(case: &Case, k: &ContactsSpec) -> ContactModel {
-    let law = ContactLaw {
-        damping: (k.restitution < 1.0).then_some(Damping { restitution: k.restitution }),
-        tangential: (k.friction > 0.0).then_some(Tangential { friction: k.friction }),
-        rolling: (k.rolling_friction > 0.0).then_some(Rolling { coefficient: k.rolling_friction }),
-        floor: k.normal_floor,
-    };
+    // The case validator has already refused coefficients out of range, naming the key.
+    let law = ContactLaw::from_coefficients(k.restitution, k.friction, k.rolling_friction, k.normal_floor)
+        .expect("contact coefficients validated with the case");
     let grain = ElasticMaterial { youngs_modulus: k.youngs_modulus, poisson_ratio: k.poisson_ratio };
     let walls = case
         .walls

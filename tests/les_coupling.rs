@@ -231,7 +231,10 @@ fn a_flow_driven_past_its_stability_limit_stops_naming_the_cell_and_step() {
         les.flow.source.u[c] = 1e9;
     }
     match sim.run(|_| {}) {
-        Err(saltus::systems::run::RunError::FluidUnstable { cell, step, cause, .. }) => {
+        Err(saltus::systems::run::RunError::Stopped {
+            fault: saltus::systems::resources::FaultKind::FluidUnstable { cell, step, cause, .. },
+            ..
+        }) => {
             println!("stopped at step {step}: cell {cell:?}: {cause}");
             // The source cell or a neighbour (the projection spreads the source to them).
             let near = |a: usize, b: usize, n: usize| (a + n - b) % n <= 1 || (b + n - a) % n <= 1;

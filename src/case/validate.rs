@@ -155,8 +155,10 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
     };
     c.positive("contacts.youngs_modulus", k.youngs_modulus, "[Pa]");
     c.within("contacts.poisson_ratio", k.poisson_ratio, -1.0, 0.5, "");
-    if !(k.restitution > 0.0 && k.restitution <= 1.0) {
-        c.fail("contacts.restitution", k.restitution, "0 < e <= 1");
+    if let Err(p) =
+        crate::contact::ContactLaw::from_coefficients(k.restitution, k.friction, k.rolling_friction, k.normal_floor)
+    {
+        c.fail(p.key, p.value, p.allowed);
     }
     if k.threads > 256 {
         c.fail("contacts.threads", k.threads, "0 (every available core) to 256");
@@ -164,15 +166,6 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
     // Below a hundredth the detector works at nearly every step; above one diameter each grain
     // lists more than its neighbours' neighbours. Neither is wrong, both only slow.
     c.within("contacts.skin", k.skin, 0.01, 1.0, "(fraction of the smallest diameter)");
-    c.non_negative("contacts.friction", k.friction, "");
-    c.non_negative("contacts.rolling_friction", k.rolling_friction, "");
-    if k.rolling_friction > 0.0 && k.friction == 0.0 {
-        c.fail(
-            "contacts.rolling_friction",
-            k.rolling_friction,
-            "0 unless contacts.friction > 0 (the rolling slot needs the tangential slot)",
-        );
-    }
     c.within("contacts.max_step_fraction_of_rayleigh", k.max_step_fraction_of_rayleigh, 1e-6, 1.0, "");
     if k.restitution_model == crate::contact::RestitutionModel::Stokes && case.fluid.kind == FluidKind::Vacuum {
         c.fail(

@@ -103,28 +103,49 @@ pub struct PairForce {
 /// `2 sqrt(5/6)`, the damping prefactor of eqs. 26–27.
 const DAMPING_PREFACTOR: f64 = 1.825_741_858_350_553_7;
 
+/// A slot coefficient out of its range: the case key, the value and what is allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlotProblem {
+    pub key: &'static str,
+    pub value: f64,
+    pub allowed: &'static str,
+}
+
 impl ContactLaw {
-    /// Checks the slots together, naming the slot and key of the first problem.
-    pub fn validate(&self) -> Result<(), String> {
-        if let Some(d) = self.damping {
-            if !(d.restitution > 0.0 && d.restitution <= 1.0) {
-                return Err(format!("contacts.restitution = {}: allowed 0 < e <= 1", d.restitution));
-            }
+    /// The law of restitution `e`, friction `mu` and rolling friction `mu_r` (dimensionless),
+    /// its slots checked together (as LAMMPS `pair granular` checks its sub-models at start-up):
+    /// `0 < e <= 1` (damping slot, absent at 1), `mu >= 0` (tangential slot, absent at 0),
+    /// `mu_r >= 0`, and a rolling slot only with a tangential one. The first problem is named by
+    /// its case key.
+    pub fn from_coefficients(
+        restitution: f64,
+        friction: f64,
+        rolling_friction: f64,
+        floor: NormalFloor,
+    ) -> Result<ContactLaw, SlotProblem> {
+        let problem = |key, value, allowed| Err(SlotProblem { key, value, allowed });
+        if !(restitution > 0.0 && restitution <= 1.0) {
+            return problem("contacts.restitution", restitution, "0 < e <= 1");
         }
-        if let Some(t) = self.tangential {
-            if !(t.friction.is_finite() && t.friction >= 0.0) {
-                return Err(format!("contacts.friction = {}: allowed a finite number >= 0", t.friction));
-            }
+        if !(friction.is_finite() && friction >= 0.0) {
+            return problem("contacts.friction", friction, "a finite number >= 0");
         }
-        if let Some(r) = self.rolling {
-            if self.tangential.is_none() {
-                return Err("contacts.rolling_friction needs the tangential slot (contacts.friction)".into());
-            }
-            if !(r.coefficient.is_finite() && r.coefficient >= 0.0) {
-                return Err(format!("contacts.rolling_friction = {}: allowed a finite number >= 0", r.coefficient));
-            }
+        if !(rolling_friction.is_finite() && rolling_friction >= 0.0) {
+            return problem("contacts.rolling_friction", rolling_friction, "a finite number >= 0");
         }
-        Ok(())
+        if rolling_friction > 0.0 && friction == 0.0 {
+            return problem(
+                "contacts.rolling_friction",
+                rolling_friction,
+                "0 unless contacts.friction > 0 (the rolling slot needs the tangential slot)",
+            );
+        }
+        Ok(ContactLaw {
+            damping: (restitution < 1.0).then_some(Damping { restitution }),
+            tangential: (friction > 0.0).then_some(Tangential { friction }),
+            rolling: (rolling_friction > 0.0).then_some(Rolling { coefficient: rolling_friction }),
+            floor,
+        })
     }
 
     fn beta(&self) -> f64 {
@@ -329,19 +350,14 @@ mod tests {
 
     #[test]
     fn slots_are_checked_together() {
-        let bad = ContactLaw {
-            damping: None,
-            tangential: None,
-            rolling: Some(Rolling { coefficient: 0.1 }),
-            floor: NormalFloor::Zero,
-        };
-        assert!(bad.validate().unwrap_err().contains("rolling_friction"));
-        let e = ContactLaw {
-            damping: Some(Damping { restitution: 0.0 }),
-            tangential: None,
-            rolling: None,
-            floor: NormalFloor::Zero,
-        };
-        assert!(e.validate().unwrap_err().contains("restitution"));
+        let f = |e, mu, mu_r| ContactLaw::from_coefficients(e, mu, mu_r, NormalFloor::Zero);
+        assert_eq!(f(0.5, 0.0, 0.1).unwrap_err().key, "contacts.rolling_friction");
+        assert_eq!(f(0.0, 0.5, 0.0).unwrap_err().key, "contacts.restitution");
+        assert_eq!(f(1.5, 0.5, 0.0).unwrap_err().key, "contacts.restitution");
+        assert_eq!(f(0.5, -0.1, 0.0).unwrap_err().key, "contacts.friction");
+        assert_eq!(f(0.5, 0.5, f64::NAN).unwrap_err().key, "contacts.rolling_friction");
+        let law = f(1.0, 0.5, 0.1).unwrap();
+        assert!(law.damping.is_none() && law.tangential.is_some() && law.rolling.is_some());
+        assert!(f(0.9, 0.0, 0.0).unwrap().tangential.is_none());
     }
 }
