@@ -5,6 +5,7 @@
 //! ([`ContactLaw::validate`]); the force of one contact is a pure function
 //! ([`ContactLaw::pair_force`]).
 
+pub mod geometry;
 mod law;
 mod material;
 mod stable_damping;

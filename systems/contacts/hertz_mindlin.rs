@@ -6,8 +6,8 @@ use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use super::workers::Workers;
 use crate::contact::{
-    ContactLaw, ContactState, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution,
-    dashpot_rate, dashpot_scale, effective_shear, effective_youngs, harmonic, impact_stokes_number,
+    ContactLaw, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution, dashpot_rate,
+    dashpot_scale, effective_shear, effective_youngs, geometry, harmonic, impact_stokes_number,
     legendre_restitution_log,
 };
 use crate::math::Vec3;
@@ -268,17 +268,8 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
                 return None;
             }
             let b = bodies[grain as usize];
-            let normal = -wm.normal;
-            let arm_i = b.r - 0.5 * overlap;
             let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
-            let state = ContactState {
-                normal,
-                overlap,
-                arm_i,
-                arm_j: 0.0,
-                relative_velocity: -(b.u + b.w.cross(&(normal * arm_i))),
-                relative_spin: b.w,
-            };
+            let state = geometry::sphere_wall(overlap, wm.normal, b.r, b.u, b.w);
             (props, state, grain, None, b.r, b.m_wet)
         }
         PairKey::Grains(i, j) => {
@@ -292,12 +283,6 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
                 return None;
             }
             let (bi, bj) = (&bodies[i as usize], &bodies[j as usize]);
-            let dist = dist2.sqrt();
-            let overlap = reach - dist;
-            let normal = d / dist;
-            let (arm_i, arm_j) = (bi.r - 0.5 * overlap, bj.r - 0.5 * overlap);
-            let vi = bi.u + bi.w.cross(&(normal * arm_i));
-            let vj = bj.u + bj.w.cross(&(-normal * arm_j));
             // Fixed grains move with no mass of their own: the pair's mass is the mobile one's.
             let (mass, m_wet) = match (bi.fixed, bj.fixed) {
                 (false, false) => (harmonic(bi.m, Some(bj.m)), harmonic(bi.m_wet, Some(bj.m_wet))),
@@ -307,8 +292,7 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
             };
             let (youngs, shear) = model.moduli;
             let props = PairProperties { youngs, shear, radius: harmonic(bi.r, Some(bj.r)), mass };
-            let state =
-                ContactState { normal, overlap, arm_i, arm_j, relative_velocity: vj - vi, relative_spin: bi.w - bj.w };
+            let state = geometry::sphere_sphere(d, dist2.sqrt(), bi.r, bi.u, bi.w, bj.r, bj.u, bj.w);
             (props, state, i, Some(j), bi.r.min(bj.r), m_wet)
         }
     };

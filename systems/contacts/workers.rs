@@ -87,9 +87,13 @@ impl Workers {
         // jobs borrow from) outlives them.
         let _wait = WaitFor(&latch);
         for (job, worker) in jobs.into_iter().zip(&self.threads) {
-            // SAFETY: the job borrows data of lifetime 'a; `_wait` keeps this call from
-            // returning or unwinding until the job has run (or was run here), so the borrow
-            // outlives every use of it.
+            // SAFETY: the job borrows data of lifetime 'a, which outlives this call. `_wait`
+            // keeps this call from returning or unwinding until `pending` is zero, and a worker
+            // decrements it only after the job has returned (or panicked, caught) and been
+            // dropped with its borrows; a job that could not be sent is run here before the
+            // count moves. So no borrow is used after this call ends, on any path (tested:
+            // `the_caller_waits_for_the_jobs_even_when_its_own_share_panics`). The transmute only
+            // erases the lifetime; the layout of the two box types is the same.
             let job: Job = unsafe { std::mem::transmute::<Box<dyn FnOnce() + Send + 'a>, Job>(job) };
             if let Err(returned) = worker.tasks.send((job, latch.clone())) {
                 // The worker is gone: run its job here instead.
@@ -154,6 +158,26 @@ mod tests {
                 .collect();
             workers.scope(jobs, || *mine = data.iter().step_by(4).sum::<u64>() + round);
             assert_eq!(sums.iter().sum::<u64>(), 500_500 + 4 * round);
+        }
+    }
+
+    #[test]
+    fn the_caller_waits_for_the_jobs_even_when_its_own_share_panics() {
+        // The job writes into the caller's frame after the caller's share has already panicked;
+        // if `scope` unwound without waiting, the write would come after the frame is gone and
+        // the flag would still be unset when the unwind is caught.
+        let workers = Workers::new(1);
+        for _ in 0..5 {
+            let written = AtomicBool::new(false);
+            let outcome = catch_unwind(AssertUnwindSafe(|| {
+                let jobs: Vec<Box<dyn FnOnce() + Send + '_>> = vec![Box::new(|| {
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                    written.store(true, Ordering::Release);
+                })];
+                workers.scope(jobs, || panic!("the caller's share fails"));
+            }));
+            assert!(outcome.is_err());
+            assert!(written.load(Ordering::Acquire), "scope unwound before its job finished");
         }
     }
 
