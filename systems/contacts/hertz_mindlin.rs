@@ -378,22 +378,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         // its spring, so no two threads write the same one); the shares are then added in
         // order. A given thread count gives the same result to the bit; another count changes
         // the order of the additions, so the last bits.
-        let mut shares: Vec<Vec<&mut [Candidate]>> = (0..threads).map(|_| Vec::new()).collect();
-        for (b, block) in pairs.chunks_mut(BLOCK).enumerate() {
-            shares[b % threads].push(block);
-        }
-        if s.workers.len() != threads - 1 {
-            s.workers = Workers::new(threads - 1);
-        }
         let set = &set;
-        let mut shares = shares.iter_mut().zip(s.sums.iter_mut());
-        let (first, first_sums) = shares.next().expect("at least one share");
-        let jobs = shares
-            .map(|(p, sums)| {
-                Box::new(move || sums.walk(p, centres, bodies, set, step)) as Box<dyn FnOnce() + Send + '_>
-            })
-            .collect();
-        s.workers.scope(jobs, || first_sums.walk(first, centres, bodies, set, step));
+        s.workers.deal(pairs, BLOCK, &mut s.sums, |share, sums| sums.walk(share, centres, bodies, set, step));
         let (total, rest) = s.sums.split_first_mut().expect("at least one share");
         for part in rest.iter() {
             for (a, b) in total.force.iter_mut().zip(&part.force) {

@@ -77,6 +77,32 @@ impl Workers {
         self.threads.len()
     }
 
+    /// Deals `items` in blocks of `block` round-robin into `sums.len()` shares and runs
+    /// `walk(share, sum)` for each, the first on this thread and the others on workers (started
+    /// here when their number changes). Block `b` goes to share `b % sums.len()`, so a given
+    /// count of shares always deals the same way: results are reproducible to the bit for it.
+    pub fn deal<T: Send, S: Send>(
+        &mut self,
+        items: &mut [T],
+        block: usize,
+        sums: &mut [S],
+        walk: impl Fn(&mut [&mut [T]], &mut S) + Sync,
+    ) {
+        let n = sums.len().max(1);
+        let mut shares: Vec<Vec<&mut [T]>> = (0..n).map(|_| Vec::new()).collect();
+        for (b, chunk) in items.chunks_mut(block.max(1)).enumerate() {
+            shares[b % n].push(chunk);
+        }
+        if self.len() != n - 1 {
+            *self = Workers::new(n - 1);
+        }
+        let walk = &walk;
+        let mut shares = shares.iter_mut().zip(sums.iter_mut());
+        let Some((first, first_sum)) = shares.next() else { return };
+        let jobs = shares.map(|(p, sum)| Box::new(move || walk(p, sum)) as Box<dyn FnOnce() + Send + '_>).collect();
+        self.scope(jobs, || walk(first, first_sum));
+    }
+
     /// Runs each of `jobs` on a worker of its own (at most [`Self::len`] of them) and `mine` on
     /// this thread, and returns once all have finished.
     pub fn scope<'a>(&self, jobs: Vec<Box<dyn FnOnce() + Send + 'a>>, mine: impl FnOnce()) {
@@ -159,6 +185,30 @@ mod tests {
             workers.scope(jobs, || *mine = data.iter().step_by(4).sum::<u64>() + round);
             assert_eq!(sums.iter().sum::<u64>(), 500_500 + 4 * round);
         }
+    }
+
+    #[test]
+    fn dealt_blocks_are_each_walked_once_in_their_share() {
+        let mut workers = Workers::default();
+        let mut items: Vec<u64> = (0..1003).collect();
+        for shares in [1, 2, 3] {
+            let mut sums = vec![(0u64, 0usize); shares];
+            workers.deal(&mut items, 10, &mut sums, |share, sum| {
+                for chunk in share.iter_mut() {
+                    for x in chunk.iter_mut() {
+                        sum.0 += *x;
+                        sum.1 += 1;
+                        *x += 1;
+                    }
+                }
+            });
+            assert_eq!(workers.len(), shares - 1);
+            assert_eq!(sums.iter().map(|s| s.1).sum::<usize>(), 1003);
+            // Share 0 holds blocks 0, n, 2n, ...: the first block's ten items and more.
+            assert!(sums[0].1 >= 10 * (1003 / 10 / shares));
+        }
+        // Every item was visited once per dealing.
+        assert!(items.iter().enumerate().all(|(k, &x)| x == k as u64 + 3));
     }
 
     #[test]
