@@ -220,13 +220,8 @@ fn statistics_checks(c: &mut Checks, case: &Case) {
     }
 }
 
-pub(super) fn problems(case: &Case) -> Vec<Invalid> {
-    let mut c = Checks(Vec::new());
-    if case.name.is_empty() || case.name.contains(['/', '\\']) {
-        c.fail("name", format!("{:?}", case.name), "a non-empty name without path separators");
-    }
-    c.finite_vec("gravity", case.gravity, "[m/s^2]");
-
+/// The `[fluid]` table: what each kind needs, density and one viscosity.
+fn fluid_checks(c: &mut Checks, case: &Case) {
     let fluid = &case.fluid;
     if fluid.kind == FluidKind::Vacuum {
         if fluid.density != 0.0 {
@@ -258,8 +253,11 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
             "exactly one of kinematic_viscosity [m^2/s] and dynamic_viscosity [Pa s]",
         ),
     }
-    fluid_kind_keys(&mut c, fluid);
+    fluid_kind_keys(c, fluid);
+}
 
+/// The `[particles]` sources: each one's values, and at least one grain unless the scene is flow alone.
+fn particles_checks(c: &mut Checks, case: &Case) {
     let p = &case.particles;
     for (i, g) in p.grains.iter().enumerate() {
         let key = |k: &str| format!("particles.grains[{i}].{k}");
@@ -322,7 +320,10 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
             "at least one [[particles.grains]] entry, a generator, lattice, hex_bed or bed_file",
         );
     }
+}
 
+/// The `[forces]` tables' own parameters.
+fn forces_checks(c: &mut Checks, case: &Case) {
     if let Some(am) = &case.forces.added_mass {
         c.within("forces.added_mass.coefficient", am.coefficient, 0.0, 10.0, "(dimensionless; 0.5 for a sphere)");
     }
@@ -345,13 +346,10 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
             }
         }
     }
+}
 
-    contacts_checks(&mut c, case);
-    statistics_checks(&mut c, case);
-    if let Some(les) = &case.fluid.les {
-        super::validate_les::les_checks(&mut c, case, les);
-    }
-
+/// The `[time]` and `[integrator]` tables.
+fn time_checks(c: &mut Checks, case: &Case) {
     let t = &case.time;
     if t.dem_substeps == 0 {
         c.fail("time.dem_substeps", 0, "an integer >= 1");
@@ -376,11 +374,32 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
         1.0,
         "(below 0.5 the drag update is only conditionally stable)",
     );
+}
 
+/// The `[output]` table.
+fn output_checks(c: &mut Checks, case: &Case) {
     if let Some(path) = &case.output.path {
         if path.is_empty() {
             c.fail("output.path", "\"\"", "a file path ending in .mcap");
         }
     }
+}
+
+pub(super) fn problems(case: &Case) -> Vec<Invalid> {
+    let mut c = Checks(Vec::new());
+    if case.name.is_empty() || case.name.contains(['/', '\\']) {
+        c.fail("name", format!("{:?}", case.name), "a non-empty name without path separators");
+    }
+    c.finite_vec("gravity", case.gravity, "[m/s^2]");
+    fluid_checks(&mut c, case);
+    particles_checks(&mut c, case);
+    forces_checks(&mut c, case);
+    contacts_checks(&mut c, case);
+    statistics_checks(&mut c, case);
+    if let Some(les) = &case.fluid.les {
+        super::validate_les::les_checks(&mut c, case, les);
+    }
+    time_checks(&mut c, case);
+    output_checks(&mut c, case);
     c.0
 }
