@@ -185,12 +185,37 @@ impl ChannelFlow {
 
     /// Advances by `dt` [s] (one Runge–Kutta step).
     pub fn step(&mut self, dt: f64) {
-        let mut last = std::time::Instant::now();
-        let split = |slot: &mut f64, last: &mut std::time::Instant| {
-            let now = std::time::Instant::now();
-            *slot += (now - *last).as_secs_f64();
-            *last = now;
-        };
+        let mut lap = Lap::start();
+        self.update_eddy_viscosity();
+        lap.add_to(&mut self.timings.closure);
+        for s in 0..3 {
+            advection(&self.grid, &self.nb, &self.walls, &self.vel, &mut self.adv, self.threads);
+            lap.add_to(&mut self.timings.advection);
+            stress_divergence(
+                &self.grid,
+                &self.nb,
+                &self.walls,
+                &self.vel,
+                &self.nu_e,
+                &mut self.work,
+                &mut self.rhs,
+                self.threads,
+            );
+            lap.add_to(&mut self.timings.stress);
+            self.advance_substep(GAMMA[s] * dt, ZETA[s] * dt);
+            lap.add_to(&mut self.timings.update);
+            let (poisson, correction) = self.project((GAMMA[s] + ZETA[s]) * dt);
+            self.timings.poisson += poisson;
+            self.timings.correction += correction;
+            lap = Lap::start();
+            std::mem::swap(&mut self.rhs, &mut self.rhs_prev);
+        }
+        self.time += dt;
+        self.steps += 1;
+    }
+
+    /// The closure's eddy viscosity of the current field, with the walls' friction velocities.
+    fn update_eddy_viscosity(&mut self) {
         let u_tau = self.friction_velocities();
         effective_viscosity(
             &self.grid,
@@ -203,70 +228,46 @@ impl ChannelFlow {
             &mut self.nu_e,
             self.threads,
         );
-        split(&mut self.timings.closure, &mut last);
-        let plane = self.grid.plane();
-        let nz = self.grid.n[2];
-        for s in 0..3 {
-            let g = &self.grid;
-            advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv, self.threads);
-            split(&mut self.timings.advection, &mut last);
-            stress_divergence(
-                g,
-                &self.nb,
-                &self.walls,
-                &self.vel,
-                &self.nu_e,
-                &mut self.work,
-                &mut self.rhs,
-                self.threads,
-            );
-            split(&mut self.timings.stress, &mut last);
-            let body = match self.driving {
-                Driving::PressureGradient(a) => a,
-                _ => 0.0,
-            };
-            // R = -div(u u) + div(tau) + driving + source, and the substep's update, in one pass
-            // per component.
-            let (gm, zt) = (GAMMA[s] * dt, ZETA[s] * dt);
-            let threads = self.threads;
-            let update = |levels: usize, x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
-                by_levels(levels, plane, threads, [x, r], |k0, _, [x, r]| {
-                    let o = k0 * plane;
-                    for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
-                        *r += body - a[o + n] + q[o + n];
-                        *x += gm * *r + zt * rp[o + n];
-                    }
-                });
-            };
-            update(nz, &mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &self.source.u, body);
-            update(nz, &mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &self.source.v, 0.0);
-            let w = plane..plane * nz;
-            update(
-                nz - 1,
-                &mut self.vel.w[w.clone()],
-                &mut self.rhs.w[w.clone()],
-                &self.rhs_prev.w[w.clone()],
-                &self.adv.w[w.clone()],
-                &self.source.w[w],
-                0.0,
-            );
-            let alpha_dt = (GAMMA[s] + ZETA[s]) * dt;
-            self.forcing = body;
-            if let Driving::BulkVelocity(target) = self.driving {
-                // A uniform shift keeps the field solenoidal; it is the mean pressure gradient.
-                let shift = target - self.bulk_velocity();
-                self.vel.u.iter_mut().for_each(|x| *x += shift);
-                self.forcing = shift / alpha_dt;
-            }
-            split(&mut self.timings.update, &mut last);
-            let (poisson, correction) = self.project(alpha_dt);
-            self.timings.poisson += poisson;
-            self.timings.correction += correction;
-            last = std::time::Instant::now();
-            std::mem::swap(&mut self.rhs, &mut self.rhs_prev);
+    }
+
+    /// One RK3 substep's explicit update, `u += gamma dt R + zeta dt R_prev`, with
+    /// `R = -div(u u) + div(tau) + driving + source` completed here in the same pass (`rhs`
+    /// holds div(tau) on entry); then the bulk-velocity driving's uniform shift. `gamma_dt` and
+    /// `zeta_dt` [s] are the substep's weights times the step.
+    fn advance_substep(&mut self, gamma_dt: f64, zeta_dt: f64) {
+        let (plane, nz, threads) = (self.grid.plane(), self.grid.n[2], self.threads);
+        let body = match self.driving {
+            Driving::PressureGradient(a) => a,
+            _ => 0.0,
+        };
+        let update = |levels: usize, x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
+            by_levels(levels, plane, threads, [x, r], |k0, _, [x, r]| {
+                let o = k0 * plane;
+                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                    *r += body - a[o + n] + q[o + n];
+                    *x += gamma_dt * *r + zeta_dt * rp[o + n];
+                }
+            });
+        };
+        update(nz, &mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &self.source.u, body);
+        update(nz, &mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &self.source.v, 0.0);
+        let w = plane..plane * nz;
+        update(
+            nz - 1,
+            &mut self.vel.w[w.clone()],
+            &mut self.rhs.w[w.clone()],
+            &self.rhs_prev.w[w.clone()],
+            &self.adv.w[w.clone()],
+            &self.source.w[w],
+            0.0,
+        );
+        self.forcing = body;
+        if let Driving::BulkVelocity(target) = self.driving {
+            // A uniform shift keeps the field solenoidal; it is the mean pressure gradient.
+            let shift = target - self.bulk_velocity();
+            self.vel.u.iter_mut().for_each(|x| *x += shift);
+            self.forcing = shift / (gamma_dt + zeta_dt);
         }
-        self.time += dt;
-        self.steps += 1;
     }
 
     /// Projects the current field onto divergence-free fields (for a start field).
@@ -340,5 +341,21 @@ impl ChannelFlow {
             }
         }
         (worst, cell(at))
+    }
+}
+
+/// Wall-clock laps of the stages of a step, each added into its timing slot [s].
+struct Lap(std::time::Instant);
+
+impl Lap {
+    fn start() -> Lap {
+        Lap(std::time::Instant::now())
+    }
+
+    /// Adds the time since the last lap into `slot` [s] and starts the next.
+    fn add_to(&mut self, slot: &mut f64) {
+        let now = std::time::Instant::now();
+        *slot += (now - self.0).as_secs_f64();
+        self.0 = now;
     }
 }
