@@ -8,14 +8,12 @@
 
 use super::components::{BedStencils, Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
 use super::resources::{Clock, Fault, FaultKind};
-use crate::case::{ClosureKind, CouplingKind, InitialKind, LesSpec, TopKind};
+use crate::case::{CouplingKind, LesSpec};
 use crate::les::channel::ADVECTIVE_LIMIT;
-use crate::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
-use crate::les::initial::{laminar_profile, perturbed, reichardt_u_plus};
 use crate::les::interpolation::{Kernel, Location, Mirror, interpolate, spread, stencil};
 use crate::les::sample::{Derived, sample};
 use crate::les::statistics::Profiles;
-use crate::les::{ChannelFlow, Closure, Driving, Grid, Velocity, Wall, Walls};
+use crate::les::{ChannelFlow, Velocity};
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
@@ -75,74 +73,12 @@ impl LesFlow {
 /// Builds the flow of a case's `[fluid.les]` table (validated). The field to load is read here,
 /// once more after validation checked it: a file removed or changed since is refused, not trusted.
 pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String> {
-    let grid = Grid::channel(spec.cells, spec.size, spec.stretch);
-    let walls = Walls {
-        bottom: Wall::RESTING,
-        top: match spec.top {
-            TopKind::FreeSlip => Wall::FreeSlip,
-            TopKind::NoSlip => Wall::RESTING,
-        },
-    };
-    let closure = match spec.closure {
-        ClosureKind::None => Closure::None,
-        ClosureKind::Smagorinsky => Closure::Smagorinsky {
-            constant: spec.closure_constant.unwrap_or(SMAGORINSKY_CONSTANT),
-            a_plus: VAN_DRIEST_A_PLUS,
-        },
-        ClosureKind::Wale => Closure::Wale { constant: spec.closure_constant.unwrap_or(WALE_CONSTANT) },
-    };
-    let h_shear = spec.shear_height();
-    let driving = match (spec.friction_velocity, spec.bulk_velocity) {
-        (Some(u), _) => Driving::PressureGradient(u * u / h_shear),
-        (None, Some(ub)) => Driving::BulkVelocity(ub),
-        _ => Driving::None,
-    };
-    let mut flow = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
-    flow.threads = crate::case::Case::thread_count(spec.threads);
-    let h = spec.size[2];
-    if let Some(path) = &spec.load {
-        let snap = crate::les::restart::load(std::path::Path::new(path))
-            .map_err(|e| format!("`fluid.les.load` = {path}: {e}"))?;
-        if snap.grid.n != grid.n {
-            return Err(format!(
-                "`fluid.les.load` = {path}: its grid {:?} is not the case's {:?}",
-                snap.grid.n, grid.n
-            ));
-        }
-        flow.vel = snap.vel;
-        flow.pressure = snap.pressure;
-        flow.time = 0.0;
-    } else {
-        // Mean profile: the turbulent one for a friction velocity, the laminar one for a bulk.
-        let mean: Box<dyn Fn(f64) -> f64> = match (spec.friction_velocity, spec.bulk_velocity) {
-            (Some(ut), _) => Box::new(move |z: f64| ut * reichardt_u_plus(walls.wall_distance(z, h) * ut / nu)),
-            (None, Some(ub)) => Box::new(move |z: f64| laminar_profile(&walls, z, h, ub)),
-            _ => Box::new(|_| 0.0),
-        };
-        match spec.initial {
-            InitialKind::Rest => {}
-            InitialKind::Laminar => {
-                let bulk = spec.bulk_velocity.unwrap_or_else(|| {
-                    // The laminar flow under this pressure gradient.
-                    let g = spec.friction_velocity.unwrap_or(0.0).powi(2) / h_shear;
-                    g * h_shear * h_shear / (3.0 * nu)
-                });
-                for c in 0..grid.cells() {
-                    flow.vel.u[c] = laminar_profile(&walls, grid.z_centre(c / grid.plane()), h, bulk);
-                }
-            }
-            InitialKind::Perturbed => {
-                let bulk = (0..grid.n[2]).map(|k| mean(grid.z_centre(k)) * grid.dz(k)).sum::<f64>() / h;
-                let spacing = spec.friction_velocity.map_or(spec.size[1] / 4.0, |ut| 100.0 * nu / ut);
-                flow.vel = perturbed(&grid, &walls, &*mean, bulk, spec.perturbation, spacing, spec.seed);
-                flow.make_solenoidal();
-            }
-        }
-    }
+    let flow = crate::les::build::channel_flow(spec, nu)?;
+    let grid = &flow.grid;
     let kernel = spec.kernel_width.map_or(Kernel::Trilinear, |w| Kernel::Cosine { radius: 0.5 * w });
     Ok(LesFlow {
         derived: Derived::of(&flow),
-        impulse: Velocity::zeros(&grid),
+        impulse: Velocity::zeros(grid),
         returned: nalgebra::Vector3::zeros(),
         flow,
         kernel,
@@ -154,7 +90,7 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
         steps: 0,
         save: spec.save.clone(),
         profiles: spec.profiles.clone(),
-        slice_height: spec.slice_height.unwrap_or(0.1 * spec.size[2]),
+        slice_height: spec.slice_height(),
     })
 }
 

@@ -110,7 +110,16 @@ fn default_perturbation() -> f64 {
     0.1
 }
 
+/// Default height of the output's wall-parallel slice, as a fraction of the channel height:
+/// inside the log layer of the open channels these cases run.
+pub const SLICE_HEIGHT_OF_DEPTH: f64 = 0.1;
+
 impl LesSpec {
+    /// Height of the wall-parallel velocity slice in the output [m].
+    pub fn slice_height(&self) -> f64 {
+        self.slice_height.unwrap_or(SLICE_HEIGHT_OF_DEPTH * self.size[2])
+    }
+
     /// Height over which the driving pressure gradient balances the wall shear [m].
     pub fn shear_height(&self) -> f64 {
         match self.top {

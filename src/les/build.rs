@@ -1,0 +1,88 @@
+//! The channel flow a case's `[fluid.les]` table describes: grid, walls, closure, driving and
+//! the start field (at rest, laminar, perturbed, or loaded from a saved run).
+
+use super::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
+use super::initial::{laminar_profile, perturbed, reichardt_u_plus};
+use super::{ChannelFlow, Closure, Driving, Grid, Wall, Walls};
+use crate::case::{ClosureKind, InitialKind, LesSpec, TopKind};
+
+/// Spanwise spacing of the perturbation's streaks in wall units, `100 nu / u*`: the spacing of
+/// the near-wall streaks of wall turbulence (Kline, Reynolds, Schraub & Runstadler 1967), so
+/// the transition starts from the structures it would grow.
+pub const STREAK_SPACING_WALL_UNITS: f64 = 100.0;
+
+/// Streak spacing as a fraction of the span when the flow is driven by a bulk velocity (no
+/// friction velocity to scale by): four streaks across.
+pub const LAMINAR_SPACING_OF_SPAN: f64 = 0.25;
+
+/// The flow of `spec` in a fluid of kinematic viscosity `nu` [m^2/s]; an error names
+/// `fluid.les.load` when the saved field cannot be read or does not fit the grid.
+pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
+    let grid = Grid::channel(spec.cells, spec.size, spec.stretch);
+    let walls = Walls {
+        bottom: Wall::RESTING,
+        top: match spec.top {
+            TopKind::FreeSlip => Wall::FreeSlip,
+            TopKind::NoSlip => Wall::RESTING,
+        },
+    };
+    let closure = match spec.closure {
+        ClosureKind::None => Closure::None,
+        ClosureKind::Smagorinsky => Closure::Smagorinsky {
+            constant: spec.closure_constant.unwrap_or(SMAGORINSKY_CONSTANT),
+            a_plus: VAN_DRIEST_A_PLUS,
+        },
+        ClosureKind::Wale => Closure::Wale { constant: spec.closure_constant.unwrap_or(WALE_CONSTANT) },
+    };
+    let h_shear = spec.shear_height();
+    let driving = match (spec.friction_velocity, spec.bulk_velocity) {
+        (Some(u), _) => Driving::PressureGradient(u * u / h_shear),
+        (None, Some(ub)) => Driving::BulkVelocity(ub),
+        _ => Driving::None,
+    };
+    let mut flow = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
+    flow.threads = crate::case::Case::thread_count(spec.threads);
+    let h = spec.size[2];
+    if let Some(path) = &spec.load {
+        let snap =
+            super::restart::load(std::path::Path::new(path)).map_err(|e| format!("`fluid.les.load` = {path}: {e}"))?;
+        if snap.grid.n != grid.n {
+            return Err(format!(
+                "`fluid.les.load` = {path}: its grid {:?} is not the case's {:?}",
+                snap.grid.n, grid.n
+            ));
+        }
+        flow.vel = snap.vel;
+        flow.pressure = snap.pressure;
+        flow.time = 0.0;
+    } else {
+        // Mean profile: the turbulent one for a friction velocity, the laminar one for a bulk.
+        let mean: Box<dyn Fn(f64) -> f64> = match (spec.friction_velocity, spec.bulk_velocity) {
+            (Some(ut), _) => Box::new(move |z: f64| ut * reichardt_u_plus(walls.wall_distance(z, h) * ut / nu)),
+            (None, Some(ub)) => Box::new(move |z: f64| laminar_profile(&walls, z, h, ub)),
+            _ => Box::new(|_| 0.0),
+        };
+        match spec.initial {
+            InitialKind::Rest => {}
+            InitialKind::Laminar => {
+                let bulk = spec.bulk_velocity.unwrap_or_else(|| {
+                    // The laminar flow under this pressure gradient.
+                    let g = spec.friction_velocity.unwrap_or(0.0).powi(2) / h_shear;
+                    g * h_shear * h_shear / (3.0 * nu)
+                });
+                for c in 0..grid.cells() {
+                    flow.vel.u[c] = laminar_profile(&walls, grid.z_centre(c / grid.plane()), h, bulk);
+                }
+            }
+            InitialKind::Perturbed => {
+                let bulk = (0..grid.n[2]).map(|k| mean(grid.z_centre(k)) * grid.dz(k)).sum::<f64>() / h;
+                let spacing = spec
+                    .friction_velocity
+                    .map_or(LAMINAR_SPACING_OF_SPAN * spec.size[1], |ut| STREAK_SPACING_WALL_UNITS * nu / ut);
+                flow.vel = perturbed(&grid, &walls, &*mean, bulk, spec.perturbation, spacing, spec.seed);
+                flow.make_solenoidal();
+            }
+        }
+    }
+    Ok(flow)
+}
