@@ -4,15 +4,10 @@ use saltus::case::{Case, ContactsSpec, GrainSpec};
 use saltus::contact::{ElasticMaterial, effective_youngs, hertz_impact, rayleigh_time};
 use saltus::derived::{added_mass_response_time, settling};
 use saltus::fluid::FluidField;
-use saltus::forces::added_mass::added_mass_fluid_force;
-use saltus::forces::basset::basset_prefactor;
 use saltus::forces::buoyancy_gravity::buoyancy_gravity;
 use saltus::forces::drag::DragLaw;
-use saltus::forces::lift::loth_dorgan_lift;
-use saltus::forces::pressure_gradient::pressure_gradient_force;
-use saltus::forces::rotational_drag::rotational_drag_torque;
-use saltus::forces::viscous_stress::viscous_stress_force;
 use saltus::math::vec3;
+use saltus::systems::forces::registry::{self, Start};
 use saltus::systems::run::Simulation;
 use saltus::systems::spawn::fluid_field;
 
@@ -41,7 +36,7 @@ pub fn report(case: &Case) -> String {
         );
     }
     let _ = writeln!(w, "gravity         {:?} m/s^2", case.gravity);
-    let on = case.forces.enabled();
+    let on: Vec<_> = registry::enabled(&case.forces).map(|m| m.key).collect();
     let _ = writeln!(w, "forces on       {}", if on.is_empty() { "none".to_string() } else { on.join(", ") });
     match Simulation::new(case, None) {
         Ok(mut sim) => {
@@ -119,7 +114,7 @@ pub fn report(case: &Case) -> String {
             );
         }
         let first = all.iter().find(|g| g.diameter == d && g.density == rho_p).expect("class has a grain");
-        if case.forces.enabled().is_empty() {
+        if registry::enabled(&case.forces).next().is_none() {
             continue;
         }
         let _ = writeln!(
@@ -223,42 +218,9 @@ fn weight(d: f64, rho_p: f64, rho_f: f64, g: f64) -> f64 {
 
 /// Magnitude [N] of each enabled force on `grain` in its initial state.
 fn initial_forces(case: &Case, field: &FluidField, grain: &GrainSpec) -> Vec<(&'static str, f64)> {
-    let f = &case.forces;
-    let (rho, nu, d) = (case.fluid.density, case.fluid.nu(), grain.diameter);
-    let x = vec3(grain.position);
-    let u = vec3(grain.velocity);
-    let s = field.sample(x, 0.0);
-    let w = s.velocity - u;
-    let dt = case.time.step;
-    let mut out = Vec::new();
-    if let Some(drag) = &f.drag {
-        out.push(("drag", drag.law.force(w, d, rho, nu).norm()));
-    }
-    if f.pressure_gradient.is_some() {
-        out.push(("pressure_gradient", pressure_gradient_force(d, s.pressure_gradient).norm()));
-    }
-    if f.viscous_stress.is_some() {
-        out.push(("viscous_stress", viscous_stress_force(d, s.stress_divergence).norm()));
-    }
-    if f.buoyancy_gravity.is_some() {
-        out.push(("buoyancy_gravity", buoyancy_gravity(d, grain.density, rho, vec3(case.gravity)).norm()));
-    }
-    if let Some(lift) = &f.lift {
-        out.push(("lift", loth_dorgan_lift(w, s.vorticity, vec3(grain.spin), d, rho, nu, lift.spin).norm()));
-    }
-    if let Some(am) = &f.added_mass {
-        out.push(("added_mass", added_mass_fluid_force(am.coefficient, rho, d, s.material_derivative).norm()));
-    }
-    if f.basset.is_some() {
-        // At the end of the first step only the initial-slip term w(0)/sqrt(dt) acts.
-        out.push(("basset", (basset_prefactor(d, rho, nu) * w.norm() / dt.sqrt())));
-    }
-    if f.rotational_drag.is_some() {
-        // A torque: reported as torque / radius [N].
-        let t = rotational_drag_torque(d, rho, nu, s.vorticity, vec3(grain.spin));
-        out.push(("rotational_drag", t.norm() / (0.5 * d)));
-    }
-    out
+    let sample = field.sample(vec3(grain.position), 0.0);
+    let start = Start { case, grain, sample: &sample, slip: sample.velocity - vec3(grain.velocity) };
+    registry::enabled(&case.forces).map(|m| (m.key, (m.initial)(&start))).collect()
 }
 
 /// The resolved flow: grid, resolution in wall units, closure, coupling and the step the

@@ -4,7 +4,7 @@
 use super::contacts::{
     CellList, RapierScene, detect_contacts, hertz_mindlin_system, refresh_cell_list, sync_colliders, wrap_periodic,
 };
-use super::forces::*;
+use super::forces::{bed_drag_system, clear_accumulators, registry};
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
 use super::les_flow::{
     advance_les, fluid_interval_ends, sample_bed_les, sample_les, spread_reactions, sum_bed_reactions, sum_reactions,
@@ -35,20 +35,6 @@ pub enum StepSet {
     Finish,
 }
 
-/// Order of the force systems inside [`StepSet::Forces`]: fixed, so that forces are summed in
-/// the same order on every run and the same case gives the same result to the bit.
-#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ForceSet {
-    Drag,
-    PressureGradient,
-    ViscousStress,
-    BuoyancyGravity,
-    Lift,
-    AddedMass,
-    Basset,
-    RotationalDrag,
-}
-
 /// The contact forces, which the saltation statistics read (each grain's bed contacts).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct StatisticsAfter;
@@ -72,24 +58,12 @@ pub fn particle_step(case: &Case) -> Schedule {
         )
             .chain(),
     );
-    s.configure_sets(
-        (
-            ForceSet::Drag,
-            ForceSet::PressureGradient,
-            ForceSet::ViscousStress,
-            ForceSet::BuoyancyGravity,
-            ForceSet::Lift,
-            ForceSet::AddedMass,
-            ForceSet::Basset,
-            ForceSet::RotationalDrag,
-        )
-            .chain()
-            .in_set(StepSet::Forces),
-    );
+    // Each force that is on, in the fixed order of the registry.
+    registry::add_force_systems(&mut s, &case.forces, StepSet::Forces);
     s.add_systems(clear_accumulators.in_set(StepSet::Clear));
     let f = &case.forces;
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les);
-    if f.needs_fluid_sample() {
+    if registry::needs_fluid_sample(f) {
         if les.is_some() {
             s.add_systems(sample_les.run_if(fluid_due).in_set(StepSet::SampleFluid));
         } else {
@@ -101,7 +75,7 @@ pub fn particle_step(case: &Case) -> Schedule {
         && f.drag.is_some()
         && case.grains().iter().any(|g| g.fixed);
     if let Some(spec) = les {
-        if spec.coupling == crate::case::CouplingKind::TwoWay && f.needs_fluid_sample() {
+        if spec.coupling == crate::case::CouplingKind::TwoWay && registry::needs_fluid_sample(f) {
             s.add_systems(
                 (sum_reactions, spread_reactions.run_if(fluid_interval_ends))
                     .chain()
@@ -121,32 +95,9 @@ pub fn particle_step(case: &Case) -> Schedule {
         }
         s.add_systems(advance_les.run_if(fluid_interval_ends).in_set(StepSet::Fluid));
     }
-    if f.drag.is_some() {
-        s.add_systems(drag_system.in_set(ForceSet::Drag));
-    }
     if bed_coupled {
-        s.add_systems(bed_drag_system.run_if(fluid_due).in_set(ForceSet::Drag));
-    }
-    if f.pressure_gradient.is_some() {
-        s.add_systems(pressure_gradient_system.in_set(ForceSet::PressureGradient));
-    }
-    if f.viscous_stress.is_some() {
-        s.add_systems(viscous_stress_system.in_set(ForceSet::ViscousStress));
-    }
-    if f.buoyancy_gravity.is_some() {
-        s.add_systems(buoyancy_gravity_system.in_set(ForceSet::BuoyancyGravity));
-    }
-    if f.lift.is_some() {
-        s.add_systems(lift_system.in_set(ForceSet::Lift));
-    }
-    if f.added_mass.is_some() {
-        s.add_systems(added_mass_system.in_set(ForceSet::AddedMass));
-    }
-    if f.basset.is_some() {
-        s.add_systems(basset_system.in_set(ForceSet::Basset));
-    }
-    if f.rotational_drag.is_some() {
-        s.add_systems(rotational_drag_system.in_set(ForceSet::RotationalDrag));
+        // Fixed grains only: no force of a moving grain depends on it.
+        s.add_systems(bed_drag_system.run_if(fluid_due).in_set(StepSet::Forces));
     }
     match case.contacts.as_ref().map(|k| k.detection) {
         Some(crate::case::Detection::Rapier) => {

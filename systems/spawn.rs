@@ -7,10 +7,9 @@ use super::resources::*;
 use crate::case::{Case, ContactsSpec, Detection, FluidKind, FluidSpec};
 use crate::contact::{ContactLaw, ElasticMaterial};
 use crate::fluid::{FluidField, LogLaw, UniformHistory};
-use crate::forces::added_mass::added_mass;
-use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::{sphere_volume, vec3};
 use crate::systems::contacts::hertz_mindlin::{WallModel, WetDamping, moduli};
+use crate::systems::forces::registry;
 use bevy_ecs::prelude::*;
 
 /// The contact law and walls of a case.
@@ -109,15 +108,12 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         None => world.insert_resource(Fluid(fluid_field(&case.fluid))),
     }
     let two_way = les.is_some_and(|s| s.coupling == crate::case::CouplingKind::TwoWay);
-    if let Some(lift) = &case.forces.lift {
-        world.insert_resource(LiftModel(lift.spin));
-    }
-    if let Some(b) = &case.forces.basset {
-        world.insert_resource(BassetQuadrature(BassetKernel::new(b.method, case.time.step, b.length() as usize)));
+    for m in registry::enabled(&case.forces) {
+        (m.resources)(world, case);
     }
 
     let forces = &case.forces;
-    let needs_fluid = forces.needs_fluid_sample();
+    let needs_fluid = registry::needs_fluid_sample(forces);
     let grains = case.grains();
     if let Some(k) = &case.contacts {
         let model = contact_model(case, k);
@@ -164,26 +160,11 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         if needs_fluid {
             e.insert(FluidAtParticle::default());
         }
-        if two_way && needs_fluid {
+        if two_way && registry::enabled(forces).any(|m| m.reactive) {
             e.insert(FluidReaction::default());
         }
-        if let Some(drag) = &forces.drag {
-            e.insert(Drag { law: drag.law, beta: 0.0 });
-        }
-        if let Some(am) = &forces.added_mass {
-            e.insert(AddedMass { coefficient: am.coefficient, mass: added_mass(am.coefficient, rho_f, g.diameter) });
-        }
-        if forces.basset.is_some() {
-            e.insert(Basset {
-                history: Default::default(),
-                prefactor: basset_prefactor(g.diameter, rho_f, case.fluid.nu()),
-                inertia: 0.0,
-                force: Default::default(),
-                pending: None,
-            });
-        }
-        if forces.rotational_drag.is_some() {
-            e.insert(RotationalDrag::default());
+        for m in registry::enabled(forces) {
+            (m.components)(&mut e, case, g);
         }
     }
     Ok(())

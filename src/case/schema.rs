@@ -319,30 +319,6 @@ pub struct ForcesSpec {
     pub rotational_drag: Option<NoKeys>,
 }
 
-impl ForcesSpec {
-    /// Names of the forces that are on, in schedule order.
-    pub fn enabled(&self) -> Vec<&'static str> {
-        [
-            ("drag", self.drag.is_some()),
-            ("pressure_gradient", self.pressure_gradient.is_some()),
-            ("viscous_stress", self.viscous_stress.is_some()),
-            ("buoyancy_gravity", self.buoyancy_gravity.is_some()),
-            ("lift", self.lift.is_some()),
-            ("added_mass", self.added_mass.is_some()),
-            ("basset", self.basset.is_some()),
-            ("rotational_drag", self.rotational_drag.is_some()),
-        ]
-        .into_iter()
-        .filter_map(|(name, on)| on.then_some(name))
-        .collect()
-    }
-
-    /// Whether any force needs the fluid sampled at the particles.
-    pub fn needs_fluid_sample(&self) -> bool {
-        self.enabled().iter().any(|f| *f != "buoyancy_gravity")
-    }
-}
-
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DragSpec {

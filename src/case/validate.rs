@@ -230,10 +230,8 @@ fn fluid_checks(c: &mut Checks, case: &Case) {
         if fluid.kinematic_viscosity.is_some() || fluid.dynamic_viscosity.is_some() {
             c.fail("fluid.kinematic_viscosity", "given", "absent for kind = \"vacuum\"");
         }
-        for force in case.forces.enabled() {
-            if force != "buoyancy_gravity" {
-                c.fail(format!("forces.{force}"), "on", "off in vacuum: it needs a fluid (give a [fluid] table)");
-            }
+        for m in crate::systems::forces::registry::enabled(&case.forces).filter(|m| m.samples_fluid) {
+            c.fail(format!("forces.{}", m.key), "on", "off in vacuum: it needs a fluid (give a [fluid] table)");
         }
     } else {
         c.positive("fluid.density", fluid.density, "[kg/m^3]");

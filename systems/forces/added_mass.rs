@@ -1,3 +1,5 @@
+use super::registry::{ForceModel, no_resources};
+use crate::forces::added_mass::added_mass;
 use crate::forces::added_mass::added_mass_fluid_force;
 use crate::systems::components::{AddedMass, FluidAtParticle, FluidReaction, Force, Sphere};
 use crate::systems::resources::FluidProperties;
@@ -18,3 +20,24 @@ pub fn added_mass_system(
         }
     }
 }
+
+/// Added mass: inertia on the left-hand side and the fluid's acceleration force; returns its
+/// reaction.
+pub const MODEL: ForceModel = ForceModel {
+    key: "added_mass",
+    samples_fluid: true,
+    reactive: true,
+    on: |f| f.added_mass.is_some(),
+    system: |s, slot| {
+        s.add_systems(added_mass_system.in_set(slot));
+    },
+    resources: no_resources,
+    components: |e, case, g| {
+        let c = case.forces.added_mass.as_ref().expect("added mass is on").coefficient;
+        e.insert(AddedMass { coefficient: c, mass: added_mass(c, case.fluid.density, g.diameter) });
+    },
+    initial: |s| {
+        let c = s.case.forces.added_mass.as_ref().expect("added mass is on").coefficient;
+        added_mass_fluid_force(c, s.case.fluid.density, s.grain.diameter, s.sample.material_derivative).norm()
+    },
+};

@@ -1,3 +1,5 @@
+use super::registry::ForceModel;
+use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::Vec3;
 use crate::systems::components::{Basset, FluidAtParticle, FluidReaction, Force, Position, Velocity};
 use crate::systems::resources::{BassetQuadrature, Clock, Fluid, IntegratorSettings};
@@ -44,3 +46,33 @@ pub fn basset_system(
         }
     }
 }
+
+/// Basset history: a history per moving grain and the quadrature's weights; returns its
+/// reaction.
+pub const MODEL: ForceModel = ForceModel {
+    key: "basset",
+    samples_fluid: true,
+    reactive: true,
+    on: |f| f.basset.is_some(),
+    system: |s, slot| {
+        s.add_systems(basset_system.in_set(slot));
+    },
+    resources: |world, case| {
+        let b = case.forces.basset.as_ref().expect("Basset is on");
+        world.insert_resource(BassetQuadrature(BassetKernel::new(b.method, case.time.step, b.length() as usize)));
+    },
+    components: |e, case, g| {
+        e.insert(Basset {
+            history: Default::default(),
+            prefactor: basset_prefactor(g.diameter, case.fluid.density, case.fluid.nu()),
+            inertia: 0.0,
+            force: Default::default(),
+            pending: None,
+        });
+    },
+    // At the end of the first step only the initial-slip term w(0)/sqrt(dt) acts.
+    initial: |s| {
+        let (d, fl) = (s.grain.diameter, &s.case.fluid);
+        basset_prefactor(d, fl.density, fl.nu()) * s.slip.norm() / s.case.time.step.sqrt()
+    },
+};

@@ -1,3 +1,4 @@
+use super::registry::{ForceModel, no_components, no_resources};
 use crate::forces::buoyancy_gravity::buoyancy_gravity;
 use crate::systems::components::{Fixed, Force, Sphere};
 use crate::systems::resources::{FluidProperties, Gravity};
@@ -13,3 +14,20 @@ pub fn buoyancy_gravity_system(
         f.0 += buoyancy_gravity(sphere.diameter, sphere.density, fluid.density, g.0);
     }
 }
+
+/// Net weight: gravity and the hydrostatic buoyancy, which need no sample of the flow.
+pub const MODEL: ForceModel = ForceModel {
+    key: "buoyancy_gravity",
+    samples_fluid: false,
+    reactive: false,
+    on: |f| f.buoyancy_gravity.is_some(),
+    system: |s, slot| {
+        s.add_systems(buoyancy_gravity_system.in_set(slot));
+    },
+    resources: no_resources,
+    components: no_components,
+    initial: |s| {
+        let g = crate::math::vec3(s.case.gravity);
+        buoyancy_gravity(s.grain.diameter, s.grain.density, s.case.fluid.density, g).norm()
+    },
+};

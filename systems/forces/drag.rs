@@ -1,3 +1,4 @@
+use super::registry::{ForceModel, no_resources};
 use crate::systems::components::{Drag, Fixed, FluidAtParticle, Sphere, Velocity};
 use crate::systems::resources::FluidProperties;
 use bevy_ecs::prelude::*;
@@ -22,3 +23,23 @@ pub fn bed_drag_system(fluid: Res<FluidProperties>, mut q: Query<(&Sphere, &Flui
         drag.beta = drag.law.beta(slip, sphere.diameter, fluid.density, fluid.kinematic_viscosity);
     }
 }
+
+/// Drag: the implicit coefficient's law per grain; returns its reaction to a two-way flow.
+pub const MODEL: ForceModel = ForceModel {
+    key: "drag",
+    samples_fluid: true,
+    reactive: true,
+    on: |f| f.drag.is_some(),
+    system: |s, slot| {
+        s.add_systems(drag_system.in_set(slot));
+    },
+    resources: no_resources,
+    components: |e, case, _| {
+        let law = case.forces.drag.as_ref().expect("drag is on").law;
+        e.insert(Drag { law, beta: 0.0 });
+    },
+    initial: |s| {
+        let (law, fl) = (s.case.forces.drag.as_ref().expect("drag is on").law, &s.case.fluid);
+        law.force(s.slip, s.grain.diameter, fl.density, fl.nu()).norm()
+    },
+};

@@ -1,3 +1,4 @@
+use super::registry::{ForceModel, no_components};
 use crate::forces::lift::loth_dorgan_lift;
 use crate::systems::components::{Fixed, FluidAtParticle, FluidReaction, Force, Sphere, Spin, Velocity};
 use crate::systems::resources::{FluidProperties, LiftModel};
@@ -26,3 +27,23 @@ pub fn lift_system(
         }
     }
 }
+
+/// Lift (Loth & Dorgan): its spin part sized as the case says; returns its reaction.
+pub const MODEL: ForceModel = ForceModel {
+    key: "lift",
+    samples_fluid: true,
+    reactive: true,
+    on: |f| f.lift.is_some(),
+    system: |s, slot| {
+        s.add_systems(lift_system.in_set(slot));
+    },
+    resources: |world, case| {
+        world.insert_resource(LiftModel(case.forces.lift.as_ref().expect("lift is on").spin));
+    },
+    components: no_components,
+    initial: |s| {
+        let (spin, fl) = (s.case.forces.lift.as_ref().expect("lift is on").spin, &s.case.fluid);
+        let w = crate::math::vec3(s.grain.spin);
+        loth_dorgan_lift(s.slip, s.sample.vorticity, w, s.grain.diameter, fl.density, fl.nu(), spin).norm()
+    },
+};

@@ -7,6 +7,7 @@ mod buoyancy_gravity;
 mod drag;
 mod lift;
 mod pressure_gradient;
+pub mod registry;
 mod rotational_drag;
 mod viscous_stress;
 

@@ -1,3 +1,4 @@
+use super::registry::{ForceModel, no_components, no_resources};
 use crate::forces::pressure_gradient::pressure_gradient_force;
 use crate::systems::components::{Fixed, FluidAtParticle, Force, Sphere};
 use bevy_ecs::prelude::*;
@@ -8,3 +9,17 @@ pub fn pressure_gradient_system(mut q: Query<(&Sphere, &FluidAtParticle, &mut Fo
         f.0 += pressure_gradient_force(sphere.diameter, sample.0.pressure_gradient);
     }
 }
+
+/// Pressure-gradient force of the undisturbed flow (its reaction is the flow's own pressure).
+pub const MODEL: ForceModel = ForceModel {
+    key: "pressure_gradient",
+    samples_fluid: true,
+    reactive: false,
+    on: |f| f.pressure_gradient.is_some(),
+    system: |s, slot| {
+        s.add_systems(pressure_gradient_system.in_set(slot));
+    },
+    resources: no_resources,
+    components: no_components,
+    initial: |s| pressure_gradient_force(s.grain.diameter, s.sample.pressure_gradient).norm(),
+};

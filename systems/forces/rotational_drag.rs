@@ -1,4 +1,6 @@
+use super::registry::{ForceModel, no_resources};
 use crate::forces::rotational_drag::rotational_drag_coefficient;
+use crate::forces::rotational_drag::rotational_drag_torque;
 use crate::systems::components::{FluidAtParticle, RotationalDrag, Sphere};
 use crate::systems::resources::FluidProperties;
 use bevy_ecs::prelude::*;
@@ -13,3 +15,23 @@ pub fn rotational_drag_system(
         r.target = sample.0.vorticity * 0.5;
     }
 }
+
+/// Viscous torque on the spin (a torque: `saltus check` reports it over the radius).
+pub const MODEL: ForceModel = ForceModel {
+    key: "rotational_drag",
+    samples_fluid: true,
+    reactive: false,
+    on: |f| f.rotational_drag.is_some(),
+    system: |s, slot| {
+        s.add_systems(rotational_drag_system.in_set(slot));
+    },
+    resources: no_resources,
+    components: |e, _, _| {
+        e.insert(RotationalDrag::default());
+    },
+    initial: |s| {
+        let (d, fl) = (s.grain.diameter, &s.case.fluid);
+        let w = crate::math::vec3(s.grain.spin);
+        rotational_drag_torque(d, fl.density, fl.nu(), s.sample.vorticity, w).norm() / (0.5 * d)
+    },
+};

@@ -1,3 +1,4 @@
+use super::registry::{ForceModel, no_components, no_resources};
 use crate::forces::viscous_stress::viscous_stress_force;
 use crate::systems::components::{Fixed, FluidAtParticle, Force, Sphere};
 use bevy_ecs::prelude::*;
@@ -8,3 +9,17 @@ pub fn viscous_stress_system(mut q: Query<(&Sphere, &FluidAtParticle, &mut Force
         f.0 += viscous_stress_force(sphere.diameter, sample.0.stress_divergence);
     }
 }
+
+/// Viscous-stress force of the undisturbed flow (its reaction is the flow's own stress).
+pub const MODEL: ForceModel = ForceModel {
+    key: "viscous_stress",
+    samples_fluid: true,
+    reactive: false,
+    on: |f| f.viscous_stress.is_some(),
+    system: |s, slot| {
+        s.add_systems(viscous_stress_system.in_set(slot));
+    },
+    resources: no_resources,
+    components: no_components,
+    initial: |s| viscous_stress_force(s.grain.diameter, s.sample.stress_divergence).norm(),
+};
