@@ -116,17 +116,26 @@ struct Body {
     /// translational inertia its dashpots act on).
     m_wet: f64,
     fixed: bool,
+    /// See [`rate_per_dashpot`]; zero for a fixed grain.
+    rate_per_dashpot: (f64, f64),
 }
 
 impl Body {
-    /// Summed dashpot rate times the step [-] that one contact at lever arm `arm` [m] adds to
-    /// this grain (zero for a fixed grain, which does not move).
-    fn dashpot_rate_step(&self, dashpots: (f64, f64), arm: f64, dt: f64) -> f64 {
-        if self.fixed {
-            return 0.0;
-        }
-        dt * dashpot_rate(dashpots.0, dashpots.1, self.m_wet, 0.4 * self.m * self.r * self.r, arm)
+    /// Dashpot rate times the step [-] that one contact with dashpots `(gamma_n, gamma_t)`
+    /// [kg/s] adds to this grain (zero for a fixed grain, which does not move).
+    #[inline]
+    fn dashpot_rate_step(&self, dashpots: (f64, f64)) -> f64 {
+        dashpots.0 * self.rate_per_dashpot.0 + dashpots.1 * self.rate_per_dashpot.1
     }
+}
+
+/// Dashpot rate times the step per unit normal and tangential dashpot [1/kg], for a grain of
+/// translational inertia `m_wet` [kg], mass `m` [kg] and radius `r` [m] at the step `dt` [s].
+/// The lever arm is taken as the radius (it is `r - delta/2`): high by at most the overlap's
+/// fraction of the radius, which errs on the stable side.
+fn rate_per_dashpot(m_wet: f64, m: f64, r: f64, dt: f64) -> (f64, f64) {
+    let moment = 0.4 * m * r * r;
+    (dt * dashpot_rate(1.0, 0.0, m_wet, moment, r), dt * dashpot_rate(0.0, 1.0, m_wet, moment, r))
 }
 
 /// What the system keeps between steps.
@@ -310,10 +319,11 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
     let rate_of = |k: Option<u32>| k.map_or(0.0, |k| set.rates[k as usize]);
     let scale = dashpot_scale(rate_of(Some(i)), rate_of(j));
     let force = set.law.pair_force_damped(&props, &state, &mut pair.spring, set.dt, beta * scale);
-    let unscaled = (force.dashpots.0 / scale, force.dashpots.1 / scale);
+    let unscale = if scale < 1.0 { 1.0 / scale } else { 1.0 };
+    let unscaled = (force.dashpots.0 * unscale, force.dashpots.1 * unscale);
     let rates = (
-        bodies[i as usize].dashpot_rate_step(unscaled, state.arm_i, set.dt),
-        j.map_or(0.0, |j| bodies[j as usize].dashpot_rate_step(unscaled, state.arm_j, set.dt)),
+        bodies[i as usize].dashpot_rate_step(unscaled),
+        j.map_or(0.0, |j| bodies[j as usize].dashpot_rate_step(unscaled)),
     );
     Some(Contact { i, j, overlap: state.overlap, r_min, force, rates })
 }
@@ -353,7 +363,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     for (id, x, u, w, sph, added, _, _) in &q {
         let m_wet = sph.mass + added.map_or(0.0, |a| a.mass);
         let r = 0.5 * sph.diameter;
-        s.bodies[id.0 as usize] = Body { u: u.0, w: w.0, r, m: sph.mass, m_wet, fixed: false };
+        let rate_per_dashpot = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
+        s.bodies[id.0 as usize] = Body { u: u.0, w: w.0, r, m: sph.mass, m_wet, fixed: false, rate_per_dashpot };
         s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
     }
     let step = clock.step;
