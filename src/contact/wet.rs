@@ -39,7 +39,8 @@ pub fn legendre_restitution_log(dry: f64, stokes: f64) -> f64 {
 /// Largest dimensionless damping of the table, `c = -sqrt(5) beta`. An explicit step stays
 /// stable while the dashpot's rate `c` (in units of the contact's own time scale) times the
 /// step is below about one; the DEM step is at most a fifth of the Rayleigh time, about a
-/// twentieth of the contact, which leaves room to about c = 10.
+/// twentieth of the contact, which leaves room to about c = 10 for one contact. A grain with
+/// several such contacts sums their rates: see [`crate::contact::stable_damping`].
 const MAX_DAMPING: f64 = 8.0;
 const TABLE: usize = 161;
 
