@@ -40,7 +40,7 @@ pub fn legendre_restitution_log(dry: f64, stokes: f64) -> f64 {
 /// stable while the dashpot's rate `c` (in units of the contact's own time scale) times the
 /// step is below about one; the DEM step is at most a fifth of the Rayleigh time, about a
 /// twentieth of the contact, which leaves room to about c = 10 for one contact. A grain with
-/// several such contacts sums their rates: see [`crate::contact::stable_damping`].
+/// several such contacts sums their rates: see [`crate::contact::dashpot_scale`].
 const MAX_DAMPING: f64 = 8.0;
 const TABLE: usize = 161;
 
