@@ -1,4 +1,4 @@
-//! Contact forces on several threads: the same physics as on one, and the same bits on a rerun.
+//! Contact forces on several threads: the same bits as on one, and on a rerun.
 
 mod common;
 use common::crowded_fall;
@@ -24,12 +24,12 @@ fn run(threads: usize, detection: &str) -> (Vec<ParticleSnapshot>, usize) {
 }
 
 #[test]
-fn two_threads_give_one_threads_motion_to_round_off_and_repeat_to_the_bit() {
+fn two_threads_give_one_threads_motion_to_the_bit_and_repeat_it() {
     two_threads_agree_with_one("rapier");
 }
 
 #[test]
-fn two_threads_on_the_cell_list_give_one_threads_motion_and_repeat_to_the_bit() {
+fn two_threads_on_the_cell_list_give_one_threads_motion_to_the_bit() {
     two_threads_agree_with_one("cells");
 }
 
@@ -47,10 +47,8 @@ fn two_threads_agree_with_one(detection: &str) {
         "{detection}: {} grains, 400 steps, >= {fewest} candidates: max |x_1 - x_2| = {dx:.2e} D, max |u_1 - u_2| = {du:.2e} m/s (grains up to {moved:.2} m/s)",
         one.len()
     );
-    // Sums in another order differ in the last bits; 400 steps of collisions amplify that
-    // only so far.
-    assert!(dx < 1e-11, "positions differ by {dx:e} D");
-    assert!(du < 1e-9 * moved, "velocities differ by {du:e} m/s");
+    // The list is summed in the same two lanes, added in the same order, on one thread or two.
     assert!(moved > 0.1, "the grains fell and collided");
+    assert!(dx == 0.0 && du == 0.0 && one == two, "one and two threads differ: {dx:e} D, {du:e} m/s");
     assert!(two == again, "a rerun on two threads differs");
 }

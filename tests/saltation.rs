@@ -109,3 +109,28 @@ fn fixed_bed_grains_carry_no_history_lift_added_mass_or_fluid_sample() {
         }
     }
 }
+
+#[test]
+fn the_les_saltation_demo_gives_the_same_bits_on_one_thread_and_on_two() {
+    // Grains, contacts, a two-way LES: everything that can run on threads set to 1, then 2.
+    let run = |threads: usize| {
+        let mut case = Case::default_case();
+        case.time.end = 4e-3;
+        if let Some(st) = case.statistics.as_mut() {
+            st.start = 1e-3;
+        }
+        case.fluid.les.as_mut().expect("the demo runs an LES").threads = threads;
+        case.contacts.as_mut().expect("the demo has contacts").threads = threads;
+        let mut sim = Simulation::new(&case, None).unwrap();
+        for _ in 0..sim.total_steps() {
+            assert!(sim.step_once().is_none());
+        }
+        let flow = sim.world().resource::<saltus::systems::les_flow::LesFlow>().flow.vel.u.clone();
+        (sim.particles(), flow)
+    };
+    let (one, two) = (run(1), run(2));
+    let moved = one.0.iter().map(|p| p.velocity.norm()).fold(0.0, f64::max);
+    assert!(moved > 0.0, "the grains moved");
+    assert!(one.1 == two.1, "the flow differs between one and two threads");
+    assert!(one.0 == two.0, "the grains differ between one and two threads");
+}

@@ -74,6 +74,9 @@ const MIN_PAIRS_PER_THREAD: usize = 4096;
 /// still fall free, so halves of the list would leave one thread most of the work.
 const BLOCK: usize = 512;
 
+/// Lanes the candidate list is summed in, at the least (see the system).
+const MIN_LANES: usize = 2;
+
 /// Effective moduli (E*, G*) [Pa] of a grain of material `a` against `b` (`None`: rigid),
 /// computed once when the scene is built rather than per contact.
 pub fn moduli(a: &ElasticMaterial, b: Option<&ElasticMaterial>) -> (f64, f64) {
@@ -380,28 +383,25 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     };
     let pairs = detector.as_mut().candidates_mut();
     let threads = model.threads.min(pairs.len() / MIN_PAIRS_PER_THREAD).max(1);
-    s.sums.resize_with(threads, Sums::default);
+    // The list's blocks are dealt into lanes, each summed on its own (each pair owns its
+    // spring, so no two threads write the same one), and the lanes added in order. The lanes
+    // depend on the case's thread setting only (at least two), not on how many threads a step
+    // uses: one and two threads give the same result to the bit.
+    let lanes = model.threads.max(MIN_LANES);
+    s.sums.resize_with(lanes, Sums::default);
     let (centres, bodies) = (&s.centres, &s.bodies);
-    if threads == 1 {
-        s.sums[0].walk(&mut [pairs], centres, bodies, &set, step);
-    } else {
-        // Each thread walks its share of the list's blocks into sums of its own (each pair owns
-        // its spring, so no two threads write the same one); the shares are then added in
-        // order. A given thread count gives the same result to the bit; another count changes
-        // the order of the additions, so the last bits.
-        let set = &set;
-        s.workers.deal(pairs, BLOCK, &mut s.sums, |share, sums| sums.walk(share, centres, bodies, set, step));
-        let (total, rest) = s.sums.split_first_mut().expect("at least one share");
-        for part in rest.iter() {
-            for (a, b) in total.force.iter_mut().zip(&part.force) {
-                *a += b;
-            }
-            for (a, b) in total.torque.iter_mut().zip(&part.torque) {
-                *a += b;
-            }
-            for (a, b) in total.rate.iter_mut().zip(&part.rate) {
-                *a += b;
-            }
+    let set = &set;
+    s.workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, centres, bodies, set, step));
+    let (total, rest) = s.sums.split_first_mut().expect("at least one lane");
+    for part in rest.iter() {
+        for (a, b) in total.force.iter_mut().zip(&part.force) {
+            *a += b;
+        }
+        for (a, b) in total.torque.iter_mut().zip(&part.torque) {
+            *a += b;
+        }
+        for (a, b) in total.rate.iter_mut().zip(&part.rate) {
+            *a += b;
         }
     }
     s.rates.copy_from_slice(&s.sums[0].rate);

@@ -77,30 +77,50 @@ impl Workers {
         self.threads.len()
     }
 
-    /// Deals `items` in blocks of `block` round-robin into `sums.len()` shares and runs
-    /// `walk(share, sum)` for each, the first on this thread and the others on workers (started
-    /// here when their number changes). Block `b` goes to share `b % sums.len()`, so a given
-    /// count of shares always deals the same way: results are reproducible to the bit for it.
+    /// Deals `items` in blocks of `block` round-robin into `sums.len()` lanes and runs
+    /// `walk(lane, sum)` for each, on `threads` threads (this one and `threads - 1` workers,
+    /// started here when their number changes): thread `j` walks lanes `j`, `j + threads`, ...
+    /// Block `b` goes to lane `b % sums.len()` whatever the thread count, so with the lanes'
+    /// sums added in lane order afterwards the result is the same to the bit on any number of
+    /// threads up to the number of lanes.
     pub fn deal<T: Send, S: Send>(
         &mut self,
         items: &mut [T],
         block: usize,
         sums: &mut [S],
+        threads: usize,
         walk: impl Fn(&mut [&mut [T]], &mut S) + Sync,
     ) {
-        let n = sums.len().max(1);
-        let mut shares: Vec<Vec<&mut [T]>> = (0..n).map(|_| Vec::new()).collect();
+        let lanes = sums.len().max(1);
+        let threads = threads.clamp(1, lanes);
+        let mut shares: Vec<Vec<&mut [T]>> = (0..lanes).map(|_| Vec::new()).collect();
         for (b, chunk) in items.chunks_mut(block.max(1)).enumerate() {
-            shares[b % n].push(chunk);
+            shares[b % lanes].push(chunk);
         }
-        if self.len() != n - 1 {
-            *self = Workers::new(n - 1);
+        if self.len() != threads - 1 {
+            *self = Workers::new(threads - 1);
+        }
+        let mut groups: Vec<Vec<(&mut Vec<&mut [T]>, &mut S)>> = (0..threads).map(|_| Vec::new()).collect();
+        for (k, lane) in shares.iter_mut().zip(sums.iter_mut()).enumerate() {
+            groups[k % threads].push(lane);
         }
         let walk = &walk;
-        let mut shares = shares.iter_mut().zip(sums.iter_mut());
-        let Some((first, first_sum)) = shares.next() else { return };
-        let jobs = shares.map(|(p, sum)| Box::new(move || walk(p, sum)) as Box<dyn FnOnce() + Send + '_>).collect();
-        self.scope(jobs, || walk(first, first_sum));
+        let mut groups = groups.into_iter();
+        let Some(mine) = groups.next() else { return };
+        let jobs = groups
+            .map(|g| {
+                Box::new(move || {
+                    for (p, sum) in g {
+                        walk(p, sum);
+                    }
+                }) as Box<dyn FnOnce() + Send + '_>
+            })
+            .collect();
+        self.scope(jobs, || {
+            for (p, sum) in mine {
+                walk(p, sum);
+            }
+        });
     }
 
     /// Runs each of `jobs` on a worker of its own (at most [`Self::len`] of them) and `mine` on
@@ -188,12 +208,12 @@ mod tests {
     }
 
     #[test]
-    fn dealt_blocks_are_each_walked_once_in_their_share() {
+    fn dealt_blocks_are_each_walked_once_in_their_lane() {
         let mut workers = Workers::default();
         let mut items: Vec<u64> = (0..1003).collect();
-        for shares in [1, 2, 3] {
-            let mut sums = vec![(0u64, 0usize); shares];
-            workers.deal(&mut items, 10, &mut sums, |share, sum| {
+        for (lanes, threads) in [(1, 1), (2, 1), (2, 2), (3, 2)] {
+            let mut sums = vec![(0u64, 0usize); lanes];
+            workers.deal(&mut items, 10, &mut sums, threads, |share, sum| {
                 for chunk in share.iter_mut() {
                     for x in chunk.iter_mut() {
                         sum.0 += *x;
@@ -202,13 +222,13 @@ mod tests {
                     }
                 }
             });
-            assert_eq!(workers.len(), shares - 1);
+            assert_eq!(workers.len(), threads - 1);
             assert_eq!(sums.iter().map(|s| s.1).sum::<usize>(), 1003);
-            // Share 0 holds blocks 0, n, 2n, ...: the first block's ten items and more.
-            assert!(sums[0].1 >= 10 * (1003 / 10 / shares));
+            // Lane 0 holds blocks 0, n, 2n, ...: the first block's ten items and more.
+            assert!(sums[0].1 >= 10 * (1003 / 10 / lanes));
         }
         // Every item was visited once per dealing.
-        assert!(items.iter().enumerate().all(|(k, &x)| x == k as u64 + 3));
+        assert!(items.iter().enumerate().all(|(k, &x)| x == k as u64 + 4));
     }
 
     #[test]
