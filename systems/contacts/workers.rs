@@ -83,6 +83,7 @@ impl Workers {
     /// Block `b` goes to lane `b % sums.len()` whatever the thread count, so with the lanes'
     /// sums added in lane order afterwards the result is the same to the bit on any number of
     /// threads up to the number of lanes.
+    #[allow(clippy::type_complexity)]
     pub fn deal<T: Send, S: Send>(
         &mut self,
         items: &mut [T],
