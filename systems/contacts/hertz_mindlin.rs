@@ -150,7 +150,7 @@ pub struct Scratch {
     /// Each grain's summed dashpot rate times the step at the last step [-]
     /// (see [`crate::contact::dashpot_scale`]).
     rates: Vec<f64>,
-    /// One set of sums per thread.
+    /// One set of sums per lane (see the system).
     sums: Vec<Sums>,
     /// Threads besides this one, kept between steps.
     workers: Workers,
@@ -174,6 +174,19 @@ struct Sums {
 }
 
 impl Sums {
+    /// Adds another lane's force, torque and rate sums into these.
+    fn add(&mut self, other: &Sums) {
+        for (a, b) in self.force.iter_mut().zip(&other.force) {
+            *a += b;
+        }
+        for (a, b) in self.torque.iter_mut().zip(&other.torque) {
+            *a += b;
+        }
+        for (a, b) in self.rate.iter_mut().zip(&other.rate) {
+            *a += b;
+        }
+    }
+
     /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums
     /// (zeroed first).
     fn walk(
@@ -394,17 +407,10 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     s.workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, centres, bodies, set, step));
     let (total, rest) = s.sums.split_first_mut().expect("at least one lane");
     for part in rest.iter() {
-        for (a, b) in total.force.iter_mut().zip(&part.force) {
-            *a += b;
-        }
-        for (a, b) in total.torque.iter_mut().zip(&part.torque) {
-            *a += b;
-        }
-        for (a, b) in total.rate.iter_mut().zip(&part.rate) {
-            *a += b;
-        }
+        total.add(part);
     }
-    s.rates.copy_from_slice(&s.sums[0].rate);
+    // This step's rates are the next step's; lane 0's vector is cleared when it is walked again.
+    std::mem::swap(&mut s.rates, &mut s.sums[0].rate);
     if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
         fault.raise(FaultKind::Unstable {
             particle: c.i,
