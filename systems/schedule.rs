@@ -75,7 +75,7 @@ pub fn particle_step(case: &Case) -> Schedule {
         && f.drag.is_some()
         && case.grains().iter().any(|g| g.fixed);
     if let Some(spec) = les {
-        if spec.coupling == crate::case::CouplingKind::TwoWay && registry::needs_fluid_sample(f) {
+        if spec.coupling == crate::case::CouplingKind::TwoWay && registry::returns_reaction(f) {
             s.add_systems(
                 (sum_reactions, spread_reactions.run_if(fluid_interval_ends))
                     .chain()

@@ -160,7 +160,7 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         if needs_fluid {
             e.insert(FluidAtParticle::default());
         }
-        if two_way && registry::enabled(forces).any(|m| m.reactive) {
+        if two_way && registry::returns_reaction(forces) {
             e.insert(FluidReaction::default());
         }
         for m in registry::enabled(forces) {

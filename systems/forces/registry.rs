@@ -68,6 +68,11 @@ pub fn needs_fluid_sample(forces: &ForcesSpec) -> bool {
     enabled(forces).any(|m| m.samples_fluid)
 }
 
+/// Whether any force that is on returns its reaction to a two-way coupled flow.
+pub fn returns_reaction(forces: &ForcesSpec) -> bool {
+    enabled(forces).any(|m| m.reactive)
+}
+
 /// Adds the systems of the forces that are on, each in its slot, the slots chained in order
 /// inside `parent`.
 pub fn add_force_systems(s: &mut Schedule, forces: &ForcesSpec, parent: impl SystemSet + Copy) {
