@@ -20,6 +20,7 @@ pub mod les;
 pub mod math;
 pub mod rng;
 pub mod saltation;
+pub mod special;
 pub mod validation;
 
 #[path = "../systems/mod.rs"]

@@ -12,7 +12,8 @@ use bevy_ecs::prelude::*;
 /// inertia) and the rest explicit. The newest fluid-velocity increment along the path is taken as
 /// `h DU/Dt`. `beta` is [`BassetKernel::blend`](crate::forces::basset::BassetKernel::blend):
 /// evaluating the history force at the step's end alone would be a first-order time-level error
-/// under Crank–Nicolson.
+/// under Crank–Nicolson. The initial-slip term enters as its exact mean over the step
+/// ([`BassetHistory::jump_correction`](crate::forces::basset::BassetHistory::jump_correction)).
 pub fn basset_system(
     quad: Res<BassetQuadrature>,
     settings: Res<IntegratorSettings>,
@@ -29,17 +30,19 @@ pub fn basset_system(
         let fluid_velocity = fluid.as_ref().map_or(sample.0.velocity, |f| f.0.sample(x.0, clock.time).velocity);
         let slip = fluid_velocity - u.0;
         let increment = b.history.record(k, slip);
-        // Force at t_n, known once w_n is; unbounded at t = 0 if the particle starts with slip.
-        let now = match (b.pending, increment) {
-            (Some(e), Some(dw)) => Some((e + dw * k.implicit_weight()) * b.prefactor),
-            (None, None) if b.history.initial_slip() == Some(Vec3::zeros()) => Some(Vec3::zeros()),
-            _ => None,
+        // Force at t_n, known once w_n is; at t = 0 the initial-slip term is left to the jump
+        // correction (it is unbounded there) and nothing else acts yet.
+        let f_now = match (b.pending, increment) {
+            (Some(e), Some(dw)) => (e + dw * k.implicit_weight()) * b.prefactor,
+            _ => Vec3::zeros(),
         };
-        let (alpha, f_now) = now.map_or((1.0, Vec3::zeros()), |f| (k.blend(settings.alpha), f));
+        let beta = k.blend(settings.alpha);
         let e_next = b.history.explicit_integral(k);
         b.pending = Some(e_next);
-        b.inertia = alpha * b.prefactor * implicit;
-        b.force = f_now * (1.0 - alpha) + (e_next + sample.0.material_derivative * implicit) * (alpha * b.prefactor);
+        b.inertia = beta * b.prefactor * implicit;
+        b.force = f_now * (1.0 - beta)
+            + (e_next + sample.0.material_derivative * implicit) * (beta * b.prefactor)
+            + b.history.jump_correction(k, beta) * b.prefactor;
         f.0 += b.force;
         if let Some(mut r) = reaction {
             r.reactive += b.force;

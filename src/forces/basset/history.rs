@@ -14,8 +14,9 @@ pub struct BassetKernel {
     pub h: f64,
     /// `c_k` for k = 0..len: the history length (Grünwald) or the window (window_tail), in steps.
     weights: Vec<f64>,
-    /// Per tail term: decay per step, weight of an increment entering the tail, and scale.
-    tail: [(f64, f64, f64); 10],
+    /// Per tail term: decay per step, weight of an increment entering the tail, scale, and
+    /// weight of the initial jump entering the tail.
+    tail: [(f64, f64, f64, f64); 10],
 }
 
 impl BassetKernel {
@@ -37,7 +38,9 @@ impl BassetKernel {
             // An increment entering the tail sits k = length steps back.
             let entry = 2.0 * ti / h * (-(length as f64) * h / (2.0 * ti)).exp() * (1.0 - q);
             let scale = TAIL_COEFFICIENTS[i] * (std::f64::consts::E / ti).sqrt();
-            (q, entry, scale)
+            // A ramp entering is averaged over its step; the jump is a point `length` steps back.
+            let jump = (-(length as f64) * h / (2.0 * ti)).exp();
+            (q, entry, scale, jump)
         });
         Self { method, h, weights, tail }
     }
@@ -68,6 +71,14 @@ impl BassetKernel {
 }
 
 /// One particle's slip history.
+///
+/// The initial slip `w(0)` is a jump at t = 0 (the `w(0)/sqrt(t)` term of eq. 17). It is carried
+/// like any increment, with the kernel the increments of its age see: inside the window or history
+/// exactly, then through the exponential tail (window_tail) or dropped with them (a truncated
+/// Grünwald history). Only then do the jump and the slip changes that later undo it cancel as they
+/// must once the grain has relaxed; an exact `w(0)/sqrt(t)` beside a fitted tail leaves the fit's
+/// error times `w(0)` (a few per cent of `w(0)/sqrt(t)` after hundreds of windows), which
+/// outgrows the true late force, decaying as `t^-3/2`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BassetHistory {
     /// Slip at the first record [m/s], for the initial-slip term.
@@ -95,11 +106,18 @@ impl BassetHistory {
         let increment = slip - self.last;
         self.increments.push_front(increment);
         self.last = slip;
+        // The jump sits one step beyond the oldest increment; it leaves the window first.
+        if self.records == kernel.length() as u64 && kernel.method == BassetMethod::WindowTail {
+            let w0 = self.initial_slip.unwrap_or_default();
+            for (s, (_, _, _, jump)) in self.tail.iter_mut().zip(kernel.tail) {
+                *s += w0 * jump;
+            }
+        }
         // Known increments occupy k = 1.. ; k = 0 is the step being taken.
         while self.increments.len() > kernel.length() - 1 {
             let leaving = self.increments.pop_back().expect("non-empty");
             if kernel.method == BassetMethod::WindowTail {
-                for (s, (q, entry, _)) in self.tail.iter_mut().zip(kernel.tail) {
+                for (s, (q, entry, _, _)) in self.tail.iter_mut().zip(kernel.tail) {
                     *s = *s * q + leaving * entry;
                     // A decayed sum would sink into subnormal numbers, whose arithmetic is slow.
                     if s.norm_squared() < 1e-280 {
@@ -121,8 +139,33 @@ impl BassetHistory {
         self.records as f64 * kernel.h
     }
 
+    /// Whether the initial jump is still inside the window (or the Grünwald history) at the end
+    /// of the step being taken.
+    fn jump_in_window(&self, kernel: &BassetKernel) -> bool {
+        self.records > 0 && self.records < kernel.length() as u64
+    }
+
+    /// Correction that turns the blended point values of the initial-slip term into its exact
+    /// mean over the step being taken [m s^-3/2]: `w(0)/sqrt(t)` is singular at t = 0 and steep
+    /// after, so no time level of a point value is right for it. Its mean over `[t_n, t_n+1]` is
+    /// `2 w(0) (sqrt(t_n+1) - sqrt(t_n)) / h`; the blend `(1 - beta) F(t_n) + beta F(t_n+1)`
+    /// (with nothing at t = 0) gives the rest. Without it the first step's impulse is off by
+    /// `O(sqrt(h))` and the whole response converges only like `h^1/2` (an impulsive start,
+    /// every collision's jump in slip). Zero once the jump has left the window.
+    pub fn jump_correction(&self, kernel: &BassetKernel, beta: f64) -> Vec3 {
+        let Some(w0) = self.initial_slip.filter(|_| self.jump_in_window(kernel)) else {
+            return Vec3::zeros();
+        };
+        let h = kernel.h;
+        let (t0, t1) = ((self.records - 1) as f64 * h, self.records as f64 * h);
+        let mean = 2.0 * (t1.sqrt() - t0.sqrt()) / h;
+        let before = if t0 > 0.0 { 1.0 / t0.sqrt() } else { 0.0 };
+        w0 * (mean - (1.0 - beta) * before - beta / t1.sqrt())
+    }
+
     /// The history integral at the end of the step being taken, without its implicit `k = 0`
-    /// term, including the initial-slip term `w(0)/sqrt(t)` [m s^-3/2].
+    /// term, including the initial-slip term `w(0)/sqrt(t)` while the jump is in the window
+    /// (after, it is in the tail or dropped) [m s^-3/2].
     pub fn explicit_integral(&self, kernel: &BassetKernel) -> Vec3 {
         let mut sum = Vec3::zeros();
         for (dw, c) in self.increments.iter().zip(&kernel.weights[1..]) {
@@ -130,11 +173,11 @@ impl BassetHistory {
         }
         let mut total = sum / kernel.h.sqrt();
         if kernel.method == BassetMethod::WindowTail {
-            for (s, (_, _, scale)) in self.tail.iter().zip(kernel.tail) {
+            for (s, (_, _, scale, _)) in self.tail.iter().zip(kernel.tail) {
                 total += s * scale;
             }
         }
-        if let Some(w0) = self.initial_slip {
+        if let Some(w0) = self.initial_slip.filter(|_| self.jump_in_window(kernel)) {
             total += w0 / self.elapsed_after_step(kernel).sqrt();
         }
         total
@@ -206,5 +249,38 @@ mod tests {
         // Constant slip afterwards: only the initial-slip term remains, at t = h.
         let i = hist.explicit_integral(&k);
         assert!((i.x - 0.3 / 0.1).abs() < 1e-12, "{i:?}");
+    }
+
+    #[test]
+    fn jump_correction_makes_the_blended_initial_term_its_exact_step_mean() {
+        let (h, w0) = (0.01, 0.3);
+        let k = BassetKernel::new(BassetMethod::GrunwaldExact, h, 100);
+        let mut hist = BassetHistory::default();
+        let beta = k.blend(0.5);
+        let mut before = 0.0; // the blended force's point value at t_n (none at t = 0)
+        for n in 0..5 {
+            hist.record(&k, Vec3::new(w0, 0.0, 0.0));
+            let after = hist.explicit_integral(&k).x;
+            let blended = (1.0 - beta) * before + beta * after + hist.jump_correction(&k, beta).x;
+            let mean = 2.0 * w0 * (((n + 1) as f64 * h).sqrt() - (n as f64 * h).sqrt()) / h;
+            assert!((blended / mean - 1.0).abs() < 1e-14, "step {n}: {blended} vs {mean}");
+            before = after;
+        }
+    }
+
+    #[test]
+    fn window_tail_carries_a_held_initial_slip_across_the_window_edge_within_the_fit() {
+        // Constant slip w0 from t = 0: the force is w0/sqrt(t) for all t. The jump leaves the
+        // 16-step window into the tail; the fit holds 1/sqrt(t) to 0.28 % up to 30 windows (its
+        // worst, at 8 windows).
+        let (h, w0) = (1e-3, 1.0);
+        let k = BassetKernel::new(BassetMethod::WindowTail, h, 16);
+        let mut hist = BassetHistory::default();
+        for n in 1..=16 * 30 {
+            hist.record(&k, Vec3::new(w0, 0.0, 0.0));
+            let got = hist.explicit_integral(&k).x;
+            let want = w0 / (n as f64 * h).sqrt();
+            assert!((got / want - 1.0).abs() < 3e-3, "step {n}: {got} vs {want}");
+        }
     }
 }

@@ -20,6 +20,7 @@
 //!   exactly against the kernel), older history by a ten-term sum of exponentials whose sums are
 //!   updated recursively, so cost and memory per step are constant in time.
 
+pub mod exact;
 mod grunwald;
 mod history;
 mod window_tail;
