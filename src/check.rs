@@ -41,6 +41,21 @@ pub fn report(case: &Case) -> String {
     match Simulation::new(case, None) {
         Ok(mut sim) => {
             let _ = writeln!(w, "step schedule   {}", sim.system_names().join(" -> "));
+            for class in saltus::systems::footprint::grain_footprints(sim.world_mut()) {
+                let heap: usize = class.components.iter().map(|c| c.heap_bytes).sum();
+                let _ = writeln!(
+                    w,
+                    "{:<15} {} grains, {} components, {} B per grain{}",
+                    if class.fixed { "fixed grains" } else { "moving grains" },
+                    class.count,
+                    class.components.len(),
+                    class.bytes_per_grain(),
+                    if heap > 0 { format!(" ({heap} B of it on the heap at most)") } else { String::new() }
+                );
+                let list: Vec<String> =
+                    class.components.iter().map(|c| format!("{} {}", c.name, c.inline_bytes + c.heap_bytes)).collect();
+                let _ = writeln!(w, "                {}", list.join(", "));
+            }
             if let Some(les) = sim.world().get_resource::<saltus::systems::les_flow::LesFlow>() {
                 les_report(w, case, les);
             }

@@ -97,6 +97,14 @@ pub struct Fixed;
 #[derive(Component, Clone, Debug, Default, PartialEq)]
 pub struct BedStencils(pub Option<[Vec<crate::les::interpolation::Entry>; 3]>);
 
+impl BedStencils {
+    /// Bytes the built stencils hold on the heap [B].
+    pub fn heap_bytes(&self) -> usize {
+        self.0.as_ref().map_or(0, |s| s.iter().map(|v| v.capacity()).sum::<usize>())
+            * std::mem::size_of::<crate::les::interpolation::Entry>()
+    }
+}
+
 /// The fluid force on a grain that the resolved flow feels back in two-way coupling [N]:
 /// drag, lift, added mass and Basset history, as realised by the update. The undisturbed-flow
 /// forces (pressure gradient, viscous stress, buoyancy) are left out: without a volume fraction

@@ -102,7 +102,7 @@ pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtPartic
 }
 
 /// The velocity stencils of a grain that never moves, built on first use.
-fn bed_stencils<'a>(
+pub(crate) fn bed_stencils<'a>(
     les: &LesFlow,
     x: Position,
     cache: &'a mut BedStencils,

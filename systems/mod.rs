@@ -3,6 +3,7 @@
 
 pub mod components;
 pub mod contacts;
+pub mod footprint;
 pub mod forces;
 pub mod integrate;
 pub mod les_flow;

@@ -136,6 +136,10 @@ fn check_prints_derived_quantities_of_the_settling_grain() {
     assert!((value_after("w_t =") / 0.0785 - 1.0).abs() < 1e-3);
     assert!((value_after("Re_t =") / 39.1 - 1.0).abs() < 2e-3);
     assert!(stdout.contains("drag, buoyancy_gravity, added_mass"), "{stdout}");
+    // One moving grain with the components its three forces need, nothing on the heap.
+    assert!(stdout.contains("moving grains   1 grains, 10 components, 300 B per grain\n"), "{stdout}");
+    assert!(stdout.contains("AddedMass 16, Drag 16, FluidAtParticle 120,"), "{stdout}");
+    assert!(!stdout.contains("Basset"), "{stdout}");
 }
 
 #[test]

@@ -77,3 +77,54 @@ fn same_case_and_seed_give_bit_identical_results_and_another_seed_differs() {
     let c = run(&case);
     assert!(a.iter().zip(&c).skip(1).any(|(p, q)| p.position != q.position));
 }
+
+#[test]
+fn a_scene_without_basset_carries_no_history_and_runs_no_basset_system() {
+    use saltus::systems::footprint::grain_footprints;
+    let mut without = Simulation::new(&settling_case(), None).unwrap();
+    assert!(!without.system_names().iter().any(|n| n == "basset_system"));
+    let classes = grain_footprints(without.world_mut());
+    assert_eq!(classes.len(), 1);
+    assert!(!classes[0].carries("Basset"));
+    assert_eq!(classes[0].components.iter().map(|c| c.heap_bytes).sum::<usize>(), 0, "nothing on the heap");
+
+    // The same grain with a 64-step window: the history component, a system, and a heap bound of
+    // the window's increments (64 x 24 B) that a run longer than the window reaches and keeps.
+    let mut case = settling_case();
+    case.forces.basset = Some(saltus::case::BassetSpec {
+        method: saltus::forces::basset::BassetMethod::WindowTail,
+        history_steps: None,
+        window_steps: Some(64),
+    });
+    case.time.end = 300.0 * case.time.step;
+    let mut with = Simulation::new(&case, None).unwrap();
+    assert!(with.system_names().iter().any(|n| n == "basset_system"));
+    let class = grain_footprints(with.world_mut()).remove(0);
+    let history = class.components.iter().find(|c| c.name == "Basset").expect("the grain carries its history");
+    assert_eq!(history.heap_bytes, 64 * 24);
+    with.run(|_| {}).unwrap();
+    let world = with.world_mut();
+    let b = world.query::<&saltus::systems::components::Basset>().single(world).unwrap();
+    let held = b.history.heap_bytes() - std::mem::size_of_val(&b.history);
+    println!("history after 300 steps: {held} B on the heap, bound {} B", history.heap_bytes);
+    assert!(held <= history.heap_bytes && held >= history.heap_bytes / 2, "{held}");
+}
+
+#[test]
+fn fixed_bed_grains_carry_no_history_and_no_added_mass() {
+    use saltus::systems::footprint::grain_footprints;
+    let case = saltus::case::Case::load(&repo_path("cases/saltation_loglaw_hex_t2.toml")).unwrap();
+    assert!(case.forces.basset.is_some() && case.forces.added_mass.is_some());
+    let mut sim = Simulation::new(&case, None).unwrap();
+    let classes = grain_footprints(sim.world_mut());
+    let moving: Vec<_> = classes.iter().filter(|c| !c.fixed).collect();
+    let fixed: Vec<_> = classes.iter().filter(|c| c.fixed).collect();
+    assert!(!moving.is_empty() && !fixed.is_empty());
+    for c in &moving {
+        assert!(c.carries("Basset") && c.carries("AddedMass"), "{c:?}");
+    }
+    for c in &fixed {
+        assert!(!c.carries("Basset") && !c.carries("AddedMass") && c.carries("Fixed"), "{c:?}");
+        assert!(c.bytes_per_grain() < moving[0].bytes_per_grain(), "a bed grain weighs less than a moving one");
+    }
+}

@@ -183,6 +183,12 @@ impl BassetHistory {
         total
     }
 
+    /// Most bytes one history holds on the heap over a run with `kernel` [B]: the increments
+    /// of its window or history, in a deque that grows by doubling.
+    pub fn heap_bound(kernel: &BassetKernel) -> usize {
+        kernel.length().next_power_of_two() * std::mem::size_of::<Vec3>()
+    }
+
     /// Bytes this history holds (for the memory column of the benchmark).
     pub fn heap_bytes(&self) -> usize {
         std::mem::size_of::<Self>() + self.increments.capacity() * std::mem::size_of::<Vec3>()
