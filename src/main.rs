@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 use std::time::Instant;
 
 mod check;
+mod tradeoff;
 
 /// Exit code for a refused case or command line.
 const EXIT_BAD_INPUT: u8 = 2;
@@ -87,6 +88,31 @@ enum Command {
         /// Folder for report.md and the plots.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Measure what a knob's settings cost and do to the scene's observables (settling: w_t,
+    /// t_63; impact: e, t_c; saltation: Hs, Ls, Up, q*; channel: C_f, U_b+) against a reference;
+    /// prints the table, writes CSV and an error-against-cost plot (SVG, PNG) with its Pareto
+    /// front.
+    Tradeoff {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// A case key path (e.g. forces.basset.window_steps, time.step, contacts.youngs_modulus,
+        /// fluid.les.cells) or a derived knob: dem_step_of_rayleigh, force_off.
+        #[arg(long)]
+        knob: String,
+        /// Settings as TOML literals separated by ';' (e.g. "64;16;4", "[32, 12, 32];[16, 6, 16]",
+        /// "none;lift;basset"); the first is the reference unless --reference is given.
+        #[arg(long)]
+        values: String,
+        /// The reference setting (a TOML literal); a channel without it is compared with MKM.
+        #[arg(long)]
+        reference: Option<String>,
+        /// Folder for the CSV and the plots (default tradeoff_<case>_<knob>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs per setting; the cost reported is the fastest.
+        #[arg(long, default_value_t = 1)]
+        repeat: u32,
     },
     /// Run a case (typically a pour) to its end and save the grains as a bed file (CSV) that
     /// other cases load with [particles.bed_file].
@@ -418,6 +444,17 @@ fn main() -> ExitCode {
         Command::Validate { case, from_csv: Some(csv), .. } => compare_csv(case, csv),
         Command::Bed { case, out } => bed(case, out),
         Command::Report { summaries, out } => report(summaries, out),
+        Command::Tradeoff { case, knob, values, reference, out, repeat } => tradeoff::command(
+            &tradeoff::Request {
+                case,
+                knob,
+                values,
+                reference: reference.as_deref(),
+                out: out.as_deref(),
+                repeat: *repeat,
+            },
+            EXIT_BAD_INPUT,
+        ),
         Command::Check { case } => match load(Some(case)) {
             Ok((case, _)) => {
                 print!("{}", check::report(&case));
