@@ -146,8 +146,10 @@ mod tests {
     fn a_key_path_sets_the_case_key_and_makes_missing_tables() {
         let c = apply(SETTLING, "settling", "time.step", &Value::Float(2e-4)).unwrap();
         assert_eq!(c.time.step, 2e-4);
-        let c = apply(SETTLING, "settling", "forces.basset.window_steps", &Value::Integer(16)).unwrap();
-        assert_eq!(c.forces.basset.map(|b| b.window_steps), Some(Some(16)));
+        let c = apply(SETTLING, "settling", "integrator.crank_nicolson_alpha", &Value::Float(0.6)).unwrap();
+        assert_eq!(c.integrator.crank_nicolson_alpha, 0.6);
+        let c = apply(SETTLING, "settling", "forces.pressure_gradient", &Value::Table(Table::new())).unwrap();
+        assert!(c.forces.pressure_gradient.is_some());
     }
 
     #[test]
