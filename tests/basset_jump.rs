@@ -149,3 +149,30 @@ fn impulsive_start_holds_the_late_decay_within_2_5_percent_at_1_5_and_50_tau_a()
         }
     }
 }
+
+#[test]
+fn the_history_steps_with_the_dem_step_when_the_fluid_step_is_subdivided() {
+    // The history records once per particle (DEM) step, so its weights must be built for that
+    // step, not for the fluid step that groups `dem_substeps` of them. Still fluid: the same
+    // DEM step with and without substeps gives the same motion.
+    let p = exact();
+    let tau = p.response_time();
+    for method in METHODS {
+        let single = case_with(method, 100.0, 5.0, if method == BassetMethod::WindowTail { 64 } else { 1000 });
+        let mut grouped = single.clone();
+        grouped.time.dem_substeps = 10;
+        grouped.time.step = 10.0 * single.time.step;
+        grouped.time.output_interval = grouped.time.step;
+        grouped.validate().unwrap();
+        let (a, b) = (response(&single), response(&grouped));
+        assert_eq!(a.len(), b.len());
+        let worst = a.iter().zip(&b).map(|(x, y)| (x.1 - y.1).abs()).fold(0.0, f64::max);
+        let at5 = at(&b, 5.0) / p.impulsive(5.0 * tau) - 1.0;
+        println!(
+            "{method:?}: 10 substeps vs 1: max |du|/U0 = {worst:.2e}; at 5 tau_A {:+.3} % from exact",
+            100.0 * at5
+        );
+        assert!(worst < 1e-12, "{method:?}: {worst:e}");
+        assert!(at5.abs() < 0.02, "{method:?}: {at5}");
+    }
+}

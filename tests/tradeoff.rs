@@ -19,8 +19,10 @@ fn rows(csv: &str, observable: &str) -> Vec<(String, f64, f64)> {
 fn tradeoff_of_the_settling_step_measures_errors_that_grow_with_the_step_against_the_finest_run() {
     let dir = scratch_dir("tradeoff_settling");
     let case = repo_path("cases/settling_grain.toml");
-    let (code, stdout, stderr) =
-        saltus(&["tradeoff", case.to_str().unwrap(), "--knob", "time.step", "--values", "1e-5;1e-3;2e-3;4e-3", "--out", "out"], &dir);
+    let (code, stdout, stderr) = saltus(
+        &["tradeoff", case.to_str().unwrap(), "--knob", "time.step", "--values", "1e-5;1e-3;2e-3;4e-3", "--out", "out"],
+        &dir,
+    );
     assert_eq!(code, 0, "{stderr}");
     println!("{stdout}");
     let csv = std::fs::read_to_string(dir.join("out/settling_grain_time_step.csv")).unwrap();
@@ -48,8 +50,19 @@ fn tradeoff_of_the_settling_step_measures_errors_that_grow_with_the_step_against
 fn tradeoff_reports_a_step_beyond_the_rayleigh_limit_as_refused_with_the_limit() {
     let dir = scratch_dir("tradeoff_impact");
     let case = repo_path("cases/wall_impact.toml");
-    let (code, stdout, stderr) =
-        saltus(&["tradeoff", case.to_str().unwrap(), "--knob", "dem_step_of_rayleigh", "--values", "0.02;0.2;0.3", "--out", "."], &dir);
+    let (code, stdout, stderr) = saltus(
+        &[
+            "tradeoff",
+            case.to_str().unwrap(),
+            "--knob",
+            "dem_step_of_rayleigh",
+            "--values",
+            "0.02;0.2;0.3",
+            "--out",
+            ".",
+        ],
+        &dir,
+    );
     assert_eq!(code, 0, "{stderr}");
     let csv = std::fs::read_to_string(dir.join("wall_impact_dem_step_of_rayleigh.csv")).unwrap();
     let e = rows(&csv, "e");
@@ -58,7 +71,10 @@ fn tradeoff_reports_a_step_beyond_the_rayleigh_limit_as_refused_with_the_limit()
     // resolution of the step.
     assert!((e[0].1 - 0.9).abs() < 0.005, "{e:?}");
     assert!(e[1].2 < 0.01, "0.2 T_R keeps e within 1 %: {e:?}");
-    assert!(stdout.contains("| 0.3 | refused or failed:") && stdout.contains("max_step_fraction_of_rayleigh (0.2)"), "{stdout}");
+    assert!(
+        stdout.contains("| 0.3 | refused or failed:") && stdout.contains("max_step_fraction_of_rayleigh (0.2)"),
+        "{stdout}"
+    );
 }
 
 #[test]
@@ -76,7 +92,8 @@ fn tradeoff_refuses_an_unknown_knob_a_scene_without_observables_and_a_bad_refere
     assert_eq!(code, 2);
     assert!(stderr.contains("time.step") && stderr.contains("allowed"), "{stderr}");
     let pour = repo_path("cases/bed_pour.toml");
-    let (code, _, stderr) = saltus(&["tradeoff", pour.to_str().unwrap(), "--knob", "time.step", "--values", "1e-5"], &dir);
+    let (code, _, stderr) =
+        saltus(&["tradeoff", pour.to_str().unwrap(), "--knob", "time.step", "--values", "1e-5"], &dir);
     assert_eq!(code, 2);
     assert!(stderr.contains("no observables"), "{stderr}");
 }

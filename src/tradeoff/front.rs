@@ -57,7 +57,8 @@ const HEIGHT: f64 = 400.0;
 pub fn plot(title: &str, points: &[(String, f64, f64)]) -> Vec<Shape> {
     let (w, h, ml, mr, mt, mb) = (WIDTH, HEIGHT, 64.0, 24.0, 36.0, 48.0);
     let floor: f64 = 1e-6;
-    let finite: Vec<&(String, f64, f64)> = points.iter().filter(|p| p.1.is_finite() && p.1 > 0.0 && p.2.is_finite()).collect();
+    let finite: Vec<&(String, f64, f64)> =
+        points.iter().filter(|p| p.1.is_finite() && p.1 > 0.0 && p.2.is_finite()).collect();
     let decade = |v: f64, up: bool| if up { v.log10().ceil() } else { v.log10().floor() };
     let (cx0, cx1) = finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)));
     let (x0, mut x1) = if finite.is_empty() { (0.0, 1.0) } else { (decade(cx0, false), decade(cx1, true)) };
@@ -68,9 +69,25 @@ pub fn plot(title: &str, points: &[(String, f64, f64)]) -> Vec<Shape> {
     let (y0, y1) = (floor.log10(), decade(e_max, true).max(floor.log10() + 1.0));
     let sx = |c: f64| ml + (c.log10() - x0) / (x1 - x0) * (w - ml - mr);
     let sy = |e: f64| h - mb - (e.max(floor).log10() - y0) / (y1 - y0) * (h - mt - mb);
-    let text = |x: f64, y: f64, t: String, anchor: Anchor| Shape::Text { x, y, text: t, size: 12.0, anchor, rotate: false, fill: "#000000" };
+    let text = |x: f64, y: f64, t: String, anchor: Anchor| Shape::Text {
+        x,
+        y,
+        text: t,
+        size: 12.0,
+        anchor,
+        rotate: false,
+        fill: "#000000",
+    };
     let mut s = vec![Shape::Rect { x: 0.0, y: 0.0, w, h, fill: Some("#ffffff"), stroke: None }];
-    s.push(Shape::Text { x: w / 2.0, y: 20.0, text: title.to_string(), size: 14.0, anchor: Anchor::Middle, rotate: false, fill: "#000000" });
+    s.push(Shape::Text {
+        x: w / 2.0,
+        y: 20.0,
+        text: title.to_string(),
+        size: 14.0,
+        anchor: Anchor::Middle,
+        rotate: false,
+        fill: "#000000",
+    });
     s.push(Shape::Rect { x: ml, y: mt, w: w - ml - mr, h: h - mt - mb, fill: None, stroke: Some("#000000") });
     for k in (x0 as i32)..=(x1 as i32) {
         s.push(text(sx(10f64.powi(k)), h - mb + 16.0, format!("1e{k}"), Anchor::Middle));
@@ -100,7 +117,15 @@ pub fn plot(title: &str, points: &[(String, f64, f64)]) -> Vec<Shape> {
         s.push(Shape::Circle { centre: (x, y), r: 4.0, fill: "#1f77b4" });
         s.push(text(x + 8.0, y - 8.0, p.0.clone(), Anchor::Start));
     }
-    s.push(Shape::Text { x: w - mr - 8.0, y: mt + 16.0, text: "red: Pareto front".into(), size: 12.0, anchor: Anchor::End, rotate: false, fill: "#d62728" });
+    s.push(Shape::Text {
+        x: w - mr - 8.0,
+        y: mt + 16.0,
+        text: "red: Pareto front".into(),
+        size: 12.0,
+        anchor: Anchor::End,
+        rotate: false,
+        fill: "#d62728",
+    });
     s
 }
 

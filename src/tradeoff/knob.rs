@@ -24,7 +24,9 @@ pub fn apply(text: &str, origin: &str, knob: &str, value: &Value) -> Result<Case
     match knob {
         "dem_step_of_rayleigh" => {
             let f = value.as_float().or_else(|| value.as_integer().map(|i| i as f64));
-            let f = f.filter(|f| *f > 0.0).ok_or_else(|| format!("--knob dem_step_of_rayleigh: value {value}: allowed a number > 0"))?;
+            let f = f
+                .filter(|f| *f > 0.0)
+                .ok_or_else(|| format!("--knob dem_step_of_rayleigh: value {value}: allowed a number > 0"))?;
             let case = parse(&table, origin)?;
             let t_r = smallest_rayleigh_time(&case)
                 .ok_or("--knob dem_step_of_rayleigh: the case has no [contacts], so no Rayleigh time")?;
@@ -32,7 +34,9 @@ pub fn apply(text: &str, origin: &str, knob: &str, value: &Value) -> Result<Case
         }
         "softened_youngs_modulus" => {
             let e = value.as_float().or_else(|| value.as_integer().map(|i| i as f64));
-            let e = e.filter(|e| *e > 0.0).ok_or_else(|| format!("--knob softened_youngs_modulus: value {value}: allowed a modulus > 0 [Pa]"))?;
+            let e = e
+                .filter(|e| *e > 0.0)
+                .ok_or_else(|| format!("--knob softened_youngs_modulus: value {value}: allowed a modulus > 0 [Pa]"))?;
             let case = parse(&table, origin)?;
             let k = case.contacts.as_ref().ok_or("--knob softened_youngs_modulus: the case has no [contacts]")?;
             let step = case.dem_step() * (k.youngs_modulus / e).sqrt();
@@ -40,13 +44,18 @@ pub fn apply(text: &str, origin: &str, knob: &str, value: &Value) -> Result<Case
             set_dem_step(&mut table, &case, step)?;
         }
         "force_off" => {
-            let key = value.as_str().ok_or_else(|| format!("--knob force_off: value {value}: allowed a force key or \"none\""))?;
+            let key = value
+                .as_str()
+                .ok_or_else(|| format!("--knob force_off: value {value}: allowed a force key or \"none\""))?;
             if key != "none" {
                 let forces = table.get_mut("forces").and_then(Value::as_table_mut);
                 if forces.and_then(|f| f.remove(key)).is_none() {
                     let case = parse(&table, origin)?;
                     let on: Vec<_> = saltus::systems::forces::registry::enabled(&case.forces).map(|m| m.key).collect();
-                    return Err(format!("--knob force_off: value \"{key}\": not a force of this case; allowed \"none\", {}", on.join(", ")));
+                    return Err(format!(
+                        "--knob force_off: value \"{key}\": not a force of this case; allowed \"none\", {}",
+                        on.join(", ")
+                    ));
                 }
             }
         }

@@ -57,7 +57,10 @@ pub fn command(req: &Request, bad_input: u8) -> ExitCode {
     }
     let values = knob::parse_values(req.values);
     if values.is_empty() {
-        return refuse(format!("--values {:?}: no settings; give them separated by ';', e.g. \"1e-4;2e-4\"", req.values));
+        return refuse(format!(
+            "--values {:?}: no settings; give them separated by ';', e.g. \"1e-4;2e-4\"",
+            req.values
+        ));
     }
     let scene = match Scene::of(&base) {
         Ok(s) => s,
@@ -80,7 +83,9 @@ pub fn command(req: &Request, bad_input: u8) -> ExitCode {
     // The reference.
     let reference_value = req.reference.map(knob::parse_value);
     let (reference, reference_label) = match (&reference_value, scene) {
-        (None, Scene::Channel) => (observe::channel_reference(), "Moser, Kim & Mansour (1999), Re_tau = 178".to_string()),
+        (None, Scene::Channel) => {
+            (observe::channel_reference(), "Moser, Kim & Mansour (1999), Re_tau = 178".to_string())
+        }
         (r, _) => {
             let v = r.clone().unwrap_or_else(|| values[0].clone());
             eprintln!("tradeoff: reference {} = {}", req.knob, knob::label(&v));
@@ -98,7 +103,8 @@ pub fn command(req: &Request, bad_input: u8) -> ExitCode {
     let names = scene.names();
     let report = table(req, &base.name, &reference_label, &reference, &rows, names);
     print!("{report}");
-    let dir = req.out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from(format!("tradeoff_{}_{}", base.name, req.knob)));
+    let dir =
+        req.out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from(format!("tradeoff_{}_{}", base.name, req.knob)));
     match write_files(&dir, req, &base.name, &reference, &rows, names) {
         Ok(paths) => {
             for p in paths {
@@ -192,7 +198,9 @@ fn write_files(
     names: &[(&str, &str)],
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut csv = String::from("knob,setting,observable,unit,value,half_width_95,relative_error,error_half_width_95,wall_seconds_per_simulated_second,status\n");
+    let mut csv = String::from(
+        "knob,setting,observable,unit,value,half_width_95,relative_error,error_half_width_95,wall_seconds_per_simulated_second,status\n",
+    );
     for (r, (n, u)) in reference.iter().zip(names) {
         let _ = writeln!(csv, "{},reference,{n},{u},{:e},{:e},0,0,,reference", req.knob, r.value, r.half_width);
     }

@@ -87,7 +87,8 @@ pub fn measure(case: &Case, scene: Scene) -> Result<Measured, String> {
             let mut history = vec![(0.0, speed(&mut sim))];
             step_all(&mut sim, |sim| history.push((sim.clock().time, speed(sim))))?;
             let w_t = history.last().expect("one point at least").1;
-            let t63 = crossing(&history, 0.632 * w_t).ok_or("settling: the grain never reached 63 % of its final speed")?;
+            let t63 =
+                crossing(&history, 0.632 * w_t).ok_or("settling: the grain never reached 63 % of its final speed")?;
             vec![exact(w_t), exact(t63)]
         }
         Scene::Impact => {
@@ -115,7 +116,10 @@ pub fn measure(case: &Case, scene: Scene) -> Result<Measured, String> {
         Scene::Channel => {
             step_all(&mut sim, |_| {})?;
             let les = sim.world().resource::<saltus::systems::les_flow::LesFlow>();
-            let means = les.statistics.means(&les.flow).ok_or("no channel statistics: time.end is before fluid.les.statistics_from")?;
+            let means = les
+                .statistics
+                .means(&les.flow)
+                .ok_or("no channel statistics: time.end is before fluid.les.statistics_from")?;
             vec![exact(means.skin_friction()), exact(means.bulk / means.friction_velocity())]
         }
     };
@@ -145,7 +149,8 @@ fn crossing(history: &[(f64, f64)], level: f64) -> Option<f64> {
 /// and after.
 fn rebound(track: &[(f64, (f64, f64))]) -> Result<(f64, f64), String> {
     let touch = track.iter().position(|s| s.1.0 < 0.0).ok_or("impact: the grain never touched the wall")?;
-    let leave = touch + track[touch..].iter().position(|s| s.1.0 >= 0.0).ok_or("impact: still in contact at the end")?;
+    let leave =
+        touch + track[touch..].iter().position(|s| s.1.0 >= 0.0).ok_or("impact: still in contact at the end")?;
     let at_zero = |a: &(f64, (f64, f64)), b: &(f64, (f64, f64))| a.0 + (b.0 - a.0) * a.1.0 / (a.1.0 - b.1.0);
     let (t_in, t_out) = (at_zero(&track[touch - 1], &track[touch]), at_zero(&track[leave - 1], &track[leave]));
     let (v_in, v_out) = (track[touch - 1].1.1, track[leave].1.1);
@@ -159,7 +164,8 @@ mod tests {
     #[test]
     fn rebound_reads_the_touch_and_the_leave_from_the_gap() {
         // Gap 1, 0.5, then contact, out at a third of the speed: e = 1/3, contact 1 .. 3.
-        let track = [(0.0, (1.0, -1.0)), (1.0, (0.0, -1.0)), (1.5, (-0.2, 0.0)), (2.5, (-0.1, 0.2)), (3.5, (0.1, 1.0 / 3.0))];
+        let track =
+            [(0.0, (1.0, -1.0)), (1.0, (0.0, -1.0)), (1.5, (-0.2, 0.0)), (2.5, (-0.1, 0.2)), (3.5, (0.1, 1.0 / 3.0))];
         let (e, t_c) = rebound(&track).unwrap();
         assert!((e - 1.0 / 3.0).abs() < 1e-12, "{e}");
         // Touch: the gap reaches 0 at t = 1 (exactly on a sample, so between 0 and 1.5: 1.0 + 0);

@@ -62,7 +62,9 @@ pub const MODEL: ForceModel = ForceModel {
     },
     resources: |world, case| {
         let b = case.forces.basset.as_ref().expect("Basset is on");
-        world.insert_resource(BassetQuadrature(BassetKernel::new(b.method, case.time.step, b.length() as usize)));
+        // The history records once per particle step: its weights are for the DEM step, which
+        // a resolved flow's fluid step holds `dem_substeps` times.
+        world.insert_resource(BassetQuadrature(BassetKernel::new(b.method, case.dem_step(), b.length() as usize)));
     },
     components: |e, case, g| {
         e.insert(Basset {
@@ -73,9 +75,9 @@ pub const MODEL: ForceModel = ForceModel {
             pending: None,
         });
     },
-    // At the end of the first step only the initial-slip term w(0)/sqrt(dt) acts.
+    // Over the first step the initial-slip term's mean, 2 w(0)/sqrt(dt), acts.
     initial: |s| {
         let (d, fl) = (s.grain.diameter, &s.case.fluid);
-        basset_prefactor(d, fl.density, fl.nu()) * s.slip.norm() / s.case.time.step.sqrt()
+        2.0 * basset_prefactor(d, fl.density, fl.nu()) * s.slip.norm() / s.case.dem_step().sqrt()
     },
 };
