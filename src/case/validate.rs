@@ -192,6 +192,57 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
             ),
         );
     }
+    damping_resolution_check(c, case, k, &mat, &grains, dt);
+}
+
+/// A dry restitution whose dashpots the step cannot carry would be cut to what it can (see
+/// `contact/stable_damping.rs`) and rebound livelier than asked: refused, naming the step that
+/// resolves them, for a head-on impact of each grain at 1 m/s (or the fastest initial speed) on
+/// a wall (or an equal grain, without walls). Film-damped contacts in a liquid (the Stokes
+/// model) barely rebound either way and are left to the limiter.
+fn damping_resolution_check(
+    c: &mut Checks,
+    case: &Case,
+    k: &crate::case::ContactsSpec,
+    mat: &crate::contact::ElasticMaterial,
+    grains: &[crate::case::GrainSpec],
+    dt: f64,
+) {
+    use crate::contact::{RESOLVED_DASHPOT_RATE, effective_shear, effective_youngs, impact_rate_step};
+    if k.restitution_model != crate::contact::RestitutionModel::Constant
+        || !(k.restitution > 0.0 && k.restitution < 1.0)
+        || k.allow_large_step
+        || !c.0.is_empty()
+    {
+        return;
+    }
+    let beta = crate::contact::Damping { restitution: k.restitution }.beta();
+    let speed = grains.iter().map(|g| crate::math::vec3(g.velocity).norm()).fold(1.0, f64::max);
+    let wall = !case.walls.is_empty();
+    let worst = grains
+        .iter()
+        .filter(|g| !g.fixed)
+        .map(|g| {
+            let (r, m) = (0.5 * g.diameter, g.density * crate::math::sphere_volume(g.diameter));
+            let (e, s, pr, pm) = if wall {
+                (effective_youngs(mat, None), effective_shear(mat, None), r, m)
+            } else {
+                (effective_youngs(mat, Some(mat)), effective_shear(mat, Some(mat)), 0.5 * r, 0.5 * m)
+            };
+            impact_rate_step(beta, e, s, pr, pm, r, m, k.friction > 0.0, speed, dt)
+        })
+        .fold(0.0, f64::max);
+    if worst > RESOLVED_DASHPOT_RATE {
+        c.fail(
+            "contacts.restitution",
+            k.restitution,
+            &format!(
+                "a damping the DEM step {dt:.4e} s resolves: a {speed} m/s impact on {} needs its dashpots' summed rate x step ({worst:.2}) <= {RESOLVED_DASHPOT_RATE}, so a DEM step <= {:.4e} s; lower time.step, raise time.dem_substeps, raise contacts.restitution, or set contacts.allow_large_step = true (the damping is then cut to what the step carries and rebounds are livelier than e)",
+                if wall { "a wall" } else { "an equal grain" },
+                dt * RESOLVED_DASHPOT_RATE / worst
+            ),
+        );
+    }
 }
 
 fn statistics_checks(c: &mut Checks, case: &Case) {

@@ -101,7 +101,7 @@ pub struct PairForce {
 }
 
 /// `2 sqrt(5/6)`, the damping prefactor of eqs. 26–27.
-const DAMPING_PREFACTOR: f64 = 1.825_741_858_350_553_7;
+pub(crate) const DAMPING_PREFACTOR: f64 = 1.825_741_858_350_553_7;
 
 /// A slot coefficient out of its range: the case key, the value and what is allowed.
 #[derive(Clone, Debug, PartialEq)]

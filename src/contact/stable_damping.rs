@@ -42,9 +42,56 @@ pub fn dashpot_scale(rate_step_i: f64, rate_step_j: f64) -> f64 {
     if r <= RESOLVED_DASHPOT_RATE { 1.0 } else { RESOLVED_DASHPOT_RATE / r }
 }
 
+/// Summed dashpot rate times the step [-] of one contact at the deepest point of a head-on
+/// impact at `speed` [m/s]: what [`dashpot_scale`] holds to 0.8. A solid sphere of radius
+/// `radius` [m] and mass `mass` [kg] (the grain's own, added mass included), a pair of effective
+/// modulus `youngs`, shear modulus `shear` [Pa], radius `pair_radius` [m] and mass `pair_mass`
+/// [kg] (the sphere's own against a rigid wall), damping ratio `beta` of eq. 30, tangential
+/// dashpot only `with_friction`; `dt` [s]. The dashpots grow as `overlap^{1/4}`, so the deepest
+/// point, at the Hertz overlap, is where the rate peaks; it grows only as `speed^{1/10}`.
+#[allow(clippy::too_many_arguments)]
+pub fn impact_rate_step(
+    beta: f64,
+    youngs: f64,
+    shear: f64,
+    pair_radius: f64,
+    pair_mass: f64,
+    radius: f64,
+    mass: f64,
+    with_friction: bool,
+    speed: f64,
+    dt: f64,
+) -> f64 {
+    let overlap = super::hertz_impact(pair_mass, pair_radius, youngs, speed).max_overlap;
+    let root = (pair_radius * overlap).sqrt();
+    let prefactor = super::law::DAMPING_PREFACTOR * beta.abs();
+    let gamma_n = prefactor * (2.0 * youngs * root * pair_mass).sqrt();
+    let gamma_t = if with_friction { prefactor * (8.0 * shear * root * pair_mass).sqrt() } else { 0.0 };
+    dt * dashpot_rate(gamma_n, gamma_t, mass, 0.4 * mass * radius * radius, radius)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn impact_rate_of_a_strongly_damped_wall_impact_is_the_laws_dashpots_over_the_mass() {
+        // 0.5 mm quartz (softened E = 1e8) on a rigid wall at 0.5 m/s, e = 0.01 (beta -0.827):
+        // the normal dashpot alone, from eq. 26 at the Hertz overlap, and with the tangential
+        // one through the sphere's 3.5/m.
+        let mat = super::super::ElasticMaterial { youngs_modulus: 1e8, poisson_ratio: 0.17 };
+        let (e, g) = (super::super::effective_youngs(&mat, None), super::super::effective_shear(&mat, None));
+        let (r, m, dt) = (2.5e-4, 2650.0 * 4.0 / 3.0 * std::f64::consts::PI * 2.5e-4f64.powi(3), 1.3678e-6);
+        let beta = 0.01f64.ln() / (0.01f64.ln().powi(2) + std::f64::consts::PI.powi(2)).sqrt();
+        let d = super::super::hertz_impact(m, r, e, 0.5).max_overlap;
+        let gamma_n = -1.825_741_858_350_553_7 * beta * (2.0 * e * (r * d).sqrt() * m).sqrt();
+        let normal = impact_rate_step(beta, e, g, r, m, r, m, false, 0.5, dt);
+        assert!((normal / (gamma_n / m * dt) - 1.0).abs() < 1e-12, "{normal}");
+        let both = impact_rate_step(beta, e, g, r, m, r, m, true, 0.5, dt);
+        let gamma_t = -1.825_741_858_350_553_7 * beta * (8.0 * g * (r * d).sqrt() * m).sqrt();
+        assert!((both - normal - 3.5 * gamma_t / m * dt).abs() < 1e-12 * both, "{both}");
+        assert!(both > RESOLVED_DASHPOT_RATE, "this impact is past what 0.2 T_R resolves: {both}");
+    }
 
     /// Explicit steps of `m v' = -gamma v` for a grain with `n` identical contacts to walls,
     /// their dashpots scaled or not; returns |v| after `steps` from v = 1.
