@@ -73,9 +73,13 @@ pub struct Basset {
     pub inertia: f64,
     /// Explicit part of the Basset force this step [N] (kept for output and diagnostics).
     pub force: Vec3,
-    /// Explicit history integral at the end of the step last taken [m s^-3/2]; with the
-    /// increment recorded next it gives the Basset force at that time.
+    /// Explicit history integral at the end of the record interval last begun [m s^-3/2];
+    /// with the increment recorded next it gives the Basset force at that time.
     pub pending: Option<Vec3>,
+    /// The parts of the force fixed at the last record and held until the next [N]: the
+    /// blended force at the record, `(1 - beta) F_B(t_J)`, and the initial-slip term's
+    /// correction to its mean over the interval.
+    pub held: (Vec3, Vec3),
 }
 
 /// Viscous torque toward half the fluid vorticity, treated implicitly by the spin update.

@@ -42,7 +42,7 @@ impl GrainClassFootprint {
 
 /// The grain classes of `world`, moving first, each with its components in storage order.
 pub fn grain_footprints(world: &mut World) -> Vec<GrainClassFootprint> {
-    let heap_history = world.get_resource::<BassetQuadrature>().map_or(0, |q| BassetHistory::heap_bound(&q.0));
+    let heap_history = world.get_resource::<BassetQuadrature>().map_or(0, |q| BassetHistory::heap_bound(&q.kernel));
     let mut grains: Vec<(Entity, bool)> =
         world.query_filtered::<(Entity, Has<Fixed>), With<ParticleId>>().iter(world).collect();
     grains.sort_by_key(|g| g.1);

@@ -94,6 +94,14 @@ impl Fault {
 #[derive(Resource, Clone, Copy, Debug, PartialEq)]
 pub struct LiftModel(pub crate::forces::lift::SpinLift);
 
-/// Basset quadrature weights, shared by all particles. Present only when Basset is on.
+/// Basset quadrature weights, shared by all particles, and how often the history records.
+/// Present only when Basset is on.
 #[derive(Resource, Clone, Debug, PartialEq)]
-pub struct BassetQuadrature(pub crate::forces::basset::BassetKernel);
+pub struct BassetQuadrature {
+    /// Weights for the record interval `every x dem_step`.
+    pub kernel: crate::forces::basset::BassetKernel,
+    /// DEM steps between records.
+    pub every: u64,
+    /// DEM step [s].
+    pub dem_step: f64,
+}

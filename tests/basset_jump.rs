@@ -38,6 +38,7 @@ fn impulsive_case(method: BassetMethod, per_tau: f64, end: f64) -> Case {
         method,
         history_steps: (method != BassetMethod::WindowTail).then_some(steps),
         window_steps: (method == BassetMethod::WindowTail).then_some(64),
+        record_every: 1,
     });
     c.validate().expect("the impulsive start is a valid case");
     c
@@ -73,6 +74,7 @@ fn case_with(method: BassetMethod, per_tau: f64, end: f64, length: u64) -> Case 
         method,
         history_steps: (method != BassetMethod::WindowTail).then_some(length),
         window_steps: (method == BassetMethod::WindowTail).then_some(length),
+        record_every: 1,
     });
     c.validate().expect("valid");
     c
@@ -175,4 +177,49 @@ fn the_history_steps_with_the_dem_step_when_the_fluid_step_is_subdivided() {
         assert!(worst < 1e-12, "{method:?}: {worst:e}");
         assert!(at5.abs() < 0.02, "{method:?}: {at5}");
     }
+}
+
+#[test]
+fn recording_every_ten_steps_holds_the_impulsive_start_and_most_of_a_wet_rebounds_history() {
+    // Impulsive start at dt = tau_A/500 with the history recorded every 10 steps (so at
+    // tau_A/50): held between records, it stays within 1 % of the exact solution at 1 and 5 tau_A.
+    let p = exact();
+    let tau = p.response_time();
+    let mut sparse = case_with(BassetMethod::WindowTail, 500.0, 5.0, 64);
+    sparse.forces.basset.as_mut().unwrap().record_every = 10;
+    let h = response(&sparse);
+    for s in [1.0, 5.0] {
+        let err = at(&h, s) / p.impulsive(s * tau) - 1.0;
+        println!("record_every 10 at tau_A/500: u at {s} tau_A {:+.3} % from exact", 100.0 * err);
+        assert!(err.abs() < 0.01, "{err}");
+    }
+    // A wet rebound (cases/wet_impact.toml): the history changes e by 2.2 % (Basset off:
+    // 0.9097 against 0.8905); recorded every 10 DEM steps of a 26-step contact it keeps that
+    // change to 11 % (asserted: 15 %), e to 0.24 %.
+    let rebound = |every: u64, basset: bool| {
+        let mut c = saltus::case::Case::load(&repo_path("cases/wet_impact.toml")).unwrap();
+        if basset {
+            c.forces.basset.as_mut().unwrap().record_every = every;
+        } else {
+            c.forces.basset = None;
+        }
+        let mut sim = Simulation::new(&c, None).unwrap();
+        let r = 0.5 * c.grains()[0].diameter;
+        let (mut before, mut touched) = (0.0, false);
+        for _ in 0..sim.total_steps() {
+            let v = sim.particles()[0].velocity.z;
+            assert!(sim.step_once().is_none());
+            let gap = sim.particles()[0].position.z - r;
+            if !touched && gap < 0.0 {
+                (before, touched) = (v, true);
+            } else if touched && gap >= 0.0 {
+                return -sim.particles()[0].velocity.z / before;
+            }
+        }
+        panic!("no rebound");
+    };
+    let (every, sparse, none) = (rebound(1, true), rebound(10, true), rebound(1, false));
+    println!("wet rebound: e = {every:.5} recording every step, {sparse:.5} every 10, {none:.5} without Basset");
+    assert!((none - every) / every > 0.01, "the history matters to this rebound");
+    assert!((sparse - every).abs() < 0.15 * (none - every).abs(), "{sparse} vs {every}");
 }

@@ -53,6 +53,7 @@ fn with_method(method: BassetMethod, end_over_tau_p: f64) -> Case {
         method,
         history_steps: (method != BassetMethod::WindowTail).then_some(100_000),
         window_steps: (method == BassetMethod::WindowTail).then_some(64),
+        record_every: 1,
     });
     c.time.step = added_mass_response_time(D, RHO_P, RHO_F, MU / RHO_F, 0.5) / 50.0;
     c.time.end = end_over_tau_p * tau_p();
@@ -101,8 +102,12 @@ fn neutrally_buoyant_particle_moves_with_an_accelerating_flow() {
     case.particles.grains[0].density = RHO_F;
     case.particles.grains[0].velocity = [0.05, 0.0, 0.0];
     case.forces.pressure_gradient = Some(NoKeys {});
-    case.forces.basset =
-        Some(BassetSpec { method: BassetMethod::WindowTail, history_steps: None, window_steps: Some(64) });
+    case.forces.basset = Some(BassetSpec {
+        method: BassetMethod::WindowTail,
+        history_steps: None,
+        window_steps: Some(64),
+        record_every: 1,
+    });
     case.time.end = 0.2;
     case.validate().unwrap();
     let mut sim = Simulation::new(&case, None).unwrap();

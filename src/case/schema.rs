@@ -347,6 +347,15 @@ pub struct BassetSpec {
     pub history_steps: Option<u64>,
     /// window_tail: steps in the window (older history goes to the exponential tail).
     pub window_steps: Option<u64>,
+    /// DEM steps between history records (1: every step). Between records the history part of
+    /// the force is held and only the slip change since the last record is added, which costs
+    /// O(1) instead of the window's sum; the window and history lengths count records.
+    #[serde(default = "one_step")]
+    pub record_every: u64,
+}
+
+fn one_step() -> u64 {
+    1
 }
 
 impl BassetSpec {

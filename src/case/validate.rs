@@ -394,6 +394,9 @@ fn forces_checks(c: &mut Checks, case: &Case) {
                 c.fail(format!("forces.basset.{}", used.0), n, "2 <= value <= 1e7 steps");
             }
         }
+        if !(1..=1_000_000).contains(&b.record_every) {
+            c.fail("forces.basset.record_every", b.record_every, "1 <= value <= 1e6 DEM steps");
+        }
     }
 }
 

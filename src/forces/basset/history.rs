@@ -129,6 +129,11 @@ impl BassetHistory {
         Some(increment)
     }
 
+    /// Slip at the latest record [m/s].
+    pub fn last_slip(&self) -> Vec3 {
+        self.last
+    }
+
     /// Slip at the first record [m/s].
     pub fn initial_slip(&self) -> Option<Vec3> {
         self.initial_slip
