@@ -17,6 +17,10 @@ pub struct Error {
 
 impl Error {
     pub fn of(ours: Observed, reference: Observed) -> Error {
+        // The reference's own run (a deterministic repeat) has no error and no interval.
+        if ours == reference {
+            return Error { relative: 0.0, half_width: 0.0 };
+        }
         let r = reference.value.abs().max(f64::MIN_POSITIVE);
         Error {
             relative: (ours.value - reference.value).abs() / r,
@@ -154,5 +158,7 @@ mod tests {
         let e = Error::of(Observed { value: 1.004, half_width: 0.004 }, Observed { value: 1.0, half_width: 0.003 });
         assert!((e.relative - 0.004).abs() < 1e-12 && (e.half_width - 0.005).abs() < 1e-12);
         assert!(!e.within(0.005) && e.within(0.01));
+        let same = Observed { value: 2.0, half_width: 0.3 };
+        assert!(Error::of(same, same).within(0.0), "a setting that is the reference run");
     }
 }

@@ -169,7 +169,7 @@ fn table(
                     .filter_map(|r| r.outcome.as_ref().ok().map(|m| (r, m)))
                     .filter(|(_, m)| errors(m, reference)[k].within(tol))
                     .min_by(|a, b| a.1.cost.total_cmp(&b.1.cost))
-                    .map_or("none".to_string(), |(r, m)| format!("{} ({:.2e} s/s)", r.label, m.cost))
+                    .map_or("no setting".to_string(), |(r, m)| format!("{} ({:.2e} s/s)", r.label, m.cost))
             })
             .collect();
         let _ = writeln!(s, "  {n:<14} {}", picks.join(" / "));
