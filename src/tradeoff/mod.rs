@@ -178,11 +178,19 @@ fn table(
 }
 
 fn value(o: &observe::Observed) -> String {
-    if o.half_width > 0.0 { format!("{:.4e} ± {:.1e}", o.value, o.half_width) } else { format!("{:.6e}", o.value) }
+    if o.half_width.is_infinite() {
+        format!("{:.4e} ± ? (one batch)", o.value)
+    } else if o.half_width > 0.0 {
+        format!("{:.4e} ± {:.1e}", o.value, o.half_width)
+    } else {
+        format!("{:.6e}", o.value)
+    }
 }
 
 fn percent(e: &Error) -> String {
-    if e.half_width > 0.0 {
+    if e.half_width.is_infinite() {
+        format!("{:.3} % ± ?", 100.0 * e.relative)
+    } else if e.half_width > 0.0 {
         format!("{:.3} ± {:.3} %", 100.0 * e.relative, 100.0 * e.half_width)
     } else {
         format!("{:.3e} %", 100.0 * e.relative)

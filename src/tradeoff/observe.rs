@@ -110,7 +110,15 @@ pub fn measure(case: &Case, scene: Scene) -> Result<Measured, String> {
             let s = stats.summary(wall);
             [s.height_centroid, s.length, s.velocity, s.einstein_number]
                 .iter()
-                .map(|st| Observed { value: st.mean, half_width: 1.96 * st.std_error })
+                // Fewer than two hops or batches: the interval is unknown, so no verdict.
+                .map(|st| Observed {
+                    value: st.mean,
+                    half_width: if st.count >= 2 && st.std_error.is_finite() {
+                        1.96 * st.std_error
+                    } else {
+                        f64::INFINITY
+                    },
+                })
                 .collect()
         }
         Scene::Channel => {
