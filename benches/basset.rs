@@ -1,4 +1,5 @@
-//! Basset quadratures: accuracy against the exact Maxey–Riley settling solution and cost per
+//! Basset quadratures: accuracy against the exact Maxey–Riley settling solution
+//! ([`saltus::forces::basset::exact`]) and cost per
 //! particle-step, for histories of 1e2 to 1e5 steps. Prints a table and writes
 //! `target/bench-results/basset.csv` and `basset.svg`.
 //!
@@ -19,19 +20,8 @@ const D: f64 = 5e-4;
 const RHO_P: f64 = 2650.0;
 const RHO_F: f64 = 998.2;
 const MU: f64 = 1.0016e-3;
-/// Anchors section 2, R = 2.65, C_m = 0.5: (t/tau_p, u/u_t with Basset).
-const EXACT: [(f64, f64); 10] = [
-    (0.1, 0.0640),
-    (0.5, 0.2248),
-    (1.0, 0.3460),
-    (2.0, 0.4868),
-    (5.0, 0.6615),
-    (10.0, 0.7618),
-    (20.0, 0.8332),
-    (50.0, 0.8954),
-    (100.0, 0.9262),
-    (1000.0, 0.9767),
-];
+/// Times of the comparison [t/tau_p] (those of the anchors' table, section 2).
+const TIMES: [f64; 10] = [0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 1000.0];
 
 fn case(method: BassetMethod, steps: usize, window: usize) -> Case {
     let mut c = Case::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/maxey_riley_basset.toml")))
@@ -62,9 +52,13 @@ fn error(c: &Case) -> f64 {
         sim.step_once();
         hist.push((sim.clock().time, -sim.particles()[0].velocity.z / u_t));
     }
+    // The exact solution at this grain's density ratio (the anchors' table is for R = 2.65
+    // exactly, up to 2.4e-4 below it).
+    let exact = saltus::forces::basset::exact::LinearMaxeyRiley::sphere(D, RHO_P, RHO_F, MU, 0.5);
     let mut worst: f64 = 0.0;
-    for (s, want) in EXACT {
+    for s in TIMES {
         let t = s * tau_p;
+        let want = exact.from_rest(t);
         let i = (t / c.time.step).floor() as usize;
         if i + 1 >= hist.len() {
             break;

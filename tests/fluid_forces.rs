@@ -165,3 +165,19 @@ fn basset_settling_stays_bounded_at_steps_far_beyond_the_response_time() {
         assert!(peak < 1.5 && (last - 0.9767).abs() < 0.02, "{method:?}: peak {peak}, last {last}");
     }
 }
+
+#[test]
+fn maxey_riley_with_basset_matches_the_exact_solution_at_the_cases_own_density_ratio() {
+    // The anchors' table is for R = 2.65 exactly and to four digits; the case's quartz (R =
+    // 2.6548) against the exact solution computed for it (src/forces/basset/exact.rs) shows
+    // the quadratures' own error at dt = tau_A/50, below the table's resolution: 2.2e-5 for the
+    // exact Grünwald weights (against the table: 2.4e-4, the table's own), 3.9e-4 for window_tail
+    // (its tail fit, at 100 tau_p).
+    let exact = saltus::forces::basset::exact::LinearMaxeyRiley::sphere(D, RHO_P, RHO_F, MU, 0.5);
+    let own: Vec<f64> = T_OVER_TAU_P.iter().map(|s| exact.from_rest(s * tau_p())).collect();
+    for (method, tolerance) in [(BassetMethod::GrunwaldExact, 3e-5), (BassetMethod::WindowTail, 5e-4)] {
+        println!("{method:?}, dt = tau_A/50, against the exact solution at R = 2.6548:");
+        let e = worst_error(&with_method(method, 1001.0), &own, 1000.0);
+        assert!(e < tolerance, "{method:?}: worst error {e:.3e} of u_t");
+    }
+}
