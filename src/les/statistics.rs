@@ -20,6 +20,36 @@ pub struct Profiles {
     nu_t: Vec<f64>,
     u_tau: [f64; 2],
     bulk: f64,
+    /// Per sample: the walls' shear u_tau^2 [m^2/s^2] and the bulk velocity [m/s], for batch
+    /// means of the skin friction (24 bytes a sample).
+    series: Vec<[f64; 3]>,
+}
+
+/// Mean and 95 % half width [same units] of one observable from batch means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    pub mean: f64,
+    /// `1.96 s / sqrt(b)` over `b` batch means of standard deviation `s`; infinite with fewer
+    /// than two batches.
+    pub half_width: f64,
+}
+
+/// Mean and interval of `values` (batch means).
+fn interval(values: &[f64]) -> Interval {
+    let b = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / b;
+    if values.len() < 2 {
+        return Interval { mean, half_width: f64::INFINITY };
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (b - 1.0);
+    Interval { mean, half_width: 1.96 * (var / b).sqrt() }
+}
+
+/// Friction velocity over the walls with shear (both for a closed channel, the bottom for an
+/// open one) from their mean shears [m^2/s^2].
+fn wall_friction_velocity(shear: [f64; 2]) -> f64 {
+    let walls: Vec<f64> = shear.iter().copied().filter(|s| *s > 0.0).collect();
+    if walls.is_empty() { 0.0 } else { (walls.iter().sum::<f64>() / walls.len() as f64).sqrt() }
 }
 
 /// Means over the samples, per level.
@@ -96,8 +126,30 @@ impl Profiles {
         self.u_tau[0] += ut[0] * ut[0];
         self.u_tau[1] += ut[1] * ut[1];
         self.bulk += flow.bulk_velocity();
+        self.series.push([ut[0] * ut[0], ut[1] * ut[1], flow.bulk_velocity()]);
         self.samples += 1;
         self.span.1 = flow.time;
+    }
+
+    /// Skin friction `C_f` and bulk velocity in wall units `U_b+` with 95 % intervals from
+    /// `batches` consecutive batches of the samples (each batch's C_f from its own mean shear
+    /// and bulk velocity); `None` before the first sample. Batches of a few h/u* each are
+    /// nearly independent in a channel (the wall shear decorrelates in about one h/u*).
+    pub fn skin_friction_intervals(&self, batches: usize) -> Option<(Interval, Interval)> {
+        if self.series.is_empty() || batches == 0 {
+            return None;
+        }
+        let per = (self.series.len() / batches).max(1);
+        let (mut cf, mut ub) = (vec![], vec![]);
+        for chunk in self.series.chunks(per).filter(|c| c.len() == per) {
+            let n = chunk.len() as f64;
+            let shear = [chunk.iter().map(|s| s[0]).sum::<f64>() / n, chunk.iter().map(|s| s[1]).sum::<f64>() / n];
+            let bulk = chunk.iter().map(|s| s[2]).sum::<f64>() / n;
+            let ut = wall_friction_velocity(shear);
+            cf.push(2.0 * (ut / bulk).powi(2));
+            ub.push(bulk / ut);
+        }
+        Some((interval(&cf), interval(&ub)))
     }
 
     /// The means so far; `None` before the first sample.
@@ -180,5 +232,26 @@ impl MeanProfiles {
             );
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn batch_intervals_vanish_for_a_steady_flow_and_follow_the_spread_of_batches() {
+        // Shear 1e-4 on both walls, bulk 0.5: C_f = 2 (0.01 / 0.5)^2 = 8e-4 in every batch.
+        let mut p = Profiles { series: vec![[1e-4, 1e-4, 0.5]; 100], samples: 100, ..Default::default() };
+        let (cf, ub) = p.skin_friction_intervals(10).unwrap();
+        assert!((cf.mean - 8e-4).abs() < 1e-15 && cf.half_width < 1e-15, "{cf:?}");
+        assert!((ub.mean - 50.0).abs() < 1e-12, "{ub:?}");
+        // Two alternating batch levels of the bulk velocity (bottom wall only: an open channel):
+        // the interval is 1.96 s / sqrt(b).
+        p.series = (0..100).map(|i| [1e-4, 0.0, if (i / 10) % 2 == 0 { 0.4 } else { 0.6 }]).collect();
+        let (_, ub) = p.skin_friction_intervals(10).unwrap();
+        let s = (10.0f64 / 9.0).sqrt() * 10.0; // batch values 40 and 60, five of each
+        assert!((ub.mean - 50.0).abs() < 1e-12 && (ub.half_width - 1.96 * s / 10f64.sqrt()).abs() < 1e-9, "{ub:?}");
+        assert!(p.skin_friction_intervals(1).unwrap().0.half_width.is_infinite());
     }
 }

@@ -124,11 +124,13 @@ pub fn measure(case: &Case, scene: Scene) -> Result<Measured, String> {
         Scene::Channel => {
             step_all(&mut sim, |_| {})?;
             let les = sim.world().resource::<saltus::systems::les_flow::LesFlow>();
-            let means = les
-                .statistics
-                .means(&les.flow)
-                .ok_or("no channel statistics: time.end is before fluid.les.statistics_from")?;
-            vec![exact(means.skin_friction()), exact(means.bulk / means.friction_velocity())]
+            let none = "no channel statistics: time.end is before fluid.les.statistics_from";
+            // Ten batches of the averaging window (4 h/u* each in the Re_tau 180 cases).
+            let (cf, ub) = les.statistics.skin_friction_intervals(10).ok_or(none)?;
+            vec![
+                Observed { value: cf.mean, half_width: cf.half_width },
+                Observed { value: ub.mean, half_width: ub.half_width },
+            ]
         }
     };
     Ok(Measured { observed, cost: started.elapsed().as_secs_f64() / case.time.end })
