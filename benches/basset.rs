@@ -104,7 +104,7 @@ fn main() {
     let lengths = [100usize, 1_000, 10_000, 100_000];
     let h = case(BassetMethod::WindowTail, 1, window).time.step;
     println!(
-        "Basset quadratures, Maxey–Riley settling (R = 2.65, C_m = 0.5), dt = tau_A/50, window_tail window {window} steps"
+        "Basset quadratures, Maxey–Riley settling (R = 2.6548, C_m = 0.5, against the exact solution), dt = tau_A/50, window_tail window {window} steps"
     );
     println!("{:<18} {:>8} {:>14} {:>16} {:>12}", "method", "steps", "max |du|/u_t", "ns/particle-step", "bytes");
     let mut csv = String::from("method,history_steps,max_error_over_u_t,ns_per_particle_step,history_bytes\n");
