@@ -63,12 +63,17 @@ pub fn apply(text: &str, origin: &str, knob: &str, value: &Value) -> Result<Case
     }
     // A sweep writes no output: a frame interval below a coarser step would refuse for nothing.
     if let Some(time) = table.get_mut("time").and_then(Value::as_table_mut) {
-        let float = |v: Option<&Value>| v.and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)));
+        let float = |v: Option<&Value>| v.and_then(number);
         if let (Some(step), Some(interval)) = (float(time.get("step")), float(time.get("output_interval"))) {
             time.insert("output_interval".into(), Value::Float(interval.max(step)));
         }
     }
     parse(&table, origin)
+}
+
+/// A TOML number, integer or float, as f64.
+fn number(v: &Value) -> Option<f64> {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
 /// Sets the DEM step [s]: `time.step` for a case that steps the grains alone, else the

@@ -82,15 +82,15 @@ pub fn command(req: &Request, bad_input: u8) -> ExitCode {
     };
     // The reference.
     let reference_value = req.reference.map(knob::parse_value);
-    let (reference, reference_label) = match (&reference_value, scene) {
+    let (reference_run, reference, reference_label) = match (&reference_value, scene) {
         (None, Scene::Channel) => {
-            (observe::channel_reference(), "Moser, Kim & Mansour (1999), Re_tau = 178".to_string())
+            (None, observe::channel_reference(), "Moser, Kim & Mansour (1999), Re_tau = 178".to_string())
         }
         (r, _) => {
             let v = r.clone().unwrap_or_else(|| values[0].clone());
             eprintln!("tradeoff: reference {} = {}", req.knob, knob::label(&v));
             match run(&v) {
-                Ok(m) => (m.observed, format!("{} = {}", req.knob, knob::label(&v))),
+                Ok(m) => (Some((v.clone(), m.clone())), m.observed, format!("{} = {}", req.knob, knob::label(&v))),
                 Err(e) => return refuse(format!("the reference {} = {}: {e}", req.knob, knob::label(&v))),
             }
         }
@@ -98,7 +98,12 @@ pub fn command(req: &Request, bad_input: u8) -> ExitCode {
     let mut rows = Vec::new();
     for (i, v) in values.iter().enumerate() {
         eprintln!("tradeoff: setting {}/{}: {} = {}", i + 1, values.len(), req.knob, knob::label(v));
-        rows.push(Row { label: knob::label(v), outcome: run(v) });
+        // Runs are deterministic: the reference's setting is not run a second time.
+        let outcome = match &reference_run {
+            Some((rv, m)) if rv == v => Ok(m.clone()),
+            _ => run(v),
+        };
+        rows.push(Row { label: knob::label(v), outcome });
     }
     let names = scene.names();
     let report = table(req, &base.name, &reference_label, &reference, &rows, names);
