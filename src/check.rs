@@ -181,6 +181,31 @@ fn contact_times(w: &mut String, case: &Case, k: &ContactsSpec, d: f64, rho_p: f
         },
         k.skin
     );
+    for (i, s) in case.surfaces.iter().enumerate() {
+        use saltus::surface::Geometry;
+        let Some(g) = &s.loaded else { continue };
+        let shape = match &g.geometry {
+            Geometry::Heightfield { heights, spacing, .. } => {
+                format!(
+                    "heightfield of {} x {} samples every {:e} x {:e} m",
+                    heights[0].len(),
+                    heights.len(),
+                    spacing[0],
+                    spacing[1]
+                )
+            }
+            Geometry::Mesh { triangles, .. } => format!("mesh of {} triangles", triangles.len()),
+            Geometry::Box { half_extents } => format!("box of half-widths {half_extents:?} m"),
+            Geometry::Ball { radius } => format!("ball of radius {radius:e} m"),
+            Geometry::Cylinder { radius, half_height } => {
+                format!("cylinder of radius {radius:e} m, half-length {half_height:e} m")
+            }
+        };
+        let _ = writeln!(
+            w,
+            "  surfaces[{i}]   {shape}: contacts from Rapier's narrow phase, through its contact hook, to Hertz–Mindlin"
+        );
+    }
     let _ = writeln!(
         w,
         "  contact forces on {} (from 4096 candidate pairs per thread)",

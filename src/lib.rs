@@ -21,6 +21,7 @@ pub mod math;
 pub mod rng;
 pub mod saltation;
 pub mod special;
+pub mod surface;
 pub mod validation;
 
 #[path = "../systems/mod.rs"]

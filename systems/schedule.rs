@@ -2,7 +2,8 @@
 //! systems the case switched on.
 
 use super::contacts::{
-    CellList, RapierScene, detect_contacts, hertz_mindlin_system, refresh_cell_list, sync_colliders, wrap_periodic,
+    CellList, RapierScene, detect_contacts, detect_surface_contacts, hertz_mindlin_system, refresh_cell_list,
+    sync_colliders, wrap_periodic,
 };
 use super::forces::{bed_drag_system, clear_accumulators, registry};
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
@@ -115,6 +116,11 @@ pub fn particle_step(case: &Case) -> Schedule {
             );
         }
         None => {}
+    }
+    if case.contacts.is_some() && !case.surfaces.is_empty() {
+        // Surfaces' contacts are found on the same positions as the grain pairs', and their
+        // forces are summed with them.
+        s.add_systems(detect_surface_contacts.before(StatisticsAfter).in_set(StepSet::Contacts));
     }
     if case.statistics.is_some() {
         s.add_systems(track_saltation.after(StatisticsAfter).in_set(StepSet::Contacts));

@@ -2,7 +2,7 @@
 //! components that the case's forces need.
 
 use super::components::*;
-use super::contacts::{CellList, ContactModel, Periodic, RapierScene};
+use super::contacts::{CellList, ContactModel, Periodic, RapierScene, SurfaceModel, SurfaceScene};
 use super::resources::*;
 use crate::case::{Case, ContactsSpec, Detection, FluidKind, FluidSpec};
 use crate::contact::{ContactLaw, ElasticMaterial};
@@ -47,6 +47,34 @@ pub fn contact_model(case: &Case, k: &ContactsSpec) -> ContactModel {
         threads,
         wet,
     }
+}
+
+/// Rapier's scene of the case's surfaces, for its moving `bodies` (id, centre [m], diameter [m],
+/// fixed).
+fn surface_scene(
+    case: &Case,
+    k: &ContactsSpec,
+    bodies: &[(u32, crate::math::Vec3, f64, bool)],
+    periodic: &Periodic,
+) -> SurfaceScene {
+    let grain = ElasticMaterial { youngs_modulus: k.youngs_modulus, poisson_ratio: k.poisson_ratio };
+    let mut shapes = Vec::new();
+    let mut models = Vec::new();
+    for s in &case.surfaces {
+        let surface = s.loaded.clone().expect("surfaces are loaded with the case");
+        let material = s
+            .youngs_modulus
+            .zip(s.poisson_ratio)
+            .map(|(e, nu)| ElasticMaterial { youngs_modulus: e, poisson_ratio: nu });
+        let curvature_radius = match surface.geometry {
+            crate::surface::Geometry::Ball { radius } => radius,
+            _ => f64::INFINITY,
+        };
+        models.push(SurfaceModel { moduli: moduli(&grain, material.as_ref()), curvature_radius });
+        shapes.push(surface);
+    }
+    let moving: Vec<_> = bodies.iter().filter(|b| !b.3).map(|b| (b.0, b.1, b.2)).collect();
+    SurfaceScene::new(&shapes, models, &moving, periodic)
 }
 
 /// Overlap, as a fraction of the smaller radius, at which a run is stopped as unstable.
@@ -125,6 +153,9 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         match k.detection {
             Detection::Rapier => world.insert_resource(RapierScene::new(&bodies, model.walls.len(), &periodic, k.skin)),
             Detection::Cells => world.insert_resource(CellList::new(&bodies, &model.walls, &periodic, k.skin)),
+        }
+        if !case.surfaces.is_empty() {
+            world.insert_resource(surface_scene(case, k, &bodies, &periodic));
         }
         world.insert_resource(model);
     }

@@ -4,12 +4,14 @@
 mod error;
 mod les;
 mod schema;
+mod surfaces;
 mod validate;
 mod validate_les;
 
 pub use error::{CaseError, Invalid};
 pub use les::*;
 pub use schema::*;
+pub use surfaces::{SurfaceShape, SurfaceSpec};
 
 use crate::rng::SplitMix64;
 use std::path::Path;
@@ -44,7 +46,11 @@ impl Case {
                 }])
             })?;
         }
-        case.validate()?;
+        let mut problems = surfaces::load_surfaces(&mut case.surfaces, origin);
+        problems.extend(validate::problems(&case));
+        if !problems.is_empty() {
+            return Err(CaseError::Invalid(problems));
+        }
         Ok(case)
     }
 

@@ -32,6 +32,10 @@ pub struct Case {
     /// Plane walls (`[[walls]]`); they take part only when contacts are on.
     #[serde(default)]
     pub walls: Vec<WallSpec>,
+    /// Fixed surfaces that are not planes (`[[surfaces]]`: heightfield, mesh, box, ball,
+    /// cylinder); they take part only when contacts are on.
+    #[serde(default)]
+    pub surfaces: Vec<super::SurfaceSpec>,
     /// Periodic directions of the domain.
     #[serde(default)]
     pub domain: DomainSpec,

@@ -447,6 +447,7 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
     particles_checks(&mut c, case);
     forces_checks(&mut c, case);
     contacts_checks(&mut c, case);
+    super::surfaces::surface_checks(&mut c, case);
     statistics_checks(&mut c, case);
     if let Some(les) = &case.fluid.les {
         super::validate_les::les_checks(&mut c, case, les);

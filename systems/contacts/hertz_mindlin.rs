@@ -4,6 +4,7 @@
 use super::candidates::Candidates;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
+use super::surfaces::{SurfaceModel, SurfaceScene};
 use super::workers::Workers;
 use crate::contact::{
     ContactLaw, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution, dashpot_rate,
@@ -11,6 +12,7 @@ use crate::contact::{
     legendre_restitution_log,
 };
 use crate::math::Vec3;
+use crate::surface::SurfaceContact;
 use crate::systems::components::{AddedMass, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
 use crate::systems::resources::{Clock, Fault, FaultKind};
 use crate::systems::stage_times::{StageTimes, start, stop};
@@ -212,39 +214,46 @@ impl Sums {
         }
         for pair in blocks.iter_mut().flat_map(|b| b.iter_mut()) {
             let Some(c) = contact(pair, centres, bodies, set) else { continue };
-            if self.too_deep.is_none() && c.overlap > set.model.max_overlap_ratio * c.r_min {
-                self.too_deep = Some(c);
-            }
-            let f = c.force;
-            self.force[c.i as usize] += f.on_i;
-            self.torque[c.i as usize] += f.torque_i;
-            self.rate[c.i as usize] += c.rates.0;
+            self.take(&c, centres, bodies, set, step);
+        }
+    }
+
+    /// Adds contact `c`'s force, torques and rates into the sums, and notes what the step keeps
+    /// of it.
+    #[inline]
+    fn take(&mut self, c: &Contact, centres: &[[f64; 4]], bodies: &[Body], set: &Setting, step: u64) {
+        if self.too_deep.is_none() && c.overlap > set.model.max_overlap_ratio * c.r_min {
+            self.too_deep = Some(*c);
+        }
+        let f = c.force;
+        self.force[c.i as usize] += f.on_i;
+        self.torque[c.i as usize] += f.torque_i;
+        self.rate[c.i as usize] += c.rates.0;
+        if let Some(j) = c.j {
+            self.force[j as usize] -= f.on_i;
+            self.torque[j as usize] += f.torque_j;
+            self.rate[j as usize] += c.rates.1;
+        }
+        if set.tally {
+            let low = |k: Option<u32>| match k {
+                Some(k) if !bodies[k as usize].fixed => centres[k as usize][2],
+                _ => f64::NEG_INFINITY,
+            };
+            let i = c.i as usize;
+            self.lowest[i] = self.lowest[i].min(low(c.j));
             if let Some(j) = c.j {
-                self.force[j as usize] -= f.on_i;
-                self.torque[j as usize] += f.torque_j;
-                self.rate[j as usize] += c.rates.1;
+                self.lowest[j as usize] = self.lowest[j as usize].min(low(Some(c.i)));
             }
-            if set.tally {
-                let low = |k: Option<u32>| match k {
-                    Some(k) if !bodies[k as usize].fixed => centres[k as usize][2],
-                    _ => f64::NEG_INFINITY,
-                };
-                let i = c.i as usize;
-                self.lowest[i] = self.lowest[i].min(low(c.j));
-                if let Some(j) = c.j {
-                    self.lowest[j as usize] = self.lowest[j as usize].min(low(Some(c.i)));
-                }
-            }
-            if set.logging {
-                self.log.push(ContactRecord {
-                    step,
-                    i: c.i,
-                    j: c.j,
-                    overlap: c.overlap,
-                    normal_force: f.normal,
-                    force_on_i: f.on_i,
-                });
-            }
+        }
+        if set.logging {
+            self.log.push(ContactRecord {
+                step,
+                i: c.i,
+                j: c.j,
+                overlap: c.overlap,
+                normal_force: f.normal,
+                force_on_i: f.on_i,
+            });
         }
     }
 }
@@ -344,6 +353,33 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
     Some(Contact { i, j, overlap: state.overlap, r_min, force, rates })
 }
 
+/// The Hertz–Mindlin force of a grain's contact with a surface (supplement eqs. 22–30), its
+/// spring advanced in place: a wall contact with the surface's local normal, and Hertz's
+/// effective radius from the surface's curvature (a ball's; flat for every other shape).
+#[inline]
+fn surface_contact(sc: &mut SurfaceContact, surface: &SurfaceModel, bodies: &[Body], set: &Setting) -> Contact {
+    let h = sc.hit;
+    let b = bodies[h.grain as usize];
+    let radius = if surface.curvature_radius.is_finite() { harmonic(b.r, Some(surface.curvature_radius)) } else { b.r };
+    let props = PairProperties { youngs: surface.moduli.0, shear: surface.moduli.1, radius, mass: b.m };
+    let state = geometry::sphere_wall(h.overlap, h.normal, b.r, b.u, b.w);
+    let beta = match &set.model.wet {
+        None => set.law.beta(),
+        Some(wet) => {
+            if sc.damping.is_nan() {
+                let approach = (-state.relative_velocity.dot(&state.normal)).max(0.0);
+                sc.damping = wet.beta(b.m_wet, approach, props.radius);
+            }
+            sc.damping
+        }
+    };
+    let scale = dashpot_scale(set.rates[h.grain as usize], 0.0);
+    let force = set.law.pair_force_damped(&props, &state, &mut sc.spring, set.dt, beta * scale);
+    let unscale = if scale < 1.0 { 1.0 / scale } else { 1.0 };
+    let rates = (b.dashpot_rate_step((force.dashpots.0 * unscale, force.dashpots.1 * unscale)), 0.0);
+    Contact { i: h.grain, j: None, overlap: h.overlap, r_min: b.r, force, rates }
+}
+
 /// Computes the Hertz–Mindlin force of every candidate pair (supplement eqs. 22–30) and adds it
 /// into the grains' force and torque accumulators; `D` is the case's detector.
 #[allow(clippy::too_many_arguments)]
@@ -357,6 +393,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     mut fault: ResMut<Fault>,
     mut scratch: Local<Scratch>,
     mut times: Option<ResMut<StageTimes>>,
+    mut surfaces: Option<ResMut<SurfaceScene>>,
     mut q: Query<
         (&ParticleId, &Position, &Velocity, &Spin, &Sphere, Option<&AddedMass>, &mut Force, &mut Torque),
         Without<Fixed>,
@@ -409,6 +446,13 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     for part in rest.iter() {
         total.add(part);
     }
+    if let Some(scene) = surfaces.as_deref_mut() {
+        let SurfaceScene { contacts, models, .. } = scene;
+        for sc in contacts.iter_mut() {
+            let c = surface_contact(sc, &models[sc.hit.surface as usize], bodies, set);
+            total.take(&c, centres, bodies, set, step);
+        }
+    }
     // This step's rates are the next step's; lane 0's vector is cleared when it is walked again.
     std::mem::swap(&mut s.rates, &mut s.sums[0].rate);
     if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
@@ -421,7 +465,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
                 c.overlap,
                 100.0 * c.overlap / c.r_min,
                 c.r_min,
-                c.j.map_or("a wall".to_string(), |j| format!("particle {j}"))
+                c.j.map_or("a wall or surface".to_string(), |j| format!("particle {j}"))
             ),
         });
     }

@@ -10,6 +10,7 @@ mod cell_list;
 pub mod hertz_mindlin;
 mod pair_list;
 mod periodic;
+mod surfaces;
 mod workers;
 
 pub use bridge::{RapierScene, detect_contacts, sync_colliders};
@@ -18,3 +19,4 @@ pub use cell_list::{CellList, refresh_cell_list};
 pub use hertz_mindlin::{ContactLog, ContactModel, ContactRecord, ContactTally, hertz_mindlin_system};
 pub use pair_list::{Candidate, PairKey, PairList};
 pub use periodic::{Periodic, wrap_periodic};
+pub use surfaces::{SurfaceModel, SurfaceScene, detect_surface_contacts};
