@@ -426,7 +426,7 @@ pub struct ContactsSpec {
     /// Threads computing the contact forces: 1 (default), 0 = every available core.
     #[serde(default = "default_contact_threads")]
     pub threads: usize,
-    /// Which detector lists the candidate pairs: `rapier` (default) or `cells`.
+    /// Which detector lists the candidate pairs: `cells` (default, the faster) or `rapier`.
     #[serde(default)]
     pub detection: Detection,
     /// Detection skin as a fraction of the smallest grain diameter: pairs closer than touching
@@ -450,9 +450,10 @@ fn default_skin() -> f64 {
 #[serde(rename_all = "snake_case")]
 pub enum Detection {
     /// Rapier's broad phase (a tree of boxes with change detection), fed moved boxes each step.
-    #[default]
     Rapier,
-    /// Saltus's Verlet list on a cell grid, rebuilt once a grain has moved half its skin.
+    /// Saltus's Verlet list on a cell grid, rebuilt once a grain has moved half its skin: the
+    /// default, faster than Rapier's tree on every workload of the contact benchmark.
+    #[default]
     Cells,
 }
 

@@ -1,7 +1,8 @@
 //! Contacts: a detector lists candidate pairs on the current positions, our Hertz–Mindlin
 //! system computes the forces from the exact sphere geometry. The case chooses the detector:
-//! Rapier's broad phase (default; its narrow phase, solver and integrator are never run), or
-//! saltus's own Verlet list on a cell grid.
+//! saltus's own Verlet list on a cell grid (default), or Rapier's broad phase (its narrow phase,
+//! solver and integrator are never run for grain pairs). Surfaces that are not planes go through
+//! Rapier's narrow phase and contact hook (`surfaces.rs`).
 
 mod bridge;
 mod candidates;
