@@ -2,19 +2,64 @@
 //! (d = 1 mm, rho = 2650) on a simple cubic lattice of spacing 1.2 d jittered by +-0.09 d (seeded),
 //! periodic in x and y, a floor wall, gravity 9.81; Hertz + tangential history, E = 5e6 Pa,
 //! nu = 0.25, e = 0.95, mu = 0.9, dt = 1e-5 s. "collapse" starts from the lattice, "bed" from the
-//! settled state. Prints particle-steps per CPU-second and where the time goes.
+//! settled state. Prints particle-steps per second and where the time goes, then a table beside
+//! LIGGGHTS and LAMMPS with their ratios.
 //!
-//! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--threads 1,2] [--detection rapier,cells]
-//! [--skin 0.2] [--collapse-only]` (defaults: N = 1000 10000 50000, S = 5000, one thread, both
-//! detectors, skin 0.2 of the diameter).
-//! With several thread counts the collapse runs from the lattice at each, and the bed at each in
-//! turn from the same settled state; each detector settles its own bed.
+//! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--threads 1,2] [--detection cells,rapier]
+//! [--skin 0.2] [--repeat R] [--peers csv|run|none] [--collapse-only]` (defaults: N = 1000 10000
+//! 50000, S = 5000, one thread, both detectors, skin 0.2 of the diameter, each figure the fastest
+//! of R = 3 runs, peers read from `target/peers/peers.csv`; `--peers run` runs their harness first,
+//! in this invocation).
+//! Where the harness has written the peers' initial states (`target/peers/data.N<N>`, the jittered
+//! lattice, and `bed.N<N>`, the bed LAMMPS settled), both workloads start from them, so both codes
+//! run the same grains; otherwise from saltus's own lattice, settled by each detector.
 
 use saltus::case::Case;
 use saltus::systems::contacts::{CellList, ContactModel};
 use saltus::systems::run::Simulation;
 use saltus::systems::stage_times::StageTimes;
+use std::path::Path;
 use std::time::Instant;
+
+#[path = "support/peers.rs"]
+mod peers;
+
+/// Grain centres [m] and the periodic box lengths in x and y [m] of a LAMMPS data file of the
+/// peers' harness (`atom_style sphere`: id type diameter density x y z).
+fn peer_state(path: &Path) -> Option<(Vec<[f64; 3]>, f64, f64)> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let bound = |tag: &str| -> Option<f64> {
+        let l = text.lines().find(|l| l.trim_end().ends_with(tag))?;
+        l.split_whitespace().nth(1)?.parse().ok()
+    };
+    let (lx, ly) = (bound("xlo xhi")?, bound("ylo yhi")?);
+    let mut lines = text.lines().skip_while(|l| !l.starts_with("Atoms")).skip(1);
+    let mut out = Vec::new();
+    for l in lines.by_ref() {
+        let f: Vec<f64> = l.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+        if f.len() >= 7 {
+            out.push([f[4], f[5], f[6]]);
+        } else if !out.is_empty() {
+            break;
+        }
+    }
+    Some((out, lx, ly))
+}
+
+/// The benchmark's scene with the grains of a peers' state file instead of saltus's lattice.
+fn case_from_state(path: &Path, detection: &str, skin: f64) -> Option<Case> {
+    let (centres, lx, ly) = peer_state(path)?;
+    let mut c = case(1000, detection, skin);
+    c.domain.periodic_x = Some([0.0, lx]);
+    c.domain.periodic_y = Some([0.0, ly]);
+    c.particles.lattice = None;
+    c.particles.loaded_bed = centres
+        .iter()
+        .map(|&x| saltus::case::GrainSpec::at_rest(1e-3, 2650.0, x, false))
+        .collect();
+    c.validate().ok()?;
+    Some(c)
+}
 
 fn case(n: usize, detection: &str, skin: f64) -> Case {
     let side = (n as f64).cbrt().round() as u32;
@@ -73,7 +118,14 @@ fn cpu_seconds() -> f64 {
         .unwrap_or(0.0)
 }
 
-fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize, threads: usize) {
+/// Particle-steps per wall-second of one measured run (the figure the peers report: their loop
+/// time is wall-clock).
+#[derive(Clone, Copy)]
+struct Rate {
+    wall: f64,
+}
+
+fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize, threads: usize) -> Rate {
     sim.world_mut().resource_mut::<ContactModel>().threads = threads;
     sim.world_mut().insert_resource(StageTimes::default());
     let builds = |sim: &Simulation| sim.world().get_resource::<CellList>().map(|c| c.builds);
@@ -100,14 +152,25 @@ fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize, threads: usi
     if let (Some(a), Some(b)) = (builds_before, builds(sim)) {
         println!("cell-list builds: {} in {steps} steps", b - a);
     }
+    Rate { wall: per_wall }
+}
+
+/// The fastest of several runs, by wall-clock rate.
+fn fastest(a: Option<Rate>, b: Rate) -> Option<Rate> {
+    Some(match a {
+        Some(a) if a.wall >= b.wall => a,
+        _ => b,
+    })
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let mut steps = 5000u64;
     let mut thread_counts = vec![1usize];
-    let mut detections = vec!["rapier".to_string(), "cells".to_string()];
+    let mut detections = vec!["cells".to_string(), "rapier".to_string()];
     let mut skins = vec![0.2f64];
+    let mut repeat = 3usize;
+    let mut peer_mode = "csv".to_string();
     let collapse_only = args.iter().any(|a| a == "--collapse-only");
     let mut sizes = Vec::new();
     let mut it = args.iter();
@@ -124,7 +187,11 @@ fn main() {
                 it.next().map(|s| s.split(',').map(|t| t.parse().expect("--skin 0.2")).collect()).expect("--skin 0.2");
         } else if a == "--detection" {
             detections =
-                it.next().map(|s| s.split(',').map(str::to_string).collect()).expect("--detection rapier,cells");
+                it.next().map(|s| s.split(',').map(str::to_string).collect()).expect("--detection cells,rapier");
+        } else if a == "--repeat" {
+            repeat = it.next().and_then(|s| s.parse().ok()).filter(|&r| r > 0).expect("--repeat R (1 or more)");
+        } else if a == "--peers" {
+            peer_mode = it.next().cloned().expect("--peers csv|run|none");
         } else if let Ok(n) = a.parse::<usize>() {
             sizes.push(n);
         }
@@ -132,8 +199,18 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1000, 10_000, 50_000];
     }
+    if peer_mode == "run" {
+        let mut a = vec!["--dem".to_string()];
+        a.extend(sizes.iter().map(|n| n.to_string()));
+        a.extend(["--steps".to_string(), steps.to_string(), "--repeat".to_string(), repeat.to_string()]);
+        if let Err(e) = peers::run_harness(&a) {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    }
     println!(
-        "saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}, detection {detections:?}, skin {skins:?}"
+        "saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}, detection {detections:?}, skin {skins:?}, fastest of {repeat} runs; {}",
+        peers::cpu_model()
     );
     let mut runs = Vec::new();
     for &n in &sizes {
@@ -141,32 +218,95 @@ fn main() {
             runs.extend(skins.iter().map(|&k| (n, d.as_str(), k)));
         }
     }
-    for (n, detection, skin) in runs {
+    // (workload, N, detection, threads) -> fastest rate.
+    let mut results: Vec<(&str, usize, String, usize, Rate)> = Vec::new();
+    for (n_asked, detection, skin) in runs {
         println!("detection {detection}, skin {skin} D");
-        let c = case(n, detection, skin);
+        let dir = peers::peers_dir();
+        let from_peers = case_from_state(&dir.join(format!("data.N{n_asked}")), detection, skin);
+        let c = from_peers.clone().unwrap_or_else(|| case(n_asked, detection, skin));
+        println!(
+            "collapse from {}",
+            if from_peers.is_some() { format!("the peers' lattice, target/peers/data.N{n_asked}") } else { "saltus's own lattice".into() }
+        );
         let n = c.grains().len();
         let mut settling = None;
         for &t in &thread_counts {
-            let mut sim = Simulation::new(&c, None).unwrap();
-            println!("candidate pairs at start: {}", pair_count(&sim));
-            measure(&mut sim, steps, "collapse", n, t);
-            println!("candidate pairs after the collapse: {}", pair_count(&sim));
-            settling.get_or_insert(sim);
+            let mut best = None;
+            for _ in 0..repeat {
+                let mut sim = Simulation::new(&c, None).unwrap();
+                println!("candidate pairs at start: {}", pair_count(&sim));
+                best = fastest(best, measure(&mut sim, steps, "collapse", n, t));
+                println!("candidate pairs after the collapse: {}", pair_count(&sim));
+                settling.get_or_insert(sim);
+            }
+            results.push(("collapse", n, detection.to_string(), t, best.expect("one run")));
         }
         if collapse_only {
             continue;
         }
-        // Settle until still (40000 steps from the lattice in all), then measure the bed at each
-        // thread count in turn: it is at rest, so each sees the same work.
-        let mut sim = settling.expect("at least one thread count");
-        sim.world_mut().resource_mut::<ContactModel>().threads = *thread_counts.iter().max().unwrap();
-        for _ in 0..(40_000u64.saturating_sub(steps)) {
-            sim.step_once();
-        }
+        let bed = case_from_state(&dir.join(format!("bed.N{n_asked}")), detection, skin);
+        let mut sim = match &bed {
+            Some(b) => {
+                println!("bed from the peers' settled bed, target/peers/bed.N{n_asked}");
+                Simulation::new(b, None).unwrap()
+            }
+            None => {
+                // Settle until still (40000 steps from the lattice in all); the bed is then at
+                // rest, so each run sees the same work.
+                println!("bed settled by saltus from its own lattice");
+                let mut sim = settling.expect("at least one thread count");
+                sim.world_mut().resource_mut::<ContactModel>().threads = *thread_counts.iter().max().unwrap();
+                for _ in 0..(40_000u64.saturating_sub(steps)) {
+                    sim.step_once();
+                }
+                sim
+            }
+        };
         println!("candidate pairs in the bed: {}", pair_count(&sim));
         for &t in &thread_counts {
-            measure(&mut sim, steps, "bed", n, t);
+            let mut best = None;
+            for _ in 0..repeat {
+                if let Some(b) = &bed {
+                    sim = Simulation::new(b, None).unwrap();
+                }
+                best = fastest(best, measure(&mut sim, steps, "bed", n, t));
+            }
+            results.push(("bed", n, detection.to_string(), t, best.expect("one run")));
         }
+    }
+    side_by_side(&results, &sizes, peer_mode != "none");
+}
+
+/// The table beside the peers: saltus's fastest wall-clock rate per detector and thread count,
+/// LIGGGHTS's and LAMMPS's, and the ratios.
+fn side_by_side(results: &[(&str, usize, String, usize, Rate)], sizes: &[usize], with_peers: bool) {
+    let peers = if with_peers { peers::load() } else { None };
+    println!();
+    match &peers {
+        Some(p) => println!("{}", p.sitting()),
+        None => println!("no peer figures (run `python3 ../shared/peers/run.py`, or this benchmark with --peers run)"),
+    }
+    println!("| workload | N | saltus (detector, threads) | particle-steps/s | LIGGGHTS | LAMMPS | vs LIGGGHTS | vs LAMMPS | vs 1 thread |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (workload, n, detection, threads, rate) in results {
+        let asked = sizes.iter().copied().find(|&s| s == *n).or_else(|| sizes.iter().copied().min_by_key(|&s| s.abs_diff(*n)));
+        let peer = |code: &str| peers.as_ref().and_then(|p| p.get(code, workload, asked.unwrap_or(*n)));
+        let (lig, lmp) = (peer("liggghts"), peer("lammps"));
+        let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3e}"));
+        let ratio = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{:.2}x", rate.wall / v));
+        let one = results
+            .iter()
+            .find(|r| r.0 == *workload && r.1 == *n && r.2 == *detection && r.3 == 1)
+            .map_or("–".to_string(), |r| format!("{:.2}x", rate.wall / r.4.wall));
+        println!(
+            "| {workload} | {n} | {detection}, {threads} | {:.3e} | {} | {} | {} | {} | {one} |",
+            rate.wall,
+            fmt(lig),
+            fmt(lmp),
+            ratio(lig),
+            ratio(lmp)
+        );
     }
 }
 
