@@ -53,10 +53,8 @@ fn case_from_state(path: &Path, detection: &str, skin: f64) -> Option<Case> {
     c.domain.periodic_x = Some([0.0, lx]);
     c.domain.periodic_y = Some([0.0, ly]);
     c.particles.lattice = None;
-    c.particles.loaded_bed = centres
-        .iter()
-        .map(|&x| saltus::case::GrainSpec::at_rest(1e-3, 2650.0, x, false))
-        .collect();
+    c.particles.loaded_bed =
+        centres.iter().map(|&x| saltus::case::GrainSpec::at_rest(1e-3, 2650.0, x, false)).collect();
     c.validate().ok()?;
     Some(c)
 }
@@ -227,7 +225,11 @@ fn main() {
         let c = from_peers.clone().unwrap_or_else(|| case(n_asked, detection, skin));
         println!(
             "collapse from {}",
-            if from_peers.is_some() { format!("the peers' lattice, target/peers/data.N{n_asked}") } else { "saltus's own lattice".into() }
+            if from_peers.is_some() {
+                format!("the peers' lattice, target/peers/data.N{n_asked}")
+            } else {
+                "saltus's own lattice".into()
+            }
         );
         let n = c.grains().len();
         let mut settling = None;
@@ -287,10 +289,13 @@ fn side_by_side(results: &[(&str, usize, String, usize, Rate)], sizes: &[usize],
         Some(p) => println!("{}", p.sitting()),
         None => println!("no peer figures (run `python3 ../shared/peers/run.py`, or this benchmark with --peers run)"),
     }
-    println!("| workload | N | saltus (detector, threads) | particle-steps/s | LIGGGHTS | LAMMPS | vs LIGGGHTS | vs LAMMPS | vs 1 thread |");
+    println!(
+        "| workload | N | saltus (detector, threads) | particle-steps/s | LIGGGHTS | LAMMPS | vs LIGGGHTS | vs LAMMPS | vs 1 thread |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|");
     for (workload, n, detection, threads, rate) in results {
-        let asked = sizes.iter().copied().find(|&s| s == *n).or_else(|| sizes.iter().copied().min_by_key(|&s| s.abs_diff(*n)));
+        let asked =
+            sizes.iter().copied().find(|&s| s == *n).or_else(|| sizes.iter().copied().min_by_key(|&s| s.abs_diff(*n)));
         let peer = |code: &str| peers.as_ref().and_then(|p| p.get(code, workload, asked.unwrap_or(*n)));
         let (lig, lmp) = (peer("liggghts"), peer("lammps"));
         let fmt = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3e}"));

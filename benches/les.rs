@@ -150,7 +150,9 @@ fn side_by_side(results: &[(usize, usize, f64, f64)]) {
         return;
     };
     println!("{}", p.sitting());
-    let Some(of_rate) = p.rows.iter().find(|r| r.code == "openfoam" && r.workload == "channel395_les").map(|r| (r.size, r.per_second)) else {
+    let Some(of_rate) =
+        p.rows.iter().find(|r| r.code == "openfoam" && r.workload == "channel395_les").map(|r| (r.size, r.per_second))
+    else {
         println!("peers.csv holds no OpenFOAM figure");
         return;
     };
@@ -164,14 +166,14 @@ fn side_by_side(results: &[(usize, usize, f64, f64)]) {
             s * of_ns * 1e-9 * 1e6
         ))
     );
-    println!("| cells | threads | ns/cell/step | vs OpenFOAM per cell-step | steps per h/u* (CFL 0.9) | core-s per h/u* per 1e6 cells | vs OpenFOAM per h/u* |");
+    println!(
+        "| cells | threads | ns/cell/step | vs OpenFOAM per cell-step | steps per h/u* (CFL 0.9) | core-s per h/u* per 1e6 cells | vs OpenFOAM per h/u* |"
+    );
     println!("|---|---|---|---|---|---|---|");
     for &(n, threads, ns, steps_tau) in results {
         let per_tau = steps_tau * ns * 1e-9 * 1e6 * threads as f64;
-        let vs_tau = of_tau.map_or("–".to_string(), |s| format!("{:.2}x", s * of_ns / (steps_tau * ns * threads as f64)));
-        println!(
-            "| {n}^3 | {threads} | {ns:.1} | {:.1}x | {steps_tau:.0} | {per_tau:.2} | {vs_tau} |",
-            of_ns / ns
-        );
+        let vs_tau =
+            of_tau.map_or("–".to_string(), |s| format!("{:.2}x", s * of_ns / (steps_tau * ns * threads as f64)));
+        println!("| {n}^3 | {threads} | {ns:.1} | {:.1}x | {steps_tau:.0} | {per_tau:.2} | {vs_tau} |", of_ns / ns);
     }
 }

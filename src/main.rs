@@ -97,7 +97,7 @@ enum Command {
         /// Case file (TOML).
         case: PathBuf,
         /// A case key path (e.g. forces.basset.window_steps, time.step, contacts.youngs_modulus,
-        /// fluid.les.cells) or a derived knob: dem_step_of_rayleigh, force_off.
+        /// fluid.les.cells) or a derived knob: dem_step_of_rayleigh, softened_youngs_modulus, force_off, dem_substeps.
         #[arg(long)]
         knob: String,
         /// Settings as TOML literals separated by ';' (e.g. "64;16;4", "[32, 12, 32];[16, 6, 16]",

@@ -92,7 +92,9 @@ impl Peers {
         if self.age_hours <= SITTING_HOURS {
             when
         } else {
-            format!("{when}: NOT this sitting, the ratios below compare two different machine states; rerun with --peers run")
+            format!(
+                "{when}: NOT this sitting, the ratios below compare two different machine states; rerun with --peers run"
+            )
         }
     }
 }
@@ -101,6 +103,10 @@ impl Peers {
 pub fn cpu_model() -> String {
     std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into())
 }

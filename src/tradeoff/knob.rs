@@ -6,7 +6,7 @@ use saltus::contact::{ElasticMaterial, rayleigh_time};
 use toml::{Table, Value};
 
 /// Derived knobs: they set case keys from a quantity the user thinks in.
-pub const DERIVED: [(&str, &str); 3] = [
+pub const DERIVED: [(&str, &str); 4] = [
     (
         "dem_step_of_rayleigh",
         "the DEM step as a fraction of the smallest grain's Rayleigh time (sets time.step, or time.dem_substeps under a resolved flow)",
@@ -16,6 +16,10 @@ pub const DERIVED: [(&str, &str); 3] = [
         "contacts.youngs_modulus [Pa] with the DEM step kept at the case's fraction of the Rayleigh time (T_R ~ E^-1/2)",
     ),
     ("force_off", "a force switched off by its key (\"none\": every force of the case on)"),
+    (
+        "dem_substeps",
+        "DEM steps per fluid step with the DEM step held (sets time.dem_substeps and time.step = substeps x the DEM step): how often the fluid is sampled",
+    ),
 ];
 
 /// A case file's text with one knob set.
@@ -42,6 +46,15 @@ pub fn apply(text: &str, origin: &str, knob: &str, value: &Value) -> Result<Case
             let step = case.dem_step() * (k.youngs_modulus / e).sqrt();
             set(&mut table, "contacts.youngs_modulus", Value::Float(e))?;
             set_dem_step(&mut table, &case, step)?;
+        }
+        "dem_substeps" => {
+            let n = value
+                .as_integer()
+                .filter(|n| *n >= 1)
+                .ok_or_else(|| format!("--knob dem_substeps: value {value}: allowed a whole number >= 1"))?;
+            let case = parse(&table, origin)?;
+            set(&mut table, "time.step", Value::Float(case.dem_step() * n as f64))?;
+            set(&mut table, "time.dem_substeps", Value::Integer(n))?;
         }
         "force_off" => {
             let key = value
@@ -178,6 +191,19 @@ mod tests {
         assert!(e.contains("[contacts]"), "{e}");
         let e = apply(SETTLING, "settling", "time..step", &Value::Float(0.1)).unwrap_err();
         assert!(e.contains("key path"), "{e}");
+    }
+
+    #[test]
+    fn dem_substeps_keeps_the_dem_step_and_stretches_the_fluid_step() {
+        let hex = include_str!("../../cases/saltation_loglaw_hex_t2.toml");
+        let base = Case::from_toml_str(hex, "hex").unwrap();
+        for n in [1, 5, 50] {
+            let c = apply(hex, "hex", "dem_substeps", &Value::Integer(n)).unwrap();
+            assert_eq!(c.time.dem_substeps as i64, n);
+            assert!((c.dem_step() - base.dem_step()).abs() <= 1e-15 * base.dem_step(), "{}", c.dem_step());
+        }
+        let e = apply(hex, "hex", "dem_substeps", &Value::Float(2.5)).unwrap_err();
+        assert!(e.contains("whole number"), "{e}");
     }
 
     #[test]
