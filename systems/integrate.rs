@@ -52,7 +52,9 @@ pub fn integrate_particles(
             // Basset inertia included); the non-reactive explicit ones are the rest of `force`.
             r.force = (u_new - u_old) * (sphere.mass / dt) - (force.0 - r.reactive);
         }
-        u.0 = u_new;
+        // No system reads change ticks: writing them would only cost a store per component.
+        u.bypass_change_detection().0 = u_new;
+        let x = x.bypass_change_detection();
         x.0 = if settings.staggered { x.0 + u_new * dt } else { theta_position(x.0, u_old, u_new, dt, alpha) };
     }
     stop(&mut times, begun, |t| &mut t.integrate);
@@ -65,11 +67,14 @@ pub fn integrate_spin(
     clock: Res<Clock>,
     mut q: Query<(&Sphere, &Torque, &mut Spin, Option<&RotationalDrag>), Without<Fixed>>,
 ) {
-    let dt = clock.dt;
+    let over_dt = 0.1 / clock.dt;
     for (sphere, torque, mut spin, rot) in &mut q {
-        let i_over_dt = sphere.mass * sphere.diameter * sphere.diameter / 10.0 / dt;
-        let (c, target) = rot.map_or((0.0, Vec3::zeros()), |r| (r.coefficient, r.target));
-        spin.0 = (spin.0 * i_over_dt + torque.0 + target * c) / (i_over_dt + c);
+        let i_over_dt = sphere.mass * sphere.diameter * sphere.diameter * over_dt;
+        let spin = &mut spin.bypass_change_detection().0;
+        *spin = match rot {
+            Some(r) => (*spin * i_over_dt + torque.0 + r.target * r.coefficient) / (i_over_dt + r.coefficient),
+            None => *spin + torque.0 / i_over_dt,
+        };
     }
 }
 

@@ -97,7 +97,7 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
 /// Samples the flow at every moving grain that needs it (once per fluid step).
 pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtParticle), Without<Fixed>>) {
     for (x, mut s) in &mut q {
-        s.0 = sample(&les.flow, &les.derived, x.0, les.kernel, les.density);
+        s.bypass_change_detection().0 = sample(&les.flow, &les.derived, x.0, les.kernel, les.density);
     }
 }
 

@@ -17,7 +17,7 @@ pub fn sample_fluid(
     // With staggered velocities the force time level is the current one.
     let lead = if settings.staggered { 0.0 } else { settings.alpha * clock.dt };
     for (x, u, mut sample) in &mut q {
-        sample.0 = fluid.0.sample(x.0 + u.0 * lead, clock.time + lead);
+        sample.bypass_change_detection().0 = fluid.0.sample(x.0 + u.0 * lead, clock.time + lead);
     }
 }
 

@@ -70,7 +70,8 @@ fn collisions_conserve_linear_and_angular_momentum_to_round_off() {
     assert!((l1 - l0).norm() <= 1e-12 * l0.norm(), "{l0:?} -> {l1:?}");
     assert!(e_drop > 0.1);
     // The contact has opened: its tangential spring is gone, none leaks.
-    assert_eq!(sim.world().resource::<saltus::systems::contacts::RapierScene>().pairs.springs_held(), 0);
+    let detector = saltus::systems::contacts::detector(sim.world()).expect("contacts are on");
+    assert_eq!(detector.candidates().iter().filter(|c| c.spring != saltus::math::Vec3::zeros()).count(), 0);
     assert!(log.iter().any(|c| c.force_on_i.norm() > 0.0));
 }
 

@@ -485,8 +485,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     }
     let total = &s.sums[0];
     for (id, _, _, _, _, _, mut force, mut torque) in &mut q {
-        force.0 += total.force[id.0 as usize];
-        torque.0 += total.torque[id.0 as usize];
+        force.bypass_change_detection().0 += total.force[id.0 as usize];
+        torque.bypass_change_detection().0 += total.torque[id.0 as usize];
     }
     stop(&mut times, begun, |t| &mut t.forces);
 }

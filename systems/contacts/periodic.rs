@@ -79,7 +79,7 @@ pub fn wrap_periodic(p: Res<Periodic>, mut q: Query<&mut Position, Without<Fixed
     for mut x in &mut q {
         let w = p.wrap(x.0);
         if w != x.0 {
-            x.0 = w;
+            x.bypass_change_detection().0 = w;
         }
     }
 }

@@ -14,7 +14,7 @@ pub fn added_mass_system(
     for (sphere, am, sample, mut f, reaction) in &mut q {
         let force =
             added_mass_fluid_force(am.coefficient, fluid.density, sphere.diameter, sample.0.material_derivative);
-        f.0 += force;
+        f.bypass_change_detection().0 += force;
         if let Some(mut r) = reaction {
             r.reactive += force;
         }

@@ -64,7 +64,7 @@ pub fn basset_system(
         b.force = b.held.0
             + (e_next + since * ramp + sample.0.material_derivative * implicit_now) * (beta * b.prefactor)
             + b.held.1;
-        f.0 += b.force;
+        f.bypass_change_detection().0 += b.force;
         if let Some(mut r) = reaction {
             r.reactive += b.force;
         }

@@ -11,7 +11,7 @@ pub fn buoyancy_gravity_system(
     mut q: Query<(&Sphere, &mut Force), Without<Fixed>>,
 ) {
     for (sphere, mut f) in &mut q {
-        f.0 += buoyancy_gravity(sphere.diameter, sphere.density, fluid.density, g.0);
+        f.bypass_change_detection().0 += buoyancy_gravity(sphere.diameter, sphere.density, fluid.density, g.0);
     }
 }
 

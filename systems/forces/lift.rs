@@ -21,7 +21,7 @@ pub fn lift_system(
             fluid.kinematic_viscosity,
             model.0,
         );
-        f.0 += force;
+        f.bypass_change_detection().0 += force;
         if let Some(mut r) = reaction {
             r.reactive += force;
         }

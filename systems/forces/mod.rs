@@ -26,9 +26,10 @@ use bevy_ecs::prelude::*;
 /// Clears the force and torque accumulators of the moving grains at the start of a step (a
 /// fixed grain's are never read).
 pub fn clear_accumulators(mut q: Query<(&mut Force, &mut Torque, Option<&mut FluidReaction>), Without<Fixed>>) {
+    // No system reads change ticks: writing them would only cost a store per component.
     for (mut f, mut t, r) in &mut q {
-        f.0 = Default::default();
-        t.0 = Default::default();
+        f.bypass_change_detection().0 = Default::default();
+        t.bypass_change_detection().0 = Default::default();
         if let Some(mut r) = r {
             r.reactive = Default::default();
         }
