@@ -238,18 +238,7 @@ pub(super) fn surface_checks(c: &mut Checks, case: &super::Case) {
         if let Some(t) = s.translation {
             c.finite_vec(format!("surfaces[{i}].translation"), t, "[m]");
         }
-        match (s.youngs_modulus, s.poisson_ratio) {
-            (Some(e), Some(nu)) => {
-                c.positive(format!("surfaces[{i}].youngs_modulus"), e, "[Pa]");
-                c.within(format!("surfaces[{i}].poisson_ratio"), nu, -1.0, 0.5, "");
-            }
-            (None, None) => {}
-            _ => c.fail(
-                format!("surfaces[{i}].youngs_modulus"),
-                "given without poisson_ratio (or the other way round)",
-                "both youngs_modulus and poisson_ratio, or neither (rigid)",
-            ),
-        }
+        c.material(&format!("surfaces[{i}]"), s.youngs_modulus, s.poisson_ratio);
         let Some(Surface { geometry: Geometry::Heightfield { origin, spacing, heights }, .. }) = &s.loaded else {
             continue;
         };

@@ -36,6 +36,22 @@ impl Checks {
         }
     }
 
+    /// The elastic material of a wall or surface under `prefix`: both moduli or neither (rigid).
+    pub(super) fn material(&mut self, prefix: &str, youngs: Option<f64>, poisson: Option<f64>) {
+        match (youngs, poisson) {
+            (Some(e), Some(nu)) => {
+                self.positive(format!("{prefix}.youngs_modulus"), e, "[Pa]");
+                self.within(format!("{prefix}.poisson_ratio"), nu, -1.0, 0.5, "");
+            }
+            (None, None) => {}
+            _ => self.fail(
+                format!("{prefix}.youngs_modulus"),
+                "given without the other",
+                "both youngs_modulus and poisson_ratio, or neither (rigid)",
+            ),
+        }
+    }
+
     pub(super) fn finite_vec(&mut self, key: impl Into<String>, v: [f64; 3], unit: &str) {
         if v.iter().any(|c| !c.is_finite()) {
             self.fail(key, format!("{v:?}"), &format!("three finite numbers {unit}"));
@@ -121,18 +137,7 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
         if !(n.iter().all(|v| v.is_finite()) && n.iter().map(|v| v * v).sum::<f64>() > 0.0) {
             c.fail(format!("walls[{i}].normal"), format!("{n:?}"), "a finite non-zero vector");
         }
-        match (w.youngs_modulus, w.poisson_ratio) {
-            (Some(e), Some(nu)) => {
-                c.positive(format!("walls[{i}].youngs_modulus"), e, "[Pa]");
-                c.within(format!("walls[{i}].poisson_ratio"), nu, -1.0, 0.5, "");
-            }
-            (None, None) => {}
-            _ => c.fail(
-                format!("walls[{i}].youngs_modulus"),
-                "given without the other",
-                "both youngs_modulus and poisson_ratio, or neither (rigid wall)",
-            ),
-        }
+        c.material(&format!("walls[{i}]"), w.youngs_modulus, w.poisson_ratio);
     }
     let grains = case.grains();
     let d_max = grains.iter().map(|g| g.diameter).fold(0.0, f64::max);

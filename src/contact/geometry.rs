@@ -11,7 +11,8 @@ use crate::math::Vec3;
 #[allow(clippy::too_many_arguments)]
 pub fn sphere_sphere(d: Vec3, dist: f64, ri: f64, ui: Vec3, wi: Vec3, rj: f64, uj: Vec3, wj: Vec3) -> ContactState {
     let overlap = ri + rj - dist;
-    let normal = d / dist;
+    // One division for the three components.
+    let normal = d * (1.0 / dist);
     let (arm_i, arm_j) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
     let vi = ui + wi.cross(&(normal * arm_i));
     let vj = uj + wj.cross(&(-normal * arm_j));
