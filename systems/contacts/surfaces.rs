@@ -29,8 +29,7 @@ use rapier3d_f64::prelude::{
 };
 use std::sync::Mutex;
 
-/// Largest surface copies a grain may need: the surface and its neighbours in two periodic
-/// directions.
+/// Collision groups: grains meet surfaces only, so Rapier's broad phase never pairs two grains.
 const GRAIN: Group = Group::GROUP_1;
 const SURFACE: Group = Group::GROUP_2;
 
