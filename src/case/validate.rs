@@ -347,6 +347,20 @@ fn particles_checks(c: &mut Checks, case: &Case) {
         c.positive("particles.lattice.density", l.density, "[kg/m^3]");
         c.non_negative("particles.lattice.jitter", l.jitter, "[m]");
         c.finite_vec("particles.lattice.origin", l.origin, "[m]");
+        // Neighbours along an axis come closest when both are jittered toward each other.
+        let closest = l.spacing - 2.0 * l.jitter;
+        if l.counts.iter().any(|&n| n > 1) && l.spacing > 0.0 && closest < l.diameter {
+            c.fail(
+                "particles.lattice.spacing",
+                l.spacing,
+                &format!(
+                    ">= diameter + 2 x jitter = {:e} m: neighbours would overlap (particles.lattice.diameter = {:e} m, particles.lattice.jitter = {:e} m)",
+                    l.diameter + 2.0 * l.jitter,
+                    l.diameter,
+                    l.jitter
+                ),
+            );
+        }
     }
     if let Some(h) = &p.hex_bed {
         if h.layers == 0 {
