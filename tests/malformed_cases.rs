@@ -194,6 +194,15 @@ const MISTAKES: &[Mistake] = &[
         "periodic_x = [0.0, 2.0e-2]",
         "domain.periodic_x",
     ),
+    // Beyond this machine's memory, refused before anything is allocated.
+    m("les_grid_beyond_memory", LES, "cells = [32, 16, 24]", "cells = [1024, 1024, 1024]", "fluid.les.cells"),
+    m(
+        "lattice_of_1e15_grains",
+        HEX,
+        "counts = [20, 5, 1]",
+        "counts = [100000, 100000, 100000]",
+        "particles.lattice.counts",
+    ),
     // The surfaces.
     m(
         "surface_file_missing",
