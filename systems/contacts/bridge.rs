@@ -32,7 +32,7 @@ use rapier3d_f64::prelude::{
 };
 
 /// A position [m] in Rapier's units (`scale` = 1 / smallest diameter [1/m]).
-fn to_rapier(v: Vec3, scale: f64) -> GlamVec {
+pub(super) fn to_rapier(v: Vec3, scale: f64) -> GlamVec {
     GlamVec::new(v.x * scale, v.y * scale, v.z * scale)
 }
 

@@ -14,6 +14,7 @@
 //!
 //! Rapier sees the scene in units of the smallest moving grain's diameter, as in `bridge.rs`.
 
+use super::bridge::to_rapier;
 use crate::math::Vec3;
 use crate::surface::{Geometry, Surface, SurfaceContact, SurfaceHit, carry_springs, distinct_contacts};
 use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
@@ -233,10 +234,6 @@ impl SurfaceScene {
         carry_springs(&self.previous, &mut self.contacts);
         self.hits.clear();
     }
-}
-
-fn to_rapier(v: Vec3, scale: f64) -> GlamVec {
-    GlamVec::new(v.x * scale, v.y * scale, v.z * scale)
 }
 
 /// Surfaces and grains are standalone colliders (Rapier takes them for fixed); every pair of
