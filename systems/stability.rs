@@ -1,24 +1,96 @@
-use super::components::{Fixed, ParticleId, Position, Velocity};
+//! The watchdog at the end of every step: the run stops at the first moving grain whose state
+//! is no longer finite or that has left the domain, naming it, the step, the quantity and the
+//! likely cause. (Deep overlaps are caught where they are computed, in the contact law; the
+//! flow's Courant number and finiteness in the LES step.)
+
+use super::components::{Fixed, ParticleId, Position, Sphere, Spin, Velocity};
+use super::contacts::ContactModel;
+use super::les_flow::LesFlow;
 use super::resources::{Clock, Fault, FaultKind};
+use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
-/// Stops the run at the first moving particle whose state is no longer finite, naming it and the step.
+/// Why a grain at `x` [m] moving at `u` [m/s] with spin `w` [rad/s] and radius `r` [m] cannot
+/// go on, if it cannot: a state that is not finite, a centre behind a wall's plane (`walls`:
+/// point [m] and unit normal into the domain), or outside the flow's depth `depth` (bed and
+/// lid heights [m]). `dt` [s] is the step, for the cause.
+pub fn grain_fault(x: Vec3, u: Vec3, w: Vec3, r: f64, dt: f64, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> Option<String> {
+    let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+    if !finite(&u) {
+        return Some(format!("velocity became {:?} m/s (reduce time.step)", u.as_slice()));
+    }
+    if !finite(&x) {
+        return Some(format!("position became {:?} m (reduce time.step)", x.as_slice()));
+    }
+    if !finite(&w) {
+        return Some(format!("spin became {:?} rad/s (reduce time.step)", w.as_slice()));
+    }
+    let travel = u.norm() * dt;
+    let why = |what: String| {
+        if travel > r {
+            format!("{what}: it moved {travel:.3e} m in its last step, more than its radius {r:.3e} m, at {:.3e} m/s (lower time.step)", u.norm())
+        } else {
+            format!("{what} at {:.3e} m/s, {travel:.3e} m per step against its radius {r:.3e} m: pushed through by a force the contact cannot hold (stiffen contacts.youngs_modulus or check the forces)", u.norm())
+        }
+    };
+    for (k, (point, normal)) in walls.iter().enumerate() {
+        let d = (x - point).dot(normal);
+        if d < 0.0 {
+            return Some(why(format!("left the domain through wall {k}: its centre is {:.3e} m behind the wall's plane", -d)));
+        }
+    }
+    if let Some((bed, lid)) = depth {
+        if x.z < bed || x.z > lid {
+            return Some(format!(
+                "left the flow at z = {:.6e} m, outside its depth [{bed:.6e}, {lid:.6e}] m, moving at {:.3e} m/s: beyond the bed and the lid there is no flow to carry it (check its initial velocity and the lift, or deepen fluid.les.size)",
+                x.z, u.z
+            ));
+        }
+    }
+    None
+}
+
+/// Stops the run at the first moving grain that [`grain_fault`] names.
 pub fn check_finite(
     clock: Res<Clock>,
     mut fault: ResMut<Fault>,
-    q: Query<(&ParticleId, &Position, &Velocity), Without<Fixed>>,
+    model: Option<Res<ContactModel>>,
+    les: Option<Res<LesFlow>>,
+    q: Query<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Without<Fixed>>,
 ) {
-    for (id, x, u) in &q {
-        let cause = if !u.0.iter().all(|c| c.is_finite()) {
-            Some(format!("velocity became {:?} m/s (reduce time.step)", u.0.as_slice()))
-        } else if !x.0.iter().all(|c| c.is_finite()) {
-            Some(format!("position became {:?} m (reduce time.step)", x.0.as_slice()))
-        } else {
-            None
-        };
-        if let Some(cause) = cause {
+    let walls: Vec<(Vec3, Vec3)> = model.map_or(Vec::new(), |m| m.walls.iter().map(|w| (w.point, w.normal)).collect());
+    let depth = les.and_then(|l| Some((*l.flow.grid.z_faces.first()?, *l.flow.grid.z_faces.last()?)));
+    for (id, x, u, w, s) in &q {
+        if let Some(cause) = grain_fault(x.0, u.0, w.0, 0.5 * s.diameter, clock.dt, &walls, depth) {
             fault.raise(FaultKind::Unstable { particle: id.0, step: clock.step, time: clock.time, cause });
             return;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grain_fault_names_each_trigger_and_passes_a_grain_inside() {
+        let floor = [(Vec3::zeros(), Vec3::z())];
+        let depth = Some((0.0, 1e-2));
+        let (x, u, w, r, dt) = (Vec3::new(0.0, 0.0, 1e-3), Vec3::new(0.1, 0.0, 0.0), Vec3::zeros(), 2.5e-4, 1e-4);
+        assert_eq!(grain_fault(x, u, w, r, dt, &floor, depth), None);
+        let nan = Vec3::new(f64::NAN, 0.0, 0.0);
+        assert!(grain_fault(x, nan, w, r, dt, &floor, depth).unwrap().starts_with("velocity"));
+        assert!(grain_fault(nan, u, w, r, dt, &floor, depth).unwrap().starts_with("position"));
+        let inf = Vec3::new(0.0, f64::INFINITY, 0.0);
+        assert!(grain_fault(x, u, inf, r, dt, &floor, depth).unwrap().starts_with("spin"));
+        // Fast through the floor: the step is the cause; slow: the force is.
+        let below = Vec3::new(0.0, 0.0, -1e-5);
+        let fast = grain_fault(below, Vec3::new(0.0, 0.0, -5.0), w, r, dt, &floor, depth).unwrap();
+        assert!(fast.contains("wall 0") && fast.contains("more than its radius") && fast.contains("time.step"), "{fast}");
+        let slow = grain_fault(below, u, w, r, dt, &floor, depth).unwrap();
+        assert!(slow.contains("wall 0") && slow.contains("youngs_modulus"), "{slow}");
+        let above = Vec3::new(0.0, 0.0, 1.1e-2);
+        assert!(grain_fault(above, u, w, r, dt, &[], depth).unwrap().contains("left the flow at z = 1.1"));
+        assert_eq!(grain_fault(above, u, w, r, dt, &[], None), None, "no flow, no depth");
     }
 }

@@ -286,3 +286,51 @@ fn sigint_stops_a_run_at_a_step_with_its_output_complete() {
     assert!(summary["stream_error"].is_null(), "{summary}");
     assert!(dir.join("saltation_demo.summary.json").exists(), "statistics written on interrupt");
 }
+
+#[test]
+fn sigkill_leaves_every_chunk_written_before_it_readable() {
+    // A killed run has no chance to write the summary: the file must stream up to its last
+    // complete chunk. Chunks close at least every `FLUSH_AFTER` of wall time, so waiting for the
+    // file to grow twice past its header sees two chunks out before the kill.
+    let dir = scratch_dir("sigkill");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_saltus"))
+        .arg("run")
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("saltus starts");
+    let file = dir.join("saltation_demo.mcap");
+    let size = || std::fs::metadata(&file).map_or(0, |m| m.len());
+    let began = std::time::Instant::now();
+    let mut sizes = vec![0];
+    while sizes.len() < 3 && began.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        if size() > *sizes.last().unwrap() {
+            sizes.push(size());
+        }
+    }
+    assert!(sizes.len() >= 3, "the file grew {sizes:?} in {:?}", began.elapsed());
+    child.kill().expect("SIGKILL");
+    child.wait().unwrap();
+    let reader = std::process::Command::new("python3")
+        .arg(repo_path("tests/read_mcap.py"))
+        .args([file.to_str().unwrap(), "--stream"])
+        .output()
+        .expect("python3 runs");
+    assert!(reader.status.success(), "streamed read: {}", String::from_utf8_lossy(&reader.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&reader.stdout).unwrap();
+    let state = &summary["topics"]["/particles/state"];
+    let frames = state["count"].as_u64().unwrap_or(0);
+    println!("killed at {} bytes after {:?}: {frames} frames read back", size(), began.elapsed());
+    assert!(frames >= 2, "{summary}");
+    let times: Vec<u64> = state["log_times"].as_array().unwrap().iter().map(|t| t.as_u64().unwrap()).collect();
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "frames in time order: {times:?}");
+    let last = state["last"]["particles"].as_array().unwrap();
+    assert!(!last.is_empty());
+    for p in last {
+        for key in ["position", "velocity", "spin"] {
+            assert!(p[key].as_array().unwrap().iter().all(|v| v.as_f64().is_some_and(f64::is_finite)), "{p}");
+        }
+    }
+}

@@ -7,7 +7,7 @@ use super::periodic::Periodic;
 use super::surfaces::{SurfaceModel, SurfaceScene};
 use super::workers::Workers;
 use crate::contact::{
-    ContactLaw, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution, dashpot_rate,
+    ContactLaw, ElasticMaterial, PairForce, deep_overlap_cause, PairProperties, PreparedLaw, RealisedRestitution, dashpot_rate,
     dashpot_scale, effective_shear, effective_youngs, geometry, harmonic, impact_stokes_number,
     legendre_restitution_log,
 };
@@ -456,16 +456,26 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     // This step's rates are the next step's; lane 0's vector is cleared when it is walked again.
     std::mem::swap(&mut s.rates, &mut s.sums[0].rate);
     if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
+        let a = &s.bodies[c.i as usize];
+        let b = c.j.map(|j| s.bodies[j as usize]);
+        let moving = b.filter(|b| !b.fixed);
+        let closing = (a.u - moving.map_or(Vec3::zeros(), |b| b.u)).norm();
+        let m_star = harmonic(a.m, moving.map(|b| b.m));
+        let r_star = harmonic(a.r, b.map(|b| b.r));
+        // A wall's contact does not say which wall: the first one's modulus stands for all.
+        let e_star = if b.is_some() { model.moduli.0 } else { model.walls.first().map_or(model.moduli.0, |w| w.moduli.0) };
+        let cause = deep_overlap_cause(clock.dt, m_star, r_star, e_star, closing, c.r_min, model.max_overlap_ratio);
         fault.raise(FaultKind::Unstable {
             particle: c.i,
             step,
             time: clock.time,
             cause: format!(
-                "contact overlap {:.3e} m is {:.0} % of the radius {:.3e} m (with {}): grains placed overlapping, or the DEM step too long for these speeds and this stiffness (lower time.step or raise time.dem_substeps)",
+                "contact overlap {:.3e} m is {:.0} % of the radius {:.3e} m (with {}), beyond the watchdog's {:.0} %; likely cause: {cause}",
                 c.overlap,
                 100.0 * c.overlap / c.r_min,
                 c.r_min,
-                c.j.map_or("a wall or surface".to_string(), |j| format!("particle {j}"))
+                c.j.map_or("a wall or surface".to_string(), |j| format!("particle {j}")),
+                100.0 * model.max_overlap_ratio
             ),
         });
     }

@@ -11,8 +11,10 @@
 //! - with a resolved flow, `/fluid/u_wall_parallel` and `/fluid/u_cross_section`:
 //!   `foxglove.Grid` slices of the streamwise velocity (see [`fluid_slices`]).
 //!
-//! The file is chunked and zstd-compressed, and each chunk is flushed as it fills, so a run that
-//! is killed still leaves every complete chunk readable.
+//! The file is chunked and zstd-compressed, and each chunk is written out when it fills or when
+//! [`FLUSH_AFTER`] of wall time has passed since the last one, whichever comes first, so a run
+//! that is killed (SIGKILL, power loss) still leaves every complete chunk readable and loses at
+//! most the last few seconds of output.
 
 mod fluid_slices;
 mod messages;
@@ -32,6 +34,11 @@ use std::sync::Mutex;
 
 /// Bytes of uncompressed messages per chunk: small enough that a killed run loses little.
 const CHUNK_SIZE: u64 = 1 << 20;
+
+/// Wall time after which a partly filled chunk is closed and written [s]: bounds what a killed
+/// run loses when frames are small or far apart. Chunk boundaries then depend on the machine's
+/// speed; the messages do not.
+pub const FLUSH_AFTER: std::time::Duration = std::time::Duration::from_secs(2);
 
 type McapWriter = mcap::Writer<BufWriter<File>>;
 
@@ -53,6 +60,8 @@ pub struct Recorder {
     /// Frames written.
     pub frames: u32,
     scratch: Vec<u8>,
+    /// When the last chunk was closed.
+    flushed: std::time::Instant,
 }
 
 fn schema_of<T: Encode>() -> foxglove::Schema {
@@ -114,6 +123,7 @@ impl Recorder {
             interval,
             frames: 0,
             scratch: Vec::new(),
+            flushed: std::time::Instant::now(),
         })
     }
 
@@ -139,6 +149,17 @@ impl Recorder {
         let w = guard.as_mut().ok_or("the output file is already closed")?;
         w.write_to_known_channel(&header, &self.scratch)
             .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+    }
+
+    /// Closes the current chunk if it has been open longer than [`FLUSH_AFTER`].
+    fn flush_if_stale(&mut self) -> Result<(), String> {
+        if self.flushed.elapsed() < FLUSH_AFTER {
+            return Ok(());
+        }
+        self.flushed = std::time::Instant::now();
+        let mut guard = self.writer.lock().unwrap_or_else(|e| e.into_inner());
+        let w = guard.as_mut().ok_or("the output file is already closed")?;
+        w.flush().map_err(|e| format!("cannot write {}: {e}", self.path.display()))
     }
 
     /// Writes the summary and index and closes the file. Safe to call twice.
@@ -181,7 +202,8 @@ pub fn record_frame(
                     .and_then(|_| recorder.write(section, t_ns, &fluid_slices::cross_section(clock.time, &les.flow)))
             }
             _ => Ok(()),
-        });
+        })
+        .and_then(|_| recorder.flush_if_stale());
     match result {
         Ok(()) => recorder.frames += 1,
         Err(e) => fault.raise(FaultKind::Output(e)),

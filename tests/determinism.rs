@@ -1,0 +1,54 @@
+//! The same case and seed give the same bits: on one thread or two, for the contacts and the
+//! resolved flow together.
+
+mod common;
+use common::repo_path;
+use saltus::case::Case;
+use saltus::systems::contacts::detector;
+use saltus::systems::les_flow::LesFlow;
+use saltus::systems::run::Simulation;
+
+/// `cases/saltation_les.toml` made crowded enough for both thread pools to split their work:
+/// 972 saltating grains listed with a skin of one diameter (over 8192 candidate pairs, two
+/// shares of 4096) and 32 x 16 x 32 LES cells (two shares of 8192), with Basset's history on
+/// and `threads` threads for both; two fluid steps of 200 DEM steps each.
+fn crowded_les(threads: usize) -> Case {
+    let text = std::fs::read_to_string(repo_path("cases/saltation_les.toml")).unwrap();
+    let text = text
+        .replace("cells = [32, 16, 24]", &format!("cells = [32, 16, 32]\nthreads = {threads}"))
+        .replace("friction = 0.9", &format!("friction = 0.9\nthreads = {threads}\nskin = 1.0"))
+        .replace("[forces.rotational_drag]", "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 16")
+        .replace("counts = [10, 4, 1]", "counts = [18, 9, 6]")
+        .replace("spacing = 1.0e-3 ", "spacing = 0.53e-3 ")
+        .replace("jitter = 1.0e-4 ", "jitter = 1.0e-5 ")
+        .replace("end = 0.02 ", "end = 4.0e-4 ");
+    Case::from_toml_str(&text, "crowded saltation_les").expect("valid case")
+}
+
+#[test]
+fn contacts_and_les_on_two_threads_give_one_threads_bits() {
+    let run = |threads: usize| {
+        let mut sim = Simulation::new(&crowded_les(threads), None).unwrap();
+        let mut fewest = usize::MAX;
+        for _ in 0..sim.total_steps() {
+            assert_eq!(sim.step_once(), None);
+            fewest = fewest.min(detector(sim.world()).unwrap().candidates().len());
+        }
+        let les = sim.world().resource::<LesFlow>();
+        let (vel, pressure) = (les.flow.vel.clone(), les.flow.pressure.clone());
+        (sim.particles(), vel, pressure, fewest)
+    };
+    let (p1, v1, q1, fewest) = run(1);
+    let (p2, v2, q2, _) = run(2);
+    let moved = p1.iter().map(|p| p.velocity.norm()).fold(0.0, f64::max);
+    let dx = p1.iter().zip(&p2).map(|(a, b)| (a.position - b.position).norm()).fold(0.0, f64::max);
+    let du = v1.u.iter().zip(&v2.u).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    println!(
+        "{} grains, >= {fewest} candidates, 400 steps: max |x_1 - x_2| = {dx:e} m, max |u_1 - u_2| (LES) = {du:e} m/s; grains up to {moved:.3} m/s",
+        p1.len()
+    );
+    assert!(fewest >= 8192, "only {fewest} candidates: the contacts ran on one thread");
+    assert!(moved > 1e-3, "the grains moved");
+    assert!(p1 == p2, "grains differ between one and two threads: {dx:e} m");
+    assert!(v1 == v2 && q1 == q2, "the flow differs between one and two threads: {du:e} m/s");
+}
