@@ -18,6 +18,7 @@ pub mod forces;
 pub mod integrate;
 pub mod les;
 pub mod math;
+pub mod persist;
 pub mod rng;
 pub mod saltation;
 pub mod special;

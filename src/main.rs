@@ -60,6 +60,14 @@ enum Command {
         /// End time [s]; overrides the case's time.end (validated as it is).
         #[arg(long)]
         end: Option<f64>,
+        /// Write a restartable snapshot of the whole simulation every T seconds of simulated
+        /// time, at fluid-step boundaries, to <output stem>.snapshot (replaced atomically).
+        #[arg(long, value_name = "T")]
+        checkpoint_every: Option<f64>,
+        /// Continue the run a snapshot of this case holds (the case's time.end may be later);
+        /// frames go to --out, default <output stem>.resumed.mcap.
+        #[arg(long, value_name = "SNAPSHOT")]
+        resume: Option<PathBuf>,
     },
     /// Run a channel-flow case (`[fluid.les]`) and compare its mean profile and skin friction
     /// with Moser, Kim & Mansour (1999) at Re_tau = 178; writes the profile CSV and an SVG plot.
@@ -132,8 +140,20 @@ fn load(path: Option<&Path>) -> Result<(Case, String), CaseError> {
     }
 }
 
-fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>) -> ExitCode {
-    run_then(case_path, out, end, |_, _, _| ExitCode::SUCCESS)
+/// How a run starts and what it keeps besides its frames.
+#[derive(Default)]
+struct Continuity {
+    checkpoint_every: Option<f64>,
+    resume: Option<PathBuf>,
+}
+
+fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, continuity: Continuity) -> ExitCode {
+    run_then(case_path, out, end, continuity, |_, _, _| ExitCode::SUCCESS)
+}
+
+/// `path` with its extension replaced by `ext`.
+fn beside(path: &Path, ext: &str) -> PathBuf {
+    path.with_extension(ext)
 }
 
 /// Runs a case and, when it succeeds, hands the finished simulation to `after`.
@@ -141,8 +161,13 @@ fn run_then(
     case_path: Option<&Path>,
     out: Option<&Path>,
     end: Option<f64>,
+    continuity: Continuity,
     after: impl FnOnce(&Case, &Simulation, f64) -> ExitCode,
 ) -> ExitCode {
+    if let Some(t) = continuity.checkpoint_every.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        eprintln!("error: --checkpoint-every: {t} s; allowed: a positive, finite number of simulated seconds");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
     let (mut case, text) = match load(case_path) {
         Ok(c) => c,
         Err(e) => return refuse(&e),
@@ -153,8 +178,20 @@ fn run_then(
             return refuse(&e);
         }
     }
-    let out = out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from(case.output_path()));
-    let mut sim = match Simulation::new(&case, Some((&out, &text))) {
+    let default_out = PathBuf::from(case.output_path());
+    let out = out.map(Path::to_path_buf).unwrap_or_else(|| match continuity.resume {
+        Some(_) => beside(&default_out, "resumed.mcap"),
+        None => default_out.clone(),
+    });
+    let built = match &continuity.resume {
+        Some(snapshot) => Simulation::resume(&case, snapshot, Some((&out, &text))),
+        None => Simulation::new(&case, Some((&out, &text))),
+    };
+    let built = built.and_then(|mut sim| match continuity.checkpoint_every {
+        Some(every) => sim.checkpoint_every(every, beside(&out, "snapshot"), &case).map(|_| sim),
+        None => Ok(sim),
+    });
+    let mut sim = match built {
         Ok(s) => s,
         Err(e @ RunError::Input(_)) => {
             eprintln!("error: {e}");
@@ -167,8 +204,12 @@ fn run_then(
     };
     stop_on_signals();
     sim.stop_when(&STOP);
+    let from = match &continuity.resume {
+        Some(p) => format!(" from {} at t = {:.6e} s (step {})", p.display(), sim.clock().time, sim.clock().step),
+        None => String::new(),
+    };
     eprintln!(
-        "saltus: running {} ({} steps of {:e} s) -> {}",
+        "saltus: running {}{from} ({} steps of {:e} s) -> {}",
         case.name,
         sim.total_steps(),
         case.dem_step(),
@@ -309,7 +350,7 @@ fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
         Err(e) => return refuse(&e),
         Ok(_) => {}
     }
-    run_then(Some(case_path), out, None, |case, sim, wall| {
+    run_then(Some(case_path), out, None, Continuity::default(), |case, sim, wall| {
         let les = sim.world().resource::<saltus::systems::les_flow::LesFlow>();
         let spec = case.fluid.les.as_ref().expect("checked above");
         let closed = spec.top == saltus::case::TopKind::NoSlip;
@@ -439,7 +480,12 @@ fn refuse(e: &CaseError) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
-        Command::Run { case, out, end } => run(case.as_deref(), out.as_deref(), *end),
+        Command::Run { case, out, end, checkpoint_every, resume } => run(
+            case.as_deref(),
+            out.as_deref(),
+            *end,
+            Continuity { checkpoint_every: *checkpoint_every, resume: resume.clone() },
+        ),
         Command::Validate { case, out, from_csv: None } => validate(case, out.as_deref()),
         Command::Validate { case, from_csv: Some(csv), .. } => compare_csv(case, csv),
         Command::Bed { case, out } => bed(case, out),

@@ -124,3 +124,15 @@ pub struct FluidReaction {
     /// Sum of `force dt` over the current fluid interval [N s].
     pub impulse: Vec3,
 }
+
+crate::persist_fields!(Position { 0 });
+crate::persist_fields!(Velocity { 0 });
+crate::persist_fields!(Spin { 0 });
+crate::persist_fields!(Force { 0 });
+crate::persist_fields!(Torque { 0 });
+crate::persist_fields!(FluidAtParticle { 0 });
+// The law and the grain's properties come from the case; beta is the last evaluation.
+crate::persist_fields!(Drag { beta });
+crate::persist_fields!(Basset { history, force, pending, held });
+crate::persist_fields!(RotationalDrag { coefficient, target });
+crate::persist_fields!(FluidReaction { reactive, force, impulse });

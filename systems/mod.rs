@@ -1,6 +1,7 @@
 //! The ECS layer: particles are bevy_ecs entities, each force law is one small system, and the
 //! schedule built from a case holds only the systems that case switched on.
 
+pub mod checkpoint;
 pub mod components;
 pub mod contacts;
 pub mod footprint;

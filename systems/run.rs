@@ -42,7 +42,7 @@ pub struct Summary {
     pub frames: u32,
     pub output: Option<PathBuf>,
     pub particles: Vec<ParticleSnapshot>,
-    /// Files written beside the output (saltation statistics).
+    /// Files written beside the output (saltation statistics, the last snapshot).
     pub written: Vec<PathBuf>,
 }
 
@@ -93,6 +93,19 @@ pub struct Simulation {
     steps: u64,
     /// Set from outside (a signal handler) to stop the run at the end of the current step.
     interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+    /// The case's digest, which snapshots carry.
+    digest: u64,
+    checkpoints: Option<Checkpoints>,
+}
+
+/// Where and how often snapshots are written.
+struct Checkpoints {
+    /// Simulated time between snapshots [s].
+    every: f64,
+    path: PathBuf,
+    /// The next snapshot's number: snapshot k is due at k * every, counted from the start of
+    /// the run this one continues, if any.
+    next: u64,
 }
 
 impl Simulation {
@@ -118,7 +131,81 @@ impl Simulation {
             }
             None => None,
         };
-        Ok(Simulation { world, step: particle_step(case), output, steps: case.step_count(), interrupt: None })
+        Ok(Simulation {
+            world,
+            step: particle_step(case),
+            output,
+            steps: case.step_count(),
+            interrupt: None,
+            digest: super::checkpoint::case_digest(case),
+            checkpoints: None,
+        })
+    }
+
+    /// Builds the world of `case` and continues it from the snapshot file `snapshot`, written
+    /// by a run of the same case (its end time aside); frames go to `output` as in [`new`],
+    /// numbered after the ones the first run recorded.
+    ///
+    /// [`new`]: Simulation::new
+    pub fn resume(case: &Case, snapshot: &Path, output: Option<(&Path, &str)>) -> Result<Simulation, RunError> {
+        let refuse = |e: String| RunError::Input(format!("--resume {}: {e}", snapshot.display()));
+        if let Some(why) = super::checkpoint::unsupported(case) {
+            return Err(refuse(format!("cannot resume {why}")));
+        }
+        let bytes = std::fs::read(snapshot).map_err(|e| refuse(e.to_string()))?;
+        // Checked before the output file is created, so a wrong snapshot costs nothing.
+        let body = super::checkpoint::checked_body(&bytes, super::checkpoint::case_digest(case)).map_err(refuse)?;
+        let (step, time) = super::checkpoint::clock_of(body).map_err(refuse)?;
+        if step >= case.step_count() {
+            return Err(refuse(format!(
+                "the snapshot is at t = {time:.6e} s (step {step}), not before time.end = {:.6e} s: nothing to continue (raise time.end or --end)",
+                case.time.end
+            )));
+        }
+        let mut sim = Simulation::new(case, output)?;
+        let frames = super::checkpoint::restore(&mut sim.world, &bytes, sim.digest).map_err(refuse)?;
+        if let Some(mut rec) = sim.world.get_resource_mut::<Recorder>() {
+            rec.frames = frames;
+        }
+        Ok(sim)
+    }
+
+    /// Writes a snapshot to `path` every `every` [s] of simulated time, at the first fluid-step
+    /// boundary at or after each multiple of it (replacing the last one).
+    pub fn checkpoint_every(&mut self, every: f64, path: PathBuf, case: &Case) -> Result<(), RunError> {
+        if let Some(why) = super::checkpoint::unsupported(case) {
+            return Err(RunError::Input(format!("--checkpoint-every: cannot checkpoint {why}")));
+        }
+        let clock = self.clock();
+        // The first due after the start: a continuation does not rewrite the one it began from.
+        let next = ((clock.time + 0.5 * clock.dt) / every).floor() as u64 + 1;
+        self.checkpoints = Some(Checkpoints { every, path, next });
+        Ok(())
+    }
+
+    /// Writes the snapshot if one is due; its path, when written.
+    fn checkpoint_if_due(&mut self) -> Result<Option<PathBuf>, String> {
+        let Some(c) = &self.checkpoints else { return Ok(None) };
+        let clock = *self.world.resource::<Clock>();
+        if clock.step % clock.fluid_every != 0 || clock.time + 0.5 * clock.dt < c.next as f64 * c.every {
+            return Ok(None);
+        }
+        let path = c.path.clone();
+        super::checkpoint::save(&mut self.world, self.digest, &path)?;
+        let c = self.checkpoints.as_mut().expect("checked above");
+        while c.next as f64 * c.every <= clock.time + 0.5 * clock.dt {
+            c.next += 1;
+        }
+        Ok(Some(path))
+    }
+
+    /// Writes a snapshot of the simulation as it stands to `path` (at a fluid-step boundary).
+    pub fn save_snapshot(&mut self, path: &Path) -> Result<(), String> {
+        let clock = self.clock();
+        if clock.step % clock.fluid_every != 0 {
+            return Err(format!("step {} is inside a fluid step of {} DEM steps", clock.step, clock.fluid_every));
+        }
+        super::checkpoint::save(&mut self.world, self.digest, path)
     }
 
     pub fn world(&self) -> &World {
@@ -198,6 +285,7 @@ impl Simulation {
         self.record_if_due();
         let report_every = (self.steps / 1000).max(1);
         let mut outcome = Ok(());
+        let mut snapshot = None;
         while self.clock().step < self.steps {
             self.step.run(&mut self.world);
             if let Some(fault) = self.fault() {
@@ -208,6 +296,14 @@ impl Simulation {
             if let Some(fault) = self.fault() {
                 outcome = Err(fault);
                 break;
+            }
+            match self.checkpoint_if_due() {
+                Ok(Some(p)) => snapshot = Some(p),
+                Ok(None) => {}
+                Err(e) => {
+                    outcome = Err(FaultKind::Output(e));
+                    break;
+                }
             }
             let clock = self.clock();
             if self.interrupt.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
@@ -242,6 +338,7 @@ impl Simulation {
         if let (Some(stats), Some(p)) = (self.world.get_resource::<super::statistics::Saltation>(), &path) {
             written = stats.write(p, began.elapsed().as_secs_f64()).map_err(RunError::output)?;
         }
+        written.extend(snapshot);
         match outcome {
             Err(fault) => Err(RunError::Stopped { fault, output: path }),
             Ok(()) => {

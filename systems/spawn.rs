@@ -158,6 +158,7 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
             world.insert_resource(surface_scene(case, k, &bodies, &periodic));
         }
         world.insert_resource(model);
+        world.init_resource::<super::contacts::DashpotRates>();
     }
     if let Some(stats) = super::statistics::Saltation::of(case) {
         world.insert_resource(stats);

@@ -20,7 +20,7 @@ use bevy_ecs::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// One moving grain's detector state.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct Follow {
     tracker: HopTracker,
     unwrap: Unwrapper,
@@ -265,3 +265,7 @@ pub fn track_saltation(
         stats.transport.add(flux, crossed, clock.dt, area, stats.spec.batch);
     }
 }
+
+crate::persist_fields!(Follow { tracker, unwrap, laps, radius, volume });
+// What the statistics have gathered so far; the comparison with the log law is made at the end.
+crate::persist_fields!(Saltation { follow, hops, bounces, transport });

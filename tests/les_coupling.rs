@@ -110,6 +110,8 @@ fn two_way_coupling_returns_minus_the_grains_fluid_forces_exactly() {
         let text = format!(
             r#"
 name = "two_way"
+# Gravity weakened so that the sinking grains stay inside the flow's depth for the whole run.
+gravity = [0.0, 0.0, -1.0]
 [fluid]
 kind = "les"
 density = 1000.0

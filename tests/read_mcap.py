@@ -2,9 +2,12 @@
 `mcap` and `mcap-protobuf-support`, using only the descriptors stored in the file, and prints a
 JSON summary for the Rust test that ran the simulation to compare against.
 
-Usage: python3 tests/read_mcap.py FILE.mcap [--stream]
+Usage: python3 tests/read_mcap.py FILE.mcap [--stream | --messages]
 --stream reads record by record without the summary section (as for a file cut short).
+--messages prints every message as [topic, log_time, sequence, sha256 of its bytes], in file
+order, for comparing two files message by message.
 """
+import hashlib
 import json
 import struct
 import sys
@@ -85,8 +88,20 @@ def streamed(path):
             summarise.stream_error = str(e)
 
 
+def messages(path):
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        return [
+            [channel.topic, message.log_time, message.sequence, hashlib.sha256(message.data).hexdigest()]
+            for _, channel, message in reader.iter_messages(log_time_order=False)
+        ]
+
+
 def main():
     path = sys.argv[1]
+    if "--messages" in sys.argv[2:]:
+        json.dump(messages(path), sys.stdout)
+        return
     stream = "--stream" in sys.argv[2:]
     summarise.attachments = []
     summarise.stream_error = None

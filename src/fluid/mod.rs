@@ -56,3 +56,5 @@ impl FluidField {
         }
     }
 }
+
+crate::persist_fields!(FluidSample { velocity, pressure_gradient, stress_divergence, vorticity, material_derivative });

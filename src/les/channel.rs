@@ -359,3 +359,7 @@ impl Lap {
         self.0 = now;
     }
 }
+
+// The RK3 scheme's first substep does not use the previous right-hand side, so a step depends
+// on these alone; the eddy viscosity is kept because the next step's size is set from it.
+crate::persist_fields!(ChannelFlow { vel, pressure, nu_e, source, forcing, time, steps });

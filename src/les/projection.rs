@@ -116,3 +116,5 @@ mod tests {
         assert!(change < 1e-12, "{change}");
     }
 }
+
+crate::persist_fields!(Velocity { u, v, w });

@@ -255,3 +255,5 @@ mod tests {
         assert!(p.skin_friction_intervals(1).unwrap().0.half_width.is_infinite());
     }
 }
+
+crate::persist_fields!(Profiles { samples, span, u, v, w, uu, vv, ww, uw, nu_t, u_tau, bulk, series });

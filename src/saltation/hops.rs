@@ -20,7 +20,7 @@ pub struct HopRules {
 }
 
 /// One grain at one instant, as the detector sees it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GrainSample {
     /// Time [s].
     pub time: f64,
@@ -33,7 +33,7 @@ pub struct GrainSample {
 }
 
 /// One completed hop.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Hop {
     /// Lift-off time [s].
     pub start: f64,
@@ -150,7 +150,7 @@ impl HopTracker {
 /// Continuous coordinates of a grain that the periodic box wraps: each new wrapped position is
 /// joined to the last by the shortest displacement across the faces, which is the true one as
 /// long as a grain moves less than half a box length between samples.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Unwrapper {
     last_wrapped: Vec3,
     unwrapped: Vec3,
@@ -266,5 +266,37 @@ mod tests {
             GrainSample { time: 0.0, position: Vec3::new(0.0, 0.0, 5e-3), velocity: Vec3::zeros(), on_bed: false };
         assert_eq!(tracker.step(air, R, &RULES), None);
         assert_eq!(tracker.step(GrainSample { on_bed: true, time: 0.1, ..air }, R, &RULES), None);
+    }
+}
+
+crate::persist_fields!(GrainSample { time, position, velocity, on_bed });
+crate::persist_fields!(Hop { start, duration, length, lateral, height_centroid, height_bottom, takeoff, impact });
+crate::persist_fields!(Unwrapper { last_wrapped, unwrapped });
+
+impl crate::persist::Persist for HopTracker {
+    fn put(&self, w: &mut crate::persist::Writer) {
+        match self.phase {
+            Phase::Unseated => w.u64(0),
+            Phase::OnBed => w.u64(1),
+            Phase::Flight { start, peak } => {
+                w.u64(2);
+                start.put(w);
+                peak.put(w);
+            }
+        }
+    }
+    fn get(&mut self, r: &mut crate::persist::Reader) -> Result<(), String> {
+        self.phase = match r.u64()? {
+            0 => Phase::Unseated,
+            1 => Phase::OnBed,
+            2 => {
+                let (mut start, mut peak) = (GrainSample::default(), 0.0);
+                start.get(r)?;
+                peak.get(r)?;
+                Phase::Flight { start, peak }
+            }
+            x => return Err(format!("{x} is not a hop phase")),
+        };
+        Ok(())
     }
 }

@@ -80,3 +80,5 @@ mod tests {
         assert_eq!(q.series.len(), 21);
     }
 }
+
+crate::persist_fields!(TransportRate { flux_integral, through_face, time, series, interval_flux, interval_time });

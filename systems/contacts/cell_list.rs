@@ -185,3 +185,6 @@ mod tests {
         assert!(list.is_candidate(PairKey::Wall { grain: 3, wall: 0 }));
     }
 }
+
+// The grid and the scratch are rebuilt from these at the next build.
+crate::persist_fields!(CellList { pairs, x, built_at, builds });

@@ -143,15 +143,18 @@ fn rate_per_dashpot(m_wet: f64, m: f64, r: f64, dt: f64) -> (f64, f64) {
     (dt * dashpot_rate(1.0, 0.0, m_wet, moment, r), dt * dashpot_rate(0.0, 1.0, m_wet, moment, r))
 }
 
-/// What the system keeps between steps.
+/// Each grain's summed dashpot rate times the step at the last step [-] (see
+/// [`crate::contact::dashpot_scale`]), by grain id: the one thing of the contact law's that a
+/// step hands to the next besides the springs, so snapshots hold it.
+#[derive(Resource, Clone, Debug, Default, PartialEq)]
+pub struct DashpotRates(pub Vec<f64>);
+
+/// What the system keeps between steps (buffers, rebuilt as needed).
 #[derive(Default)]
 pub struct Scratch {
     /// Centre [m] and radius [m] of each grain, packed for the test of whether a pair touches.
     centres: Vec<[f64; 4]>,
     bodies: Vec<Body>,
-    /// Each grain's summed dashpot rate times the step at the last step [-]
-    /// (see [`crate::contact::dashpot_scale`]).
-    rates: Vec<f64>,
     /// One set of sums per lane (see the system).
     sums: Vec<Sums>,
     /// Threads besides this one, kept between steps.
@@ -392,6 +395,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     mut tally: Option<ResMut<ContactTally>>,
     mut fault: ResMut<Fault>,
     mut scratch: Local<Scratch>,
+    mut carried: ResMut<DashpotRates>,
     mut times: Option<ResMut<StageTimes>>,
     mut surfaces: Option<ResMut<SurfaceScene>>,
     mut q: Query<
@@ -421,13 +425,13 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
     }
     let step = clock.step;
-    s.rates.resize(n, 0.0);
+    carried.0.resize(n, 0.0);
     let set = Setting {
         model: &model,
         law: model.law.prepare(),
         periodic: *periodic,
         dt: clock.dt,
-        rates: &s.rates,
+        rates: &carried.0,
         logging: log.is_some(),
         tally: tally.is_some(),
     };
@@ -454,7 +458,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         }
     }
     // This step's rates are the next step's; lane 0's vector is cleared when it is walked again.
-    std::mem::swap(&mut s.rates, &mut s.sums[0].rate);
+    std::mem::swap(&mut carried.0, &mut s.sums[0].rate);
     if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
         let a = &s.bodies[c.i as usize];
         let b = c.j.map(|j| s.bodies[j as usize]);

@@ -245,3 +245,26 @@ mod tests {
         assert_eq!(PairKey::grains(3, 9), PairKey::grains(9, 3));
     }
 }
+
+impl Default for Candidate {
+    fn default() -> Self {
+        Candidate::new(PairKey::Grains(0, 0))
+    }
+}
+
+impl crate::persist::Persist for PairKey {
+    fn put(&self, w: &mut crate::persist::Writer) {
+        w.u64(self.packed());
+    }
+    fn get(&mut self, r: &mut crate::persist::Reader) -> Result<(), String> {
+        let k = r.u64()?;
+        *self = if k >> 63 == 1 {
+            PairKey::Wall { grain: k as u32, wall: ((k >> 32) as u32) & 0x7fff_ffff }
+        } else {
+            PairKey::Grains((k >> 32) as u32, k as u32)
+        };
+        Ok(())
+    }
+}
+
+crate::persist_fields!(Candidate { key, spring, damping, refs });

@@ -295,3 +295,5 @@ mod tests {
         }
     }
 }
+
+crate::persist_fields!(BassetHistory { initial_slip, last, increments, tail, records });

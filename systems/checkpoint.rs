@@ -1,0 +1,284 @@
+//! Snapshots of a whole simulation (`saltus run --checkpoint-every T`, `--resume FILE`).
+//!
+//! A snapshot is taken at a fluid-step boundary, where nothing of a fluid interval is pending,
+//! and restored into a world freshly built from the same case: it holds what a run changes —
+//! the clock, every grain's components (moving and fixed), the contact list with its springs
+//! and the dashpot rates the next step's limiter reads, the resolved flow with its statistics
+//! and the reaction momentum returned so far, the hop statistics in progress and the frames
+//! recorded. What the case fixes (grids, laws, kernels, the bed's stencils) is rebuilt. Random
+//! numbers are drawn only while a world is built, so no generator state is carried.
+//!
+//! File: `SALTUSSN`, the format version, the case's digest, the body's length and FNV-1a
+//! checksum (all u64, little-endian), then the body. A snapshot of another case, another
+//! format, cut short or altered is refused naming which.
+
+use super::components::{
+    Basset, Drag, FluidAtParticle, FluidReaction, Force, ParticleId, Position, RotationalDrag, Spin, Torque, Velocity,
+};
+use super::contacts::{CellList, DashpotRates, RapierScene};
+use super::les_flow::LesFlow;
+use super::recorder::Recorder;
+use super::resources::Clock;
+use super::statistics::Saltation;
+use crate::case::Case;
+use crate::persist::{Persist, Reader, Writer, fnv1a};
+use bevy_ecs::component::Mutable;
+use bevy_ecs::prelude::*;
+use std::path::Path;
+
+const MAGIC: &[u8; 8] = b"SALTUSSN";
+/// Raised whenever what a snapshot holds changes.
+pub const FORMAT: u64 = 1;
+const HEADER: usize = 8 + 4 * 8;
+
+/// The digest of a case as far as a continuation depends on it: every key but `time.end` (a
+/// run may be extended), `output.path` and `description`.
+pub fn case_digest(case: &Case) -> u64 {
+    let mut c = case.clone();
+    c.time.end = 0.0;
+    c.output.path = None;
+    c.description.clear();
+    fnv1a(format!("{c:?}").as_bytes())
+}
+
+/// Why a case's run cannot be snapshotted, if it cannot: Rapier keeps its broad phase's own
+/// state, which a snapshot does not hold.
+pub fn unsupported(case: &Case) -> Option<String> {
+    if case.contacts.as_ref().is_some_and(|k| k.detection == crate::case::Detection::Rapier) {
+        return Some(
+            "contacts.detection = \"rapier\": Rapier's broad phase keeps state a snapshot does not hold; use \"cells\" (the default) to checkpoint".into(),
+        );
+    }
+    if !case.surfaces.is_empty() {
+        return Some(
+            "[[surfaces]]: Rapier's narrow phase keeps state a snapshot does not hold; checkpointing takes cases without surfaces".into(),
+        );
+    }
+    None
+}
+
+type Components<'a> = (
+    &'a ParticleId,
+    Option<&'a Position>,
+    Option<&'a Velocity>,
+    Option<&'a Spin>,
+    Option<&'a Force>,
+    Option<&'a Torque>,
+    Option<&'a FluidAtParticle>,
+    Option<&'a Drag>,
+    Option<&'a Basset>,
+    Option<&'a RotationalDrag>,
+    Option<&'a FluidReaction>,
+);
+
+fn put_optional<T: Persist>(w: &mut Writer, c: Option<&T>) {
+    w.u64(c.is_some() as u64);
+    if let Some(c) = c {
+        c.put(w);
+    }
+}
+
+/// The state of `world` as a snapshot body.
+fn body(world: &mut World) -> Vec<u8> {
+    let mut w = Writer::default();
+    w.tag("clock");
+    let clock = *world.resource::<Clock>();
+    w.u64(clock.step);
+    w.f64(clock.time);
+    w.tag("grains");
+    let mut q = world.query::<Components>();
+    let mut grains: Vec<_> = q.iter(world).collect();
+    grains.sort_unstable_by_key(|g| *g.0);
+    w.u64(grains.len() as u64);
+    for (id, x, u, s, f, t, fl, d, b, rd, re) in grains {
+        w.u64(id.0 as u64);
+        put_optional(&mut w, x);
+        put_optional(&mut w, u);
+        put_optional(&mut w, s);
+        put_optional(&mut w, f);
+        put_optional(&mut w, t);
+        put_optional(&mut w, fl);
+        put_optional(&mut w, d);
+        put_optional(&mut w, b);
+        put_optional(&mut w, rd);
+        put_optional(&mut w, re);
+    }
+    w.tag("contacts");
+    put_optional(&mut w, world.get_resource::<CellList>());
+    put_optional(&mut w, world.get_resource::<DashpotRates>().map(|r| &r.0));
+    w.tag("flow");
+    let les = world.get_resource::<LesFlow>();
+    w.u64(les.is_some() as u64);
+    if let Some(les) = les {
+        les.flow.put(&mut w);
+        les.impulse.put(&mut w);
+        les.returned.put(&mut w);
+        les.statistics.put(&mut w);
+        les.steps.put(&mut w);
+    }
+    w.tag("statistics");
+    put_optional(&mut w, world.get_resource::<Saltation>());
+    w.tag("recorder");
+    w.u64(world.get_resource::<Recorder>().map_or(0, |r| r.frames) as u64);
+    w.tag("end");
+    w.0
+}
+
+/// Writes the snapshot of `world` to `path` atomically: to a temporary file beside it,
+/// synced, then renamed over `path`, so a crash leaves the previous snapshot whole.
+pub fn save(world: &mut World, digest: u64, path: &Path) -> Result<(), String> {
+    let body = body(world);
+    let mut bytes = Vec::with_capacity(HEADER + body.len());
+    bytes.extend_from_slice(MAGIC);
+    for x in [FORMAT, digest, body.len() as u64, fnv1a(&body)] {
+        bytes.extend_from_slice(&x.to_le_bytes());
+    }
+    bytes.extend_from_slice(&body);
+    let fail = |e: std::io::Error| format!("cannot write the snapshot {}: {e}", path.display());
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".partial");
+    let tmp = std::path::PathBuf::from(tmp);
+    {
+        use std::io::Write;
+        let mut f = std::fs::File::create(&tmp).map_err(fail)?;
+        f.write_all(&bytes).map_err(fail)?;
+        f.sync_all().map_err(fail)?;
+    }
+    std::fs::rename(&tmp, path).map_err(fail)
+}
+
+/// The body of the snapshot file `bytes`, checked against the case's `digest`.
+pub(crate) fn checked_body(bytes: &[u8], digest: u64) -> Result<&[u8], String> {
+    if bytes.len() < HEADER || &bytes[..8] != MAGIC {
+        return Err("not a saltus snapshot (no SALTUSSN header)".into());
+    }
+    let word = |k: usize| u64::from_le_bytes(bytes[8 + 8 * k..16 + 8 * k].try_into().expect("eight bytes"));
+    let (format, theirs, len, sum) = (word(0), word(1), word(2), word(3));
+    if format != FORMAT {
+        return Err(format!("snapshot format {format}; this saltus reads format {FORMAT}"));
+    }
+    if theirs != digest {
+        return Err(format!(
+            "the snapshot was written by another case (digest {theirs:016x}, this case {digest:016x}): only time.end, output.path and description may change between a run and its continuation"
+        ));
+    }
+    let body = &bytes[HEADER..];
+    if body.len() as u64 != len {
+        return Err(format!("the snapshot is cut short or padded: {} bytes of body, {len} written", body.len()));
+    }
+    if fnv1a(body) != sum {
+        return Err("the snapshot is corrupt: its checksum does not match its contents".into());
+    }
+    Ok(body)
+}
+
+/// The step and time [s] a checked snapshot body was taken at.
+pub(crate) fn clock_of(body: &[u8]) -> Result<(u64, f64), String> {
+    let mut r = Reader::new(body);
+    r.tag("clock")?;
+    Ok((r.u64()?, r.f64()?))
+}
+
+fn get_optional<T: Component<Mutability = Mutable> + Persist>(
+    world: &mut World,
+    e: Entity,
+    r: &mut Reader,
+    id: u32,
+    name: &str,
+) -> Result<(), String> {
+    let held = r.u64()? == 1;
+    let mut entity = world.entity_mut(e);
+    match (held, entity.get_mut::<T>()) {
+        (true, Some(mut c)) => Persist::get(c.bypass_change_detection(), r),
+        (false, None) => Ok(()),
+        (true, None) => Err(format!("grain {id}: the snapshot holds a {name} the case's grain does not have")),
+        (false, Some(_)) => Err(format!("grain {id}: the case's grain has a {name} the snapshot does not hold")),
+    }
+}
+
+fn get_resource<T: Resource + Component<Mutability = Mutable> + Persist>(world: &mut World, r: &mut Reader, name: &str) -> Result<(), String> {
+    let held = r.u64()? == 1;
+    match (held, world.get_resource_mut::<T>()) {
+        (true, Some(mut x)) => Persist::get(x.bypass_change_detection(), r),
+        (false, None) => Ok(()),
+        (true, None) => Err(format!("the snapshot holds {name} this case does not have")),
+        (false, Some(_)) => Err(format!("this case has {name} the snapshot does not hold")),
+    }
+}
+
+/// Restores the snapshot `bytes` into `world`, built from the case whose digest is `digest`.
+/// Returns the number of frames the run had recorded.
+pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<u32, String> {
+    let mut r = Reader::new(checked_body(bytes, digest)?);
+    r.tag("clock")?;
+    let step = r.u64()?;
+    let time = r.f64()?;
+    {
+        let mut clock = world.resource_mut::<Clock>();
+        if step % clock.fluid_every != 0 {
+            return Err(format!("step {step} is not a fluid-step boundary ({} DEM steps each)", clock.fluid_every));
+        }
+        clock.step = step;
+        clock.time = time;
+    }
+    r.tag("grains")?;
+    let n = r.len(8)?;
+    let mut q = world.query::<(Entity, &ParticleId)>();
+    let mut entities: Vec<(u32, Entity)> = q.iter(world).map(|(e, id)| (id.0, e)).collect();
+    entities.sort_unstable();
+    if n != entities.len() {
+        return Err(format!("the snapshot holds {n} grains, the case {}", entities.len()));
+    }
+    for &(id, e) in &entities {
+        let theirs = r.u64()?;
+        if theirs != id as u64 {
+            return Err(format!("grain {theirs} of the snapshot where the case has grain {id}"));
+        }
+        get_optional::<Position>(world, e, &mut r, id, "position")?;
+        get_optional::<Velocity>(world, e, &mut r, id, "velocity")?;
+        get_optional::<Spin>(world, e, &mut r, id, "spin")?;
+        get_optional::<Force>(world, e, &mut r, id, "force")?;
+        get_optional::<Torque>(world, e, &mut r, id, "torque")?;
+        get_optional::<FluidAtParticle>(world, e, &mut r, id, "fluid sample")?;
+        get_optional::<Drag>(world, e, &mut r, id, "drag")?;
+        get_optional::<Basset>(world, e, &mut r, id, "Basset history")?;
+        get_optional::<RotationalDrag>(world, e, &mut r, id, "rotational drag")?;
+        get_optional::<FluidReaction>(world, e, &mut r, id, "fluid reaction")?;
+    }
+    r.tag("contacts")?;
+    get_resource::<CellList>(world, &mut r, "a contact list")?;
+    let held = r.u64()? == 1;
+    match (held, world.get_resource_mut::<DashpotRates>()) {
+        (true, Some(mut x)) => Persist::get(&mut x.bypass_change_detection().0, &mut r)?,
+        (false, None) => {}
+        _ => return Err("contacts on in one of the snapshot and the case only".into()),
+    }
+    if world.contains_resource::<RapierScene>() {
+        return Err("contacts.detection = \"rapier\" cannot be resumed".into());
+    }
+    r.tag("flow")?;
+    let held = r.u64()? == 1;
+    match (held, world.get_resource_mut::<LesFlow>()) {
+        (true, Some(mut les)) => {
+            let les = les.bypass_change_detection();
+            Persist::get(&mut les.flow, &mut r)?;
+            Persist::get(&mut les.impulse, &mut r)?;
+            Persist::get(&mut les.returned, &mut r)?;
+            Persist::get(&mut les.statistics, &mut r)?;
+            Persist::get(&mut les.steps, &mut r)?;
+            // What the grains sample is a function of the field, as after every fluid step.
+            les.derived = crate::les::sample::Derived::of(&les.flow);
+        }
+        (false, None) => {}
+        _ => return Err("a resolved flow in one of the snapshot and the case only".into()),
+    }
+    r.tag("statistics")?;
+    get_resource::<Saltation>(world, &mut r, "statistics")?;
+    r.tag("recorder")?;
+    let frames = u32::try_from(r.u64()?).map_err(|_| "frame count out of range".to_string())?;
+    r.tag("end")?;
+    if !r.finished() {
+        return Err("the snapshot holds more than this case's state".into());
+    }
+    Ok(frames)
+}

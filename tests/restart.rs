@@ -1,0 +1,181 @@
+//! Checkpoint and restart: a run of 2T equals a run of T resumed for T, to the bit, in its
+//! final state and in every message after the resume point; a snapshot that does not belong
+//! to the case, or is cut short or altered, is refused.
+
+mod common;
+use common::*;
+use saltus::case::Case;
+use saltus::systems::les_flow::LesFlow;
+use saltus::systems::run::Simulation;
+use std::path::{Path, PathBuf};
+
+/// Half the run [s]: a hundred fluid steps of 200 DEM steps, long enough for the released
+/// grains to land on the bed and touch it.
+const T: f64 = 2.0e-2;
+/// DEM steps in T.
+const STEPS: u64 = 20_000;
+
+/// `cases/saltation_les.toml` (contacts, a two-way coupled LES, a fixed bed) with Basset's
+/// history and hop statistics added, the grains released 0.15 mm above their rest on the bed
+/// under a flow below the threshold of motion (u* = 0.012 m/s, u*_c = 0.0158 m/s), so that at
+/// the resume point they rest on the bed on tangential springs (wet restitution: at impact
+/// Stokes numbers near 10 they barely rebound, and each contact carries the damping fixed at
+/// its first touch); ending at `end` [s], one frame a millisecond.
+fn case_text(end: f64) -> String {
+    std::fs::read_to_string(repo_path("cases/saltation_les.toml"))
+        .unwrap()
+        .replace("[forces.rotational_drag]", "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 16")
+        .replace(
+            "[time]",
+            "[statistics]\nstart = 0.0\nrest_level = 6.5e-4\nbed_top = 5.0e-4\nlift_off = 0.25\n\n[time]",
+        )
+        .replace("origin = [0.5e-3, 0.6e-3, 1.5e-3]", "origin = [0.5e-3, 0.6e-3, 0.9e-3]")
+        .replace("friction_velocity = 0.03 ", "friction_velocity = 0.012 ")
+        .replace("friction = 0.9", "friction = 0.9\nrestitution_model = \"stokes\"")
+        .replace("end = 0.02 ", &format!("end = {end:e} "))
+}
+
+fn case(end: f64) -> Case {
+    Case::from_toml_str(&case_text(end), "saltation_les with Basset and statistics").expect("valid case")
+}
+
+/// The whole state of a finished simulation, as its snapshot holds it.
+fn state(sim: &mut Simulation, dir: &Path, name: &str) -> Vec<u8> {
+    let path = dir.join(name);
+    sim.save_snapshot(&path).unwrap();
+    std::fs::read(path).unwrap()
+}
+
+#[test]
+fn run_of_2t_equals_run_of_t_resumed_for_t_to_the_bit() {
+    let dir = scratch_dir("restart_lib");
+    let mut whole = Simulation::new(&case(2.0 * T), None).unwrap();
+    whole.run(|_| {}).unwrap();
+    let mut first = Simulation::new(&case(T), None).unwrap();
+    let snapshot = dir.join("half.snapshot");
+    first.checkpoint_every(T, snapshot.clone(), &case(T)).unwrap();
+    let summary = first.run(|_| {}).unwrap();
+    assert!(summary.written.contains(&snapshot), "{:?}", summary.written);
+    let springs = saltus::systems::contacts::detector(first.world())
+        .unwrap()
+        .candidates()
+        .iter()
+        .filter(|c| c.spring != saltus::math::Vec3::zeros())
+        .count();
+    let mut second = Simulation::resume(&case(2.0 * T), &snapshot, None).unwrap();
+    assert_eq!(second.clock().step, STEPS);
+    second.run(|_| {}).unwrap();
+
+    let (a, b) = (whole.particles(), second.particles());
+    let moved = a.iter().map(|p| p.velocity.norm()).fold(0.0, f64::max);
+    let hops = |s: &Simulation| {
+        let st = s.world().resource::<saltus::systems::statistics::Saltation>();
+        (st.hops.len(), st.bounces, st.transport.series.len())
+    };
+    let les = |s: &Simulation| s.world().resource::<LesFlow>().steps;
+    println!(
+        "{} grains, {springs} tangential springs held at T, grains up to {moved:.3} m/s, {} LES steps; (hops, bounces, flux intervals) {:?}",
+        a.len(),
+        les(&whole),
+        hops(&whole)
+    );
+    assert!(moved > 1e-2, "the grains moved");
+    assert!(springs >= 20, "contacts in progress at the resume point: {springs} springs");
+    assert_eq!(a, b, "grains after 2T and after T + T");
+    assert_eq!(les(&whole), les(&second));
+    assert_eq!(hops(&whole), hops(&second));
+    {
+        let (fa, fb) = (whole.world().resource::<LesFlow>(), second.world().resource::<LesFlow>());
+        assert!(fa.flow.vel == fb.flow.vel && fa.flow.pressure == fb.flow.pressure, "the flow after 2T and after T + T");
+    }
+    // Everything else a snapshot holds: springs, dashpot rates, Basset histories, the flow's
+    // statistics and returned momentum, the hop detectors in flight.
+    assert!(state(&mut whole, &dir, "a.snapshot") == state(&mut second, &dir, "b.snapshot"), "whole states differ");
+}
+
+fn messages(file: &Path) -> Vec<serde_json::Value> {
+    let out = std::process::Command::new("python3")
+        .arg(repo_path("tests/read_mcap.py"))
+        .args([file.to_str().unwrap(), "--messages"])
+        .output()
+        .expect("python3 runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice::<Vec<serde_json::Value>>(&out.stdout).unwrap()
+}
+
+fn write_case(dir: &Path, name: &str, end: f64) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, case_text(end)).unwrap();
+    path
+}
+
+#[test]
+fn resumed_files_messages_equal_the_uninterrupted_files_after_the_resume_point() {
+    let dir = scratch_dir("restart_cli");
+    let long = write_case(&dir, "long.toml", 2.0 * T);
+    let short = write_case(&dir, "short.toml", T);
+    let arg = |p: &Path| p.to_str().unwrap().to_string();
+    let (code, _, err) = saltus(&["run", &arg(&long), "--out", "whole.mcap"], &dir);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = saltus(&["run", &arg(&short), "--out", "first.mcap", "--checkpoint-every", &T.to_string()], &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("first.snapshot"), "the snapshot is listed: {out}");
+    let (code, _, err) = saltus(&["run", &arg(&long), "--resume", "first.snapshot", "--out", "second.mcap"], &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains(&format!("from first.snapshot at t = {T:.6e} s (step {STEPS})")), "{err}");
+    let whole = messages(&dir.join("whole.mcap"));
+    let second = messages(&dir.join("second.mcap"));
+    let after: Vec<_> = whole.iter().filter(|m| m[1].as_u64().unwrap() > (T * 1e9) as u64).cloned().collect();
+    println!("{} messages in the whole run, {} after t = T, {} in the continuation", whole.len(), after.len(), second.len());
+    assert!(!after.is_empty());
+    assert_eq!(after, second, "messages after the resume point (topic, log time, sequence, sha256)");
+}
+
+#[test]
+fn a_snapshot_of_another_case_or_cut_short_or_altered_is_refused_with_exit_code_2() {
+    let dir = scratch_dir("restart_refusals");
+    let short = write_case(&dir, "short.toml", T);
+    let arg = |p: &Path| p.to_str().unwrap().to_string();
+    let (code, _, err) = saltus(&["run", &arg(&short), "--out", "first.mcap", "--checkpoint-every", &(T / 2.0).to_string()], &dir);
+    assert_eq!(code, 0, "{err}");
+    let good = std::fs::read(dir.join("first.snapshot")).unwrap();
+    let long = write_case(&dir, "long.toml", 2.0 * T);
+    let other = dir.join("other.toml");
+    std::fs::write(&other, case_text(2.0 * T).replace("friction = 0.9", "friction = 0.8")).unwrap();
+    let mut flipped = good.clone();
+    let middle = flipped.len() / 2;
+    flipped[middle] ^= 1;
+    let mut old_format = good.clone();
+    old_format[8] = 0;
+    let variants: Vec<(&str, Vec<u8>, &Path, &str)> = vec![
+        ("cut", good[..good.len() - 100].to_vec(), &long, "cut short"),
+        ("flipped", flipped, &long, "corrupt"),
+        ("format", old_format, &long, "snapshot format 0"),
+        ("text", b"not a snapshot at all, just some text".to_vec(), &long, "not a saltus snapshot"),
+        ("other", good.clone(), &other, "another case"),
+        ("ended", good.clone(), &short, "nothing to continue (raise time.end"),
+    ];
+    for (name, bytes, case, expect) in variants {
+        let file = dir.join(format!("{name}.snapshot"));
+        std::fs::write(&file, bytes).unwrap();
+        let (code, _, err) = saltus(&["run", &arg(case), "--resume", &arg(&file), "--out", "x.mcap"], &dir);
+        println!("{name}: {}", err.trim());
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains("--resume") && err.contains(expect), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!dir.join("x.mcap").exists(), "{name}: a refused snapshot creates no output");
+    }
+    // The snapshot written at T replaced the one at T/2.
+    match Simulation::resume(&case(2.0 * T), &dir.join("first.snapshot"), None) {
+        Ok(sim) => assert_eq!(sim.clock().step, STEPS),
+        Err(e) => panic!("{e}"),
+    }
+    let (code, _, err) = saltus(&["run", &arg(&short), "--checkpoint-every", "0"], &dir);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--checkpoint-every") && err.contains("positive"), "{err}");
+    let rapier = dir.join("rapier.toml");
+    std::fs::write(&rapier, case_text(T).replace("friction = 0.9", "friction = 0.9\ndetection = \"rapier\"")).unwrap();
+    let (code, _, err) = saltus(&["run", &arg(&rapier), "--checkpoint-every", "1e-3"], &dir);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("contacts.detection") && err.contains("cells"), "{err}");
+}
