@@ -87,6 +87,7 @@ impl CellGrid {
     /// their centres and radii in the same order.
     fn bin(&mut self, x: &[Vec3], radius: &[f64], width: f64, periodic: &Periodic) {
         let bounds = [periodic.x, periodic.y, None];
+        let budget = CELLS_PER_GRAIN * x.len() + 27;
         for axis in 0..3 {
             let (lo, hi, wraps) = match bounds[axis] {
                 Some((lo, hi)) => (lo, hi, true),
@@ -98,10 +99,10 @@ impl CellGrid {
             };
             self.lower[axis] = lo;
             self.wraps[axis] = wraps;
-            self.counts[axis] = ((hi - lo) / width).floor().max(1.0) as usize;
+            // Capped at the budget so that a grain far out (1e300 m) cannot overflow the product.
+            self.counts[axis] = ((hi - lo) / width).floor().clamp(1.0, budget as f64) as usize;
         }
-        let budget = CELLS_PER_GRAIN * x.len() + 27;
-        while self.counts.iter().product::<usize>() > budget {
+        while self.counts.iter().fold(1usize, |a, &n| a.saturating_mul(n)) > budget {
             let widest = (0..3).max_by_key(|&a| self.counts[a]).expect("three axes");
             self.counts[widest] = (self.counts[widest] / 2).max(1);
         }
