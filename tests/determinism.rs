@@ -9,7 +9,7 @@ use saltus::systems::les_flow::LesFlow;
 use saltus::systems::run::Simulation;
 
 /// `cases/saltation_les.toml` made crowded enough for both thread pools to split their work:
-/// 972 saltating grains listed with a skin of one diameter (over 8192 candidate pairs, two
+/// 972 saltating grains listed with a skin of one diameter (over 10 000 candidate pairs, two
 /// shares of 4096) and 32 x 16 x 32 LES cells (two shares of 8192), with Basset's history on
 /// and `threads` threads for both; two fluid steps of 200 DEM steps each.
 fn crowded_les(threads: usize) -> Case {
