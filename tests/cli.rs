@@ -28,6 +28,16 @@ fn unknown_key_is_refused_naming_it() {
 }
 
 #[test]
+fn misspelt_keys_and_choices_are_refused_suggesting_the_nearest_valid_one() {
+    let text = settling_text();
+    assert_refused("misspelt_key", &text.replace("diameter = 5.0e-4", "diamter = 5.0e-4"), "did you mean `diameter`?");
+    let law = text.replace("law = \"schiller_naumann\"", "law = \"schiler_naumann\"");
+    assert_refused("misspelt_choice", &law, "did you mean `schiller_naumann`?");
+    let force = text.replace("[forces.added_mass]", "[forces.aded_mass]");
+    assert_refused("misspelt_force", &force, "did you mean `added_mass`?");
+}
+
+#[test]
 fn unknown_force_is_refused_naming_it() {
     assert_refused("unknown_force", &settling_text().replace("[forces.added_mass]", "[forces.added_mas]"), "added_mas");
 }
