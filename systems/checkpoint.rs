@@ -115,11 +115,14 @@ fn body(world: &mut World) -> Vec<u8> {
         les.returned.put(&mut w);
         les.statistics.put(&mut w);
         les.steps.put(&mut w);
+        les.last_step.put(&mut w);
     }
     w.tag("statistics");
     put_optional(&mut w, world.get_resource::<Saltation>());
     w.tag("recorder");
-    w.u64(world.get_resource::<Recorder>().map_or(0, |r| r.frames) as u64);
+    let frames = world.get_resource::<Recorder>().map_or((0, 0), |r| (r.frames, r.field_frames));
+    w.u64(frames.0 as u64);
+    w.u64(frames.1 as u64);
     w.tag("end");
     w.0
 }
@@ -207,8 +210,8 @@ fn get_resource<T: Resource + Component<Mutability = Mutable> + Persist>(world: 
 }
 
 /// Restores the snapshot `bytes` into `world`, built from the case whose digest is `digest`.
-/// Returns the number of frames the run had recorded.
-pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<u32, String> {
+/// Returns the numbers of frames, and of frames of the whole field, the run had recorded.
+pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32), String> {
     let mut r = Reader::new(checked_body(bytes, digest)?);
     r.tag("clock")?;
     let step = r.u64()?;
@@ -266,6 +269,7 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<u32, Stri
             Persist::get(&mut les.returned, &mut r)?;
             Persist::get(&mut les.statistics, &mut r)?;
             Persist::get(&mut les.steps, &mut r)?;
+            Persist::get(&mut les.last_step, &mut r)?;
             // What the grains sample is a function of the field, as after every fluid step.
             les.derived = crate::les::sample::Derived::of(&les.flow);
         }
@@ -275,7 +279,8 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<u32, Stri
     r.tag("statistics")?;
     get_resource::<Saltation>(world, &mut r, "statistics")?;
     r.tag("recorder")?;
-    let frames = u32::try_from(r.u64()?).map_err(|_| "frame count out of range".to_string())?;
+    let mut frames = (0u32, 0u32);
+    Persist::get(&mut frames, &mut r)?;
     r.tag("end")?;
     if !r.finished() {
         return Err("the snapshot holds more than this case's state".into());

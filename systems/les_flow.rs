@@ -36,6 +36,8 @@ pub struct LesFlow {
     pub statistics_from: f64,
     /// LES steps taken (several per fluid interval when the Courant limit requires).
     pub steps: u64,
+    /// Length of the LES steps of the last fluid interval [s] (zero before the first).
+    pub last_step: f64,
     /// Where the final field and the mean profiles go (case keys `save`, `profiles`).
     pub save: Option<String>,
     pub profiles: Option<String>,
@@ -88,6 +90,7 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
         statistics: Profiles::default(),
         statistics_from: spec.statistics_from,
         steps: 0,
+        last_step: 0.0,
         save: spec.save.clone(),
         profiles: spec.profiles.clone(),
         slice_height: spec.slice_height(),
@@ -209,7 +212,10 @@ pub fn advance_les(clock: Res<Clock>, mut les: ResMut<LesFlow>, mut fault: ResMu
         }
     }
     match les.flow.advance(interval, les.cfl) {
-        Ok(n) => les.steps += n,
+        Ok(n) => {
+            les.steps += n;
+            les.last_step = interval / n.max(1) as f64;
+        }
         Err(b) => {
             fault.raise(FaultKind::FluidUnstable {
                 cell: b.cell,

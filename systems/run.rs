@@ -116,14 +116,18 @@ impl Simulation {
         populate(&mut world, case).map_err(RunError::Input)?;
         let output = match output {
             Some((path, case_text)) => {
-                let rec = Recorder::create(
-                    path,
-                    case.time.output_interval,
-                    &case.name,
-                    case_text,
-                    case.fluid.kind == crate::case::FluidKind::Les,
-                )
-                .map_err(RunError::output)?;
+                let flow = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les).map(|l| {
+                    super::recorder::FlowOutput {
+                        colour_top: super::recorder::colour_top(l.bulk_velocity, l.friction_velocity, l.size[2], case.fluid.nu()),
+                        field_interval: l.field_interval,
+                    }
+                });
+                let rec = Recorder::create(path, case.time.output_interval, &case.name, case_text, flow)
+                    .map_err(RunError::output)?;
+                // The diagnostics count contacts and airborne grains from the contact tally.
+                if case.contacts.is_some() && !world.contains_resource::<super::contacts::ContactTally>() {
+                    world.init_resource::<super::contacts::ContactTally>();
+                }
                 world.insert_resource(rec);
                 let mut s = Schedule::new(Output);
                 s.add_systems(record_frame);
@@ -165,7 +169,7 @@ impl Simulation {
         let mut sim = Simulation::new(case, output)?;
         let frames = super::checkpoint::restore(&mut sim.world, &bytes, sim.digest).map_err(refuse)?;
         if let Some(mut rec) = sim.world.get_resource_mut::<Recorder>() {
-            rec.frames = frames;
+            (rec.frames, rec.field_frames) = frames;
         }
         Ok(sim)
     }

@@ -74,8 +74,27 @@ fn python_reader_decodes_every_channel_with_frames_and_positions_of_the_run() {
         assert_eq!(f(&scene["centres"][0][k]), expected.position[k], "sphere centre {k}");
         assert_eq!(f(&scene["diameters"][0][k]), 5e-4, "sphere size {k} is the true diameter");
     }
+    assert_eq!(f(&p["diameter"]), 5e-4);
+    assert_eq!(p["fixed"], false);
     let cloud = &topics["/particles/cloud"]["last"];
-    assert_eq!(cloud["fields"], serde_json::json!(["x", "y", "z"]));
+    assert_eq!(cloud["fields"], serde_json::json!(["x", "y", "z", "speed", "red", "green", "blue", "alpha"]));
+    // Coloured by speed: without a resolved flow the scale tops at the fastest grain, this one.
+    assert!((f(&cloud["speed"][0]) - expected.velocity.norm()).abs() < 1e-7 * expected.velocity.norm());
+    assert_eq!(cloud["rgb"][0], serde_json::json!([253, 231, 37]), "the top of viridis");
+    // The diagnostics: the one grain's kinetic energy, airborne, no contacts, no flow.
+    let d = topics["/diagnostics"]["series"].as_array().unwrap();
+    assert_eq!(d.len() as u64, frames);
+    let last = d.last().unwrap();
+    let mass = 2650.0 * std::f64::consts::PI / 6.0 * 5e-4f64.powi(3);
+    let energy = 0.5 * mass * expected.velocity.norm_squared() + 0.05 * mass * 25e-8 * expected.spin.norm_squared();
+    assert!((f(&last["kinetic_energy"]) / energy - 1.0).abs() < 1e-12, "{last}");
+    assert_eq!((last["moving_grains"].as_u64(), last["grains_airborne"].as_u64()), (Some(1), Some(1)));
+    for k in ["transport_rate", "contacts", "largest_overlap", "bulk_velocity", "courant_number", "wall_shear_stress"] {
+        assert!(last[k].is_null(), "{k} is not in this scene (NaN): {last}");
+    }
+    let wall = topics["/diagnostics/wall_time"]["series"].as_array().unwrap();
+    assert_eq!(wall.len() as u64, frames);
+    assert!(wall[1..].iter().all(|w| f(&w["per_simulated_second"]) > 0.0), "wall time per simulated second");
     for k in 0..3 {
         // f32 points: within half an f32 ulp of the position.
         let got = f(&cloud["points"][0][k]);

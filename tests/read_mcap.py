@@ -18,6 +18,10 @@ from mcap.records import Message, Channel, Schema
 from mcap_protobuf.decoder import DecoderFactory
 
 
+def floats(data, offset, stride, count, fmt="<f"):
+    return [struct.unpack_from(fmt, data, offset + i * stride)[0] for i in range(count)]
+
+
 def summarise(messages):
     out = {"topics": {}}
     for topic, schema_name, log_time, msg in messages:
@@ -28,15 +32,35 @@ def summarise(messages):
             t["last"] = {
                 "time": msg.time,
                 "particles": [
-                    {"id": p.id, "position": list(p.position), "velocity": list(p.velocity), "spin": list(p.spin)}
+                    {
+                        "id": p.id,
+                        "position": list(p.position),
+                        "velocity": list(p.velocity),
+                        "spin": list(p.spin),
+                        "diameter": p.diameter,
+                        "fixed": p.fixed,
+                    }
                     for p in msg.particles
                 ],
             }
         elif topic == "/particles/cloud":
             n = len(msg.data) // msg.point_stride
+            offsets = {f.name: f.offset for f in msg.fields}
             pts = [list(struct.unpack_from("<3f", msg.data, i * msg.point_stride)) for i in range(n)]
-            t["last"] = {"fields": [f.name for f in msg.fields], "points": pts, "frame_id": msg.frame_id}
-        elif topic.startswith("/fluid/"):
+            last = {"fields": [f.name for f in msg.fields], "points": pts, "frame_id": msg.frame_id}
+            if "speed" in offsets:
+                last["speed"] = floats(msg.data, offsets["speed"], msg.point_stride, n)
+                last["rgb"] = [list(msg.data[i * msg.point_stride + offsets["red"]:][:3]) for i in range(n)]
+            t["last"] = last
+        elif schema_name == "foxglove.RawImage":
+            t["last"] = {
+                "width": msg.width,
+                "height": msg.height,
+                "encoding": msg.encoding,
+                "step": msg.step,
+                "rgb": [list(msg.data[i:i + 3]) for i in range(0, len(msg.data), 3)],
+            }
+        elif schema_name == "foxglove.Grid":
             n = len(msg.data) // msg.cell_stride
             t["last"] = {
                 "columns": msg.column_count,
@@ -47,6 +71,23 @@ def summarise(messages):
                 "fields": [f.name for f in msg.fields],
                 "values": list(struct.unpack_from("<%df" % n, msg.data, 0)),
             }
+        elif schema_name == "foxglove.VoxelGrid":
+            n = len(msg.data) // msg.cell_stride
+            offsets = {f.name: f.offset for f in msg.fields}
+            t["last"] = {
+                "columns": msg.column_count,
+                "rows": msg.row_count,
+                "slices": n // (msg.column_count * msg.row_count),
+                "cell_size": [msg.cell_size.x, msg.cell_size.y, msg.cell_size.z],
+                "fields": [f.name for f in msg.fields],
+                "values": {k: floats(msg.data, o, msg.cell_stride, n) for k, o in offsets.items()},
+            }
+        elif topic == "/fluid/field":
+            t["last"] = {k: list(getattr(msg, k)) for k in ["x", "y", "z", "u", "v", "w", "p"]}
+            t["last"]["time"] = msg.time
+        elif topic.startswith("/diagnostics"):
+            row = {f.name: getattr(msg, f.name) for f in msg.DESCRIPTOR.fields}
+            t.setdefault("series", []).append(row)
         elif topic == "/particles":
             ent = msg.entities[0]
             t["last"] = {
@@ -97,6 +138,17 @@ def messages(path):
         ]
 
 
+def finite_or_none(x):
+    """JSON has no NaN: a quantity the scene does not have (NaN) is written as null."""
+    if isinstance(x, float) and (x != x or x in (float("inf"), float("-inf"))):
+        return None
+    if isinstance(x, dict):
+        return {k: finite_or_none(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [finite_or_none(v) for v in x]
+    return x
+
+
 def main():
     path = sys.argv[1]
     if "--messages" in sys.argv[2:]:
@@ -108,7 +160,7 @@ def main():
     out = summarise(streamed(path) if stream else indexed(path))
     out["attachments"] = summarise.attachments
     out["stream_error"] = summarise.stream_error
-    json.dump(out, sys.stdout)
+    json.dump(finite_or_none(out), sys.stdout, allow_nan=False)
 
 
 if __name__ == "__main__":

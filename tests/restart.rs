@@ -123,8 +123,10 @@ fn resumed_files_messages_equal_the_uninterrupted_files_after_the_resume_point()
     let (code, _, err) = saltus(&["run", &arg(&long), "--resume", "first.snapshot", "--out", "second.mcap"], &dir);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains(&format!("from first.snapshot at t = {T:.6e} s (step {STEPS})")), "{err}");
-    let whole = messages(&dir.join("whole.mcap"));
-    let second = messages(&dir.join("second.mcap"));
+    // Every channel but the machine's pace, which is wall time.
+    let simulated = |m: &&serde_json::Value| m[0] != "/diagnostics/wall_time";
+    let whole: Vec<_> = messages(&dir.join("whole.mcap")).into_iter().filter(|m| simulated(&m)).collect();
+    let second: Vec<_> = messages(&dir.join("second.mcap")).into_iter().filter(|m| simulated(&m)).collect();
     let after: Vec<_> = whole.iter().filter(|m| m[1].as_u64().unwrap() > (T * 1e9) as u64).cloned().collect();
     println!("{} messages in the whole run, {} after t = T, {} in the continuation", whole.len(), after.len(), second.len());
     assert!(!after.is_empty());

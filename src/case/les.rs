@@ -101,6 +101,9 @@ pub struct LesSpec {
     /// Time from which the profiles are averaged [s].
     #[serde(default)]
     pub statistics_from: f64,
+    /// Interval of the whole field's frames in the output (cell-centre velocity and pressure,
+    /// `/fluid/field` and `/fluid/field/voxels`) [s]; absent = slices only.
+    pub field_interval: Option<f64>,
 }
 
 fn default_cfl() -> f64 {

@@ -48,6 +48,9 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
     }
     c.within(key("perturbation"), les.perturbation, 0.0, 1.0, "(relative to the bulk velocity)");
     c.non_negative(key("statistics_from"), les.statistics_from, "[s]");
+    if let Some(t) = les.field_interval {
+        c.positive(key("field_interval"), t, "[s] (simulated time between frames of the whole field)");
+    }
     if let Some(z) = les.slice_height {
         c.within(key("slice_height"), z, 0.0, les.size[2], "[m] (within the channel height fluid.les.size[2])");
     }

@@ -319,6 +319,11 @@ impl ChannelFlow {
         (rate * dt, cell)
     }
 
+    /// The advective Courant number `dt max(|u|/dx + |v|/dy + |w|/dz)` [-] of a step `dt` [s].
+    pub fn courant_number(&self, dt: f64) -> f64 {
+        dt * self.largest_advective_rate().0
+    }
+
     /// The largest advective rate `|u|/dx + |v|/dy + |w|/dz` [1/s] over the cells and its cell;
     /// the first non-finite cell, if any, wins.
     fn largest_advective_rate(&self) -> (f64, [usize; 3]) {

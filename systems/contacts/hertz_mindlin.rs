@@ -103,12 +103,17 @@ pub struct ContactRecord {
 #[derive(Resource, Default, Debug)]
 pub struct ContactLog(pub Vec<ContactRecord>);
 
-/// What each grain touched this step, kept only when a case takes saltation statistics: the
-/// centre height [m] of the lowest partner by grain id, minus infinity for a wall or a fixed
-/// grain, plus infinity for none. Hop detection tells bed contacts from mid-air collisions by it.
+/// What each grain touched this step, kept only when a case takes saltation statistics or
+/// records diagnostics: the centre height [m] of the lowest partner by grain id, minus infinity
+/// for a wall or a fixed grain, plus infinity for none. Hop detection tells bed contacts from
+/// mid-air collisions by it.
 #[derive(Resource, Default, Debug, Clone, PartialEq)]
 pub struct ContactTally {
     pub lowest_partner: Vec<f64>,
+    /// Touching contacts this step.
+    pub touching: u64,
+    /// The deepest overlap this step over the smaller radius of its pair [-].
+    pub deepest: f64,
 }
 
 #[derive(Clone, Copy, Default)]
@@ -176,6 +181,10 @@ struct Sums {
     too_deep: Option<Contact>,
     /// Lowest partner by grain, when a [`ContactTally`] is kept.
     lowest: Vec<f64>,
+    /// Touching contacts, and the deepest overlap over the smaller radius [-], when a
+    /// [`ContactTally`] is kept.
+    touching: u64,
+    deepest: f64,
 }
 
 impl Sums {
@@ -212,6 +221,8 @@ impl Sums {
         self.log.clear();
         self.too_deep = None;
         self.lowest.clear();
+        self.touching = 0;
+        self.deepest = 0.0;
         if set.tally {
             self.lowest.resize(n, f64::INFINITY);
         }
@@ -238,6 +249,8 @@ impl Sums {
             self.rate[j as usize] += c.rates.1;
         }
         if set.tally {
+            self.touching += 1;
+            self.deepest = self.deepest.max(c.overlap / c.r_min);
             let low = |k: Option<u32>| match k {
                 Some(k) if !bodies[k as usize].fixed => centres[k as usize][2],
                 _ => f64::NEG_INFINITY,
@@ -491,6 +504,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     if let Some(tally) = tally.as_deref_mut() {
         tally.lowest_partner.clear();
         tally.lowest_partner.resize(n, f64::INFINITY);
+        tally.touching = s.sums.iter().map(|p| p.touching).sum();
+        tally.deepest = s.sums.iter().map(|p| p.deepest).fold(0.0, f64::max);
         for part in &s.sums {
             for (a, b) in tally.lowest_partner.iter_mut().zip(&part.lowest) {
                 *a = a.min(*b);

@@ -17,12 +17,16 @@ pub struct ParticleState {
     pub velocity: [f64; 3],
     /// Angular velocity [rad/s].
     pub spin: [f64; 3],
+    /// Diameter [m].
+    pub diameter: f64,
+    /// Whether the grain is fixed (a bed grain that never moves).
+    pub fixed: bool,
 }
 
 impl ParticleState {
-    pub fn new(id: u32, position: Vec3, velocity: Vec3, spin: Vec3) -> Self {
+    pub fn new(id: u32, position: Vec3, velocity: Vec3, spin: Vec3, diameter: f64, fixed: bool) -> Self {
         let a = |v: Vec3| [v.x, v.y, v.z];
-        Self { id, position: a(position), velocity: a(velocity), spin: a(spin) }
+        Self { id, position: a(position), velocity: a(velocity), spin: a(spin), diameter, fixed }
     }
 }
 
@@ -38,7 +42,7 @@ const FRAME: &str = "world";
 /// Quartz-sand colour.
 const SAND: Color = Color { r: 0.86, g: 0.72, b: 0.45, a: 1.0 };
 
-fn timestamp(t: f64) -> Timestamp {
+pub fn timestamp(t: f64) -> Timestamp {
     let ns = (t * 1e9).round() as u64;
     Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
 }
@@ -71,22 +75,36 @@ pub fn scene_update(t: f64, grains: impl Iterator<Item = (Vec3, f64)>) -> SceneU
     }
 }
 
-/// Grain centres as f32 x, y, z [m].
-pub fn point_cloud(t: f64, centres: impl Iterator<Item = Vec3>) -> PointCloud {
+/// Grain centres as f32 x, y, z [m] with each grain's speed (f32 `speed` [m/s]) and its colour
+/// on the viridis scale from 0 to `top` [m/s] (u8 `red`, `green`, `blue`, `alpha`).
+pub fn point_cloud(t: f64, grains: impl Iterator<Item = (Vec3, f64)>, top: f64) -> PointCloud {
+    const STRIDE: u32 = 20;
     let mut data = Vec::new();
-    for x in centres {
-        for c in [x.x, x.y, x.z] {
+    for (x, speed) in grains {
+        for c in [x.x, x.y, x.z, speed] {
             data.extend_from_slice(&(c as f32).to_le_bytes());
         }
+        data.extend_from_slice(&super::colour::viridis(speed, 0.0, top));
+        data.push(255);
     }
-    let field =
-        |name: &str, offset| PackedElementField { name: name.into(), offset, r#type: NumericType::Float32 as i32 };
+    let field = |name: &str, offset, t: NumericType| PackedElementField { name: name.into(), offset, r#type: t as i32 };
+    let f32 = NumericType::Float32;
+    let u8 = NumericType::Uint8;
     PointCloud {
         timestamp: Some(timestamp(t)),
         frame_id: FRAME.into(),
         pose: Some(pose_at(Vec3::zeros())),
-        point_stride: 12,
-        fields: vec![field("x", 0), field("y", 4), field("z", 8)],
+        point_stride: STRIDE,
+        fields: vec![
+            field("x", 0, f32),
+            field("y", 4, f32),
+            field("z", 8, f32),
+            field("speed", 12, f32),
+            field("red", 16, u8),
+            field("green", 17, u8),
+            field("blue", 18, u8),
+            field("alpha", 19, u8),
+        ],
         data: data.into(),
     }
 }
