@@ -13,6 +13,7 @@ pub mod bed;
 pub mod case;
 pub mod contact;
 pub mod derived;
+pub mod export;
 pub mod fluid;
 pub mod forces;
 pub mod integrate;

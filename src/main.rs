@@ -122,6 +122,15 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         repeat: u32,
     },
+    /// Write a run's MCAP file as ParaView time series (.pvd of .vtp grains and .vtr flow
+    /// slices and fields on the grid's own coordinates), from the file alone.
+    Export {
+        /// MCAP file written by `saltus run`.
+        file: PathBuf,
+        /// Folder for the .pvd collections and their files.
+        #[arg(long)]
+        vtk: PathBuf,
+    },
     /// Run a case (typically a pour) to its end and save the grains as a bed file (CSV) that
     /// other cases load with [particles.bed_file].
     Bed {
@@ -288,6 +297,25 @@ fn run_then(
         Err(e @ RunError::Stopped { fault: FaultKind::Unstable { .. } | FaultKind::FluidUnstable { .. }, .. }) => {
             eprintln!("error: {e}");
             ExitCode::from(EXIT_UNSTABLE)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn export(file: &Path, dir: &Path) -> ExitCode {
+    match saltus::export::export_vtk(file, dir) {
+        Ok(done) => {
+            for (series, (pvd, n)) in &done.series {
+                println!("{series:<16} {n} frames -> {}", pvd.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e @ saltus::export::ExportError::Input(_)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_BAD_INPUT)
         }
         Err(e) => {
             eprintln!("error: {e}");
@@ -489,6 +517,7 @@ fn main() -> ExitCode {
         Command::Validate { case, out, from_csv: None } => validate(case, out.as_deref()),
         Command::Validate { case, from_csv: Some(csv), .. } => compare_csv(case, csv),
         Command::Bed { case, out } => bed(case, out),
+        Command::Export { file, vtk } => export(file, vtk),
         Command::Report { summaries, out } => report(summaries, out),
         Command::Tradeoff { case, knob, values, reference, out, repeat } => tradeoff::command(
             &tradeoff::Request {

@@ -26,6 +26,7 @@ def summarise(messages):
     out = {"topics": {}}
     for topic, schema_name, log_time, msg in messages:
         t = out["topics"].setdefault(topic, {"schema": schema_name, "count": 0, "log_times": []})
+        t["metadata"] = summarise.metadata.get(topic, {})
         t["count"] += 1
         t["log_times"].append(log_time)
         if topic == "/particles/state":
@@ -102,6 +103,7 @@ def summarise(messages):
 def indexed(path):
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        summarise.metadata = {c.topic: dict(c.metadata) for c in reader.get_summary().channels.values()}
         for schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
             yield channel.topic, schema.name, message.log_time, decoded
         attachments = list(reader.iter_attachments())
@@ -119,6 +121,7 @@ def streamed(path):
                     schemas[record.id] = record
                 elif isinstance(record, Channel):
                     channels[record.id] = record
+                    summarise.metadata[record.topic] = dict(record.metadata)
                 elif isinstance(record, Message):
                     ch = channels[record.channel_id]
                     sc = schemas[ch.schema_id]
@@ -157,6 +160,7 @@ def main():
     stream = "--stream" in sys.argv[2:]
     summarise.attachments = []
     summarise.stream_error = None
+    summarise.metadata = {}
     out = summarise(streamed(path) if stream else indexed(path))
     out["attachments"] = summarise.attachments
     out["stream_error"] = summarise.stream_error

@@ -26,6 +26,7 @@ mod fluid_slices;
 mod messages;
 
 pub use messages::{ParticleState, ParticleStates};
+pub use colour::viridis;
 pub use fluid_slices::colour_top;
 
 use super::components::{Fixed, ParticleId, Position, Sphere, Spin, Velocity};
