@@ -317,3 +317,30 @@ fn the_vtk_export_reads_back_with_vtk_matching_the_mcap_file() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("not a readable MCAP file"), "{err}");
 }
+
+#[test]
+fn the_foxglove_layout_names_only_topics_and_fields_a_run_writes() {
+    let dir = scratch_dir("viewing_layout");
+    let file = run_les(&dir);
+    let s: Value = serde_json::from_slice(&python(&[repo_path("tests/read_mcap.py").to_str().unwrap(), file.to_str().unwrap()])).unwrap();
+    let topics = s["topics"].as_object().unwrap();
+    let layout: Value = serde_json::from_str(&std::fs::read_to_string(repo_path("docs/foxglove-layout.json")).unwrap()).unwrap();
+    let mut named = 0;
+    for (id, panel) in layout["configById"].as_object().unwrap() {
+        for topic in panel["topics"].as_object().into_iter().flat_map(|t| t.keys()) {
+            assert!(topics.contains_key(topic), "{id}: {topic} is not in the file");
+            named += 1;
+        }
+        if let Some(t) = panel["imageMode"]["imageTopic"].as_str() {
+            assert_eq!(topics[t]["schema"], "foxglove.RawImage", "{id}: {t}");
+            named += 1;
+        }
+        for path in panel["paths"].as_array().into_iter().flatten() {
+            let (topic, field) = path["value"].as_str().unwrap().split_once('.').unwrap();
+            let row = &topics[topic]["series"][0];
+            assert!(row.get(field).is_some(), "{id}: {topic} has no field {field}: {row}");
+            named += 1;
+        }
+    }
+    assert!(named >= 12, "{named} topics and fields named");
+}
