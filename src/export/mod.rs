@@ -5,10 +5,12 @@
 //! coordinates the file holds (the field's stretched z centres; the cross-section's uniform
 //! rows, as recorded).
 
+pub mod messages;
 pub mod protobuf;
 pub mod vtk;
 
 use foxglove::Decode;
+use messages::{FlowField, ParticleState, ParticleStates};
 use protobuf::{double, doubles, fields, floats, messages, uint};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -29,32 +31,17 @@ impl std::fmt::Display for ExportError {
     }
 }
 
-/// One grain of a frame.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Grain {
-    pub id: u32,
-    /// [m]
-    pub position: [f64; 3],
-    /// [m/s]
-    pub velocity: [f64; 3],
-    /// [rad/s]
-    pub spin: [f64; 3],
-    /// [m]
-    pub diameter: f64,
-    pub fixed: bool,
-}
-
 fn three(v: Vec<f64>) -> [f64; 3] {
     [v.first().copied().unwrap_or(0.0), v.get(1).copied().unwrap_or(0.0), v.get(2).copied().unwrap_or(0.0)]
 }
 
-/// A `/particles/state` message: its time [s] and grains.
-pub fn particle_states(b: &[u8]) -> Result<(f64, Vec<Grain>), String> {
+/// A `/particles/state` message.
+pub fn particle_states(b: &[u8]) -> Result<ParticleStates, String> {
     let f = fields(b)?;
-    let mut grains = Vec::new();
+    let mut particles = Vec::new();
     for m in messages(&f, 2) {
         let g = fields(m)?;
-        grains.push(Grain {
+        particles.push(ParticleState {
             id: uint(&g, 1) as u32,
             position: three(doubles(&g, 2)),
             velocity: three(doubles(&g, 3)),
@@ -63,25 +50,13 @@ pub fn particle_states(b: &[u8]) -> Result<(f64, Vec<Grain>), String> {
             fixed: uint(&g, 6) != 0,
         });
     }
-    Ok((double(&f, 1), grains))
+    Ok(ParticleStates { time: double(&f, 1), particles })
 }
 
 /// A `/fluid/field` message.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Field {
-    pub time: f64,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub z: Vec<f64>,
-    pub u: Vec<f32>,
-    pub v: Vec<f32>,
-    pub w: Vec<f32>,
-    pub p: Vec<f32>,
-}
-
-pub fn flow_field(b: &[u8]) -> Result<Field, String> {
+pub fn flow_field(b: &[u8]) -> Result<FlowField, String> {
     let f = fields(b)?;
-    let field = Field {
+    let field = FlowField {
         time: double(&f, 1),
         x: doubles(&f, 2),
         y: doubles(&f, 3),
@@ -161,10 +136,10 @@ pub fn export_vtk(input: &Path, dir: &Path) -> Result<Exported, ExportError> {
         let bad = |e: String| ExportError::Input(format!("{}: {topic}: {e}", input.display()));
         match topic {
             "/particles/state" => {
-                let (t, grains) = particle_states(&m.data).map_err(bad)?;
+                let ParticleStates { time: t, particles: grains } = particle_states(&m.data).map_err(bad)?;
                 let list = steps.entry("grains").or_default();
                 let name = format!("grains_{:06}.vtp", list.len());
-                let flat = |f: fn(&Grain) -> [f64; 3]| grains.iter().flat_map(f).collect::<Vec<f64>>();
+                let flat = |f: fn(&ParticleState) -> [f64; 3]| grains.iter().flat_map(f).collect::<Vec<f64>>();
                 let centres = flat(|g| g.position);
                 let velocity = flat(|g| g.velocity);
                 let spin = flat(|g| g.spin);
@@ -217,4 +192,38 @@ pub fn export_vtk(input: &Path, dir: &Path) -> Result<Exported, ExportError> {
         return Err(ExportError::Input(format!("{}: no saltus frames (no /particles/state or /fluid channels)", input.display())));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use foxglove::Encode;
+
+    #[test]
+    fn saltus_messages_read_back_equal_to_what_foxgloves_encoder_wrote() {
+        let states = ParticleStates {
+            time: 0.125,
+            particles: vec![
+                ParticleState { id: 3, position: [1e-3, -2.5e-4, 0.0], velocity: [0.1, 0.0, -1e-9], spin: [0.0, 5.0, 0.0], diameter: 5e-4, fixed: false },
+                ParticleState { id: 0, position: [0.0; 3], velocity: [0.0; 3], spin: [0.0; 3], diameter: 1e-3, fixed: true },
+            ],
+        };
+        let mut b = Vec::new();
+        states.encode(&mut b).unwrap();
+        assert_eq!(particle_states(&b).unwrap(), states);
+        let field = FlowField {
+            time: 2.0,
+            x: vec![0.5, 1.5],
+            y: vec![1.0],
+            z: vec![0.1, 0.30000000000000004],
+            u: vec![1.0, -2.0, 3.5, 0.0],
+            v: vec![0.0; 4],
+            w: vec![f32::MIN_POSITIVE, 0.0, 0.0, 1.0],
+            p: vec![-1.0, 2.0, 3.0, 4.0],
+        };
+        let mut b = Vec::new();
+        field.encode(&mut b).unwrap();
+        assert_eq!(flow_field(&b).unwrap(), field);
+        assert!(flow_field(&b[..b.len() - 3]).is_err());
+    }
 }

@@ -9,26 +9,10 @@
 use super::fluid_slices::uniform_row;
 use super::messages::{pose_at_origin, timestamp};
 use crate::les::ChannelFlow;
+use crate::export::messages::FlowField;
 use crate::math::Vec3;
 use foxglove::messages::PackedElementField;
 use foxglove::messages::packed_element_field::NumericType;
-
-/// The flow at the cell centres on the grid's own coordinates, `x` fastest, then `y`, then `z`.
-#[derive(foxglove::Encode, Clone, Debug, PartialEq)]
-pub struct FlowField {
-    /// Simulated time [s].
-    pub time: f64,
-    /// Cell-centre coordinates along each axis [m] (z stretched toward the bed).
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub z: Vec<f64>,
-    /// Velocity [m/s].
-    pub u: Vec<f32>,
-    pub v: Vec<f32>,
-    pub w: Vec<f32>,
-    /// Pressure without its hydrostatic part [Pa].
-    pub p: Vec<f32>,
-}
 
 /// Velocity [m/s] and pressure [Pa] at the centre of cell (i, j, k).
 fn centre(flow: &ChannelFlow, density: f64, i: usize, j: usize, k: usize) -> [f64; 4] {

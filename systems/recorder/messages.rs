@@ -7,37 +7,6 @@ use foxglove::messages::{
     Vector3,
 };
 
-/// One particle's state, on `/particles/state`.
-#[derive(foxglove::Encode, Clone, Debug, PartialEq)]
-pub struct ParticleState {
-    pub id: u32,
-    /// Centre [m].
-    pub position: [f64; 3],
-    /// Velocity [m/s].
-    pub velocity: [f64; 3],
-    /// Angular velocity [rad/s].
-    pub spin: [f64; 3],
-    /// Diameter [m].
-    pub diameter: f64,
-    /// Whether the grain is fixed (a bed grain that never moves).
-    pub fixed: bool,
-}
-
-impl ParticleState {
-    pub fn new(id: u32, position: Vec3, velocity: Vec3, spin: Vec3, diameter: f64, fixed: bool) -> Self {
-        let a = |v: Vec3| [v.x, v.y, v.z];
-        Self { id, position: a(position), velocity: a(velocity), spin: a(spin), diameter, fixed }
-    }
-}
-
-/// Every particle at one time, sorted by id.
-#[derive(foxglove::Encode, Clone, Debug, PartialEq)]
-pub struct ParticleStates {
-    /// Simulated time [s].
-    pub time: f64,
-    pub particles: Vec<ParticleState>,
-}
-
 const FRAME: &str = "world";
 /// Quartz-sand colour.
 const SAND: Color = Color { r: 0.86, g: 0.72, b: 0.45, a: 1.0 };

@@ -25,7 +25,7 @@ pub mod field;
 mod fluid_slices;
 mod messages;
 
-pub use messages::{ParticleState, ParticleStates};
+pub use crate::export::messages::{FlowField, ParticleState, ParticleStates};
 pub use colour::viridis;
 pub use fluid_slices::colour_top;
 
@@ -152,7 +152,7 @@ impl Recorder {
                         section_image: channel("/fluid/u_cross_section/image", image, &scale(f.colour_top))?,
                         field: match f.field_interval {
                             Some(_) => Some((
-                                channel("/fluid/field", schema_of::<field::FlowField>(), &[])?,
+                                channel("/fluid/field", schema_of::<FlowField>(), &[])?,
                                 channel("/fluid/field/voxels", schema_of::<foxglove::messages::VoxelGrid>(), &[])?,
                             )),
                             None => None,
