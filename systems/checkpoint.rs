@@ -250,6 +250,9 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
     }
     r.tag("contacts")?;
     get_resource::<CellList>(world, &mut r, "a contact list")?;
+    if let Some(list) = world.get_resource::<CellList>() {
+        list.fits()?;
+    }
     let held = r.u64()? == 1;
     match (held, world.get_resource_mut::<DashpotRates>()) {
         (true, Some(mut x)) => Persist::get(&mut x.bypass_change_detection().0, &mut r)?,
@@ -264,12 +267,21 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
     match (held, world.get_resource_mut::<LesFlow>()) {
         (true, Some(mut les)) => {
             let les = les.bypass_change_detection();
+            let lengths = |l: &LesFlow| {
+                let f = &l.flow;
+                [&f.vel.u, &f.vel.v, &f.vel.w, &f.pressure, &f.nu_e, &f.source.u, &f.source.v, &f.source.w, &l.impulse.u, &l.impulse.v, &l.impulse.w]
+                    .map(|a| a.len())
+            };
+            let before = lengths(les);
             Persist::get(&mut les.flow, &mut r)?;
             Persist::get(&mut les.impulse, &mut r)?;
             Persist::get(&mut les.returned, &mut r)?;
             Persist::get(&mut les.statistics, &mut r)?;
             Persist::get(&mut les.steps, &mut r)?;
             Persist::get(&mut les.last_step, &mut r)?;
+            if lengths(les) != before || !les.statistics.fits(les.flow.grid.n[2]) {
+                return Err("a flow field of another size than this case's grid".into());
+            }
             // What the grains sample is a function of the field, as after every fluid step.
             les.derived = crate::les::sample::Derived::of(&les.flow);
         }
@@ -277,6 +289,7 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
         _ => return Err("a resolved flow in one of the snapshot and the case only".into()),
     }
     r.tag("statistics")?;
+    // The detectors' list grows to the grains it meets, so any length of it is safe.
     get_resource::<Saltation>(world, &mut r, "statistics")?;
     r.tag("recorder")?;
     let mut frames = (0u32, 0u32);

@@ -264,3 +264,87 @@ fn the_mutations_reach_every_case_and_its_numbers() {
         }
     }
 }
+
+/// A valid snapshot of a short run of `cases/saltation_les.toml` with Basset's history and hop
+/// statistics (every section a snapshot has), and the case it belongs to.
+fn snapshot() -> &'static (Case, Vec<u8>) {
+    static SNAPSHOT: std::sync::OnceLock<(Case, Vec<u8>)> = std::sync::OnceLock::new();
+    SNAPSHOT.get_or_init(|| {
+        let text = std::fs::read_to_string(repo_path("cases/saltation_les.toml"))
+            .unwrap()
+            .replace("[forces.rotational_drag]", "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 8")
+            .replace("[time]", "[statistics]\nstart = 0.0\nrest_level = 6.5e-4\nbed_top = 5.0e-4\nlift_off = 0.25\n\n[time]")
+            .replace("end = 0.02 ", "end = 1.0e-3 ");
+        let case = Case::from_toml_str(&text, "snapshot fuzzing").unwrap();
+        let mut sim = Simulation::new(&case, None).unwrap();
+        sim.run(|_| {}).unwrap();
+        let path = std::env::temp_dir().join(format!("saltus_fuzz_{}.snapshot", std::process::id()));
+        sim.save_snapshot(&path).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        (case, bytes)
+    })
+}
+
+/// A snapshot altered past its checksum: `edits` (offset, byte, region) written into the body
+/// (region 0: anywhere, mostly the flow's numbers; 1: the first 200 kB, the clock, grains and
+/// contact list; 2: the last 4 kB, the statistics and frame counts), which is then cut to
+/// `keep` per mille, and the header's length and checksum made to match, so that the body's
+/// own reader meets the damage.
+fn altered(bytes: &[u8], edits: &[(usize, u8, u8)], keep: u16) -> Vec<u8> {
+    const HEADER: usize = 40;
+    let mut body = bytes[HEADER..].to_vec();
+    for &(at, b, region) in edits {
+        let n = body.len();
+        let at = match region % 3 {
+            0 => at % n,
+            1 => at % n.min(200_000),
+            _ => n - 1 - at % n.min(4096),
+        };
+        body[at] = b;
+    }
+    body.truncate(body.len() * keep as usize / 1000);
+    let mut out = bytes[..24].to_vec();
+    out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    out.extend_from_slice(&saltus::persist::fnv1a(&body).to_le_bytes());
+    out.extend_from_slice(&body);
+    out
+}
+
+#[test]
+fn altered_snapshots_are_refused_or_resumed_never_a_panic() {
+    let (case, good) = snapshot();
+    let digest = saltus::systems::checkpoint::case_digest(case);
+    let (refused, resumed) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    let cases = (config().cases / 10).max(1);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases, ..config() });
+    let strategy =
+        (prop::collection::vec((any::<usize>(), any::<u8>(), any::<u8>()), 0..6), prop_oneof![3 => Just(1000u16), 1 => 0u16..1000]);
+    let result = runner.run(&strategy, |(edits, keep)| {
+        let bytes = altered(good, &edits, keep);
+        let mut sim = Simulation::new(case, None).unwrap();
+        match saltus::systems::checkpoint::restore(sim.world_mut(), &bytes, digest) {
+            Err(e) => {
+                prop_assert!(!e.is_empty());
+                prop_assert!(!(edits.is_empty() && keep == 1000), "the unaltered snapshot is refused: {e}");
+                refused.set(refused.get() + 1);
+            }
+            Ok(_) => {
+                // Whatever it now holds, the run steps or stops on its watchdog.
+                for _ in 0..3 {
+                    if sim.step_once().is_some() {
+                        break;
+                    }
+                }
+                resumed.set(resumed.get() + 1);
+            }
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let (refused, resumed) = (refused.get(), resumed.get());
+    println!("{} byte snapshot altered {cases} times: {refused} refused, {resumed} resumed and stepped", good.len());
+    assert!(refused > 0 && resumed > 0, "both outcomes reached");
+}

@@ -256,4 +256,14 @@ mod tests {
     }
 }
 
+impl Profiles {
+    /// Whether restored sums fit a grid of `nz` levels: empty before the first sample, else one
+    /// per level (a snapshot may be altered).
+    pub fn fits(&self, nz: usize) -> bool {
+        [&self.u, &self.v, &self.w, &self.uu, &self.vv, &self.ww, &self.uw, &self.nu_t]
+            .iter()
+            .all(|a| a.len() == nz || (a.is_empty() && self.samples == 0))
+    }
+}
+
 crate::persist_fields!(Profiles { samples, span, u, v, w, uu, vv, ww, uw, nu_t, u_tau, bulk, series });

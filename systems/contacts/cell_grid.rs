@@ -99,8 +99,9 @@ impl CellGrid {
             };
             self.lower[axis] = lo;
             self.wraps[axis] = wraps;
-            // Capped at the budget so that a grain far out (1e300 m) cannot overflow the product.
-            self.counts[axis] = ((hi - lo) / width).floor().clamp(1.0, budget as f64) as usize;
+            // Capped at the budget so that a grain far out (1e300 m) cannot overflow the product;
+            // max before min so that a non-finite extent gives one cell, not none.
+            self.counts[axis] = ((hi - lo) / width).floor().max(1.0).min(budget as f64) as usize;
         }
         while self.counts.iter().fold(1usize, |a, &n| a.saturating_mul(n)) > budget {
             let widest = (0..3).max_by_key(|&a| self.counts[a]).expect("three axes");

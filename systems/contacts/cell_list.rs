@@ -186,5 +186,27 @@ mod tests {
     }
 }
 
+impl CellList {
+    /// Whether a restored list fits this scene: one centre per grain, keys in order, naming
+    /// grains and walls that exist, and no pair of fixed grains (a snapshot may be altered).
+    pub(crate) fn fits(&self) -> Result<(), String> {
+        let n = self.radius.len();
+        if self.x.len() != n || self.built_at.len() != n {
+            return Err(format!("contact list of {} centres for {n} grains", self.x.len()));
+        }
+        let valid = |c: &Candidate| match c.key {
+            PairKey::Grains(i, j) => i < j && (j as usize) < n && !(self.fixed[i as usize] && self.fixed[j as usize]),
+            PairKey::Wall { grain, wall } => (grain as usize) < n && (wall as usize) < self.walls.len(),
+        };
+        if let Some(c) = self.pairs.iter().find(|c| !valid(c)) {
+            return Err(format!("contact list names {:?}, not a pair of this scene", c.key));
+        }
+        if self.pairs.windows(2).any(|w| w[0].key.packed() >= w[1].key.packed()) {
+            return Err("contact list out of order".into());
+        }
+        Ok(())
+    }
+}
+
 // The grid and the scratch are rebuilt from these at the next build.
 crate::persist_fields!(CellList { pairs, x, built_at, builds });
