@@ -1,11 +1,13 @@
 //! Cost of one LES step: nanoseconds per cell per time step on a turbulent-like field, for the
 //! grids given on the command line (default 32 64 128), with the share of each part.
 //! `cargo bench --bench les -- 32 64 128 [--steps N] [--threads 1,2] [--closure none|smagorinsky|wale]
-//! [--repeat R] [--peers csv|run|none]`
+//! [--repeat R] [--peers csv|run|none] [--roofline]`
 //! Per thread count it prints wall-clock ns per cell per step (the fastest of R = 3 runs) and its
 //! ratio to one thread, then the ratio to OpenFOAM's pimpleFoam (channel395, LES, WALE) from the
 //! peers' harness (`target/peers/peers.csv`, or measured now with `--peers run`), per cell-step
-//! and per unit of simulated time h/u*: OpenFOAM's implicit PISO steps are longer.
+//! and per unit of simulated time h/u*: OpenFOAM's implicit PISO steps are longer. With
+//! `--roofline` it measures this machine's streaming bandwidth (triad, in DRAM and in cache)
+//! and sets each figure against the bytes a step must stream per cell.
 
 use saltus::les::closures::WALE_CONSTANT;
 use saltus::les::{ChannelFlow, Closure, Driving, Grid, Walls};
@@ -16,6 +18,8 @@ use std::time::Instant;
 #[path = "support/peers.rs"]
 #[allow(dead_code)]
 mod peers;
+#[path = "support/roofline.rs"]
+mod roofline;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
@@ -25,6 +29,7 @@ fn main() {
     let mut closure = Closure::Wale { constant: WALE_CONSTANT };
     let mut repeat = 3usize;
     let mut peer_mode = "csv".to_string();
+    let mut with_roofline = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -42,6 +47,7 @@ fn main() {
             }
             "--repeat" => repeat = it.next().and_then(|s| s.parse().ok()).filter(|&r| r > 0).expect("--repeat R"),
             "--peers" => peer_mode = it.next().cloned().expect("--peers csv|run|none"),
+            "--roofline" => with_roofline = true,
             s => sizes.extend(s.parse::<usize>().ok()),
         }
     }
@@ -122,6 +128,33 @@ fn main() {
     }
     if peer_mode != "none" {
         side_by_side(&results);
+    }
+    if with_roofline {
+        print_roofline(&results, &threads, repeat);
+    }
+}
+
+/// Each figure against this machine's streaming bandwidth and the step's bytes per cell.
+fn print_roofline(results: &[(usize, usize, f64, f64)], threads: &[usize], repeat: usize) {
+    println!();
+    let bytes = roofline::bytes_per_cell_step();
+    println!("bytes an LES step streams per cell (lower bound, neighbours from cache): {bytes:.0}");
+    for (what, arrays) in roofline::PASSES {
+        println!("  {arrays:>5.0} arrays  {what}");
+    }
+    let mut dram = Vec::new();
+    for &t in threads {
+        // 3 x 128 MiB: far beyond any cache; 3 x 256 KiB: in the core's L2.
+        let (big, small) = (roofline::triad(1 << 24, t, repeat), roofline::triad(1 << 15, t, repeat));
+        println!("triad on {t} thread(s): {:.1} GB/s from DRAM, {:.1} GB/s in cache", big * 1e-9, small * 1e-9);
+        dram.push((t, big));
+    }
+    println!("| cells | threads | ns/cell/step | streamed GB/s | of DRAM triad | ns/cell/step at the DRAM triad |");
+    println!("|---|---|---|---|---|---|");
+    for &(n, t, ns, _) in results {
+        let Some(&(_, bw)) = dram.iter().find(|d| d.0 == t) else { continue };
+        let rate = bytes / (ns * 1e-9);
+        println!("| {n}^3 | {t} | {ns:.1} | {:.2} | {:.0} % | {:.1} |", rate * 1e-9, 100.0 * rate / bw, bytes / bw * 1e9);
     }
 }
 
