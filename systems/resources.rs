@@ -64,14 +64,21 @@ pub enum FaultKind {
     /// The recorder could not write.
     Output(String),
     /// The run was asked to stop (a signal); `step` is the last step completed.
-    Interrupted { step: u64, time: f64 },
+    /// With checkpoints on, the run first finishes its fluid interval and writes `snapshot`.
+    Interrupted { step: u64, time: f64, snapshot: Option<std::path::PathBuf> },
 }
 
 impl std::fmt::Display for FaultKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             FaultKind::Output(e) => write!(f, "output error: {e}"),
-            FaultKind::Interrupted { step, time } => write!(f, "interrupted after step {step} (t = {time:.6e} s)"),
+            FaultKind::Interrupted { step, time, snapshot } => {
+                write!(f, "interrupted after step {step} (t = {time:.6e} s)")?;
+                match snapshot {
+                    Some(p) => write!(f, ", at the end of its fluid step, with a snapshot there: continue with --resume {}", p.display()),
+                    None => Ok(()),
+                }
+            }
             FaultKind::Unstable { particle, step, time, cause } => {
                 write!(f, "run went unstable at step {step} (t = {time:.6e} s): particle {particle}: {cause}")
             }

@@ -203,6 +203,29 @@ impl Simulation {
         Ok(Some(path))
     }
 
+    /// On an interrupt with checkpoints on: steps on to the end of the current fluid interval (at
+    /// most `dem_substeps - 1` DEM steps), recording frames as they fall due, and writes the
+    /// snapshot there, so that the interrupted run can be resumed. Returns its path (None
+    /// without checkpoints); a fault on the way is returned instead.
+    fn finish_interval(&mut self) -> Result<Option<PathBuf>, FaultKind> {
+        let Some(path) = self.checkpoints.as_ref().map(|c| c.path.clone()) else { return Ok(None) };
+        while self.clock().step % self.clock().fluid_every != 0 && self.clock().step < self.steps {
+            self.step.run(&mut self.world);
+            if let Some(fault) = self.fault() {
+                return Err(fault);
+            }
+            self.record_if_due();
+            if let Some(fault) = self.fault() {
+                return Err(fault);
+            }
+        }
+        if self.clock().step % self.clock().fluid_every != 0 {
+            return Ok(None);
+        }
+        super::checkpoint::save(&mut self.world, self.digest, &path).map_err(FaultKind::Output)?;
+        Ok(Some(path))
+    }
+
     /// Writes a snapshot of the simulation as it stands to `path` (at a fluid-step boundary).
     pub fn save_snapshot(&mut self, path: &Path) -> Result<(), String> {
         let clock = self.clock();
@@ -311,7 +334,13 @@ impl Simulation {
             }
             let clock = self.clock();
             if self.interrupt.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
-                outcome = Err(FaultKind::Interrupted { step: clock.step, time: clock.time });
+                outcome = Err(match self.finish_interval() {
+                    Ok(written) => {
+                        let clock = self.clock();
+                        FaultKind::Interrupted { step: clock.step, time: clock.time, snapshot: written }
+                    }
+                    Err(fault) => fault,
+                });
                 break;
             }
             if clock.step % report_every == 0 || clock.step == self.steps {

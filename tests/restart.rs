@@ -181,3 +181,46 @@ fn a_snapshot_of_another_case_or_cut_short_or_altered_is_refused_with_exit_code_
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("contacts.detection") && err.contains("cells"), "{err}");
 }
+
+#[test]
+fn an_interrupted_run_with_checkpoints_ends_its_fluid_step_snapshots_and_resumes_to_the_same_messages() {
+    // SIGINT at an arbitrary DEM step: the run finishes the fluid step it is in, writes the
+    // snapshot there and closes its file; the continuation's messages are those of a run never
+    // interrupted, and the first file's are its beginning.
+    let dir = scratch_dir("restart_sigint");
+    let case = write_case(&dir, "long.toml", 3.0 * T);
+    let arg = |p: &Path| p.to_str().unwrap().to_string();
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_saltus"))
+        .args(["run", &arg(&case), "--out", "first.mcap", "--checkpoint-every", "1.0"])
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("saltus starts");
+    let began = std::time::Instant::now();
+    while !dir.join("first.mcap").exists() && began.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("continue with --resume first.snapshot"), "{err}");
+    let (code, _, err) = saltus(&["run", &arg(&case), "--resume", "first.snapshot", "--out", "second.mcap"], &dir);
+    assert_eq!(code, 0, "{err}");
+    let at = err.split("at t = ").nth(1).and_then(|s| s.split(' ').next()).and_then(|s| s.parse::<f64>().ok()).expect(&err);
+    let (code, _, err) = saltus(&["run", &arg(&case), "--out", "whole.mcap"], &dir);
+    assert_eq!(code, 0, "{err}");
+    let simulated = |m: &serde_json::Value| m[0] != "/diagnostics/wall_time";
+    let read = |name: &str| -> Vec<serde_json::Value> { messages(&dir.join(name)).into_iter().filter(simulated).collect() };
+    let (whole, first, second) = (read("whole.mcap"), read("first.mcap"), read("second.mcap"));
+    let cut = (at * 1e9).round() as u64;
+    let (before, after): (Vec<_>, Vec<_>) = whole.into_iter().partition(|m| m[1].as_u64().unwrap() <= cut);
+    println!("interrupted, snapshot at t = {at:e} s: {} messages before it, {} after", first.len(), second.len());
+    assert!(at > 0.0 && at < 3.0 * T && (at / 2.0e-4 - (at / 2.0e-4).round()).abs() < 1e-6, "a fluid-step boundary: {at}");
+    assert!(!after.is_empty());
+    assert_eq!(first, before, "the interrupted file is the uninterrupted one's beginning");
+    assert_eq!(second, after, "the continuation is its end");
+}
