@@ -191,7 +191,7 @@ impl Simulation {
     fn checkpoint_if_due(&mut self) -> Result<Option<PathBuf>, String> {
         let Some(c) = &self.checkpoints else { return Ok(None) };
         let clock = *self.world.resource::<Clock>();
-        if clock.step % clock.fluid_every != 0 || clock.time + 0.5 * clock.dt < c.next as f64 * c.every {
+        if !clock.step.is_multiple_of(clock.fluid_every) || clock.time + 0.5 * clock.dt < c.next as f64 * c.every {
             return Ok(None);
         }
         let path = c.path.clone();
@@ -209,7 +209,7 @@ impl Simulation {
     /// without checkpoints); a fault on the way is returned instead.
     fn finish_interval(&mut self) -> Result<Option<PathBuf>, FaultKind> {
         let Some(path) = self.checkpoints.as_ref().map(|c| c.path.clone()) else { return Ok(None) };
-        while self.clock().step % self.clock().fluid_every != 0 && self.clock().step < self.steps {
+        while !self.clock().step.is_multiple_of(self.clock().fluid_every) && self.clock().step < self.steps {
             self.step.run(&mut self.world);
             if let Some(fault) = self.fault() {
                 return Err(fault);
@@ -219,7 +219,7 @@ impl Simulation {
                 return Err(fault);
             }
         }
-        if self.clock().step % self.clock().fluid_every != 0 {
+        if !self.clock().step.is_multiple_of(self.clock().fluid_every) {
             return Ok(None);
         }
         super::checkpoint::save(&mut self.world, self.digest, &path).map_err(FaultKind::Output)?;
@@ -229,7 +229,7 @@ impl Simulation {
     /// Writes a snapshot of the simulation as it stands to `path` (at a fluid-step boundary).
     pub fn save_snapshot(&mut self, path: &Path) -> Result<(), String> {
         let clock = self.clock();
-        if clock.step % clock.fluid_every != 0 {
+        if !clock.step.is_multiple_of(clock.fluid_every) {
             return Err(format!("step {} is inside a fluid step of {} DEM steps", clock.step, clock.fluid_every));
         }
         super::checkpoint::save(&mut self.world, self.digest, path)
@@ -343,7 +343,7 @@ impl Simulation {
                 });
                 break;
             }
-            if clock.step % report_every == 0 || clock.step == self.steps {
+            if clock.step.is_multiple_of(report_every) || clock.step == self.steps {
                 progress(Progress { step: clock.step, steps: self.steps, time: clock.time });
             }
         }

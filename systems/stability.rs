@@ -39,13 +39,11 @@ pub fn grain_fault(x: Vec3, u: Vec3, w: Vec3, r: f64, dt: f64, walls: &[(Vec3, V
             return Some(why(format!("left the domain through wall {k}: its centre is {:.3e} m behind the wall's plane", -d)));
         }
     }
-    if let Some((bed, lid)) = depth {
-        if x.z < bed || x.z > lid {
-            return Some(format!(
-                "left the flow at z = {:.6e} m, outside its depth [{bed:.6e}, {lid:.6e}] m, moving at {:.3e} m/s: beyond the bed and the lid there is no flow to carry it (check its initial velocity and the lift, or deepen fluid.les.size)",
-                x.z, u.z
-            ));
-        }
+    if let Some((bed, lid)) = depth.filter(|&(bed, lid)| x.z < bed || x.z > lid) {
+        return Some(format!(
+            "left the flow at z = {:.6e} m, outside its depth [{bed:.6e}, {lid:.6e}] m, moving at {:.3e} m/s: beyond the bed and the lid there is no flow to carry it (check its initial velocity and the lift, or deepen fluid.les.size)",
+            x.z, u.z
+        ));
     }
     None
 }

@@ -130,13 +130,11 @@ fn apply(text: &str, m: &Mutation) -> String {
         }
         Mutation::Misspell { line, c } => {
             let mut v: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
-            if let Some(l) = v.get_mut(line % n) {
-                if let Some(eq) = l.find('=') {
-                    let key = l[..eq].trim_end().to_string();
-                    if !key.is_empty() && key.is_ascii() {
-                        let cut = c % key.len();
-                        *l = format!("{}{}{}", &key[..cut], &key[cut + 1..], &l[key.len()..]);
-                    }
+            if let Some((l, eq)) = v.get_mut(line % n).and_then(|l| l.find('=').map(|eq| (l, eq))) {
+                let key = l[..eq].trim_end().to_string();
+                if !key.is_empty() && key.is_ascii() {
+                    let cut = c % key.len();
+                    *l = format!("{}{}{}", &key[..cut], &key[cut + 1..], &l[key.len()..]);
                 }
             }
             v.join("\n") + "\n"

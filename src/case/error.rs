@@ -56,10 +56,8 @@ pub fn with_suggestion(message: &str) -> String {
     let mut ticks = line.split('`').skip(1).step_by(2);
     let Some(given) = ticks.next() else { return out };
     let nearest = ticks.map(|c| (edit_distance(given, c), c)).min();
-    if let Some((d, c)) = nearest.filter(|(d, c)| *d <= 2.max(c.len() / 3)) {
-        if d > 0 {
-            out.push_str(&format!("\ndid you mean `{c}`?"));
-        }
+    if let Some((_, c)) = nearest.filter(|(d, c)| *d > 0 && *d <= 2.max(c.len() / 3)) {
+        out.push_str(&format!("\ndid you mean `{c}`?"));
     }
     out
 }

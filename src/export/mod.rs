@@ -94,7 +94,7 @@ fn slice(b: &[u8]) -> Result<([Vec<f64>; 3], Vec<f32>), String> {
     let stride = g.cell_stride.max(4) as usize;
     let values: Vec<f32> =
         g.data.chunks_exact(stride).map(|c| f32::from_le_bytes(c[..4].try_into().expect("four bytes"))).collect();
-    let rows = if columns == 0 { 0 } else { values.len() / columns };
+    let rows = values.len().checked_div(columns).unwrap_or(0);
     let (ex, ey) = (rotate(q, [1.0, 0.0, 0.0]), rotate(q, [0.0, 1.0, 0.0]));
     let axis = |e: [f64; 3]| (0..3).find(|&a| e[a].abs() > 0.5).unwrap_or(0);
     let (ac, ar) = (axis(ex), axis(ey));

@@ -70,7 +70,7 @@ pub fn uniform_row(flow: &ChannelFlow, z: f64) -> (usize, f64) {
 }
 
 pub fn grid(t: f64, s: &Slice) -> foxglove::messages::Grid {
-    scalar_grid(t, s.pose.clone(), "u", s.columns, s.cell, &s.values)
+    scalar_grid(t, s.pose, "u", s.columns, s.cell, &s.values)
 }
 
 /// The slice as an rgb8 image, viridis from `scale.0` to `scale.1` [m/s], its last row on top
