@@ -15,7 +15,7 @@
 use super::components::{
     Basset, Drag, FluidAtParticle, FluidReaction, Force, ParticleId, Position, RotationalDrag, Spin, Torque, Velocity,
 };
-use super::contacts::{CellList, DashpotRates, RapierScene};
+use super::contacts::{CellList, DashpotRates, RapierScene, SurfaceScene};
 use super::les_flow::LesFlow;
 use super::recorder::Recorder;
 use super::resources::Clock;
@@ -28,7 +28,7 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"SALTUSSN";
 /// Raised whenever what a snapshot holds changes.
-pub const FORMAT: u64 = 1;
+pub const FORMAT: u64 = 2;
 const HEADER: usize = 8 + 4 * 8;
 
 /// The digest of a case as far as a continuation depends on it: every key but `time.end` (a
@@ -41,17 +41,14 @@ pub fn case_digest(case: &Case) -> u64 {
     fnv1a(format!("{c:?}").as_bytes())
 }
 
-/// Why a case's run cannot be snapshotted, if it cannot: Rapier keeps its broad phase's own
-/// state, which a snapshot does not hold.
+/// Why a case's run cannot be snapshotted, if it cannot: Rapier's broad phase keeps its own
+/// order of pairs, which the grain-pair list follows and a snapshot does not hold. (Surfaces
+/// are fine: their touches are found afresh and sorted every step, and only the contacts'
+/// springs carry over, which the snapshot holds.)
 pub fn unsupported(case: &Case) -> Option<String> {
     if case.contacts.as_ref().is_some_and(|k| k.detection == crate::case::Detection::Rapier) {
         return Some(
             "contacts.detection = \"rapier\": Rapier's broad phase keeps state a snapshot does not hold; use \"cells\" (the default) to checkpoint".into(),
-        );
-    }
-    if !case.surfaces.is_empty() {
-        return Some(
-            "[[surfaces]]: Rapier's narrow phase keeps state a snapshot does not hold; checkpointing takes cases without surfaces".into(),
         );
     }
     None
@@ -106,6 +103,7 @@ fn body(world: &mut World) -> Vec<u8> {
     w.tag("contacts");
     put_optional(&mut w, world.get_resource::<CellList>());
     put_optional(&mut w, world.get_resource::<DashpotRates>().map(|r| &r.0));
+    put_optional(&mut w, world.get_resource::<SurfaceScene>().map(|s| &s.contacts));
     w.tag("flow");
     let les = world.get_resource::<LesFlow>();
     w.u64(les.is_some() as u64);
@@ -258,6 +256,19 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
         (true, Some(mut x)) => Persist::get(&mut x.bypass_change_detection().0, &mut r)?,
         (false, None) => {}
         _ => return Err("contacts on in one of the snapshot and the case only".into()),
+    }
+    let held = r.u64()? == 1;
+    match (held, world.get_resource_mut::<SurfaceScene>()) {
+        (true, Some(mut scene)) => {
+            let scene = scene.bypass_change_detection();
+            Persist::get(&mut scene.contacts, &mut r)?;
+            let (grains, surfaces) = (entities.len() as u32, scene.models.len() as u32);
+            if let Some(c) = scene.contacts.iter().find(|c| c.hit.grain >= grains || c.hit.surface >= surfaces) {
+                return Err(format!("a surface contact of grain {} with surface {}, not of this scene", c.hit.grain, c.hit.surface));
+            }
+        }
+        (false, None) => {}
+        _ => return Err("surfaces in one of the snapshot and the case only".into()),
     }
     if world.contains_resource::<RapierScene>() {
         return Err("contacts.detection = \"rapier\" cannot be resumed".into());

@@ -224,3 +224,30 @@ fn an_interrupted_run_with_checkpoints_ends_its_fluid_step_snapshots_and_resumes
     assert_eq!(first, before, "the interrupted file is the uninterrupted one's beginning");
     assert_eq!(second, after, "the continuation is its end");
 }
+
+#[test]
+fn a_rippled_bed_run_resumes_to_the_bit_with_its_surface_contacts_springs() {
+    // Surfaces' touches are found afresh by Rapier every step and sorted; what carries over is
+    // each contact's spring, which the snapshot holds.
+    let dir = scratch_dir("restart_surfaces");
+    let text = |end: f64| {
+        std::fs::read_to_string(repo_path("cases/rippled_bed.toml")).unwrap().replace("end = 0.5 ", &format!("end = {end:e} "))
+    };
+    let origin = repo_path("cases/rippled_bed.toml");
+    let case = |end: f64| Case::from_toml_str(&text(end), origin.to_str().unwrap()).expect("valid case");
+    let half = 0.04;
+    let mut whole = Simulation::new(&case(2.0 * half), None).unwrap();
+    whole.run(|_| {}).unwrap();
+    let mut first = Simulation::new(&case(half), None).unwrap();
+    let snapshot = dir.join("rippled.snapshot");
+    first.checkpoint_every(half, snapshot.clone(), &case(half)).unwrap();
+    first.run(|_| {}).unwrap();
+    let held = first.world().resource::<saltus::systems::contacts::SurfaceScene>().contacts.clone();
+    let springs = held.iter().filter(|c| c.spring != saltus::math::Vec3::zeros()).count();
+    let mut second = Simulation::resume(&case(2.0 * half), &snapshot, None).unwrap();
+    second.run(|_| {}).unwrap();
+    println!("{} surface contacts at the resume point, {springs} with a spring", held.len());
+    assert!(springs >= 1, "surface contacts in progress at the resume point");
+    assert_eq!(whole.particles(), second.particles(), "grains after 2T and after T + T");
+    assert!(state(&mut whole, &dir, "a.snapshot") == state(&mut second, &dir, "b.snapshot"), "whole states differ");
+}

@@ -15,7 +15,7 @@
 use crate::math::Vec3;
 
 /// One touch of a grain with a surface.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceHit {
     /// Particle id.
     pub grain: u32,
@@ -30,7 +30,7 @@ pub struct SurfaceHit {
 }
 
 /// A contact of a grain with a surface, with what it carries from step to step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceContact {
     pub hit: SurfaceHit,
     /// Tangential spring [m] (supplement eq. 23).
@@ -102,6 +102,9 @@ pub fn carry_springs(previous: &[SurfaceContact], current: &mut [SurfaceContact]
         i = end;
     }
 }
+
+crate::persist_fields!(SurfaceHit { grain, surface, point, normal, overlap });
+crate::persist_fields!(SurfaceContact { hit, spring, damping });
 
 #[cfg(test)]
 mod tests {
