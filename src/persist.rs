@@ -207,10 +207,14 @@ impl<T: Persist + Default> Persist for Option<T> {
     }
 }
 
+fn put_all<'a, T: Persist + 'a>(w: &mut Writer, len: usize, items: impl Iterator<Item = &'a T>) {
+    w.u64(len as u64);
+    items.for_each(|x| x.put(w));
+}
+
 impl<T: Persist + Default> Persist for Vec<T> {
     fn put(&self, w: &mut Writer) {
-        w.u64(self.len() as u64);
-        self.iter().for_each(|x| x.put(w));
+        put_all(w, self.len(), self.iter());
     }
     fn get(&mut self, r: &mut Reader) -> Result<(), String> {
         let n = r.len(8)?;
@@ -222,17 +226,12 @@ impl<T: Persist + Default> Persist for Vec<T> {
 
 impl<T: Persist + Default> Persist for VecDeque<T> {
     fn put(&self, w: &mut Writer) {
-        w.u64(self.len() as u64);
-        self.iter().for_each(|x| x.put(w));
+        put_all(w, self.len(), self.iter());
     }
     fn get(&mut self, r: &mut Reader) -> Result<(), String> {
-        let n = r.len(8)?;
-        self.clear();
-        for _ in 0..n {
-            let mut x = T::default();
-            x.get(r)?;
-            self.push_back(x);
-        }
+        let mut items: Vec<T> = Vec::new();
+        items.get(r)?;
+        *self = items.into();
         Ok(())
     }
 }

@@ -16,6 +16,12 @@ use bevy_ecs::prelude::*;
 /// lid heights [m]). `dt` [s] is the step, for the cause.
 pub fn grain_fault(x: Vec3, u: Vec3, w: Vec3, r: f64, dt: f64, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> Option<String> {
     let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+    // Every grain passes at every step: decide that first, with no square root or message.
+    let inside = walls.iter().all(|(point, normal)| (x - point).dot(normal) >= 0.0)
+        && depth.is_none_or(|(bed, lid)| x.z >= bed && x.z <= lid);
+    if inside && finite(&u) && finite(&x) && finite(&w) {
+        return None;
+    }
     if !finite(&u) {
         return Some(format!("velocity became {:?} m/s (reduce time.step)", u.as_slice()));
     }

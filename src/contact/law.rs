@@ -188,7 +188,7 @@ impl PreparedLaw {
 
     /// [`Self::pair_force`] with this contact's own damping ratio `beta` (eq. 30's, in [-1, 0]
     /// or beyond for a film-damped contact in a liquid) instead of the law's.
-    #[inline]
+    #[inline(always)]
     pub fn pair_force_damped(
         &self,
         p: &PairProperties,
@@ -225,7 +225,9 @@ impl PreparedLaw {
             *spring += v_t * dt;
             // Tangential spring and dashpot (eqs. 23, 25, 27, 29).
             let k_t = 8.0 * p.shear * root;
-            let gamma_t = -DAMPING_PREFACTOR * beta * (8.0 * p.shear * root * p.mass).sqrt();
+            // gamma_t / gamma_n = sqrt(4 G* / E*): a constant of the pair's materials, worked out
+            // outside a loop over contacts once this is inlined, where a root per contact was.
+            let gamma_t = gamma_n * (4.0 * p.shear / p.youngs).sqrt();
             gamma_tangential = gamma_t;
             let mut f_t = *spring * k_t + v_t * gamma_t;
             // No adhesion: a pulling normal force (attractive mode) carries no friction.

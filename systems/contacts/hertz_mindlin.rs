@@ -7,7 +7,7 @@ use super::periodic::Periodic;
 use super::surfaces::{SurfaceModel, SurfaceScene};
 use super::workers::Workers;
 use crate::contact::{
-    ContactLaw, ElasticMaterial, PairForce, deep_overlap_cause, PairProperties, PreparedLaw, RealisedRestitution, dashpot_rate,
+    ContactLaw, ContactState, ElasticMaterial, PairForce, deep_overlap_cause, PairProperties, PreparedLaw, RealisedRestitution, dashpot_rate,
     dashpot_scale, effective_shear, effective_youngs, geometry, harmonic, impact_stokes_number,
     legendre_restitution_log,
 };
@@ -116,23 +116,35 @@ pub struct ContactTally {
     pub deepest: f64,
 }
 
+/// What the force loop reads of a grain at each of its contacts, in one cache line.
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct Motion {
+    /// Velocity [m/s].
+    u: Vec3,
+    /// Spin [rad/s].
+    w: Vec3,
+    /// The grain's summed dashpot rate times the step at the last step [-] (zero for a fixed
+    /// grain), which scales this step's dashpots.
+    rate: f64,
+}
+
+/// What the force loop needs of a grain that does not change from step to step.
 #[derive(Clone, Copy, Default)]
 struct Body {
-    u: Vec3,
-    w: Vec3,
     r: f64,
     m: f64,
     /// Mass with the added mass of the liquid it drags [kg] (the wet Stokes number's, and the
     /// translational inertia its dashpots act on).
     m_wet: f64,
     fixed: bool,
-    /// See [`rate_per_dashpot`]; zero for a fixed grain.
+    /// See [`rate_per_dashpot`]; zero for a fixed grain, which does not move.
     rate_per_dashpot: (f64, f64),
 }
 
 impl Body {
-    /// Dashpot rate times the step [-] that one contact with dashpots `(gamma_n, gamma_t)`
-    /// [kg/s] adds to this grain (zero for a fixed grain, which does not move).
+    /// Dashpot rate times the step [-] that contacts of summed dashpots `(gamma_n, gamma_t)`
+    /// [kg/s] give this grain.
     #[inline]
     fn dashpot_rate_step(&self, dashpots: (f64, f64)) -> f64 {
         dashpots.0 * self.rate_per_dashpot.0 + dashpots.1 * self.rate_per_dashpot.1
@@ -159,22 +171,34 @@ pub struct DashpotRates(pub Vec<f64>);
 pub struct Scratch {
     /// Centre [m] and radius [m] of each grain, packed for the test of whether a pair touches.
     centres: Vec<[f64; 4]>,
+    motion: Vec<Motion>,
     bodies: Vec<Body>,
+    /// The step [s] the moving grains' dashpot rates per dashpot were worked out for.
+    dt: f64,
     /// One set of sums per lane (see the system).
     sums: Vec<Sums>,
     /// Threads besides this one, kept between steps.
     workers: Workers,
 }
 
+/// One grain's sums over its contacts, in one cache line.
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct Accumulated {
+    /// [N].
+    force: Vec3,
+    /// [N m].
+    torque: Vec3,
+    /// Summed unscaled normal and tangential dashpots [kg/s], which give the grain's dashpot
+    /// rate (linear in them, so summed per grain rather than per contact).
+    dashpots: (f64, f64),
+}
+
 /// Force and torque sums of one walk through (part of) the candidate list.
 #[derive(Default)]
 struct Sums {
-    /// [N] by grain.
-    force: Vec<Vec3>,
-    /// [N m] by grain.
-    torque: Vec<Vec3>,
-    /// Summed dashpot rate times the step [-] by grain.
-    rate: Vec<f64>,
+    /// By grain.
+    acc: Vec<Accumulated>,
     /// The walk's contacts, when a [`ContactLog`] is kept.
     log: Vec<ContactRecord>,
     /// The first contact deeper than the model allows.
@@ -187,37 +211,35 @@ struct Sums {
     deepest: f64,
 }
 
-impl Sums {
-    /// Adds another lane's force, torque and rate sums into these.
-    fn add(&mut self, other: &Sums) {
-        for (a, b) in self.force.iter_mut().zip(&other.force) {
-            *a += b;
+impl Accumulated {
+    /// Grain `k`'s sums over every lane, added in lane order.
+    #[inline]
+    fn summed(lanes: &[Sums], k: usize) -> Accumulated {
+        let mut a = lanes[0].acc[k];
+        for lane in &lanes[1..] {
+            let b = &lane.acc[k];
+            a.force += b.force;
+            a.torque += b.torque;
+            a.dashpots.0 += b.dashpots.0;
+            a.dashpots.1 += b.dashpots.1;
         }
-        for (a, b) in self.torque.iter_mut().zip(&other.torque) {
-            *a += b;
-        }
-        for (a, b) in self.rate.iter_mut().zip(&other.rate) {
-            *a += b;
-        }
+        a
     }
+}
 
+impl Sums {
     /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums
     /// (zeroed first).
     fn walk(
         &mut self,
         blocks: &mut [&mut [Candidate]],
-        centres: &[[f64; 4]],
-        bodies: &[Body],
+        grains: Grains,
         set: &Setting,
         step: u64,
     ) {
-        let n = bodies.len();
-        self.force.clear();
-        self.force.resize(n, Vec3::zeros());
-        self.torque.clear();
-        self.torque.resize(n, Vec3::zeros());
-        self.rate.clear();
-        self.rate.resize(n, 0.0);
+        let n = grains.bodies.len();
+        self.acc.clear();
+        self.acc.resize(n, Accumulated::default());
         self.log.clear();
         self.too_deep = None;
         self.lowest.clear();
@@ -227,32 +249,37 @@ impl Sums {
             self.lowest.resize(n, f64::INFINITY);
         }
         for pair in blocks.iter_mut().flat_map(|b| b.iter_mut()) {
-            let Some(c) = contact(pair, centres, bodies, set) else { continue };
-            self.take(&c, centres, bodies, set, step);
+            let Some(r) = ready(pair, grains, set) else { continue };
+            let f = set.law.pair_force_damped(&r.props, &r.state, &mut pair.spring, set.dt, r.beta);
+            self.take(&r.contact(f), grains, set, step);
         }
     }
 
     /// Adds contact `c`'s force, torques and rates into the sums, and notes what the step keeps
     /// of it.
-    #[inline]
-    fn take(&mut self, c: &Contact, centres: &[[f64; 4]], bodies: &[Body], set: &Setting, step: u64) {
+    #[inline(always)]
+    fn take(&mut self, c: &Contact, grains: Grains, set: &Setting, step: u64) {
         if self.too_deep.is_none() && c.overlap > set.model.max_overlap_ratio * c.r_min {
             self.too_deep = Some(*c);
         }
         let f = c.force;
-        self.force[c.i as usize] += f.on_i;
-        self.torque[c.i as usize] += f.torque_i;
-        self.rate[c.i as usize] += c.rates.0;
+        let a = &mut self.acc[c.i as usize];
+        a.force += f.on_i;
+        a.torque += f.torque_i;
+        a.dashpots.0 += c.dashpots.0;
+        a.dashpots.1 += c.dashpots.1;
         if let Some(j) = c.j {
-            self.force[j as usize] -= f.on_i;
-            self.torque[j as usize] += f.torque_j;
-            self.rate[j as usize] += c.rates.1;
+            let b = &mut self.acc[j as usize];
+            b.force -= f.on_i;
+            b.torque += f.torque_j;
+            b.dashpots.0 += c.dashpots.0;
+            b.dashpots.1 += c.dashpots.1;
         }
         if set.tally {
             self.touching += 1;
             self.deepest = self.deepest.max(c.overlap / c.r_min);
             let low = |k: Option<u32>| match k {
-                Some(k) if !bodies[k as usize].fixed => centres[k as usize][2],
+                Some(k) if !grains.bodies[k as usize].fixed => grains.centres[k as usize][2],
                 _ => f64::NEG_INFINITY,
             };
             let i = c.i as usize;
@@ -285,8 +312,16 @@ struct Contact {
     /// The smaller radius of the two [m].
     r_min: f64,
     force: PairForce,
-    /// The contact's unscaled dashpot rates times the step on i and on j [-].
-    rates: (f64, f64),
+    /// The contact's unscaled normal and tangential dashpots [kg/s].
+    dashpots: (f64, f64),
+}
+
+/// The grains as the force loop reads them, by grain id.
+#[derive(Clone, Copy)]
+struct Grains<'a> {
+    centres: &'a [[f64; 4]],
+    motion: &'a [Motion],
+    bodies: &'a [Body],
 }
 
 /// What every pair's force needs to know of the step.
@@ -295,36 +330,65 @@ struct Setting<'a> {
     law: PreparedLaw,
     periodic: Periodic,
     dt: f64,
-    /// Each grain's summed dashpot rate times the step at the last step [-].
-    rates: &'a [f64],
     /// Whether each contact is recorded.
     logging: bool,
     /// Whether each grain's lowest partner is kept.
     tally: bool,
 }
 
-/// The contact of candidate `pair` (supplement eqs. 22–30) and its advanced spring, or `None`
-/// (its spring zeroed: a contact that opened forgets it) when the two are apart.
-#[inline]
-fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Setting) -> Option<Contact> {
+/// A touching pair with all the law needs of it but its spring.
+#[derive(Clone, Copy)]
+struct Ready {
+    i: u32,
+    /// The partner grain, or `None` for a wall.
+    j: Option<u32>,
+    /// The smaller radius of the two [m].
+    r_min: f64,
+    props: PairProperties,
+    state: ContactState,
+    /// The contact's damping ratio, its dashpot scale applied [-].
+    beta: f64,
+    /// The dashpot scale (see `crate::contact::stable_damping`) [-].
+    scale: f64,
+}
+
+impl Ready {
+    /// What the pair gives this step with the law's `force`.
+    #[inline(always)]
+    fn contact(&self, force: PairForce) -> Contact {
+        Contact {
+            i: self.i,
+            j: self.j,
+            overlap: self.state.overlap,
+            r_min: self.r_min,
+            force,
+            dashpots: unscaled(force.dashpots, self.scale),
+        }
+    }
+}
+
+/// Candidate `pair` ready for the law (supplement eqs. 22–30), or `None` (its spring zeroed: a
+/// contact that opened forgets it) when the two are apart.
+#[inline(always)]
+fn ready(pair: &mut Candidate, g: Grains, set: &Setting) -> Option<Ready> {
     let model = set.model;
-    let (props, state, i, j, r_min, m_wet) = match pair.key {
+    let (props, state, i, j, r_min) = match pair.key {
         PairKey::Wall { grain, wall } => {
             let wm = &model.walls[wall as usize];
-            let c = &centres[grain as usize];
+            let c = &g.centres[grain as usize];
             let overlap = c[3] - (Vec3::new(c[0], c[1], c[2]) - wm.point).dot(&wm.normal);
             if overlap <= 0.0 {
                 pair.part();
                 return None;
             }
-            let b = bodies[grain as usize];
+            let (b, mo) = (&g.bodies[grain as usize], &g.motion[grain as usize]);
             let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
-            let state = geometry::sphere_wall(overlap, wm.normal, b.r, b.u, b.w);
-            (props, state, grain, None, b.r, b.m_wet)
+            let state = geometry::sphere_wall(overlap, wm.normal, b.r, mo.u, mo.w);
+            (props, state, grain, None, b.r)
         }
         PairKey::Grains(i, j) => {
             // Most candidates are apart: decide that from the compact centres alone.
-            let (ci, cj) = (&centres[i as usize], &centres[j as usize]);
+            let (ci, cj) = (&g.centres[i as usize], &g.centres[j as usize]);
             let d = set.periodic.nearest(Vec3::new(cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]));
             let dist2 = d.norm_squared();
             let reach = ci[3] + cj[3];
@@ -332,18 +396,18 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
                 pair.part();
                 return None;
             }
-            let (bi, bj) = (&bodies[i as usize], &bodies[j as usize]);
-            // Fixed grains move with no mass of their own: the pair's mass is the mobile one's.
-            let (mass, m_wet) = match (bi.fixed, bj.fixed) {
-                (false, false) => (harmonic(bi.m, Some(bj.m)), harmonic(bi.m_wet, Some(bj.m_wet))),
-                (false, true) => (bi.m, bi.m_wet),
-                (true, false) => (bj.m, bj.m_wet),
-                (true, true) => return None,
-            };
+            if pair.pair[0].is_nan() {
+                pair.pair = pair_constants(&g.bodies[i as usize], &g.bodies[j as usize]);
+            }
+            // Two fixed grains: neither moves, nothing to compute.
+            if pair.pair[1] == 0.0 {
+                return None;
+            }
             let (youngs, shear) = model.moduli;
-            let props = PairProperties { youngs, shear, radius: harmonic(bi.r, Some(bj.r)), mass };
-            let state = geometry::sphere_sphere(d, dist2.sqrt(), bi.r, bi.u, bi.w, bj.r, bj.u, bj.w);
-            (props, state, i, Some(j), bi.r.min(bj.r), m_wet)
+            let props = PairProperties { youngs, shear, radius: pair.pair[0], mass: pair.pair[1] };
+            let (mi, mj) = (&g.motion[i as usize], &g.motion[j as usize]);
+            let state = geometry::sphere_sphere(d, dist2.sqrt(), ci[3], mi.u, mi.w, cj[3], mj.u, mj.w);
+            (props, state, i, Some(j), ci[3].min(cj[3]))
         }
     };
     let beta = match &model.wet {
@@ -351,34 +415,60 @@ fn contact(pair: &mut Candidate, centres: &[[f64; 4]], bodies: &[Body], set: &Se
         Some(wet) => {
             if pair.damping.is_nan() {
                 let approach = (-state.relative_velocity.dot(&state.normal)).max(0.0);
-                pair.damping = wet.beta(m_wet, approach, props.radius);
+                pair.damping = wet.beta(wet_pair_mass(g.bodies, i, j), approach, props.radius);
             }
             pair.damping
         }
     };
     // Dashpots are linear in beta: scaling beta scales both (see `crate::contact::stable_damping`).
-    let rate_of = |k: Option<u32>| k.map_or(0.0, |k| set.rates[k as usize]);
-    let scale = dashpot_scale(rate_of(Some(i)), rate_of(j));
-    let force = set.law.pair_force_damped(&props, &state, &mut pair.spring, set.dt, beta * scale);
+    let scale = dashpot_scale(g.motion[i as usize].rate, j.map_or(0.0, |j| g.motion[j as usize].rate));
+    Some(Ready { i, j, r_min, props, state, beta: beta * scale, scale })
+}
+
+/// Dashpots `(gamma_n, gamma_t)` [kg/s] a contact used at dashpot scale `scale`, before it.
+#[inline(always)]
+fn unscaled(dashpots: (f64, f64), scale: f64) -> (f64, f64) {
     let unscale = if scale < 1.0 { 1.0 / scale } else { 1.0 };
-    let unscaled = (force.dashpots.0 * unscale, force.dashpots.1 * unscale);
-    let rates = (
-        bodies[i as usize].dashpot_rate_step(unscaled),
-        j.map_or(0.0, |j| bodies[j as usize].dashpot_rate_step(unscaled)),
-    );
-    Some(Contact { i, j, overlap: state.overlap, r_min, force, rates })
+    (dashpots.0 * unscale, dashpots.1 * unscale)
+}
+
+/// Effective radius R* [m] and mass m* [kg] of grains `a` and `b` (fixed grains move with no mass
+/// of their own: a pair's mass is the moving one's; zero for two fixed grains), for
+/// [`Candidate::pair`].
+fn pair_constants(a: &Body, b: &Body) -> [f64; 2] {
+    let mass = match (a.fixed, b.fixed) {
+        (false, false) => harmonic(a.m, Some(b.m)),
+        (false, true) => a.m,
+        (true, false) => b.m,
+        (true, true) => 0.0,
+    };
+    [harmonic(a.r, Some(b.r)), mass]
+}
+
+/// The effective mass [kg] of grain `i` and partner `j` (`None`: a wall), added mass included,
+/// as [`pair_constants`] takes it: the wet Stokes number's.
+fn wet_pair_mass(bodies: &[Body], i: u32, j: Option<u32>) -> f64 {
+    let a = &bodies[i as usize];
+    match j.map(|j| &bodies[j as usize]) {
+        None => a.m_wet,
+        Some(b) => match (a.fixed, b.fixed) {
+            (false, true) => a.m_wet,
+            (true, false) => b.m_wet,
+            _ => harmonic(a.m_wet, Some(b.m_wet)),
+        },
+    }
 }
 
 /// The Hertz–Mindlin force of a grain's contact with a surface (supplement eqs. 22–30), its
 /// spring advanced in place: a wall contact with the surface's local normal, and Hertz's
 /// effective radius from the surface's curvature (a ball's; flat for every other shape).
 #[inline]
-fn surface_contact(sc: &mut SurfaceContact, surface: &SurfaceModel, bodies: &[Body], set: &Setting) -> Contact {
+fn surface_contact(sc: &mut SurfaceContact, surface: &SurfaceModel, g: Grains, set: &Setting) -> Contact {
     let h = sc.hit;
-    let b = bodies[h.grain as usize];
+    let (b, mo) = (&g.bodies[h.grain as usize], &g.motion[h.grain as usize]);
     let radius = if surface.curvature_radius.is_finite() { harmonic(b.r, Some(surface.curvature_radius)) } else { b.r };
     let props = PairProperties { youngs: surface.moduli.0, shear: surface.moduli.1, radius, mass: b.m };
-    let state = geometry::sphere_wall(h.overlap, h.normal, b.r, b.u, b.w);
+    let state = geometry::sphere_wall(h.overlap, h.normal, b.r, mo.u, mo.w);
     let beta = match &set.model.wet {
         None => set.law.beta(),
         Some(wet) => {
@@ -389,11 +479,9 @@ fn surface_contact(sc: &mut SurfaceContact, surface: &SurfaceModel, bodies: &[Bo
             sc.damping
         }
     };
-    let scale = dashpot_scale(set.rates[h.grain as usize], 0.0);
+    let scale = dashpot_scale(mo.rate, 0.0);
     let force = set.law.pair_force_damped(&props, &state, &mut sc.spring, set.dt, beta * scale);
-    let unscale = if scale < 1.0 { 1.0 / scale } else { 1.0 };
-    let rates = (b.dashpot_rate_step((force.dashpots.0 * unscale, force.dashpots.1 * unscale)), 0.0);
-    Contact { i: h.grain, j: None, overlap: h.overlap, r_min: b.r, force, rates }
+    Contact { i: h.grain, j: None, overlap: h.overlap, r_min: b.r, force, dashpots: unscaled(force.dashpots, scale) }
 }
 
 /// Computes the Hertz–Mindlin force of every candidate pair (supplement eqs. 22–30) and adds it
@@ -420,31 +508,42 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     let begun = start(&mut times);
     let s = &mut *scratch;
     let n = q.iter().len() + bed.iter().len();
-    // Fixed grains never move: copied once, and only the moving ones at every step.
-    if s.bodies.len() != n {
+    carried.0.resize(n, 0.0);
+    // Fixed grains never move, and no grain changes its size or mass: those are copied once
+    // (again if the step changes, which the dashpot rates depend on), and only the moving
+    // grains' positions and velocities at every step.
+    if s.bodies.len() != n || s.dt != clock.dt {
         s.bodies.resize(n, Body::default());
+        s.motion.resize(n, Motion::default());
         s.centres.resize(n, [0.0; 4]);
+        s.dt = clock.dt;
         for (id, x, sph) in &bed {
             let r = 0.5 * sph.diameter;
-            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true, ..Body::default() };
+            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true, rate_per_dashpot: (0.0, 0.0) };
+            s.motion[id.0 as usize] = Motion::default();
             s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
         }
+        for (id, _, _, _, sph, added, _, _) in &q {
+            let m_wet = sph.mass + added.map_or(0.0, |a| a.mass);
+            let r = 0.5 * sph.diameter;
+            let rate_per_dashpot = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
+            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet, fixed: false, rate_per_dashpot };
+            s.centres[id.0 as usize][3] = r;
+        }
     }
-    for (id, x, u, w, sph, added, _, _) in &q {
-        let m_wet = sph.mass + added.map_or(0.0, |a| a.mass);
-        let r = 0.5 * sph.diameter;
-        let rate_per_dashpot = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
-        s.bodies[id.0 as usize] = Body { u: u.0, w: w.0, r, m: sph.mass, m_wet, fixed: false, rate_per_dashpot };
-        s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
+    for (id, x, u, w, _, _, _, _) in &q {
+        let k = id.0 as usize;
+        let mo = &mut s.motion[k];
+        (mo.u, mo.w, mo.rate) = (u.0, w.0, carried.0[k]);
+        let c = &mut s.centres[k];
+        (c[0], c[1], c[2]) = (x.0.x, x.0.y, x.0.z);
     }
     let step = clock.step;
-    carried.0.resize(n, 0.0);
     let set = Setting {
         model: &model,
         law: model.law.prepare(),
         periodic: *periodic,
         dt: clock.dt,
-        rates: &carried.0,
         logging: log.is_some(),
         tally: tally.is_some(),
     };
@@ -456,27 +555,23 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     // uses: one and two threads give the same result to the bit.
     let lanes = model.threads.max(MIN_LANES);
     s.sums.resize_with(lanes, Sums::default);
-    let (centres, bodies) = (&s.centres, &s.bodies);
+    let grains = Grains { centres: &s.centres, motion: &s.motion, bodies: &s.bodies };
     let set = &set;
-    s.workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, centres, bodies, set, step));
-    let (total, rest) = s.sums.split_first_mut().expect("at least one lane");
-    for part in rest.iter() {
-        total.add(part);
-    }
+    s.workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, grains, set, step));
+    let total = &mut s.sums[0];
     if let Some(scene) = surfaces.as_deref_mut() {
         let SurfaceScene { contacts, models, .. } = scene;
         for sc in contacts.iter_mut() {
-            let c = surface_contact(sc, &models[sc.hit.surface as usize], bodies, set);
-            total.take(&c, centres, bodies, set, step);
+            let c = surface_contact(sc, &models[sc.hit.surface as usize], grains, set);
+            total.take(&c, grains, set, step);
         }
     }
-    // This step's rates are the next step's; lane 0's vector is cleared when it is walked again.
-    std::mem::swap(&mut carried.0, &mut s.sums[0].rate);
     if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
         let a = &s.bodies[c.i as usize];
         let b = c.j.map(|j| s.bodies[j as usize]);
         let moving = b.filter(|b| !b.fixed);
-        let closing = (a.u - moving.map_or(Vec3::zeros(), |b| b.u)).norm();
+        let u_of = |k: u32| s.motion[k as usize].u;
+        let closing = (u_of(c.i) - c.j.filter(|_| moving.is_some()).map_or(Vec3::zeros(), u_of)).norm();
         let m_star = harmonic(a.m, moving.map(|b| b.m));
         let r_star = harmonic(a.r, b.map(|b| b.r));
         // A wall's contact does not say which wall: the first one's modulus stands for all.
@@ -512,10 +607,14 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             }
         }
     }
-    let total = &s.sums[0];
+    // The lanes are added grain by grain straight into the accumulators; this step's dashpot
+    // rates are the next step's (a fixed grain's stays zero).
     for (id, _, _, _, _, _, mut force, mut torque) in &mut q {
-        force.bypass_change_detection().0 += total.force[id.0 as usize];
-        torque.bypass_change_detection().0 += total.torque[id.0 as usize];
+        let k = id.0 as usize;
+        let a = Accumulated::summed(&s.sums, k);
+        force.bypass_change_detection().0 += a.force;
+        torque.bypass_change_detection().0 += a.torque;
+        carried.0[k] = s.bodies[k].dashpot_rate_step(a.dashpots);
     }
     stop(&mut times, begun, |t| &mut t.forces);
 }

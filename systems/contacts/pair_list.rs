@@ -45,6 +45,10 @@ pub struct Candidate {
     /// model (`contacts.restitution_model = "stokes"`); NaN while the pair is apart or when
     /// the law's own damping applies.
     pub damping: f64,
+    /// The pair's effective radius R* [m] and mass m* [kg], worked out at its first touch and
+    /// kept, since they depend on the two grains only; NaN before. Not in snapshots: a resumed
+    /// run works out the same values again.
+    pub pair: [f64; 2],
     /// How many of Rapier's collider pairs stand for this candidate (one or more: a grain and
     /// an image, the other way round, the two real grains; see the module doc).
     refs: u8,
@@ -60,7 +64,7 @@ impl Candidate {
 
     /// A pair with no spring yet.
     pub(super) fn new(key: PairKey) -> Self {
-        Candidate { key, spring: Vec3::zeros(), damping: f64::NAN, refs: 1 }
+        Candidate { key, spring: Vec3::zeros(), damping: f64::NAN, pair: [f64::NAN; 2], refs: 1 }
     }
 }
 
