@@ -10,18 +10,28 @@ use super::resources::{Clock, Fault, FaultKind};
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
+/// Whether [`grain_fault`] finds nothing wrong, decided with no square root and no message:
+/// every grain passes at every step, so this is what the watchdog costs. Inlined into the
+/// watchdog's loop, so that the vectors are not passed through memory per grain.
+#[inline(always)]
+pub fn grain_passes(x: Vec3, u: Vec3, w: Vec3, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> bool {
+    let finite = |v: &Vec3| v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
+    walls.iter().all(|(point, normal)| (x - point).dot(normal) >= 0.0)
+        && depth.is_none_or(|(bed, lid)| x.z >= bed && x.z <= lid)
+        && finite(&u)
+        && finite(&x)
+        && finite(&w)
+}
+
 /// Why a grain at `x` [m] moving at `u` [m/s] with spin `w` [rad/s] and radius `r` [m] cannot
 /// go on, if it cannot: a state that is not finite, a centre behind a wall's plane (`walls`:
 /// point [m] and unit normal into the domain), or outside the flow's depth `depth` (bed and
 /// lid heights [m]). `dt` [s] is the step, for the cause.
 pub fn grain_fault(x: Vec3, u: Vec3, w: Vec3, r: f64, dt: f64, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> Option<String> {
-    let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
-    // Every grain passes at every step: decide that first, with no square root or message.
-    let inside = walls.iter().all(|(point, normal)| (x - point).dot(normal) >= 0.0)
-        && depth.is_none_or(|(bed, lid)| x.z >= bed && x.z <= lid);
-    if inside && finite(&u) && finite(&x) && finite(&w) {
+    if grain_passes(x, u, w, walls, depth) {
         return None;
     }
+    let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
     if !finite(&u) {
         return Some(format!("velocity became {:?} m/s (reduce time.step)", u.as_slice()));
     }
@@ -65,6 +75,9 @@ pub fn check_finite(
     let walls: Vec<(Vec3, Vec3)> = model.map_or(Vec::new(), |m| m.walls.iter().map(|w| (w.point, w.normal)).collect());
     let depth = les.and_then(|l| Some((*l.flow.grid.z_faces.first()?, *l.flow.grid.z_faces.last()?)));
     for (id, x, u, w, s) in &q {
+        if grain_passes(x.0, u.0, w.0, &walls, depth) {
+            continue;
+        }
         if let Some(cause) = grain_fault(x.0, u.0, w.0, 0.5 * s.diameter, clock.dt, &walls, depth) {
             fault.raise(FaultKind::Unstable { particle: id.0, step: clock.step, time: clock.time, cause });
             return;
