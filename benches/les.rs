@@ -154,7 +154,12 @@ fn print_roofline(results: &[(usize, usize, f64, f64)], threads: &[usize], repea
     for &(n, t, ns, _) in results {
         let Some(&(_, bw)) = dram.iter().find(|d| d.0 == t) else { continue };
         let rate = bytes / (ns * 1e-9);
-        println!("| {n}^3 | {t} | {ns:.1} | {:.2} | {:.0} % | {:.1} |", rate * 1e-9, 100.0 * rate / bw, bytes / bw * 1e9);
+        println!(
+            "| {n}^3 | {t} | {ns:.1} | {:.2} | {:.0} % | {:.1} |",
+            rate * 1e-9,
+            100.0 * rate / bw,
+            bytes / bw * 1e9
+        );
     }
 }
 

@@ -197,7 +197,11 @@ fn get_optional<T: Component<Mutability = Mutable> + Persist>(
     }
 }
 
-fn get_resource<T: Resource + Component<Mutability = Mutable> + Persist>(world: &mut World, r: &mut Reader, name: &str) -> Result<(), String> {
+fn get_resource<T: Resource + Component<Mutability = Mutable> + Persist>(
+    world: &mut World,
+    r: &mut Reader,
+    name: &str,
+) -> Result<(), String> {
     let held = r.u64()? == 1;
     match (held, world.get_resource_mut::<T>()) {
         (true, Some(mut x)) => Persist::get(x.bypass_change_detection(), r),
@@ -264,7 +268,10 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
             Persist::get(&mut scene.contacts, &mut r)?;
             let (grains, surfaces) = (entities.len() as u32, scene.models.len() as u32);
             if let Some(c) = scene.contacts.iter().find(|c| c.hit.grain >= grains || c.hit.surface >= surfaces) {
-                return Err(format!("a surface contact of grain {} with surface {}, not of this scene", c.hit.grain, c.hit.surface));
+                return Err(format!(
+                    "a surface contact of grain {} with surface {}, not of this scene",
+                    c.hit.grain, c.hit.surface
+                ));
             }
         }
         (false, None) => {}
@@ -280,8 +287,20 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
             let les = les.bypass_change_detection();
             let lengths = |l: &LesFlow| {
                 let f = &l.flow;
-                [&f.vel.u, &f.vel.v, &f.vel.w, &f.pressure, &f.nu_e, &f.source.u, &f.source.v, &f.source.w, &l.impulse.u, &l.impulse.v, &l.impulse.w]
-                    .map(|a| a.len())
+                [
+                    &f.vel.u,
+                    &f.vel.v,
+                    &f.vel.w,
+                    &f.pressure,
+                    &f.nu_e,
+                    &f.source.u,
+                    &f.source.v,
+                    &f.source.w,
+                    &l.impulse.u,
+                    &l.impulse.v,
+                    &l.impulse.w,
+                ]
+                .map(|a| a.len())
             };
             let before = lengths(les);
             Persist::get(&mut les.flow, &mut r)?;

@@ -75,7 +75,11 @@ impl std::fmt::Display for FaultKind {
             FaultKind::Interrupted { step, time, snapshot } => {
                 write!(f, "interrupted after step {step} (t = {time:.6e} s)")?;
                 match snapshot {
-                    Some(p) => write!(f, ", at the end of its fluid step, with a snapshot there: continue with --resume {}", p.display()),
+                    Some(p) => write!(
+                        f,
+                        ", at the end of its fluid step, with a snapshot there: continue with --resume {}",
+                        p.display()
+                    ),
                     None => Ok(()),
                 }
             }

@@ -116,12 +116,18 @@ impl Simulation {
         populate(&mut world, case).map_err(RunError::Input)?;
         let output = match output {
             Some((path, case_text)) => {
-                let flow = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les).map(|l| {
-                    super::recorder::FlowOutput {
-                        colour_top: super::recorder::colour_top(l.bulk_velocity, l.friction_velocity, l.size[2], case.fluid.nu()),
-                        field_interval: l.field_interval,
-                    }
-                });
+                let flow =
+                    case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les).map(|l| {
+                        super::recorder::FlowOutput {
+                            colour_top: super::recorder::colour_top(
+                                l.bulk_velocity,
+                                l.friction_velocity,
+                                l.size[2],
+                                case.fluid.nu(),
+                            ),
+                            field_interval: l.field_interval,
+                        }
+                    });
                 let rec = Recorder::create(path, case.time.output_interval, &case.name, case_text, flow)
                     .map_err(RunError::output)?;
                 // The diagnostics count contacts and airborne grains from the contact tally.

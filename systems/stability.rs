@@ -27,7 +27,15 @@ pub fn grain_passes(x: Vec3, u: Vec3, w: Vec3, walls: &[(Vec3, Vec3)], depth: Op
 /// go on, if it cannot: a state that is not finite, a centre behind a wall's plane (`walls`:
 /// point [m] and unit normal into the domain), or outside the flow's depth `depth` (bed and
 /// lid heights [m]). `dt` [s] is the step, for the cause.
-pub fn grain_fault(x: Vec3, u: Vec3, w: Vec3, r: f64, dt: f64, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> Option<String> {
+pub fn grain_fault(
+    x: Vec3,
+    u: Vec3,
+    w: Vec3,
+    r: f64,
+    dt: f64,
+    walls: &[(Vec3, Vec3)],
+    depth: Option<(f64, f64)>,
+) -> Option<String> {
     if grain_passes(x, u, w, walls, depth) {
         return None;
     }
@@ -44,15 +52,24 @@ pub fn grain_fault(x: Vec3, u: Vec3, w: Vec3, r: f64, dt: f64, walls: &[(Vec3, V
     let travel = u.norm() * dt;
     let why = |what: String| {
         if travel > r {
-            format!("{what}: it moved {travel:.3e} m in its last step, more than its radius {r:.3e} m, at {:.3e} m/s (lower time.step)", u.norm())
+            format!(
+                "{what}: it moved {travel:.3e} m in its last step, more than its radius {r:.3e} m, at {:.3e} m/s (lower time.step)",
+                u.norm()
+            )
         } else {
-            format!("{what} at {:.3e} m/s, {travel:.3e} m per step against its radius {r:.3e} m: pushed through by a force the contact cannot hold (stiffen contacts.youngs_modulus or check the forces)", u.norm())
+            format!(
+                "{what} at {:.3e} m/s, {travel:.3e} m per step against its radius {r:.3e} m: pushed through by a force the contact cannot hold (stiffen contacts.youngs_modulus or check the forces)",
+                u.norm()
+            )
         }
     };
     for (k, (point, normal)) in walls.iter().enumerate() {
         let d = (x - point).dot(normal);
         if d < 0.0 {
-            return Some(why(format!("left the domain through wall {k}: its centre is {:.3e} m behind the wall's plane", -d)));
+            return Some(why(format!(
+                "left the domain through wall {k}: its centre is {:.3e} m behind the wall's plane",
+                -d
+            )));
         }
     }
     if let Some((bed, lid)) = depth.filter(|&(bed, lid)| x.z < bed || x.z > lid) {
@@ -103,7 +120,10 @@ mod tests {
         // Fast through the floor: the step is the cause; slow: the force is.
         let below = Vec3::new(0.0, 0.0, -1e-5);
         let fast = grain_fault(below, Vec3::new(0.0, 0.0, -5.0), w, r, dt, &floor, depth).unwrap();
-        assert!(fast.contains("wall 0") && fast.contains("more than its radius") && fast.contains("time.step"), "{fast}");
+        assert!(
+            fast.contains("wall 0") && fast.contains("more than its radius") && fast.contains("time.step"),
+            "{fast}"
+        );
         let slow = grain_fault(below, u, w, r, dt, &floor, depth).unwrap();
         assert!(slow.contains("wall 0") && slow.contains("youngs_modulus"), "{slow}");
         let above = Vec3::new(0.0, 0.0, 1.1e-2);

@@ -17,7 +17,10 @@ fn crowded_les(threads: usize) -> Case {
     let text = text
         .replace("cells = [32, 16, 24]", &format!("cells = [32, 16, 32]\nthreads = {threads}"))
         .replace("friction = 0.9", &format!("friction = 0.9\nthreads = {threads}\nskin = 1.0"))
-        .replace("[forces.rotational_drag]", "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 16")
+        .replace(
+            "[forces.rotational_drag]",
+            "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 16",
+        )
         .replace("counts = [10, 4, 1]", "counts = [18, 9, 6]")
         .replace("spacing = 1.0e-3 ", "spacing = 0.53e-3 ")
         .replace("jitter = 1.0e-4 ", "jitter = 1.0e-5 ")

@@ -17,7 +17,9 @@ fn cases() -> &'static [(PathBuf, String)] {
         let mut v: Vec<_> = std::fs::read_dir(repo_path("cases"))
             .unwrap()
             .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|e| e == "toml") && !p.file_name().unwrap().to_string_lossy().starts_with('.'))
+            .filter(|p| {
+                p.extension().is_some_and(|e| e == "toml") && !p.file_name().unwrap().to_string_lossy().starts_with('.')
+            })
             .map(|p| {
                 let text = std::fs::read_to_string(&p).unwrap();
                 (p, text)
@@ -30,20 +32,49 @@ fn cases() -> &'static [(PathBuf, String)] {
 
 /// Values a number in a case is replaced by: the edges of f64, non-numbers, wrong types.
 const VALUES: &[&str] = &[
-    "0", "-0.0", "-1", "1", "2", "1e-300", "-1e-300", "1e300", "-1e300", "1.7976931348623157e308", "nan", "inf",
-    "-inf", "9223372036854775807", "-9223372036854775808", "18446744073709551616", "4294967296", "0.5", "3",
-    "\"text\"", "true", "[]", "[1.0]", "[1.0, 2.0, 3.0, 4.0]", "{}",
+    "0",
+    "-0.0",
+    "-1",
+    "1",
+    "2",
+    "1e-300",
+    "-1e-300",
+    "1e300",
+    "-1e300",
+    "1.7976931348623157e308",
+    "nan",
+    "inf",
+    "-inf",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "18446744073709551616",
+    "4294967296",
+    "0.5",
+    "3",
+    "\"text\"",
+    "true",
+    "[]",
+    "[1.0]",
+    "[1.0, 2.0, 3.0, 4.0]",
+    "{}",
 ];
 
 #[derive(Clone, Debug)]
 enum Mutation {
     /// The `k`th number in the text becomes `VALUES[v]`, or the original times `10^scale`.
-    Number { k: usize, v: usize, scale: i32 },
+    Number {
+        k: usize,
+        v: usize,
+        scale: i32,
+    },
     DeleteLine(usize),
     RepeatLine(usize),
     SwapLines(usize, usize),
     /// A key loses its `c`th character.
-    Misspell { line: usize, c: usize },
+    Misspell {
+        line: usize,
+        c: usize,
+    },
     /// The text ends after this fraction of its bytes (per mille).
     Cut(u16),
 }
@@ -156,7 +187,9 @@ fn size(case: &Case) -> f64 {
         + p.loaded_bed.len() as f64
         + p.generator.as_ref().map_or(0.0, |g| g.count as f64)
         + p.lattice.as_ref().map_or(0.0, |l| l.counts.iter().map(|&n| n as f64).product())
-        + p.hex_bed.as_ref().map_or(0.0, |h| h.layers as f64 * (h.extent[0] * h.extent[1] / (h.diameter * h.diameter)).max(1.0));
+        + p.hex_bed
+            .as_ref()
+            .map_or(0.0, |h| h.layers as f64 * (h.extent[0] * h.extent[1] / (h.diameter * h.diameter)).max(1.0));
     let cells = case.fluid.les.as_ref().map_or(0.0, |l| l.cells.iter().map(|&n| n as f64).product());
     grains + cells / 10.0
 }
@@ -258,7 +291,12 @@ fn the_mutations_reach_every_case_and_its_numbers() {
         let nums = numbers(t);
         assert!(nums.len() >= 5, "{}: {} numbers", p.display(), nums.len());
         for (a, b) in nums {
-            assert!(t[a..b].parse::<f64>().is_ok() || t[a..b].parse::<i64>().is_ok(), "{}: '{}'", p.display(), &t[a..b]);
+            assert!(
+                t[a..b].parse::<f64>().is_ok() || t[a..b].parse::<i64>().is_ok(),
+                "{}: '{}'",
+                p.display(),
+                &t[a..b]
+            );
         }
     }
 }
@@ -270,8 +308,14 @@ fn snapshot() -> &'static (Case, Vec<u8>) {
     SNAPSHOT.get_or_init(|| {
         let text = std::fs::read_to_string(repo_path("cases/saltation_les.toml"))
             .unwrap()
-            .replace("[forces.rotational_drag]", "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 8")
-            .replace("[time]", "[statistics]\nstart = 0.0\nrest_level = 6.5e-4\nbed_top = 5.0e-4\nlift_off = 0.25\n\n[time]")
+            .replace(
+                "[forces.rotational_drag]",
+                "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 8",
+            )
+            .replace(
+                "[time]",
+                "[statistics]\nstart = 0.0\nrest_level = 6.5e-4\nbed_top = 5.0e-4\nlift_off = 0.25\n\n[time]",
+            )
             .replace("end = 0.02 ", "end = 1.0e-3 ");
         let case = Case::from_toml_str(&text, "snapshot fuzzing").unwrap();
         let mut sim = Simulation::new(&case, None).unwrap();
@@ -316,8 +360,10 @@ fn altered_snapshots_are_refused_or_resumed_never_a_panic() {
     let (refused, resumed) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
     let cases = (config().cases / 10).max(1);
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases, ..config() });
-    let strategy =
-        (prop::collection::vec((any::<usize>(), any::<u8>(), any::<u8>()), 0..6), prop_oneof![3 => Just(1000u16), 1 => 0u16..1000]);
+    let strategy = (
+        prop::collection::vec((any::<usize>(), any::<u8>(), any::<u8>()), 0..6),
+        prop_oneof![3 => Just(1000u16), 1 => 0u16..1000],
+    );
     let result = runner.run(&strategy, |(edits, keep)| {
         let bytes = altered(good, &edits, keep);
         let mut sim = Simulation::new(case, None).unwrap();

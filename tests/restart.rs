@@ -24,7 +24,10 @@ const STEPS: u64 = 20_000;
 fn case_text(end: f64) -> String {
     std::fs::read_to_string(repo_path("cases/saltation_les.toml"))
         .unwrap()
-        .replace("[forces.rotational_drag]", "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 16")
+        .replace(
+            "[forces.rotational_drag]",
+            "[forces.rotational_drag]\n[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 16",
+        )
         .replace(
             "[time]",
             "[statistics]\nstart = 0.0\nrest_level = 6.5e-4\nbed_top = 5.0e-4\nlift_off = 0.25\n\n[time]",
@@ -86,7 +89,10 @@ fn run_of_2t_equals_run_of_t_resumed_for_t_to_the_bit() {
     assert_eq!(hops(&whole), hops(&second));
     {
         let (fa, fb) = (whole.world().resource::<LesFlow>(), second.world().resource::<LesFlow>());
-        assert!(fa.flow.vel == fb.flow.vel && fa.flow.pressure == fb.flow.pressure, "the flow after 2T and after T + T");
+        assert!(
+            fa.flow.vel == fb.flow.vel && fa.flow.pressure == fb.flow.pressure,
+            "the flow after 2T and after T + T"
+        );
     }
     // Everything else a snapshot holds: springs, dashpot rates, Basset histories, the flow's
     // statistics and returned momentum, the hop detectors in flight.
@@ -117,7 +123,8 @@ fn resumed_files_messages_equal_the_uninterrupted_files_after_the_resume_point()
     let arg = |p: &Path| p.to_str().unwrap().to_string();
     let (code, _, err) = saltus(&["run", &arg(&long), "--out", "whole.mcap"], &dir);
     assert_eq!(code, 0, "{err}");
-    let (code, out, err) = saltus(&["run", &arg(&short), "--out", "first.mcap", "--checkpoint-every", &T.to_string()], &dir);
+    let (code, out, err) =
+        saltus(&["run", &arg(&short), "--out", "first.mcap", "--checkpoint-every", &T.to_string()], &dir);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("first.snapshot"), "the snapshot is listed: {out}");
     let (code, _, err) = saltus(&["run", &arg(&long), "--resume", "first.snapshot", "--out", "second.mcap"], &dir);
@@ -128,7 +135,12 @@ fn resumed_files_messages_equal_the_uninterrupted_files_after_the_resume_point()
     let whole: Vec<_> = messages(&dir.join("whole.mcap")).into_iter().filter(|m| simulated(&m)).collect();
     let second: Vec<_> = messages(&dir.join("second.mcap")).into_iter().filter(|m| simulated(&m)).collect();
     let after: Vec<_> = whole.iter().filter(|m| m[1].as_u64().unwrap() > (T * 1e9) as u64).cloned().collect();
-    println!("{} messages in the whole run, {} after t = T, {} in the continuation", whole.len(), after.len(), second.len());
+    println!(
+        "{} messages in the whole run, {} after t = T, {} in the continuation",
+        whole.len(),
+        after.len(),
+        second.len()
+    );
     assert!(!after.is_empty());
     assert_eq!(after, second, "messages after the resume point (topic, log time, sequence, sha256)");
 }
@@ -138,7 +150,8 @@ fn a_snapshot_of_another_case_or_cut_short_or_altered_is_refused_with_exit_code_
     let dir = scratch_dir("restart_refusals");
     let short = write_case(&dir, "short.toml", T);
     let arg = |p: &Path| p.to_str().unwrap().to_string();
-    let (code, _, err) = saltus(&["run", &arg(&short), "--out", "first.mcap", "--checkpoint-every", &(T / 2.0).to_string()], &dir);
+    let (code, _, err) =
+        saltus(&["run", &arg(&short), "--out", "first.mcap", "--checkpoint-every", &(T / 2.0).to_string()], &dir);
     assert_eq!(code, 0, "{err}");
     let good = std::fs::read(dir.join("first.snapshot")).unwrap();
     let long = write_case(&dir, "long.toml", 2.0 * T);
@@ -210,16 +223,21 @@ fn an_interrupted_run_with_checkpoints_ends_its_fluid_step_snapshots_and_resumes
     assert!(err.contains("continue with --resume first.snapshot"), "{err}");
     let (code, _, err) = saltus(&["run", &arg(&case), "--resume", "first.snapshot", "--out", "second.mcap"], &dir);
     assert_eq!(code, 0, "{err}");
-    let at = err.split("at t = ").nth(1).and_then(|s| s.split(' ').next()).and_then(|s| s.parse::<f64>().ok()).expect(&err);
+    let at =
+        err.split("at t = ").nth(1).and_then(|s| s.split(' ').next()).and_then(|s| s.parse::<f64>().ok()).expect(&err);
     let (code, _, err) = saltus(&["run", &arg(&case), "--out", "whole.mcap"], &dir);
     assert_eq!(code, 0, "{err}");
     let simulated = |m: &serde_json::Value| m[0] != "/diagnostics/wall_time";
-    let read = |name: &str| -> Vec<serde_json::Value> { messages(&dir.join(name)).into_iter().filter(simulated).collect() };
+    let read =
+        |name: &str| -> Vec<serde_json::Value> { messages(&dir.join(name)).into_iter().filter(simulated).collect() };
     let (whole, first, second) = (read("whole.mcap"), read("first.mcap"), read("second.mcap"));
     let cut = (at * 1e9).round() as u64;
     let (before, after): (Vec<_>, Vec<_>) = whole.into_iter().partition(|m| m[1].as_u64().unwrap() <= cut);
     println!("interrupted, snapshot at t = {at:e} s: {} messages before it, {} after", first.len(), second.len());
-    assert!(at > 0.0 && at < 3.0 * T && (at / 2.0e-4 - (at / 2.0e-4).round()).abs() < 1e-6, "a fluid-step boundary: {at}");
+    assert!(
+        at > 0.0 && at < 3.0 * T && (at / 2.0e-4 - (at / 2.0e-4).round()).abs() < 1e-6,
+        "a fluid-step boundary: {at}"
+    );
     assert!(!after.is_empty());
     assert_eq!(first, before, "the interrupted file is the uninterrupted one's beginning");
     assert_eq!(second, after, "the continuation is its end");
@@ -231,7 +249,9 @@ fn a_rippled_bed_run_resumes_to_the_bit_with_its_surface_contacts_springs() {
     // each contact's spring, which the snapshot holds.
     let dir = scratch_dir("restart_surfaces");
     let text = |end: f64| {
-        std::fs::read_to_string(repo_path("cases/rippled_bed.toml")).unwrap().replace("end = 0.5 ", &format!("end = {end:e} "))
+        std::fs::read_to_string(repo_path("cases/rippled_bed.toml"))
+            .unwrap()
+            .replace("end = 0.5 ", &format!("end = {end:e} "))
     };
     let origin = repo_path("cases/rippled_bed.toml");
     let case = |end: f64| Case::from_toml_str(&text(end), origin.to_str().unwrap()).expect("valid case");

@@ -54,7 +54,9 @@ fn finished() -> Simulation {
 fn every_new_channel_decodes_with_the_python_reader_and_matches_the_simulation() {
     let dir = scratch_dir("viewing_channels");
     let file = run_les(&dir);
-    let s: Value = serde_json::from_slice(&python(&[repo_path("tests/read_mcap.py").to_str().unwrap(), file.to_str().unwrap()])).unwrap();
+    let s: Value =
+        serde_json::from_slice(&python(&[repo_path("tests/read_mcap.py").to_str().unwrap(), file.to_str().unwrap()]))
+            .unwrap();
     let topics = &s["topics"];
     let sim = finished();
     let les = sim.world().resource::<LesFlow>();
@@ -91,9 +93,14 @@ fn every_new_channel_decodes_with_the_python_reader_and_matches_the_simulation()
         assert_eq!(f(&last["z"][k]), g.z_centre(k), "stretched z centre {k}");
     }
     assert_eq!(f(&last["x"][0]), 0.5 * g.dx);
-    let u_centre = |i: usize, j: usize, k: usize| 0.5 * (les.flow.vel.u[g.idx(i, j, k)] + les.flow.vel.u[g.idx((i + 1) % nx, j, k)]);
+    let u_centre = |i: usize, j: usize, k: usize| {
+        0.5 * (les.flow.vel.u[g.idx(i, j, k)] + les.flow.vel.u[g.idx((i + 1) % nx, j, k)])
+    };
     let mut largest = 0.0f64;
-    for (c, (i, j, k)) in [(0, 0, 0), (5, 3, 2), (31, 15, 23), (17, 8, 12)].into_iter().map(|(i, j, k)| (i + nx * (j + ny * k), (i, j, k))) {
+    for (c, (i, j, k)) in [(0, 0, 0), (5, 3, 2), (31, 15, 23), (17, 8, 12)]
+        .into_iter()
+        .map(|(i, j, k)| (i + nx * (j + ny * k), (i, j, k)))
+    {
         assert_eq!(f(&last["u"][c]), u_centre(i, j, k) as f32 as f64, "u at cell {i} {j} {k}");
         let w = 0.5 * (les.flow.vel.w[g.idx(i, j, k)] + les.flow.vel.w[g.idx(i, j, k) + g.plane()]);
         assert_eq!(f(&last["w"][c]), w as f32 as f64, "w at cell {i} {j} {k}");
@@ -175,7 +182,11 @@ fn every_new_channel_decodes_with_the_python_reader_and_matches_the_simulation()
     );
     let cloud = &topics["/particles/cloud"]["last"];
     let speed0 = f(&cloud["speed"][0]);
-    assert_eq!(cloud["rgb"][0], serde_json::json!(viridis(speed0, 0.0, top)), "grains coloured by speed on the flow's scale");
+    assert_eq!(
+        cloud["rgb"][0],
+        serde_json::json!(viridis(speed0, 0.0, top)),
+        "grains coloured by speed on the flow's scale"
+    );
 }
 
 #[test]
@@ -189,8 +200,11 @@ fn rerun_imports_the_slices_as_images_the_grains_as_coloured_points_and_the_fiel
         .output()
         .expect("rerun (PyPI rerun-sdk, installed by tests/run) runs");
     assert!(convert.status.success(), "{}", String::from_utf8_lossy(&convert.stderr));
-    let print =
-        Command::new("python3").args(["-m", "rerun", "rrd", "print", rrd.to_str().unwrap()]).env("RERUN_ANALYTICS", "0").output().unwrap();
+    let print = Command::new("python3")
+        .args(["-m", "rerun", "rrd", "print", rrd.to_str().unwrap()])
+        .env("RERUN_ANALYTICS", "0")
+        .output()
+        .unwrap();
     assert!(print.status.success(), "{}", String::from_utf8_lossy(&print.stderr));
     let text = String::from_utf8_lossy(&print.stdout);
     let columns_of = |entity: &str| -> Vec<String> {
@@ -253,11 +267,17 @@ fn the_vtk_export_reads_back_with_vtk_matching_the_mcap_file() {
     args.extend(series);
     let back: Value = serde_json::from_slice(&{
         let out = Command::new("python3").args(&args).current_dir(&dir).output().expect("python3 runs");
-        assert!(out.status.success(), "VTK's reader (PyPI vtk, installed by tests/run): {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "VTK's reader (PyPI vtk, installed by tests/run): {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         out.stdout
     })
     .unwrap();
-    let mcap: Value = serde_json::from_slice(&python(&[repo_path("tests/read_mcap.py").to_str().unwrap(), file.to_str().unwrap()])).unwrap();
+    let mcap: Value =
+        serde_json::from_slice(&python(&[repo_path("tests/read_mcap.py").to_str().unwrap(), file.to_str().unwrap()]))
+            .unwrap();
     let topics = &mcap["topics"];
     // Every file each collection names exists, one a frame, at the frames' times.
     for s in series {
@@ -322,9 +342,12 @@ fn the_vtk_export_reads_back_with_vtk_matching_the_mcap_file() {
 fn the_foxglove_layout_names_only_topics_and_fields_a_run_writes() {
     let dir = scratch_dir("viewing_layout");
     let file = run_les(&dir);
-    let s: Value = serde_json::from_slice(&python(&[repo_path("tests/read_mcap.py").to_str().unwrap(), file.to_str().unwrap()])).unwrap();
+    let s: Value =
+        serde_json::from_slice(&python(&[repo_path("tests/read_mcap.py").to_str().unwrap(), file.to_str().unwrap()]))
+            .unwrap();
     let topics = s["topics"].as_object().unwrap();
-    let layout: Value = serde_json::from_str(&std::fs::read_to_string(repo_path("docs/foxglove-layout.json")).unwrap()).unwrap();
+    let layout: Value =
+        serde_json::from_str(&std::fs::read_to_string(repo_path("docs/foxglove-layout.json")).unwrap()).unwrap();
     let mut named = 0;
     for (id, panel) in layout["configById"].as_object().unwrap() {
         for topic in panel["topics"].as_object().into_iter().flat_map(|t| t.keys()) {

@@ -43,7 +43,9 @@ path = "shot.mcap"
 fn stop_of(text: &str) -> (u32, u64, String) {
     let case = Case::from_toml_str(text, "watchdog test").expect("valid case");
     match Simulation::new(&case, None).unwrap().run(|_| {}) {
-        Err(RunError::Stopped { fault: FaultKind::Unstable { particle, step, cause, .. }, .. }) => (particle, step, cause),
+        Err(RunError::Stopped { fault: FaultKind::Unstable { particle, step, cause, .. }, .. }) => {
+            (particle, step, cause)
+        }
         other => panic!("expected the watchdog to stop the run, got {other:?}"),
     }
 }

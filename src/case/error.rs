@@ -50,7 +50,8 @@ impl std::error::Error for CaseError {}
 /// `b``), with the nearest valid one suggested when it is a likely misspelling.
 pub fn with_suggestion(message: &str) -> String {
     let mut out = message.trim_end().to_string();
-    let Some(line) = message.lines().find(|l| l.starts_with("unknown field `") || l.starts_with("unknown variant `")) else {
+    let Some(line) = message.lines().find(|l| l.starts_with("unknown field `") || l.starts_with("unknown variant `"))
+    else {
         return out;
     };
     let mut ticks = line.split('`').skip(1).step_by(2);

@@ -24,8 +24,10 @@ pub const DEFAULT_CASE_ORIGIN: &str = "cases/saltation_demo.toml (embedded)";
 impl Case {
     /// Parses and validates a case from TOML text; `origin` names it in error messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Case, CaseError> {
-        let mut case: Case = toml::from_str(text)
-            .map_err(|e| CaseError::Parse { origin: origin.to_string(), message: error::with_suggestion(&e.to_string()) })?;
+        let mut case: Case = toml::from_str(text).map_err(|e| CaseError::Parse {
+            origin: origin.to_string(),
+            message: error::with_suggestion(&e.to_string()),
+        })?;
         if let Some(bed) = &case.particles.bed_file {
             // A relative path is taken from the working directory, or else from the case
             // file's folder (so that a case and its bed can sit side by side in `cases/`).

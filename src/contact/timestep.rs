@@ -36,7 +36,15 @@ pub const STEPS_PER_CONTACT: f64 = 10.0;
 /// at the pair's closing speed `v` [m/s] (effective mass `m_star` [kg], radius `r_star` [m],
 /// modulus `e_star` [Pa]); else the elastic impact's own overlap at that speed; else grains
 /// placed overlapping or pressed harder than the stiffness holds.
-pub fn deep_overlap_cause(dt: f64, m_star: f64, r_star: f64, e_star: f64, v: f64, r_min: f64, max_ratio: f64) -> String {
+pub fn deep_overlap_cause(
+    dt: f64,
+    m_star: f64,
+    r_star: f64,
+    e_star: f64,
+    v: f64,
+    r_min: f64,
+    max_ratio: f64,
+) -> String {
     if v > 0.0 && v.is_finite() {
         let h = hertz_impact(m_star, r_star, e_star, v);
         let resolved = h.duration / STEPS_PER_CONTACT;

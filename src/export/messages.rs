@@ -51,4 +51,3 @@ pub struct FlowField {
     /// Pressure without its hydrostatic part [Pa].
     pub p: Vec<f32>,
 }
-

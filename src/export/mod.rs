@@ -76,7 +76,8 @@ pub fn flow_field(b: &[u8]) -> Result<FlowField, String> {
 /// Rotates `v` by the unit quaternion `q` = (x, y, z, w).
 fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
     let (u, s) = ([q[0], q[1], q[2]], q[3]);
-    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let cross =
+        |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
     let uv = cross(u, v);
     let uuv = cross(u, uv);
     [0, 1, 2].map(|k| v[k] + 2.0 * (s * uv[k] + uuv[k]))
@@ -123,11 +124,13 @@ pub struct Exported {
 /// Writes the ParaView series of the MCAP file `input` into `dir`.
 pub fn export_vtk(input: &Path, dir: &Path) -> Result<Exported, ExportError> {
     let bytes = std::fs::read(input).map_err(|e| ExportError::Input(format!("{}: {e}", input.display())))?;
-    let not_mcap = |e: &dyn std::fmt::Display| ExportError::Input(format!("{}: not a readable MCAP file ({e})", input.display()));
+    let not_mcap =
+        |e: &dyn std::fmt::Display| ExportError::Input(format!("{}: not a readable MCAP file ({e})", input.display()));
     std::fs::create_dir_all(dir).map_err(|e| ExportError::Output(format!("{}: {e}", dir.display())))?;
     let mut steps: BTreeMap<&'static str, Vec<(f64, String)>> = BTreeMap::new();
     let write = |name: String, text: String| {
-        std::fs::write(dir.join(&name), text).map_err(|e| ExportError::Output(format!("{}: {e}", dir.join(&name).display())))
+        std::fs::write(dir.join(&name), text)
+            .map_err(|e| ExportError::Output(format!("{}: {e}", dir.join(&name).display())))
     };
     let stream = mcap::MessageStream::new(&bytes).map_err(|e| not_mcap(&e))?;
     for message in stream {
@@ -144,7 +147,8 @@ pub fn export_vtk(input: &Path, dir: &Path) -> Result<Exported, ExportError> {
                 let velocity = flat(|g| g.velocity);
                 let spin = flat(|g| g.spin);
                 let diameter: Vec<f64> = grains.iter().map(|g| g.diameter).collect();
-                let speed: Vec<f64> = velocity.chunks(3).map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).collect();
+                let speed: Vec<f64> =
+                    velocity.chunks(3).map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).collect();
                 let id: Vec<u32> = grains.iter().map(|g| g.id).collect();
                 let fixed: Vec<u8> = grains.iter().map(|g| g.fixed as u8).collect();
                 let arrays = [
@@ -164,7 +168,10 @@ pub fn export_vtk(input: &Path, dir: &Path) -> Result<Exported, ExportError> {
                 let t = m.log_time as f64 * 1e-9;
                 let list = steps.entry(series).or_default();
                 let name = format!("{series}_{:06}.vtr", list.len());
-                write(name.clone(), vtk::rectilinear(&x, &y, &z, &[Array { name: "u", components: 1, values: Values::F32(&u) }]))?;
+                write(
+                    name.clone(),
+                    vtk::rectilinear(&x, &y, &z, &[Array { name: "u", components: 1, values: Values::F32(&u) }]),
+                )?;
                 list.push((t, name));
             }
             "/fluid/field" => {
@@ -189,7 +196,10 @@ pub fn export_vtk(input: &Path, dir: &Path) -> Result<Exported, ExportError> {
         out.series.insert(series.to_string(), (dir.join(pvd), list.len()));
     }
     if out.series.is_empty() {
-        return Err(ExportError::Input(format!("{}: no saltus frames (no /particles/state or /fluid channels)", input.display())));
+        return Err(ExportError::Input(format!(
+            "{}: no saltus frames (no /particles/state or /fluid channels)",
+            input.display()
+        )));
     }
     Ok(out)
 }
@@ -204,8 +214,22 @@ mod tests {
         let states = ParticleStates {
             time: 0.125,
             particles: vec![
-                ParticleState { id: 3, position: [1e-3, -2.5e-4, 0.0], velocity: [0.1, 0.0, -1e-9], spin: [0.0, 5.0, 0.0], diameter: 5e-4, fixed: false },
-                ParticleState { id: 0, position: [0.0; 3], velocity: [0.0; 3], spin: [0.0; 3], diameter: 1e-3, fixed: true },
+                ParticleState {
+                    id: 3,
+                    position: [1e-3, -2.5e-4, 0.0],
+                    velocity: [0.1, 0.0, -1e-9],
+                    spin: [0.0, 5.0, 0.0],
+                    diameter: 5e-4,
+                    fixed: false,
+                },
+                ParticleState {
+                    id: 0,
+                    position: [0.0; 3],
+                    velocity: [0.0; 3],
+                    spin: [0.0; 3],
+                    diameter: 1e-3,
+                    fixed: true,
+                },
             ],
         };
         let mut b = Vec::new();

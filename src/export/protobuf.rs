@@ -82,11 +82,13 @@ pub fn floats(f: &[(u32, Value)], number: u32) -> Vec<f32> {
 
 /// The last varint of field `number` (0, protobuf's default, when absent).
 pub fn uint(f: &[(u32, Value)], number: u32) -> u64 {
-    f.iter().rev().find_map(|(n, v)| match v {
-        Value::Varint(x) if *n == number => Some(*x),
-        _ => None,
-    })
-    .unwrap_or(0)
+    f.iter()
+        .rev()
+        .find_map(|(n, v)| match v {
+            Value::Varint(x) if *n == number => Some(*x),
+            _ => None,
+        })
+        .unwrap_or(0)
 }
 
 /// The last double of field `number` (0 when absent).

@@ -47,8 +47,13 @@ fn join<T: std::fmt::Display>(v: impl Iterator<Item = T>) -> String {
 /// Points at `centres` [m] (x, y, z of each) with `arrays` of point data, as vertices.
 pub fn poly_data(centres: &[f64], arrays: &[Array]) -> String {
     let n = centres.len() / 3;
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n  <PolyData>\n");
-    let _ = writeln!(s, "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">");
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n  <PolyData>\n",
+    );
+    let _ = writeln!(
+        s,
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">"
+    );
     s.push_str("      <PointData>\n");
     for a in arrays {
         data_array(&mut s, a);
@@ -56,8 +61,13 @@ pub fn poly_data(centres: &[f64], arrays: &[Array]) -> String {
     s.push_str("      </PointData>\n      <Points>\n");
     data_array(&mut s, &Array { name: "Points", components: 3, values: Values::F64(centres) });
     s.push_str("      </Points>\n      <Verts>\n");
-    let _ = writeln!(s, "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">{}</DataArray>", join(0..n));
-    let _ = writeln!(s, "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{}</DataArray>", join(1..=n));
+    let _ = writeln!(
+        s,
+        "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">{}</DataArray>",
+        join(0..n)
+    );
+    let _ =
+        writeln!(s, "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{}</DataArray>", join(1..=n));
     s.push_str("      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
     s
 }
@@ -65,8 +75,11 @@ pub fn poly_data(centres: &[f64], arrays: &[Array]) -> String {
 /// A rectilinear grid of points at `x`, `y`, `z` [m] (x fastest in the arrays).
 pub fn rectilinear(x: &[f64], y: &[f64], z: &[f64], arrays: &[Array]) -> String {
     let extent = format!("0 {} 0 {} 0 {}", x.len().max(1) - 1, y.len().max(1) - 1, z.len().max(1) - 1);
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n");
-    let _ = writeln!(s, "  <RectilinearGrid WholeExtent=\"{extent}\">\n    <Piece Extent=\"{extent}\">\n      <PointData>");
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n",
+    );
+    let _ =
+        writeln!(s, "  <RectilinearGrid WholeExtent=\"{extent}\">\n    <Piece Extent=\"{extent}\">\n      <PointData>");
     for a in arrays {
         data_array(&mut s, a);
     }
@@ -80,7 +93,8 @@ pub fn rectilinear(x: &[f64], y: &[f64], z: &[f64], arrays: &[Array]) -> String 
 
 /// The ParaView collection of `(time [s], file)` pairs.
 pub fn collection(steps: &[(f64, String)]) -> String {
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+    let mut s =
+        String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
     for (t, f) in steps {
         let _ = writeln!(s, "    <DataSet timestep=\"{t}\" part=\"0\" file=\"{f}\"/>");
     }
@@ -94,7 +108,10 @@ mod tests {
 
     #[test]
     fn poly_data_lists_each_point_as_a_vertex_with_its_data() {
-        let s = poly_data(&[0.0, 1.0, 2.0, 0.1, 0.2, 0.30000000000000004], &[Array { name: "id", components: 1, values: Values::U32(&[7, 9]) }]);
+        let s = poly_data(
+            &[0.0, 1.0, 2.0, 0.1, 0.2, 0.30000000000000004],
+            &[Array { name: "id", components: 1, values: Values::U32(&[7, 9]) }],
+        );
         assert!(s.contains("NumberOfPoints=\"2\" NumberOfVerts=\"2\""));
         assert!(s.contains("Name=\"id\" NumberOfComponents=\"1\" format=\"ascii\">7 9<"));
         assert!(s.contains(">0 1 2 0.1 0.2 0.30000000000000004<"), "shortest round-trip numbers");

@@ -7,9 +7,9 @@ use super::periodic::Periodic;
 use super::surfaces::{SurfaceModel, SurfaceScene};
 use super::workers::Workers;
 use crate::contact::{
-    ContactLaw, ContactState, ElasticMaterial, PairForce, deep_overlap_cause, PairProperties, PreparedLaw, RealisedRestitution, dashpot_rate,
-    dashpot_scale, effective_shear, effective_youngs, geometry, harmonic, impact_stokes_number,
-    legendre_restitution_log,
+    ContactLaw, ContactState, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution,
+    dashpot_rate, dashpot_scale, deep_overlap_cause, effective_shear, effective_youngs, geometry, harmonic,
+    impact_stokes_number, legendre_restitution_log,
 };
 use crate::math::Vec3;
 use crate::surface::SurfaceContact;
@@ -230,13 +230,7 @@ impl Accumulated {
 impl Sums {
     /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums
     /// (zeroed first).
-    fn walk(
-        &mut self,
-        blocks: &mut [&mut [Candidate]],
-        grains: Grains,
-        set: &Setting,
-        step: u64,
-    ) {
+    fn walk(&mut self, blocks: &mut [&mut [Candidate]], grains: Grains, set: &Setting, step: u64) {
         let n = grains.bodies.len();
         self.acc.clear();
         self.acc.resize(n, Accumulated::default());
@@ -519,7 +513,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         s.dt = clock.dt;
         for (id, x, sph) in &bed {
             let r = 0.5 * sph.diameter;
-            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true, rate_per_dashpot: (0.0, 0.0) };
+            s.bodies[id.0 as usize] =
+                Body { r, m: sph.mass, m_wet: sph.mass, fixed: true, rate_per_dashpot: (0.0, 0.0) };
             s.motion[id.0 as usize] = Motion::default();
             s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
         }
@@ -575,7 +570,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         let m_star = harmonic(a.m, moving.map(|b| b.m));
         let r_star = harmonic(a.r, b.map(|b| b.r));
         // A wall's contact does not say which wall: the first one's modulus stands for all.
-        let e_star = if b.is_some() { model.moduli.0 } else { model.walls.first().map_or(model.moduli.0, |w| w.moduli.0) };
+        let e_star =
+            if b.is_some() { model.moduli.0 } else { model.walls.first().map_or(model.moduli.0, |w| w.moduli.0) };
         let cause = deep_overlap_cause(clock.dt, m_star, r_star, e_star, closing, c.r_min, model.max_overlap_ratio);
         fault.raise(FaultKind::Unstable {
             particle: c.i,

@@ -107,7 +107,13 @@ mod tests {
             spin: Vec3::new(0.0, w, 0.0),
             touching,
         };
-        let d = diagnostics(1.5, [g(3.0, 2.0, Some(true)), g(-1.0, 0.0, Some(false))].into_iter(), Some((4, 0.01)), Some(0.5), None);
+        let d = diagnostics(
+            1.5,
+            [g(3.0, 2.0, Some(true)), g(-1.0, 0.0, Some(false))].into_iter(),
+            Some((4, 0.01)),
+            Some(0.5),
+            None,
+        );
         // 1/2 2 9 + 1/2 0.5 4 + 1/2 2 1 = 11 J; flux (3 - 1) 1e-3 / 0.5 m^2.
         assert_eq!((d.kinetic_energy, d.moving_grains, d.grains_airborne), (11.0, 2, 1));
         assert!((d.transport_rate - 4e-3).abs() < 1e-15);

@@ -8,8 +8,8 @@
 
 use super::fluid_slices::uniform_row;
 use super::messages::{pose_at_origin, timestamp};
-use crate::les::ChannelFlow;
 use crate::export::messages::FlowField;
+use crate::les::ChannelFlow;
 use crate::math::Vec3;
 use foxglove::messages::PackedElementField;
 use foxglove::messages::packed_element_field::NumericType;
@@ -69,7 +69,8 @@ pub fn voxel_grid(t: f64, flow: &ChannelFlow, density: f64) -> foxglove::message
             }
         }
     }
-    let field = |name: &str, offset| PackedElementField { name: name.into(), offset, r#type: NumericType::Float32 as i32 };
+    let field =
+        |name: &str, offset| PackedElementField { name: name.into(), offset, r#type: NumericType::Float32 as i32 };
     foxglove::messages::VoxelGrid {
         timestamp: Some(timestamp(t)),
         frame_id: "world".into(),

@@ -36,8 +36,15 @@ fn centre_u(flow: &ChannelFlow, i: usize, j: usize, k: usize) -> f64 {
 pub fn wall_parallel(flow: &ChannelFlow, k: usize) -> Slice {
     let g = &flow.grid;
     let [nx, ny, _] = g.n;
-    let values = (0..ny).flat_map(|j| (0..nx).map(move |i| (j, i))).map(|(j, i)| centre_u(flow, i, j, k) as f32).collect();
-    Slice { values, columns: nx, rows: ny, cell: [g.dx, g.dy], pose: pose_at_origin(Vec3::new(0.0, 0.0, g.z_centre(k))) }
+    let values =
+        (0..ny).flat_map(|j| (0..nx).map(move |i| (j, i))).map(|(j, i)| centre_u(flow, i, j, k) as f32).collect();
+    Slice {
+        values,
+        columns: nx,
+        rows: ny,
+        cell: [g.dx, g.dy],
+        pose: pose_at_origin(Vec3::new(0.0, 0.0, g.z_centre(k))),
+    }
 }
 
 /// u on the plane x = 0 (the first cells' centres) on `n_z` uniform rows from the bed to the

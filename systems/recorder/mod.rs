@@ -129,10 +129,22 @@ impl Recorder {
             let meta: BTreeMap<String, String> = meta.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
             w.add_channel(id, topic, "protobuf", &meta).map_err(|e| fail(&e))
         };
-        let scale = |top: f64| vec![("colour_map", "viridis".to_string()), ("min", "0".into()), ("max", format!("{top:e}")), ("unit", "m/s".into())];
+        let scale = |top: f64| {
+            vec![
+                ("colour_map", "viridis".to_string()),
+                ("min", "0".into()),
+                ("max", format!("{top:e}")),
+                ("unit", "m/s".into()),
+            ]
+        };
         let cloud_scale = match flow {
             Some(f) => scale(f.colour_top),
-            None => vec![("colour_map", "viridis".to_string()), ("min", "0".into()), ("max", "the fastest grain of each frame".into()), ("unit", "m/s".into())],
+            None => vec![
+                ("colour_map", "viridis".to_string()),
+                ("min", "0".into()),
+                ("max", "the fastest grain of each frame".into()),
+                ("unit", "m/s".into()),
+            ],
         };
         let channels = Channels {
             scene: channel("/particles", schema_of::<foxglove::messages::SceneUpdate>(), &[])?,
@@ -216,12 +228,7 @@ impl Recorder {
     fn write_numbered<T: Encode>(&mut self, channel: u16, t_ns: u64, msg: &T, sequence: u32) -> Result<(), String> {
         self.scratch.clear();
         msg.encode(&mut self.scratch).map_err(|e| format!("cannot encode a message: {e}"))?;
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence,
-            log_time: t_ns,
-            publish_time: t_ns,
-        };
+        let header = mcap::records::MessageHeader { channel_id: channel, sequence, log_time: t_ns, publish_time: t_ns };
         let mut guard = self.writer.lock().unwrap_or_else(|e| e.into_inner());
         let w = guard.as_mut().ok_or("the output file is already closed")?;
         w.write_to_known_channel(&header, &self.scratch)
@@ -273,9 +280,9 @@ pub fn record_frame(
         result = match (recorder.channels.fluid.as_ref().and_then(|f| f.field), &les) {
             (Some((rect, voxels)), Some(les)) => {
                 let n = recorder.field_frames;
-                recorder
-                    .write_numbered(rect, t_ns, &field::flow_field(clock.time, &les.flow, density), n)
-                    .and_then(|_| recorder.write_numbered(voxels, t_ns, &field::voxel_grid(clock.time, &les.flow, density), n))
+                recorder.write_numbered(rect, t_ns, &field::flow_field(clock.time, &les.flow, density), n).and_then(
+                    |_| recorder.write_numbered(voxels, t_ns, &field::voxel_grid(clock.time, &les.flow, density), n),
+                )
             }
             _ => Ok(()),
         };
