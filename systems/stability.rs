@@ -10,12 +10,16 @@ use super::resources::{Clock, Fault, FaultKind};
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
+#[inline(always)]
+fn finite(v: &Vec3) -> bool {
+    v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
+}
+
 /// Whether [`grain_fault`] finds nothing wrong, decided with no square root and no message:
 /// every grain passes at every step, so this is what the watchdog costs. Inlined into the
 /// watchdog's loop, so that the vectors are not passed through memory per grain.
 #[inline(always)]
 pub fn grain_passes(x: Vec3, u: Vec3, w: Vec3, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> bool {
-    let finite = |v: &Vec3| v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
     walls.iter().all(|(point, normal)| (x - point).dot(normal) >= 0.0)
         && depth.is_none_or(|(bed, lid)| x.z >= bed && x.z <= lid)
         && finite(&u)
@@ -39,7 +43,6 @@ pub fn grain_fault(
     if grain_passes(x, u, w, walls, depth) {
         return None;
     }
-    let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
     if !finite(&u) {
         return Some(format!("velocity became {:?} m/s (reduce time.step)", u.as_slice()));
     }

@@ -426,31 +426,28 @@ fn unscaled(dashpots: (f64, f64), scale: f64) -> (f64, f64) {
     (dashpots.0 * unscale, dashpots.1 * unscale)
 }
 
-/// Effective radius R* [m] and mass m* [kg] of grains `a` and `b` (fixed grains move with no mass
-/// of their own: a pair's mass is the moving one's; zero for two fixed grains), for
-/// [`Candidate::pair`].
-fn pair_constants(a: &Body, b: &Body) -> [f64; 2] {
-    let mass = match (a.fixed, b.fixed) {
-        (false, false) => harmonic(a.m, Some(b.m)),
-        (false, true) => a.m,
-        (true, false) => b.m,
-        (true, true) => 0.0,
-    };
-    [harmonic(a.r, Some(b.r)), mass]
+/// Effective mass [kg] of a grain of mass `a` [kg] (and whether it is fixed) against a partner
+/// `b` (`None`: a wall). Fixed grains move with no mass of their own: against one the pair's mass
+/// is the moving grain's; zero for two fixed grains.
+fn pair_mass(a: (f64, bool), b: Option<(f64, bool)>) -> f64 {
+    match b.map(|b| (a.1, b.1, b.0)) {
+        None | Some((false, true, _)) => a.0,
+        Some((false, false, b)) => harmonic(a.0, Some(b)),
+        Some((true, false, b)) => b,
+        Some((true, true, _)) => 0.0,
+    }
 }
 
-/// The effective mass [kg] of grain `i` and partner `j` (`None`: a wall), added mass included,
-/// as [`pair_constants`] takes it: the wet Stokes number's.
+/// Effective radius R* [m] and mass m* [kg] of grains `a` and `b`, for [`Candidate::pair`].
+fn pair_constants(a: &Body, b: &Body) -> [f64; 2] {
+    [harmonic(a.r, Some(b.r)), pair_mass((a.m, a.fixed), Some((b.m, b.fixed)))]
+}
+
+/// The effective mass [kg] of grain `i` and partner `j` (`None`: a wall), added mass included:
+/// the wet Stokes number's.
 fn wet_pair_mass(bodies: &[Body], i: u32, j: Option<u32>) -> f64 {
     let a = &bodies[i as usize];
-    match j.map(|j| &bodies[j as usize]) {
-        None => a.m_wet,
-        Some(b) => match (a.fixed, b.fixed) {
-            (false, true) => a.m_wet,
-            (true, false) => b.m_wet,
-            _ => harmonic(a.m_wet, Some(b.m_wet)),
-        },
-    }
+    pair_mass((a.m_wet, a.fixed), j.map(|j| (bodies[j as usize].m_wet, bodies[j as usize].fixed)))
 }
 
 /// The Hertz–Mindlin force of a grain's contact with a surface (supplement eqs. 22–30), its
@@ -565,8 +562,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         let a = &s.bodies[c.i as usize];
         let b = c.j.map(|j| s.bodies[j as usize]);
         let moving = b.filter(|b| !b.fixed);
-        let u_of = |k: u32| s.motion[k as usize].u;
-        let closing = (u_of(c.i) - c.j.filter(|_| moving.is_some()).map_or(Vec3::zeros(), u_of)).norm();
+        // A fixed grain's motion is zero, as a wall's.
+        let closing = (s.motion[c.i as usize].u - c.j.map_or(Vec3::zeros(), |j| s.motion[j as usize].u)).norm();
         let m_star = harmonic(a.m, moving.map(|b| b.m));
         let r_star = harmonic(a.r, b.map(|b| b.r));
         // A wall's contact does not say which wall: the first one's modulus stands for all.
