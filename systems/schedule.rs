@@ -3,9 +3,9 @@
 
 use super::contacts::{
     CellList, RapierScene, detect_contacts, detect_surface_contacts, hertz_mindlin_system, refresh_cell_list,
-    sync_colliders, wrap_periodic,
+    sync_colliders,
 };
-use super::forces::{bed_drag_system, clear_accumulators, registry};
+use super::forces::{bed_drag_system, clear_accumulators, clear_reactions, registry};
 use super::integrate::{advance_clock, integrate_particles, integrate_spin};
 use super::les_flow::{
     advance_les, fluid_interval_ends, sample_bed_les, sample_les, spread_reactions, sum_bed_reactions, sum_reactions,
@@ -61,9 +61,15 @@ pub fn particle_step(case: &Case) -> Schedule {
     );
     // Each force that is on, in the fixed order of the registry.
     registry::add_force_systems(&mut s, &case.forces, StepSet::Forces);
-    s.add_systems(clear_accumulators.in_set(StepSet::Clear));
     let f = &case.forces;
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les);
+    // The contact law is a step's first writer of the force and torque accumulators, and sets
+    // them; with no contacts the accumulators start from zero. The reactions are summed apart.
+    if case.contacts.is_none() {
+        s.add_systems(clear_accumulators.in_set(StepSet::Clear));
+    } else if les.is_some_and(|l| l.coupling == crate::case::CouplingKind::TwoWay) && registry::returns_reaction(f) {
+        s.add_systems(clear_reactions.in_set(StepSet::Clear));
+    }
     if registry::needs_fluid_sample(f) {
         if les.is_some() {
             s.add_systems(sample_les.run_if(fluid_due).in_set(StepSet::SampleFluid));
@@ -129,9 +135,6 @@ pub fn particle_step(case: &Case) -> Schedule {
     // Spin changes only where something exerts a torque.
     if f.rotational_drag.is_some() || case.contacts.is_some() {
         s.add_systems(integrate_spin.after(integrate_particles).in_set(StepSet::Integrate));
-    }
-    if case.domain.periodic_x.is_some() || case.domain.periodic_y.is_some() {
-        s.add_systems(wrap_periodic.after(integrate_particles).in_set(StepSet::Integrate));
     }
     s.add_systems((advance_clock, check_finite).chain().in_set(StepSet::Finish));
     s

@@ -160,6 +160,9 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         world.insert_resource(model);
         world.init_resource::<super::contacts::DashpotRates>();
     }
+    world.init_resource::<super::workers::Workers>();
+    let watch = super::stability::Watch::of(world.get_resource(), world.get_resource());
+    world.insert_resource(watch);
     if let Some(stats) = super::statistics::Saltation::of(case) {
         world.insert_resource(stats);
         world.insert_resource(super::contacts::ContactTally::default());

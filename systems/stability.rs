@@ -16,15 +16,51 @@ fn finite(v: &Vec3) -> bool {
 }
 
 /// Whether [`grain_fault`] finds nothing wrong, decided with no square root and no message:
-/// every grain passes at every step, so this is what the watchdog costs. Inlined into the
-/// watchdog's loop, so that the vectors are not passed through memory per grain.
+/// every grain passes at every step, so this is what the watchdog costs.
 #[inline(always)]
 pub fn grain_passes(x: Vec3, u: Vec3, w: Vec3, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> bool {
+    motion_passes(x, u, walls, depth) && finite(&w)
+}
+
+/// The part of [`grain_passes`] that reads a grain's centre `x` [m] and velocity `u` [m/s], which
+/// the integrator runs on the state it has just made, while it is still in registers.
+#[inline(always)]
+pub fn motion_passes(x: Vec3, u: Vec3, walls: &[(Vec3, Vec3)], depth: Option<(f64, f64)>) -> bool {
     walls.iter().all(|(point, normal)| (x - point).dot(normal) >= 0.0)
         && depth.is_none_or(|(bed, lid)| x.z >= bed && x.z <= lid)
         && finite(&u)
         && finite(&x)
-        && finite(&w)
+}
+
+/// The part of [`grain_passes`] that reads a grain's spin `w` [rad/s], run where spins are made.
+#[inline(always)]
+pub fn spin_passes(w: Vec3) -> bool {
+    finite(&w)
+}
+
+/// What the watchdog's pass test needs, and whether some grain failed it this step. The
+/// integrators test the state they make as they make it, so a step in which every grain passes
+/// costs no pass of its own over the grains; [`check_finite`] looks for the grain that failed,
+/// and the cause, only when one did.
+#[derive(Resource, Clone, Debug, Default, PartialEq)]
+pub struct Watch {
+    /// Each wall's point [m] and unit normal into the domain.
+    pub walls: Vec<(Vec3, Vec3)>,
+    /// The flow's bed and lid heights [m], when it has them.
+    pub depth: Option<(f64, f64)>,
+    /// Whether a grain failed [`motion_passes`] or [`spin_passes`] this step.
+    pub tripped: bool,
+}
+
+impl Watch {
+    /// The watch of a scene with contact `model` (its walls) and resolved flow `les` (its depth).
+    pub fn of(model: Option<&ContactModel>, les: Option<&LesFlow>) -> Self {
+        Watch {
+            walls: model.map_or(Vec::new(), |m| m.walls.iter().map(|w| (w.point, w.normal)).collect()),
+            depth: les.and_then(|l| Some((*l.flow.grid.z_faces.first()?, *l.flow.grid.z_faces.last()?))),
+            tripped: false,
+        }
+    }
 }
 
 /// Why a grain at `x` [m] moving at `u` [m/s] with spin `w` [rad/s] and radius `r` [m] cannot
@@ -84,21 +120,20 @@ pub fn grain_fault(
     None
 }
 
-/// Stops the run at the first moving grain that [`grain_fault`] names.
+/// Stops the run at the first moving grain that [`grain_fault`] names, once the integrators
+/// have found that some grain fails (see [`Watch`]).
 pub fn check_finite(
     clock: Res<Clock>,
     mut fault: ResMut<Fault>,
-    model: Option<Res<ContactModel>>,
-    les: Option<Res<LesFlow>>,
+    mut watch: ResMut<Watch>,
     q: Query<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Without<Fixed>>,
 ) {
-    let walls: Vec<(Vec3, Vec3)> = model.map_or(Vec::new(), |m| m.walls.iter().map(|w| (w.point, w.normal)).collect());
-    let depth = les.and_then(|l| Some((*l.flow.grid.z_faces.first()?, *l.flow.grid.z_faces.last()?)));
+    if !std::mem::take(&mut watch.tripped) {
+        return;
+    }
+    let (walls, depth) = (&watch.walls, watch.depth);
     for (id, x, u, w, s) in &q {
-        if grain_passes(x.0, u.0, w.0, &walls, depth) {
-            continue;
-        }
-        if let Some(cause) = grain_fault(x.0, u.0, w.0, 0.5 * s.diameter, clock.dt, &walls, depth) {
+        if let Some(cause) = grain_fault(x.0, u.0, w.0, 0.5 * s.diameter, clock.dt, walls, depth) {
             fault.raise(FaultKind::Unstable { particle: id.0, step: clock.step, time: clock.time, cause });
             return;
         }

@@ -3,6 +3,7 @@
 
 use super::periodic::Periodic;
 use crate::math::Vec3;
+use crate::systems::workers::Workers;
 
 /// Grains binned by cell, and the scratch of a search; kept between searches to reuse memory.
 #[derive(Default, Debug)]
@@ -23,8 +24,6 @@ pub struct CellGrid {
     packed: Vec<[f64; 4]>,
     /// Cell of each grain.
     cell_of: Vec<u32>,
-    /// Partners of one grain, before they are sorted.
-    partners: Vec<u32>,
 }
 
 /// At most this many cells per grain (plus a few): a grain far from the rest must not make the
@@ -34,15 +33,20 @@ const CELLS_PER_GRAIN: usize = 4;
 impl CellGrid {
     /// Every pair `(i, j)`, `i < j`, whose nearest periodic copies are closer than
     /// `radius[i] + radius[j] + skin` [m], except those `skip` refuses; into `out` (cleared
-    /// first), sorted by `i` then `j`. `x` [m] are the centres, `radius` [m] the radii.
+    /// first), sorted by `i` then `j`. `x` [m] are the centres, `radius` [m] the radii. The
+    /// grains are searched in shares on `threads` of `workers`' threads, and the shares' pairs
+    /// joined in order: the list is the same on any number of threads.
+    #[allow(clippy::too_many_arguments)]
     pub fn close_pairs(
         &mut self,
         x: &[Vec3],
         radius: &[f64],
         skin: f64,
         periodic: &Periodic,
-        skip: impl Fn(usize, usize) -> bool,
+        skip: impl Fn(usize, usize) -> bool + Sync,
         out: &mut Vec<(u32, u32)>,
+        workers: &Workers,
+        threads: usize,
     ) {
         out.clear();
         if x.is_empty() {
@@ -50,37 +54,52 @@ impl CellGrid {
         }
         let width = 2.0 * radius.iter().copied().fold(0.0, f64::max) + skin;
         self.bin(x, radius, width, periodic);
+        let grid = &*self;
+        let n = x.len();
+        let shares = workers.rows(0..n, n, threads, |grains, _| {
+            let (mut partners, mut found) = (Vec::new(), Vec::new());
+            for i in grains {
+                grid.partners_of(i, x[i], radius[i] + skin, periodic, &mut partners);
+                found.extend(partners.iter().filter(|&&j| !skip(i, j as usize)).map(|&j| (i as u32, j)));
+            }
+            found
+        });
+        for share in shares {
+            out.extend(share);
+        }
+    }
+
+    /// The partners `j > i` of grain `i` at `xi` [m] closer than `reach_i` [m] (its radius and the
+    /// skin) plus their own radius, sorted, into `partners`.
+    #[inline]
+    fn partners_of(&self, i: usize, xi: Vec3, reach_i: f64, periodic: &Periodic, partners: &mut Vec<u32>) {
         let [nx, ny, _] = self.counts;
-        for i in 0..x.len() {
-            let c = self.cell_of[i] as usize;
-            let (cx, cy, cz) = (c % nx, (c / nx) % ny, c / (nx * ny));
-            let (runs, oy, oz) = (self.runs_along_x(cx), self.around(1, cy), self.around(2, cz));
-            let (xi, reach_i) = (x[i], radius[i] + skin);
-            // Neighbouring cells along x are neighbours in `members` too: a row of up to three
-            // cells is one run of grains, tested without a branch per grain (whether a grain is
-            // kept is as good as random, and a mispredicted branch cost more than the test).
-            let mut kept = 0;
-            for &z in oz.as_slice() {
-                for &y in oy.as_slice() {
-                    let row = nx * (y + ny * z);
-                    for &(lo, hi) in runs.as_slice() {
-                        let (a, b) = (self.start[row + lo] as usize, self.start[row + hi] as usize);
-                        self.partners.resize(kept + b - a, 0);
-                        for k in a..b {
-                            let j = self.members[k];
-                            let p = &self.packed[k];
-                            let d = periodic.nearest(Vec3::new(p[0] - xi.x, p[1] - xi.y, p[2] - xi.z));
-                            let reach = reach_i + p[3];
-                            self.partners[kept] = j;
-                            kept += ((j as usize > i) & (d.norm_squared() < reach * reach)) as usize;
-                        }
+        let c = self.cell_of[i] as usize;
+        let (cx, cy, cz) = (c % nx, (c / nx) % ny, c / (nx * ny));
+        let (runs, oy, oz) = (self.runs_along_x(cx), self.around(1, cy), self.around(2, cz));
+        // Neighbouring cells along x are neighbours in `members` too: a row of up to three
+        // cells is one run of grains, tested without a branch per grain (whether a grain is
+        // kept is as good as random, and a mispredicted branch cost more than the test).
+        let mut kept = 0;
+        for &z in oz.as_slice() {
+            for &y in oy.as_slice() {
+                let row = nx * (y + ny * z);
+                for &(lo, hi) in runs.as_slice() {
+                    let (a, b) = (self.start[row + lo] as usize, self.start[row + hi] as usize);
+                    partners.resize(kept + b - a, 0);
+                    for k in a..b {
+                        let j = self.members[k];
+                        let p = &self.packed[k];
+                        let d = periodic.nearest(Vec3::new(p[0] - xi.x, p[1] - xi.y, p[2] - xi.z));
+                        let reach = reach_i + p[3];
+                        partners[kept] = j;
+                        kept += ((j as usize > i) & (d.norm_squared() < reach * reach)) as usize;
                     }
                 }
             }
-            self.partners.truncate(kept);
-            self.partners.sort_unstable();
-            out.extend(self.partners.iter().filter(|&&j| !skip(i, j as usize)).map(|&j| (i as u32, j)));
         }
+        partners.truncate(kept);
+        partners.sort_unstable();
     }
 
     /// Sorts the grains into cells at least `width` [m] on a side (counting sort by cell), with
@@ -265,14 +284,18 @@ mod tests {
         ];
         let mut grid = CellGrid::default();
         let mut found = Vec::new();
+        let workers = Workers::new(2);
         for (k, periodic) in boxes.iter().enumerate() {
             let e = [periodic.x.map_or(extent[0], |b| b.1), periodic.y.map_or(extent[1], |b| b.1), extent[2]];
             let (x, r) = scatter(400, e, 7 + k as u64);
             let skin = 0.2e-3;
-            grid.close_pairs(&x, &r, skin, periodic, |_, _| false, &mut found);
             let expected = brute_force(&x, &r, skin, periodic);
             assert!(expected.len() > 200, "box {k}: only {} pairs to find", expected.len());
-            assert_eq!(found, expected, "box {k}");
+            // The shares of several threads join into the one list.
+            for threads in [1, 3] {
+                grid.close_pairs(&x, &r, skin, periodic, |_, _| false, &mut found, &workers, threads);
+                assert_eq!(found, expected, "box {k}, {threads} threads");
+            }
         }
     }
 
@@ -283,7 +306,7 @@ mod tests {
         let mut grid = CellGrid::default();
         let mut found = Vec::new();
         let periodic = Periodic::default();
-        grid.close_pairs(&x, &r, 1e-4, &periodic, |_, _| false, &mut found);
+        grid.close_pairs(&x, &r, 1e-4, &periodic, |_, _| false, &mut found, &Workers::default(), 1);
         assert!(grid.counts.iter().product::<usize>() <= CELLS_PER_GRAIN * x.len() + 27);
         assert_eq!(found, brute_force(&x, &r, 1e-4, &periodic));
     }
@@ -294,7 +317,7 @@ mod tests {
         let mut grid = CellGrid::default();
         let mut found = Vec::new();
         let periodic = Periodic::default();
-        grid.close_pairs(&x, &r, 1e-4, &periodic, |i, j| (i + j) % 2 == 0, &mut found);
+        grid.close_pairs(&x, &r, 1e-4, &periodic, |i, j| (i + j) % 2 == 0, &mut found, &Workers::default(), 1);
         let expected: Vec<_> =
             brute_force(&x, &r, 1e-4, &periodic).into_iter().filter(|(i, j)| (i + j) % 2 == 1).collect();
         assert!(!expected.is_empty());

@@ -12,12 +12,15 @@
 
 use super::candidates::Candidates;
 use super::cell_grid::CellGrid;
-use super::hertz_mindlin::WallModel;
+use super::hertz_mindlin::{ContactModel, WallModel};
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use crate::math::Vec3;
 use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
+use crate::systems::integrate::TABLES;
+use crate::systems::rows::{id_range, threads_for};
 use crate::systems::stage_times::{StageTimes, start, stop};
+use crate::systems::workers::Workers;
 use bevy_ecs::prelude::*;
 
 /// The Verlet list and what its builds need.
@@ -71,14 +74,17 @@ impl CellList {
             next: Vec::new(),
             builds: 0,
         };
-        list.build(periodic);
+        list.build(periodic, &Workers::default(), 1);
         list
     }
 
-    /// Rebuilds the list from the latest centres, carrying each listed pair's spring over.
-    fn build(&mut self, periodic: &Periodic) {
+    /// Rebuilds the list from the latest centres, carrying each listed pair's spring over; the
+    /// search for pairs is shared among `threads` of `workers`' threads.
+    fn build(&mut self, periodic: &Periodic, workers: &Workers, threads: usize) {
         let fixed = &self.fixed;
-        self.grid.close_pairs(&self.x, &self.radius, self.skin, periodic, |i, j| fixed[i] && fixed[j], &mut self.found);
+        let refuse = |i: usize, j: usize| fixed[i] && fixed[j];
+        let threads = threads_for(self.x.len(), threads);
+        self.grid.close_pairs(&self.x, &self.radius, self.skin, periodic, refuse, &mut self.found, workers, threads);
         self.next.clear();
         self.next.extend(self.found.iter().map(|&(i, j)| Candidate::new(PairKey::Grains(i, j))));
         for (w, wall) in self.walls.iter().enumerate() {
@@ -119,27 +125,51 @@ impl Candidates for CellList {
     }
 }
 
-/// Takes the grains' new centres and rebuilds the list once one has moved half the skin.
+/// Takes the grains' new centres and rebuilds the list once one has moved half the skin, the
+/// grains shared among the step's threads.
 pub fn refresh_cell_list(
     mut list: ResMut<CellList>,
     periodic: Res<Periodic>,
+    model: Res<ContactModel>,
+    mut workers: ResMut<Workers>,
     mut times: Option<ResMut<StageTimes>>,
     q: Query<(&ParticleId, &Position), (With<Sphere>, Without<Fixed>)>,
 ) {
     let begun = start(&mut times);
     let list = &mut *list;
+    let threads = model.threads;
+    workers.ensure(threads);
     let mut farthest = 0.0f64;
-    for (id, x) in &q {
-        let i = id.0 as usize;
-        list.x[i] = x.0;
-        farthest = farthest.max(periodic.nearest(x.0 - list.built_at[i]).norm_squared());
+    // The largest squared displacement since the last build [m^2] of the grains of `rows`, whose
+    // centres it copies.
+    let copy = |(x, latest, built): (&[Position], &mut [Vec3], &[Vec3]), _| {
+        let mut farthest = 0.0f64;
+        for k in 0..x.len() {
+            latest[k] = x[k].0;
+            farthest = farthest.max(periodic.nearest(x[k].0 - built[k]).norm_squared());
+        }
+        farthest
+    };
+    for (ids, x) in q.contiguous_iter().expect(TABLES) {
+        let n = ids.len();
+        let far = match id_range(ids) {
+            Some(a) => {
+                let rows = (x, &mut list.x[a..a + n], &list.built_at[a..a + n]);
+                workers.rows(rows, n, threads_for(n, threads), copy).into_iter().fold(0.0, f64::max)
+            }
+            None => ids.iter().enumerate().fold(0.0f64, |far, (k, id)| {
+                let i = id.0 as usize;
+                far.max(copy((&x[k..=k], &mut list.x[i..=i], &list.built_at[i..=i]), 0))
+            }),
+        };
+        farthest = farthest.max(far);
     }
     stop(&mut times, begun, |t| &mut t.sync);
     // Two grains that each moved less than half the skin have closed the gap between them by
     // less than the skin, so a pair that was not listed cannot touch yet.
     if 4.0 * farthest >= list.skin * list.skin {
         let begun = start(&mut times);
-        list.build(&periodic);
+        list.build(&periodic, &workers, threads);
         stop(&mut times, begun, |t| &mut t.detect);
     }
 }
@@ -176,7 +206,7 @@ mod tests {
         // Grain 3 comes down beside 2 and grain 1 leaves 0.
         list.x[3] = Vec3::new(5.9e-3, 0.0, 0.6e-3);
         list.x[1] = Vec3::new(3e-3, 0.0, 0.6e-3);
-        list.build(&periodic);
+        list.build(&periodic, &Workers::default(), 1);
         for c in &list.pairs {
             let kept = matches!(c.key, PairKey::Wall { grain: 0..=2, .. });
             assert_eq!(c.spring != Vec3::zeros(), kept, "{:?}", c.key);

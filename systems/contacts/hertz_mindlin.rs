@@ -5,7 +5,6 @@ use super::candidates::Candidates;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use super::surfaces::{SurfaceModel, SurfaceScene};
-use super::workers::Workers;
 use crate::contact::{
     ContactLaw, ContactState, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution,
     dashpot_rate, dashpot_scale, deep_overlap_cause, effective_shear, effective_youngs, geometry, harmonic,
@@ -14,8 +13,11 @@ use crate::contact::{
 use crate::math::Vec3;
 use crate::surface::SurfaceContact;
 use crate::systems::components::{AddedMass, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
+use crate::systems::integrate::TABLES;
 use crate::systems::resources::{Clock, Fault, FaultKind};
+use crate::systems::rows::{id_range, threads_for};
 use crate::systems::stage_times::{StageTimes, start, stop};
+use crate::systems::workers::Workers;
 use bevy_ecs::component::Mutable;
 use bevy_ecs::prelude::*;
 
@@ -177,8 +179,8 @@ pub struct Scratch {
     dt: f64,
     /// One set of sums per lane (see the system).
     sums: Vec<Sums>,
-    /// Threads besides this one, kept between steps.
-    workers: Workers,
+    /// Ids of the fixed grains, whose sums no grain reads but which are zeroed for the next walk.
+    fixed: Vec<u32>,
 }
 
 /// One grain's sums over its contacts, in one cache line.
@@ -193,6 +195,14 @@ struct Accumulated {
     /// rate (linear in them, so summed per grain rather than per contact).
     dashpots: (f64, f64),
 }
+
+/// What the copy of the moving grains' state reads and writes, by row: centres, velocities and
+/// spins of one bevy table, and the grains' motion, packed centres and last dashpot rates.
+type MotionRows<'a> = (&'a [Position], &'a [Velocity], &'a [Spin], &'a mut [Motion], &'a mut [[f64; 4]], &'a [f64]);
+
+/// What the hand-off of the sums reads and writes, by row: each lane's sums, the grains'
+/// bodies, their force and torque accumulators and their dashpot rates for the next step.
+type HandRows<'a> = (Vec<&'a mut [Accumulated]>, &'a [Body], &'a mut [Force], &'a mut [Torque], &'a mut [f64]);
 
 /// Force and torque sums of one walk through (part of) the candidate list.
 #[derive(Default)]
@@ -212,12 +222,14 @@ struct Sums {
 }
 
 impl Accumulated {
-    /// Grain `k`'s sums over every lane, added in lane order.
+    /// Row `k`'s sums over every lane, added in lane order, each lane's left at zero for the
+    /// next walk: the sums are in cache here, so this costs no pass of its own.
     #[inline]
-    fn summed(lanes: &[Sums], k: usize) -> Accumulated {
-        let mut a = lanes[0].acc[k];
-        for lane in &lanes[1..] {
-            let b = &lane.acc[k];
+    fn take_summed(lanes: &mut [&mut [Accumulated]], k: usize) -> Accumulated {
+        let (first, rest) = lanes.split_first_mut().expect("two lanes at least");
+        let mut a = std::mem::take(&mut first[k]);
+        for lane in rest {
+            let b = std::mem::take(&mut lane[k]);
             a.force += b.force;
             a.torque += b.torque;
             a.dashpots.0 += b.dashpots.0;
@@ -228,12 +240,14 @@ impl Accumulated {
 }
 
 impl Sums {
-    /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums
-    /// (zeroed first).
+    /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums,
+    /// which are zero: the last step's hand-off took them (see [`Accumulated::take_summed`]).
     fn walk(&mut self, blocks: &mut [&mut [Candidate]], grains: Grains, set: &Setting, step: u64) {
         let n = grains.bodies.len();
-        self.acc.clear();
-        self.acc.resize(n, Accumulated::default());
+        if self.acc.len() != n {
+            self.acc.clear();
+            self.acc.resize(n, Accumulated::default());
+        }
         self.log.clear();
         self.too_deep = None;
         self.lowest.clear();
@@ -487,6 +501,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     mut tally: Option<ResMut<ContactTally>>,
     mut fault: ResMut<Fault>,
     mut scratch: Local<Scratch>,
+    mut workers: ResMut<Workers>,
     mut carried: ResMut<DashpotRates>,
     mut times: Option<ResMut<StageTimes>>,
     mut surfaces: Option<ResMut<SurfaceScene>>,
@@ -508,6 +523,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         s.motion.resize(n, Motion::default());
         s.centres.resize(n, [0.0; 4]);
         s.dt = clock.dt;
+        s.fixed = bed.iter().map(|(id, _, _)| id.0).collect();
         for (id, x, sph) in &bed {
             let r = 0.5 * sph.diameter;
             s.bodies[id.0 as usize] =
@@ -523,12 +539,29 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             s.centres[id.0 as usize][3] = r;
         }
     }
-    for (id, x, u, w, _, _, _, _) in &q {
-        let k = id.0 as usize;
-        let mo = &mut s.motion[k];
-        (mo.u, mo.w, mo.rate) = (u.0, w.0, carried.0[k]);
-        let c = &mut s.centres[k];
-        (c[0], c[1], c[2]) = (x.0.x, x.0.y, x.0.z);
+    workers.ensure(model.threads);
+    for (ids, x, u, w, _, _, _, _) in q.contiguous_iter_mut().expect(TABLES) {
+        let n = ids.len();
+        let copy = |(x, u, w, mo, c, rate): MotionRows, _| {
+            for k in 0..x.len() {
+                (mo[k].u, mo[k].w, mo[k].rate) = (u[k].0, w[k].0, rate[k]);
+                (c[k][0], c[k][1], c[k][2]) = (x[k].0.x, x[k].0.y, x[k].0.z);
+            }
+        };
+        match id_range(ids) {
+            Some(a) => {
+                let b = a + n;
+                let rows = (x, u, w, &mut s.motion[a..b], &mut s.centres[a..b], &carried.0[a..b]);
+                workers.rows(rows, n, threads_for(n, model.threads), copy);
+            }
+            None => {
+                for (k, id) in ids.iter().enumerate() {
+                    let i = id.0 as usize;
+                    let (mo, c) = (&mut s.motion[i..=i], &mut s.centres[i..=i]);
+                    copy((&x[k..=k], &u[k..=k], &w[k..=k], mo, c, &carried.0[i..=i]), 0);
+                }
+            }
+        }
     }
     let step = clock.step;
     let set = Setting {
@@ -549,7 +582,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     s.sums.resize_with(lanes, Sums::default);
     let grains = Grains { centres: &s.centres, motion: &s.motion, bodies: &s.bodies };
     let set = &set;
-    s.workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, grains, set, step));
+    workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, grains, set, step));
     let total = &mut s.sums[0];
     if let Some(scene) = surfaces.as_deref_mut() {
         let SurfaceScene { contacts, models, .. } = scene;
@@ -600,14 +633,37 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             }
         }
     }
-    // The lanes are added grain by grain straight into the accumulators; this step's dashpot
-    // rates are the next step's (a fixed grain's stays zero).
-    for (id, _, _, _, _, _, mut force, mut torque) in &mut q {
-        let k = id.0 as usize;
-        let a = Accumulated::summed(&s.sums, k);
-        force.bypass_change_detection().0 += a.force;
-        torque.bypass_change_detection().0 += a.torque;
-        carried.0[k] = s.bodies[k].dashpot_rate_step(a.dashpots);
+    // The lanes are added grain by grain into the accumulators, which this system is the step's
+    // first to write (the schedule clears them only where no contact law runs); this step's
+    // dashpot rates are the next step's (a fixed grain's stays zero).
+    let hand = |(mut lanes, bodies, force, torque, rate): HandRows, _| {
+        for k in 0..bodies.len() {
+            let a = Accumulated::take_summed(&mut lanes, k);
+            (force[k].0, torque[k].0) = (a.force, a.torque);
+            rate[k] = bodies[k].dashpot_rate_step(a.dashpots);
+        }
+    };
+    for (ids, _, _, _, _, _, mut force, mut torque) in q.contiguous_iter_mut().expect(TABLES) {
+        let (n, force, torque) = (ids.len(), force.bypass_change_detection(), torque.bypass_change_detection());
+        match id_range(ids) {
+            Some(a) => {
+                let b = a + n;
+                let lanes = s.sums.iter_mut().map(|l| &mut l.acc[a..b]).collect();
+                let rows = (lanes, &s.bodies[a..b], force, torque, &mut carried.0[a..b]);
+                workers.rows(rows, n, threads_for(n, model.threads), hand);
+            }
+            None => {
+                for (k, id) in ids.iter().enumerate() {
+                    let i = id.0 as usize;
+                    let lanes = s.sums.iter_mut().map(|l| &mut l.acc[i..=i]).collect();
+                    hand((lanes, &s.bodies[i..=i], &mut force[k..=k], &mut torque[k..=k], &mut carried.0[i..=i]), 0);
+                }
+            }
+        }
+    }
+    for &k in &s.fixed {
+        let k = k as usize;
+        Accumulated::take_summed(&mut s.sums.iter_mut().map(|l| &mut l.acc[k..=k]).collect::<Vec<_>>(), 0);
     }
     stop(&mut times, begun, |t| &mut t.forces);
 }

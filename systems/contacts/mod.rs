@@ -12,12 +12,11 @@ pub mod hertz_mindlin;
 mod pair_list;
 mod periodic;
 mod surfaces;
-mod workers;
 
 pub use bridge::{RapierScene, detect_contacts, sync_colliders};
 pub use candidates::{Candidates, detector};
 pub use cell_list::{CellList, refresh_cell_list};
 pub use hertz_mindlin::{ContactLog, ContactModel, ContactRecord, ContactTally, DashpotRates, hertz_mindlin_system};
 pub use pair_list::{Candidate, PairKey, PairList};
-pub use periodic::{Periodic, wrap_periodic};
+pub use periodic::Periodic;
 pub use surfaces::{SurfaceModel, SurfaceScene, detect_surface_contacts};

@@ -1,5 +1,4 @@
 use crate::math::Vec3;
-use crate::systems::components::{Fixed, Position};
 use bevy_ecs::prelude::*;
 
 /// Periodic bounds in x and y [m].
@@ -62,6 +61,7 @@ impl Periodic {
 
     /// Wraps a position into the box. A position inside is returned untouched: the remainder
     /// (a library call, and a rounding of `lo + (x - lo)`) is paid only by a grain that left.
+    #[inline]
     pub fn wrap(&self, mut x: Vec3) -> Vec3 {
         let fold = |b: Option<(f64, f64)>, c: &mut f64| {
             if let Some((lo, hi)) = b.filter(|&(lo, hi)| *c < lo || *c >= hi) {
@@ -71,16 +71,6 @@ impl Periodic {
         fold(self.x, &mut x.x);
         fold(self.y, &mut x.y);
         x
-    }
-}
-
-/// Grains that left the box through a periodic face re-enter through the opposite one.
-pub fn wrap_periodic(p: Res<Periodic>, mut q: Query<&mut Position, Without<Fixed>>) {
-    for mut x in &mut q {
-        let w = p.wrap(x.0);
-        if w != x.0 {
-            x.bypass_change_detection().0 = w;
-        }
     }
 }
 

@@ -1,17 +1,30 @@
 use super::registry::{ForceModel, no_components, no_resources};
 use crate::forces::buoyancy_gravity::buoyancy_gravity;
 use crate::systems::components::{Fixed, Force, Sphere};
+use crate::systems::contacts::ContactModel;
+use crate::systems::integrate::TABLES;
 use crate::systems::resources::{FluidProperties, Gravity};
+use crate::systems::rows::threads_for;
+use crate::systems::workers::Workers;
 use bevy_ecs::prelude::*;
 
-/// Gravity and buoyancy (supplement eq. 7).
+/// Gravity and buoyancy (supplement eq. 7), the grains shared among the step's threads.
 pub fn buoyancy_gravity_system(
     g: Res<Gravity>,
     fluid: Res<FluidProperties>,
+    model: Option<Res<ContactModel>>,
+    mut workers: ResMut<Workers>,
     mut q: Query<(&Sphere, &mut Force), Without<Fixed>>,
 ) {
-    for (sphere, mut f) in &mut q {
-        f.bypass_change_detection().0 += buoyancy_gravity(sphere.diameter, sphere.density, fluid.density, g.0);
+    let threads = model.map_or(1, |m| m.threads);
+    workers.ensure(threads);
+    for (sphere, mut f) in q.contiguous_iter_mut().expect(TABLES) {
+        let n = sphere.len();
+        workers.rows((sphere, f.bypass_change_detection()), n, threads_for(n, threads), |(sphere, f), _| {
+            for (s, f) in sphere.iter().zip(f) {
+                f.0 += buoyancy_gravity(s.diameter, s.density, fluid.density, g.0);
+            }
+        });
     }
 }
 

@@ -23,8 +23,8 @@ pub use viscous_stress::viscous_stress_system;
 use super::components::{Fixed, FluidReaction, Force, Torque};
 use bevy_ecs::prelude::*;
 
-/// Clears the force and torque accumulators of the moving grains at the start of a step (a
-/// fixed grain's are never read).
+/// Clears the force and torque accumulators of the moving grains at the start of a step, in a
+/// scene with no contact law (a fixed grain's are never read).
 pub fn clear_accumulators(mut q: Query<(&mut Force, &mut Torque, Option<&mut FluidReaction>), Without<Fixed>>) {
     // No system reads change ticks: writing them would only cost a store per component.
     for (mut f, mut t, r) in &mut q {
@@ -33,5 +33,13 @@ pub fn clear_accumulators(mut q: Query<(&mut Force, &mut Torque, Option<&mut Flu
         if let Some(mut r) = r {
             r.reactive = Default::default();
         }
+    }
+}
+
+/// Clears the moving grains' reactive force sums at the start of a step, where the contact law
+/// sets the force and torque accumulators (see [`clear_accumulators`]).
+pub fn clear_reactions(mut q: Query<&mut FluidReaction, Without<Fixed>>) {
+    for mut r in &mut q {
+        r.reactive = Default::default();
     }
 }

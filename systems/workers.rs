@@ -1,4 +1,5 @@
-//! Worker threads kept from step to step for the contact forces' shares.
+//! Worker threads kept from step to step for the particle step's shares: the contact forces and
+//! every pass over the grains (see [`super::rows`]).
 //!
 //! On the 2-core machine the benchmark ran on, starting a thread for each step's share cost about
 //! 100 us, and a worker asleep between steps woke 70 to 140 us after its job was sent and then
@@ -13,6 +14,8 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Sender, channel};
 use std::thread::JoinHandle;
+
+use bevy_ecs::prelude::*;
 
 /// How long a worker spins waiting for its next job before it sleeps: a run that stops stepping
 /// (or has too few candidates for two threads) gives its cores back after this.
@@ -33,8 +36,9 @@ struct Worker {
     handle: Option<JoinHandle<()>>,
 }
 
-/// Threads that run jobs handed to them by [`Workers::scope`].
-#[derive(Default)]
+/// Threads that run jobs handed to them by [`Workers::scope`], one set for the whole step, so
+/// that a worker still spinning after one pass takes the next pass's share at once.
+#[derive(Resource, Default)]
 pub struct Workers {
     threads: Vec<Worker>,
 }
@@ -46,7 +50,7 @@ impl Workers {
             .map(|k| {
                 let (tasks, inbox) = channel::<(Job, Arc<Latch>)>();
                 let handle = std::thread::Builder::new()
-                    .name(format!("saltus-contacts-{k}"))
+                    .name(format!("saltus-step-{k}"))
                     .spawn(move || {
                         loop {
                             let spin_from = std::time::Instant::now();
@@ -77,6 +81,15 @@ impl Workers {
         self.threads.len()
     }
 
+    /// Starts workers so that `threads` threads (this one and `threads - 1` workers) can share a
+    /// pass. It never stops them: a pass with too few rows for every thread uses fewer, and the
+    /// next pass finds them still there.
+    pub fn ensure(&mut self, threads: usize) {
+        if self.len() < threads.max(1) - 1 {
+            *self = Workers::new(threads.max(1) - 1);
+        }
+    }
+
     /// Deals `items` in blocks of `block` round-robin into `sums.len()` lanes and runs
     /// `walk(lane, sum)` for each, on `threads` threads (this one and `threads - 1` workers,
     /// started here when their number changes): thread `j` walks lanes `j`, `j + threads`, ...
@@ -98,9 +111,7 @@ impl Workers {
         for (b, chunk) in items.chunks_mut(block.max(1)).enumerate() {
             shares[b % lanes].push(chunk);
         }
-        if self.len() != threads - 1 {
-            *self = Workers::new(threads - 1);
-        }
+        self.ensure(threads);
         let mut groups: Vec<Vec<(&mut Vec<&mut [T]>, &mut S)>> = (0..threads).map(|_| Vec::new()).collect();
         for (k, lane) in shares.iter_mut().zip(sums.iter_mut()).enumerate() {
             groups[k % threads].push(lane);
@@ -151,7 +162,7 @@ impl Workers {
         }
         mine();
         drop(_wait);
-        assert!(!latch.panicked.load(Ordering::Acquire), "a contact-force worker panicked");
+        assert!(!latch.panicked.load(Ordering::Acquire), "a worker of the particle step panicked");
     }
 }
 
