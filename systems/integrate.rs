@@ -44,6 +44,17 @@ impl Advance<'_> {
         let (sphere, force, x, u, added, basset, sample, mut drag, mut reaction) = rows;
         let (dt, alpha) = (self.dt, self.alpha);
         let mut passed = true;
+        if added.is_none() && basset.is_none() && drag.is_none() && reaction.is_none() {
+            // Grains with no drag, added mass or history: a loop with no per-grain test of which
+            // of them act (the same arithmetic as the general one below).
+            for k in 0..sphere.len() {
+                let u_old = u[k].0;
+                let u_new = u_old + force[k].0 * (dt / sphere[k].mass);
+                u[k].0 = u_new;
+                passed &= self.place(&mut x[k], u_old, u_new);
+            }
+            return passed;
+        }
         for k in 0..sphere.len() {
             let inertia = sphere[k].mass + added.map_or(0.0, |a| a[k].mass) + basset.map_or(0.0, |b| b[k].inertia);
             let fluid_velocity = sample.map_or(Vec3::zeros(), |s| s[k].0.velocity);
@@ -68,13 +79,20 @@ impl Advance<'_> {
                 r.force = (u_new - u_old) * (sphere[k].mass / dt) - (f - r.reactive);
             }
             u[k].0 = u_new;
-            let x_old = x[k].0;
-            let x_new =
-                if self.staggered { x_old + u_new * dt } else { theta_position(x_old, u_old, u_new, dt, alpha) };
-            x[k].0 = self.periodic.wrap(x_new);
-            passed &= motion_passes(x[k].0, u_new, &self.watch.walls, self.watch.depth);
+            passed &= self.place(&mut x[k], u_old, u_new);
         }
         passed
+    }
+
+    /// Moves a grain at `x` from velocity `u_old` to `u_new` [m/s] over the step, wrapped into
+    /// the periodic box; whether it passes the watchdog's test there.
+    #[inline(always)]
+    fn place(&self, x: &mut Position, u_old: Vec3, u_new: Vec3) -> bool {
+        let (dt, x_old) = (self.dt, x.0);
+        let x_new =
+            if self.staggered { x_old + u_new * dt } else { theta_position(x_old, u_old, u_new, dt, self.alpha) };
+        x.0 = self.periodic.wrap(x_new);
+        motion_passes(x.0, u_new, &self.watch.walls, self.watch.depth)
     }
 }
 

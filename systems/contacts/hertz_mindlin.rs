@@ -140,16 +140,21 @@ struct Body {
     /// translational inertia its dashpots act on).
     m_wet: f64,
     fixed: bool,
-    /// See [`rate_per_dashpot`]; zero for a fixed grain, which does not move.
-    rate_per_dashpot: (f64, f64),
 }
 
-impl Body {
+/// A grain's dashpot rate times the step per unit normal and tangential dashpot [1/kg] (see
+/// [`rate_per_dashpot`]; zero for a fixed grain, which does not move): apart from [`Body`],
+/// since the hand-off of the sums, which reads nothing else of a grain's, streams it for every
+/// grain at every step.
+#[derive(Clone, Copy, Default)]
+struct RatePerDashpot(f64, f64);
+
+impl RatePerDashpot {
     /// Dashpot rate times the step [-] that contacts of summed dashpots `(gamma_n, gamma_t)`
     /// [kg/s] give this grain.
     #[inline]
-    fn dashpot_rate_step(&self, dashpots: (f64, f64)) -> f64 {
-        dashpots.0 * self.rate_per_dashpot.0 + dashpots.1 * self.rate_per_dashpot.1
+    fn rate_step(&self, dashpots: (f64, f64)) -> f64 {
+        dashpots.0 * self.0 + dashpots.1 * self.1
     }
 }
 
@@ -157,9 +162,9 @@ impl Body {
 /// translational inertia `m_wet` [kg], mass `m` [kg] and radius `r` [m] at the step `dt` [s].
 /// The lever arm is taken as the radius (it is `r - delta/2`): high by at most the overlap's
 /// fraction of the radius, which errs on the stable side.
-fn rate_per_dashpot(m_wet: f64, m: f64, r: f64, dt: f64) -> (f64, f64) {
+fn rate_per_dashpot(m_wet: f64, m: f64, r: f64, dt: f64) -> RatePerDashpot {
     let moment = 0.4 * m * r * r;
-    (dt * dashpot_rate(1.0, 0.0, m_wet, moment, r), dt * dashpot_rate(0.0, 1.0, m_wet, moment, r))
+    RatePerDashpot(dt * dashpot_rate(1.0, 0.0, m_wet, moment, r), dt * dashpot_rate(0.0, 1.0, m_wet, moment, r))
 }
 
 /// Each grain's summed dashpot rate times the step at the last step [-] (see
@@ -175,6 +180,7 @@ pub struct Scratch {
     centres: Vec<[f64; 4]>,
     motion: Vec<Motion>,
     bodies: Vec<Body>,
+    rates: Vec<RatePerDashpot>,
     /// The step [s] the moving grains' dashpot rates per dashpot were worked out for.
     dt: f64,
     /// One set of sums per lane (see the system).
@@ -200,9 +206,10 @@ struct Accumulated {
 /// spins of one bevy table, and the grains' motion, packed centres and last dashpot rates.
 type MotionRows<'a> = (&'a [Position], &'a [Velocity], &'a [Spin], &'a mut [Motion], &'a mut [[f64; 4]], &'a [f64]);
 
-/// What the hand-off of the sums reads and writes, by row: each lane's sums, the grains'
-/// bodies, their force and torque accumulators and their dashpot rates for the next step.
-type HandRows<'a> = (Vec<&'a mut [Accumulated]>, &'a [Body], &'a mut [Force], &'a mut [Torque], &'a mut [f64]);
+/// What the hand-off of the sums reads and writes, by row: each lane's sums, the grains' rates
+/// per dashpot, their force and torque accumulators and their dashpot rates for the next step.
+type HandRows<'a> =
+    (Vec<&'a mut [Accumulated]>, &'a [RatePerDashpot], &'a mut [Force], &'a mut [Torque], &'a mut [f64]);
 
 /// Force and torque sums of one walk through (part of) the candidate list.
 #[derive(Default)]
@@ -520,22 +527,23 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     // grains' positions and velocities at every step.
     if s.bodies.len() != n || s.dt != clock.dt {
         s.bodies.resize(n, Body::default());
+        s.rates.resize(n, RatePerDashpot::default());
         s.motion.resize(n, Motion::default());
         s.centres.resize(n, [0.0; 4]);
         s.dt = clock.dt;
         s.fixed = bed.iter().map(|(id, _, _)| id.0).collect();
         for (id, x, sph) in &bed {
             let r = 0.5 * sph.diameter;
-            s.bodies[id.0 as usize] =
-                Body { r, m: sph.mass, m_wet: sph.mass, fixed: true, rate_per_dashpot: (0.0, 0.0) };
+            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true };
+            s.rates[id.0 as usize] = RatePerDashpot::default();
             s.motion[id.0 as usize] = Motion::default();
             s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
         }
         for (id, _, _, _, sph, added, _, _) in &q {
             let m_wet = sph.mass + added.map_or(0.0, |a| a.mass);
             let r = 0.5 * sph.diameter;
-            let rate_per_dashpot = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
-            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet, fixed: false, rate_per_dashpot };
+            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet, fixed: false };
+            s.rates[id.0 as usize] = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
             s.centres[id.0 as usize][3] = r;
         }
     }
@@ -636,11 +644,11 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     // The lanes are added grain by grain into the accumulators, which this system is the step's
     // first to write (the schedule clears them only where no contact law runs); this step's
     // dashpot rates are the next step's (a fixed grain's stays zero).
-    let hand = |(mut lanes, bodies, force, torque, rate): HandRows, _| {
-        for k in 0..bodies.len() {
+    let hand = |(mut lanes, rates, force, torque, rate): HandRows, _| {
+        for k in 0..rates.len() {
             let a = Accumulated::take_summed(&mut lanes, k);
             (force[k].0, torque[k].0) = (a.force, a.torque);
-            rate[k] = bodies[k].dashpot_rate_step(a.dashpots);
+            rate[k] = rates[k].rate_step(a.dashpots);
         }
     };
     for (ids, _, _, _, _, _, mut force, mut torque) in q.contiguous_iter_mut().expect(TABLES) {
@@ -649,14 +657,14 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             Some(a) => {
                 let b = a + n;
                 let lanes = s.sums.iter_mut().map(|l| &mut l.acc[a..b]).collect();
-                let rows = (lanes, &s.bodies[a..b], force, torque, &mut carried.0[a..b]);
+                let rows = (lanes, &s.rates[a..b], force, torque, &mut carried.0[a..b]);
                 workers.rows(rows, n, threads_for(n, model.threads), hand);
             }
             None => {
                 for (k, id) in ids.iter().enumerate() {
                     let i = id.0 as usize;
                     let lanes = s.sums.iter_mut().map(|l| &mut l.acc[i..=i]).collect();
-                    hand((lanes, &s.bodies[i..=i], &mut force[k..=k], &mut torque[k..=k], &mut carried.0[i..=i]), 0);
+                    hand((lanes, &s.rates[i..=i], &mut force[k..=k], &mut torque[k..=k], &mut carried.0[i..=i]), 0);
                 }
             }
         }
