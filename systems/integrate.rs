@@ -2,12 +2,12 @@ use super::components::{
     AddedMass, Basset, Drag, Fixed, FluidAtParticle, FluidReaction, Force, Position, RotationalDrag, Sphere, Spin,
     Torque, Velocity,
 };
-use super::contacts::{ContactModel, Periodic};
+use super::contacts::Periodic;
 use super::resources::{Clock, FluidProperties, IntegratorSettings};
-use super::rows::threads_for;
+use super::rows::{TABLES, threads_for};
 use super::stability::{Watch, motion_passes, spin_passes};
 use super::stage_times::{StageTimes, start, stop};
-use super::workers::Workers;
+use super::workers::StepThreads;
 use crate::integrate::crank_nicolson::{crank_nicolson_drag_step, theta_position};
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
@@ -107,8 +107,7 @@ pub fn integrate_particles(
     settings: Res<IntegratorSettings>,
     fluid: Option<Res<FluidProperties>>,
     periodic: Res<Periodic>,
-    model: Option<Res<ContactModel>>,
-    mut workers: ResMut<Workers>,
+    mut threads: StepThreads,
     mut watch: ResMut<Watch>,
     mut times: Option<ResMut<StageTimes>>,
     mut q: Query<
@@ -127,8 +126,7 @@ pub fn integrate_particles(
     >,
 ) {
     let begun = start(&mut times);
-    let threads = model.map_or(1, |m| m.threads);
-    workers.ensure(threads);
+    let (workers, threads) = threads.get();
     let advance = Advance {
         dt: clock.dt,
         alpha: settings.alpha,
@@ -161,22 +159,17 @@ pub fn integrate_particles(
     stop(&mut times, begun, |t| &mut t.integrate);
 }
 
-/// Why a grain query iterates table by table: every grain component is stored in tables.
-pub(crate) const TABLES: &str = "grain components are stored in tables";
-
 /// Advances spins under the accumulated torques, with rotational drag implicit (backward
 /// Euler: its relaxation time `rho_p D^2/(60 mu)` is shorter than tau_p, so an explicit update would
 /// limit the step). Moment of inertia `m D^2/10` of a solid sphere.
 pub fn integrate_spin(
     clock: Res<Clock>,
-    model: Option<Res<ContactModel>>,
-    mut workers: ResMut<Workers>,
+    mut threads: StepThreads,
     mut watch: ResMut<Watch>,
     mut q: Query<(&Sphere, &Torque, &mut Spin, Option<&RotationalDrag>), Without<Fixed>>,
 ) {
     let over_dt = 0.1 / clock.dt;
-    let threads = model.map_or(1, |m| m.threads);
-    workers.ensure(threads);
+    let (workers, threads) = threads.get();
     let mut passed = true;
     for (sphere, torque, mut spin, rot) in q.contiguous_iter_mut().expect(TABLES) {
         let n = sphere.len();

@@ -10,6 +10,10 @@ use super::workers::Workers;
 /// worker costs about a microsecond, a grain's row a few nanoseconds.
 pub const MIN_ROWS_PER_THREAD: usize = 2048;
 
+/// Why a grain query iterates table by table (`Query::contiguous_iter_mut`) without failing:
+/// every grain component is stored in tables.
+pub const TABLES: &str = "grain components are stored in tables";
+
 /// Threads a pass over `n` rows uses, of the `threads` the case allows.
 pub fn threads_for(n: usize, threads: usize) -> usize {
     threads.min(n / MIN_ROWS_PER_THREAD).max(1)

@@ -63,11 +63,14 @@ pub fn particle_step(case: &Case) -> Schedule {
     registry::add_force_systems(&mut s, &case.forces, StepSet::Forces);
     let f = &case.forces;
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les);
+    let two_way = les.is_some_and(|l| l.coupling == crate::case::CouplingKind::TwoWay);
+    // The moving grains return their reactions to the flow.
+    let reactions = two_way && registry::returns_reaction(f);
     // The contact law is a step's first writer of the force and torque accumulators, and sets
     // them; with no contacts the accumulators start from zero. The reactions are summed apart.
     if case.contacts.is_none() {
         s.add_systems(clear_accumulators.in_set(StepSet::Clear));
-    } else if les.is_some_and(|l| l.coupling == crate::case::CouplingKind::TwoWay) && registry::returns_reaction(f) {
+    } else if reactions {
         s.add_systems(clear_reactions.in_set(StepSet::Clear));
     }
     if registry::needs_fluid_sample(f) {
@@ -78,11 +81,9 @@ pub fn particle_step(case: &Case) -> Schedule {
         }
     }
     // Fixed bed grains couple to a two-way flow through their drag alone, once per fluid step.
-    let bed_coupled = les.is_some_and(|l| l.coupling == crate::case::CouplingKind::TwoWay)
-        && f.drag.is_some()
-        && case.grains().iter().any(|g| g.fixed);
-    if let Some(spec) = les {
-        if spec.coupling == crate::case::CouplingKind::TwoWay && registry::returns_reaction(f) {
+    let bed_coupled = two_way && f.drag.is_some() && case.grains().iter().any(|g| g.fixed);
+    if les.is_some() {
+        if reactions {
             s.add_systems(
                 (sum_reactions, spread_reactions.run_if(fluid_interval_ends))
                     .chain()

@@ -15,7 +15,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Sender, channel};
 use std::thread::JoinHandle;
 
+use super::contacts::ContactModel;
 use bevy_ecs::prelude::*;
+use bevy_ecs::system::SystemParam;
 
 /// How long a worker spins waiting for its next job before it sleeps: a run that stops stepping
 /// (or has too few candidates for two threads) gives its cores back after this.
@@ -163,6 +165,23 @@ impl Workers {
         mine();
         drop(_wait);
         assert!(!latch.panicked.load(Ordering::Acquire), "a worker of the particle step panicked");
+    }
+}
+
+/// The step's worker threads and the number of threads the case gives the step
+/// (`contacts.threads`; one in a scene without contacts), for a system that shares a pass.
+#[derive(SystemParam)]
+pub struct StepThreads<'w> {
+    model: Option<Res<'w, ContactModel>>,
+    workers: ResMut<'w, Workers>,
+}
+
+impl StepThreads<'_> {
+    /// The workers, started as the thread count needs, and that count.
+    pub fn get(&mut self) -> (&mut Workers, usize) {
+        let threads = self.model.as_ref().map_or(1, |m| m.threads);
+        self.workers.ensure(threads);
+        (&mut self.workers, threads)
     }
 }
 

@@ -12,15 +12,14 @@
 
 use super::candidates::Candidates;
 use super::cell_grid::CellGrid;
-use super::hertz_mindlin::{ContactModel, WallModel};
+use super::hertz_mindlin::WallModel;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use crate::math::Vec3;
 use crate::systems::components::{Fixed, ParticleId, Position, Sphere};
-use crate::systems::integrate::TABLES;
-use crate::systems::rows::{id_range, threads_for};
+use crate::systems::rows::{TABLES, id_range, threads_for};
 use crate::systems::stage_times::{StageTimes, start, stop};
-use crate::systems::workers::Workers;
+use crate::systems::workers::{StepThreads, Workers};
 use bevy_ecs::prelude::*;
 
 /// The Verlet list and what its builds need.
@@ -130,15 +129,13 @@ impl Candidates for CellList {
 pub fn refresh_cell_list(
     mut list: ResMut<CellList>,
     periodic: Res<Periodic>,
-    model: Res<ContactModel>,
-    mut workers: ResMut<Workers>,
+    mut threads: StepThreads,
     mut times: Option<ResMut<StageTimes>>,
     q: Query<(&ParticleId, &Position), (With<Sphere>, Without<Fixed>)>,
 ) {
     let begun = start(&mut times);
     let list = &mut *list;
-    let threads = model.threads;
-    workers.ensure(threads);
+    let (workers, threads) = threads.get();
     let mut farthest = 0.0f64;
     // The largest squared displacement since the last build [m^2] of the grains of `rows`, whose
     // centres it copies.
@@ -169,7 +166,7 @@ pub fn refresh_cell_list(
     // less than the skin, so a pair that was not listed cannot touch yet.
     if 4.0 * farthest >= list.skin * list.skin {
         let begun = start(&mut times);
-        list.build(&periodic, &workers, threads);
+        list.build(&periodic, workers, threads);
         stop(&mut times, begun, |t| &mut t.detect);
     }
 }

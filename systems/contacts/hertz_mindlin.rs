@@ -13,11 +13,10 @@ use crate::contact::{
 use crate::math::Vec3;
 use crate::surface::SurfaceContact;
 use crate::systems::components::{AddedMass, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
-use crate::systems::integrate::TABLES;
 use crate::systems::resources::{Clock, Fault, FaultKind};
-use crate::systems::rows::{id_range, threads_for};
+use crate::systems::rows::{TABLES, id_range, threads_for};
 use crate::systems::stage_times::{StageTimes, start, stop};
-use crate::systems::workers::Workers;
+use crate::systems::workers::StepThreads;
 use bevy_ecs::component::Mutable;
 use bevy_ecs::prelude::*;
 
@@ -229,20 +228,27 @@ struct Sums {
 }
 
 impl Accumulated {
-    /// Row `k`'s sums over every lane, added in lane order, each lane's left at zero for the
-    /// next walk: the sums are in cache here, so this costs no pass of its own.
+    /// A grain's sums over every lane (one entry of each), added in lane order, each lane's left
+    /// at zero for the next walk: the sums are in cache here, so this costs no pass of its own.
     #[inline]
-    fn take_summed(lanes: &mut [&mut [Accumulated]], k: usize) -> Accumulated {
-        let (first, rest) = lanes.split_first_mut().expect("two lanes at least");
-        let mut a = std::mem::take(&mut first[k]);
-        for lane in rest {
-            let b = std::mem::take(&mut lane[k]);
+    fn take_summed<'a>(lanes: impl IntoIterator<Item = &'a mut Accumulated>) -> Accumulated {
+        let mut lanes = lanes.into_iter().map(std::mem::take);
+        let mut a = lanes.next().expect("two lanes at least");
+        for b in lanes {
             a.force += b.force;
             a.torque += b.torque;
             a.dashpots.0 += b.dashpots.0;
             a.dashpots.1 += b.dashpots.1;
         }
         a
+    }
+
+    /// Hands these sums to a grain: its force [N] and torque [N m] accumulators, and its dashpot
+    /// rate for the next step from its `rates` per dashpot.
+    #[inline]
+    fn hand_to(&self, rates: &RatePerDashpot, force: &mut Force, torque: &mut Torque, rate: &mut f64) {
+        (force.0, torque.0) = (self.force, self.torque);
+        *rate = rates.rate_step(self.dashpots);
     }
 }
 
@@ -508,7 +514,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     mut tally: Option<ResMut<ContactTally>>,
     mut fault: ResMut<Fault>,
     mut scratch: Local<Scratch>,
-    mut workers: ResMut<Workers>,
+    mut threads: StepThreads,
     mut carried: ResMut<DashpotRates>,
     mut times: Option<ResMut<StageTimes>>,
     mut surfaces: Option<ResMut<SurfaceScene>>,
@@ -547,7 +553,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             s.centres[id.0 as usize][3] = r;
         }
     }
-    workers.ensure(model.threads);
+    let (workers, threads) = threads.get();
     for (ids, x, u, w, _, _, _, _) in q.contiguous_iter_mut().expect(TABLES) {
         let n = ids.len();
         let copy = |(x, u, w, mo, c, rate): MotionRows, _| {
@@ -560,7 +566,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             Some(a) => {
                 let b = a + n;
                 let rows = (x, u, w, &mut s.motion[a..b], &mut s.centres[a..b], &carried.0[a..b]);
-                workers.rows(rows, n, threads_for(n, model.threads), copy);
+                workers.rows(rows, n, threads_for(n, threads), copy);
             }
             None => {
                 for (k, id) in ids.iter().enumerate() {
@@ -646,9 +652,8 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     // dashpot rates are the next step's (a fixed grain's stays zero).
     let hand = |(mut lanes, rates, force, torque, rate): HandRows, _| {
         for k in 0..rates.len() {
-            let a = Accumulated::take_summed(&mut lanes, k);
-            (force[k].0, torque[k].0) = (a.force, a.torque);
-            rate[k] = rates[k].rate_step(a.dashpots);
+            let a = Accumulated::take_summed(lanes.iter_mut().map(|l| &mut l[k]));
+            a.hand_to(&rates[k], &mut force[k], &mut torque[k], &mut rate[k]);
         }
     };
     for (ids, _, _, _, _, _, mut force, mut torque) in q.contiguous_iter_mut().expect(TABLES) {
@@ -658,20 +663,19 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
                 let b = a + n;
                 let lanes = s.sums.iter_mut().map(|l| &mut l.acc[a..b]).collect();
                 let rows = (lanes, &s.rates[a..b], force, torque, &mut carried.0[a..b]);
-                workers.rows(rows, n, threads_for(n, model.threads), hand);
+                workers.rows(rows, n, threads_for(n, threads), hand);
             }
             None => {
                 for (k, id) in ids.iter().enumerate() {
                     let i = id.0 as usize;
-                    let lanes = s.sums.iter_mut().map(|l| &mut l.acc[i..=i]).collect();
-                    hand((lanes, &s.rates[i..=i], &mut force[k..=k], &mut torque[k..=k], &mut carried.0[i..=i]), 0);
+                    let a = Accumulated::take_summed(s.sums.iter_mut().map(|l| &mut l.acc[i]));
+                    a.hand_to(&s.rates[i], &mut force[k], &mut torque[k], &mut carried.0[i]);
                 }
             }
         }
     }
     for &k in &s.fixed {
-        let k = k as usize;
-        Accumulated::take_summed(&mut s.sums.iter_mut().map(|l| &mut l.acc[k..=k]).collect::<Vec<_>>(), 0);
+        Accumulated::take_summed(s.sums.iter_mut().map(|l| &mut l.acc[k as usize]));
     }
     stop(&mut times, begun, |t| &mut t.forces);
 }

@@ -1,23 +1,19 @@
 use super::registry::{ForceModel, no_components, no_resources};
 use crate::forces::buoyancy_gravity::buoyancy_gravity;
 use crate::systems::components::{Fixed, Force, Sphere};
-use crate::systems::contacts::ContactModel;
-use crate::systems::integrate::TABLES;
 use crate::systems::resources::{FluidProperties, Gravity};
-use crate::systems::rows::threads_for;
-use crate::systems::workers::Workers;
+use crate::systems::rows::{TABLES, threads_for};
+use crate::systems::workers::StepThreads;
 use bevy_ecs::prelude::*;
 
 /// Gravity and buoyancy (supplement eq. 7), the grains shared among the step's threads.
 pub fn buoyancy_gravity_system(
     g: Res<Gravity>,
     fluid: Res<FluidProperties>,
-    model: Option<Res<ContactModel>>,
-    mut workers: ResMut<Workers>,
+    mut threads: StepThreads,
     mut q: Query<(&Sphere, &mut Force), Without<Fixed>>,
 ) {
-    let threads = model.map_or(1, |m| m.threads);
-    workers.ensure(threads);
+    let (workers, threads) = threads.get();
     for (sphere, mut f) in q.contiguous_iter_mut().expect(TABLES) {
         let n = sphere.len();
         workers.rows((sphere, f.bypass_change_detection()), n, threads_for(n, threads), |(sphere, f), _| {
