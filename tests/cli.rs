@@ -297,6 +297,24 @@ fn sigint_stops_a_run_at_a_step_with_its_output_complete() {
     assert!(dir.join("saltation_demo.summary.json").exists(), "statistics written on interrupt");
 }
 
+/// Chunk records of MCAP bytes `b` whose length has been written, up to the first open one or
+/// the end (a record is an opcode byte, a little-endian u64 length and the body).
+fn closed_chunks(b: &[u8]) -> usize {
+    const CHUNK: u8 = 0x06;
+    let (mut at, mut closed) = (8, 0);
+    while let Some(head) = b.get(at..at + 9) {
+        let length = u64::from_le_bytes(head[1..9].try_into().unwrap());
+        match (at + 9).checked_add(length as usize).filter(|&end| length != u64::MAX && end <= b.len()) {
+            Some(end) => {
+                closed += (head[0] == CHUNK) as usize;
+                at = end;
+            }
+            None => break,
+        }
+    }
+    closed
+}
+
 #[test]
 fn sigkill_leaves_every_chunk_written_before_it_readable() {
     // A killed run has no chance to write the summary: the file must stream up to its last
@@ -313,14 +331,14 @@ fn sigkill_leaves_every_chunk_written_before_it_readable() {
     let file = dir.join("saltation_demo.mcap");
     let size = || std::fs::metadata(&file).map_or(0, |m| m.len());
     let began = std::time::Instant::now();
-    let mut sizes = vec![0];
-    while sizes.len() < 3 && began.elapsed().as_secs() < 120 {
+    // The file grows while a chunk is open (its length is written when it closes), so wait for
+    // two closed chunks rather than for growth.
+    let mut closed = 0;
+    while closed < 2 && began.elapsed().as_secs() < 120 {
         std::thread::sleep(std::time::Duration::from_millis(100));
-        if size() > *sizes.last().unwrap() {
-            sizes.push(size());
-        }
+        closed = closed_chunks(&std::fs::read(&file).unwrap_or_default());
     }
-    assert!(sizes.len() >= 3, "the file grew {sizes:?} in {:?}", began.elapsed());
+    assert!(closed >= 2, "{closed} chunks closed in {:?}", began.elapsed());
     child.kill().expect("SIGKILL");
     child.wait().unwrap();
     let reader = std::process::Command::new("python3")
