@@ -84,6 +84,37 @@ impl Grid {
     }
 }
 
+/// Runs `body` for each cell `i` of a row of `nx` cells along x, with `ie` and `iw` its periodic
+/// east and west neighbours: `along_x!(nx, |i, ie, iw| { ... })`. The two end cells, which wrap,
+/// run on their own; the interior runs as one loop in which `ie = i + 1` and `iw = i - 1`, which
+/// the compiler turns into vector instructions when the body reads and writes row slices of
+/// length `nx` (their bounds checks then hoist). A macro, not a function taking a closure: the
+/// body must be inlined at all three places for that, which a closure called three times is
+/// not. Each cell's arithmetic is that of a plain loop, so the results are the same to the bit.
+macro_rules! along_x {
+    ($nx:expr, |$i:ident, $ie:ident, $iw:ident| $body:block) => {{
+        let nx: usize = $nx;
+        if nx == 1 {
+            let ($i, $ie, $iw) = (0usize, 0usize, 0usize);
+            $body
+        } else if nx > 1 {
+            {
+                let ($i, $ie, $iw) = (0usize, 1usize, nx - 1);
+                $body
+            }
+            for $i in 1..nx - 1 {
+                let ($ie, $iw) = ($i + 1, $i - 1);
+                $body
+            }
+            {
+                let ($i, $ie, $iw) = (nx - 1, 0usize, nx - 2);
+                $body
+            }
+        }
+    }};
+}
+pub(crate) use along_x;
+
 /// Periodic neighbour indices in x and y, so stencil loops need no modulo.
 #[derive(Clone, Debug)]
 pub struct Neighbours {

@@ -5,7 +5,7 @@
 //! constant viscosity the operator is the standard seven-point Laplacian of each component plus
 //! `grad(div u)`, which vanishes to round-off for a projected field.
 
-use super::grid::{Grid, Neighbours};
+use super::grid::{Grid, Neighbours, along_x};
 use super::parallel::by_levels;
 use super::projection::Velocity;
 use super::walls::Walls;
@@ -54,24 +54,21 @@ pub fn stress_divergence(
             for k in k0..k1 {
                 let idz = 1.0 / g.dz(k);
                 for j in 0..ny {
-                    let js = nb.ym[j];
-                    for i in 0..nx {
-                        let iw = nb.xm[i];
-                        let c = i + nx * (j + ny * k);
-                        let l = c - base;
-                        let ie = nb.xp[i];
-                        let jn = nb.yp[j];
-                        txx[l] = 2.0 * nu_e[c] * (u[ie + nx * (j + ny * k)] - u[c]) * idx;
-                        tyy[l] = 2.0 * nu_e[c] * (v[i + nx * (jn + ny * k)] - v[c]) * idy;
-                        tzz[l] = 2.0 * nu_e[c] * (w[c + plane] - w[c]) * idz;
-                        let nu_xy = 0.25
-                            * (nu_e[c]
-                                + nu_e[iw + nx * (j + ny * k)]
-                                + nu_e[i + nx * (js + ny * k)]
-                                + nu_e[iw + nx * (js + ny * k)]);
-                        txy[l] = nu_xy
-                            * ((u[c] - u[i + nx * (js + ny * k)]) * idy + (v[c] - v[iw + nx * (j + ny * k)]) * idx);
-                    }
+                    let row = |j: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
+                    let (r, rs) = (row(j), row(nb.ym[j]));
+                    let (uc, vc, wc, nuc) = (&u[r.clone()], &v[r.clone()], &w[r.clone()], &nu_e[r.clone()]);
+                    let (wu, vn) = (&w[r.start + plane..r.end + plane], &v[row(nb.yp[j])]);
+                    let (us, nus) = (&u[rs.clone()], &nu_e[rs]);
+                    let o = r.start - base..r.end - base;
+                    let (txx, tyy, tzz, txy) =
+                        (&mut txx[o.clone()], &mut tyy[o.clone()], &mut tzz[o.clone()], &mut txy[o]);
+                    along_x!(nx, |i, ie, iw| {
+                        txx[i] = 2.0 * nuc[i] * (uc[ie] - uc[i]) * idx;
+                        tyy[i] = 2.0 * nuc[i] * (vn[i] - vc[i]) * idy;
+                        tzz[i] = 2.0 * nuc[i] * (wu[i] - wc[i]) * idz;
+                        let nu_xy = 0.25 * (nuc[i] + nuc[iw] + nus[i] + nus[iw]);
+                        txy[i] = nu_xy * ((uc[i] - us[i]) * idy + (vc[i] - vc[iw]) * idx);
+                    });
                 }
             }
         },
@@ -106,10 +103,28 @@ pub fn stress_divergence(
     by_levels(nz, plane, threads, [&mut xz[..], &mut yz[..]], |k0, k1, [txz, tyz]| {
         for k in k0..k1 {
             for j in 0..ny {
-                for i in 0..nx {
-                    let l = i + nx * (j + ny * (k - k0));
-                    (txz[l], tyz[l]) = face(k, j, i);
+                let o = nx * (j + ny * (k - k0))..nx * (j + ny * (k - k0)) + nx;
+                let (txz, tyz) = (&mut txz[o.clone()], &mut tyz[o]);
+                if k == 0 {
+                    for i in 0..nx {
+                        (txz[i], tyz[i]) = face(k, j, i);
+                    }
+                    continue;
                 }
+                // The interior faces of `face`, row by row.
+                let idzc = 1.0 / g.dz_centres(k);
+                let row = |j: usize, k: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
+                let js = nb.ym[j];
+                let (r, rd, rs, rsd) = (row(j, k), row(j, k - 1), row(js, k), row(js, k - 1));
+                let (nu_c, nu_d, nu_s, nu_sd) = (&nu_e[r.clone()], &nu_e[rd.clone()], &nu_e[rs.clone()], &nu_e[rsd]);
+                let (u_c, u_d, v_c, v_d) = (&u[r.clone()], &u[rd.clone()], &v[r.clone()], &v[rd]);
+                let (w_c, w_s) = (&w[r], &w[rs]);
+                along_x!(nx, |i, _ie, iw| {
+                    let nu_xz = 0.25 * (nu_c[i] + nu_c[iw] + nu_d[i] + nu_d[iw]);
+                    let nu_yz = 0.25 * (nu_c[i] + nu_s[i] + nu_d[i] + nu_sd[i]);
+                    txz[i] = nu_xz * ((u_c[i] - u_d[i]) * idzc + (w_c[i] - w_c[iw]) * idx);
+                    tyz[i] = nu_yz * ((v_c[i] - v_d[i]) * idzc + (w_c[i] - w_s[i]) * idy);
+                });
             }
         }
     });
@@ -125,24 +140,26 @@ pub fn stress_divergence(
         let base = k0 * plane;
         for k in k0..k1 {
             let idz = 1.0 / g.dz(k);
+            // The wall level's w is zero (set below); its z-centre spacing is not defined.
+            let dzc = if k > 0 { g.dz_centres(k) } else { 1.0 };
             for j in 0..ny {
-                let jn = nb.yp[j];
-                let js = nb.ym[j];
-                for i in 0..nx {
-                    let (ie, iw) = (nb.xp[i], nb.xm[i]);
-                    let c = i + nx * (j + ny * k);
-                    let r = |i: usize, j: usize| i + nx * (j + ny * k);
-                    ou[c - base] =
-                        (xx[c] - xx[r(iw, j)]) * idx + (xy[r(i, jn)] - xy[c]) * idy + (xz[c + plane] - xz[c]) * idz;
-                    ov[c - base] =
-                        (xy[r(ie, j)] - xy[c]) * idx + (yy[c] - yy[r(i, js)]) * idy + (yz[c + plane] - yz[c]) * idz;
-                    ow[c - base] = if k > 0 {
-                        (xz[r(ie, j)] - xz[c]) * idx
-                            + (yz[r(i, jn)] - yz[c]) * idy
-                            + (zz[c] - zz[c - plane]) / g.dz_centres(k)
-                    } else {
-                        0.0
-                    };
+                let row = |j: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
+                let (r, rn, rs) = (row(j), row(nb.yp[j]), row(nb.ym[j]));
+                let up = r.start + plane..r.end + plane;
+                let (xx_c, yy_c, zz_c, xy_c, xz_c, yz_c) =
+                    (&xx[r.clone()], &yy[r.clone()], &zz[r.clone()], &xy[r.clone()], &xz[r.clone()], &yz[r.clone()]);
+                let (xy_n, yz_n, yy_s) = (&xy[rn.clone()], &yz[rn], &yy[rs]);
+                let (xz_u, yz_u) = (&xz[up.clone()], &yz[up]);
+                let o = r.start - base..r.end - base;
+                let (ou, ov, ow) = (&mut ou[o.clone()], &mut ov[o.clone()], &mut ow[o]);
+                let zz_d = if k > 0 { &zz[r.start - plane..r.end - plane] } else { zz_c };
+                along_x!(nx, |i, ie, iw| {
+                    ou[i] = (xx_c[i] - xx_c[iw]) * idx + (xy_n[i] - xy_c[i]) * idy + (xz_u[i] - xz_c[i]) * idz;
+                    ov[i] = (xy_c[ie] - xy_c[i]) * idx + (yy_c[i] - yy_s[i]) * idy + (yz_u[i] - yz_c[i]) * idz;
+                    ow[i] = (xz_c[ie] - xz_c[i]) * idx + (yz_n[i] - yz_c[i]) * idy + (zz_c[i] - zz_d[i]) / dzc;
+                });
+                if k == 0 {
+                    ow.iter_mut().for_each(|x| *x = 0.0);
                 }
             }
         }
