@@ -9,6 +9,7 @@
 
 use super::advection::advection;
 use super::closures::{Closure, effective_viscosity};
+use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
 use super::parallel::by_levels;
 use super::poisson::PoissonSolver;
@@ -98,6 +99,8 @@ pub struct ChannelFlow {
     divergence: Vec<f64>,
     adv: Velocity,
     work: StressWork,
+    /// The velocity's centre averages, which the closure reads.
+    centred: Centred,
 }
 
 impl ChannelFlow {
@@ -116,6 +119,7 @@ impl ChannelFlow {
             adv: zeros.clone(),
             vel: zeros,
             work: StressWork::default(),
+            centred: Centred::default(),
             forcing: match driving {
                 Driving::PressureGradient(g) => g,
                 _ => 0.0,
@@ -226,6 +230,7 @@ impl ChannelFlow {
             self.nu,
             u_tau,
             &mut self.nu_e,
+            &mut self.centred,
             self.threads,
         );
     }

@@ -3,7 +3,7 @@
 //! central differences of the velocity averaged to the neighbouring centres, with the wall
 //! ghosts at the ends of each column. Closures and the vorticity at the grains read it.
 
-use super::grid::{Grid, Neighbours};
+use super::grid::{Grid, Neighbours, along_x};
 use super::projection::Velocity;
 use super::walls::Walls;
 use nalgebra::Matrix3;
@@ -22,67 +22,137 @@ pub struct Centred {
     pub w: Vec<f64>,
 }
 
+/// The wall ghosts of the centred u and v for one row at the bottom and top of the columns,
+/// kept so that the gradient's rows are all slices.
+#[derive(Clone, Debug, Default)]
+pub struct GhostRows {
+    bottom: [Vec<f64>; 2],
+    top: [Vec<f64>; 2],
+}
+
+/// What the gradient at the cells of one row along x reads: rows of the staggered velocity and
+/// of its centre averages, each of `nx` values, and the row's spacings.
+pub struct GradientRows<'a> {
+    u: &'a [f64],
+    v: &'a [f64],
+    v_north: &'a [f64],
+    w: &'a [f64],
+    w_above: &'a [f64],
+    /// Centre averages of u, v, w: in the row, the rows north and south, above and below (a
+    /// wall's ghost where the column ends).
+    cu: [&'a [f64]; 4],
+    cv: [&'a [f64]; 3],
+    cw: [&'a [f64]; 3],
+    dx: f64,
+    dy: f64,
+    dz: f64,
+    /// Height between the centres above and below [m] (ghost centres at the walls).
+    dz_span: f64,
+}
+
 impl Centred {
     pub fn of(g: &Grid, nb: &Neighbours, vel: &Velocity) -> Centred {
-        let [nx, ny, nz] = g.n;
-        let plane = g.plane();
-        let mut c = Centred { u: vec![0.0; g.cells()], v: vec![0.0; g.cells()], w: vec![0.0; g.cells()] };
-        for k in 0..nz {
-            for j in 0..ny {
-                for i in 0..nx {
-                    let n = i + nx * (j + ny * k);
-                    c.u[n] = 0.5 * (vel.u[n] + vel.u[nb.xp[i] + nx * (j + ny * k)]);
-                    c.v[n] = 0.5 * (vel.v[n] + vel.v[i + nx * (nb.yp[j] + ny * k)]);
-                    c.w[n] = 0.5 * (vel.w[n] + vel.w[n + plane]);
-                }
-            }
-        }
+        let mut c = Centred::default();
+        c.fill(g, nb, vel);
         c
     }
 
-    /// The gradient tensor at the centre of cell (i, j, k): diagonal terms as exact differences
-    /// across the cell, off-diagonal ones as central differences of the centre averages, with
-    /// the wall ghosts at the ends of each column.
+    /// The centre averages of `vel`, in this storage.
+    pub fn fill(&mut self, g: &Grid, nb: &Neighbours, vel: &Velocity) {
+        let [nx, ny, nz] = g.n;
+        let plane = g.plane();
+        for a in [&mut self.u, &mut self.v, &mut self.w] {
+            a.resize(g.cells(), 0.0);
+        }
+        for k in 0..nz {
+            for j in 0..ny {
+                let row = |j: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
+                let r = row(j);
+                let (u, v, v_north) = (&vel.u[r.clone()], &vel.v[r.clone()], &vel.v[row(nb.yp[j])]);
+                let (w, w_above) = (&vel.w[r.clone()], &vel.w[r.start + plane..r.end + plane]);
+                let (cu, cv, cw) = (&mut self.u[r.clone()], &mut self.v[r.clone()], &mut self.w[r]);
+                along_x!(nx, |i, ie, _iw| {
+                    cu[i] = 0.5 * (u[i] + u[ie]);
+                    cv[i] = 0.5 * (v[i] + v_north[i]);
+                    cw[i] = 0.5 * (w[i] + w_above[i]);
+                });
+            }
+        }
+    }
+
+    /// The rows the gradient at the cells of row (j, k) reads, the wall ghosts written into
+    /// `ghosts` where the column ends.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
-    pub fn gradient(
-        &self,
+    pub fn rows<'a>(
+        &'a self,
         g: &Grid,
         nb: &Neighbours,
         walls: &Walls,
-        vel: &Velocity,
-        i: usize,
+        vel: &'a Velocity,
         j: usize,
         k: usize,
-    ) -> Matrix3<f64> {
+        ghosts: &'a mut GhostRows,
+    ) -> GradientRows<'a> {
         let [nx, ny, nz] = g.n;
-        let plane = g.plane();
-        let c = i + nx * (j + ny * k);
-        let (ie, iw, jn, js) = (nb.xp[i], nb.xm[i], nb.yp[j], nb.ym[j]);
-        let row = nx * (j + ny * k);
-        let x = |a: &[f64]| (a[ie + row] - a[iw + row]) / (2.0 * g.dx);
-        let y = |a: &[f64]| (a[i + nx * (jn + ny * k)] - a[i + nx * (js + ny * k)]) / (2.0 * g.dy);
+        let row = |j: usize, k: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
+        let (r, rn, rs) = (row(j, k), row(nb.yp[j], k), row(nb.ym[j], k));
+        if k + 1 == nz {
+            for (c, (ghost, a)) in ghosts.top.iter_mut().zip([&self.u, &self.v]).enumerate() {
+                ghost.clear();
+                ghost.extend(a[r.clone()].iter().map(|&here| walls.top.ghost(c, here)));
+            }
+        }
+        if k == 0 {
+            for (c, (ghost, a)) in ghosts.bottom.iter_mut().zip([&self.u, &self.v]).enumerate() {
+                ghost.clear();
+                ghost.extend(a[r.clone()].iter().map(|&here| walls.bottom.ghost(c, here)));
+            }
+        }
+        let ghosts = &*ghosts;
+        let above = |a: &'a [f64], c: usize| if k + 1 < nz { &a[row(j, k + 1)] } else { &ghosts.top[c][..] };
+        let below = |a: &'a [f64], c: usize| if k > 0 { &a[row(j, k - 1)] } else { &ghosts.bottom[c][..] };
         let zc = g.z_centre(k);
         let (z_above, z_below) = (
             if k + 1 < nz { g.z_centre(k + 1) } else { 2.0 * g.z_faces[nz] - zc },
             if k > 0 { g.z_centre(k - 1) } else { -zc },
         );
-        let z = |a: &[f64], comp: usize| {
-            let here = a[c];
-            let above = if k + 1 < nz { a[c + plane] } else { walls.top.ghost(comp, here) };
-            let below = if k > 0 { a[c - plane] } else { walls.bottom.ghost(comp, here) };
-            (above - below) / (z_above - z_below)
-        };
+        GradientRows {
+            u: &vel.u[r.clone()],
+            v: &vel.v[r.clone()],
+            v_north: &vel.v[rn.clone()],
+            w: &vel.w[r.clone()],
+            w_above: &vel.w[row(j, k + 1)],
+            cu: [&self.u[rn.clone()], &self.u[rs.clone()], above(&self.u, 0), below(&self.u, 0)],
+            cv: [&self.v[r.clone()], above(&self.v, 1), below(&self.v, 1)],
+            cw: [&self.w[r], &self.w[rn], &self.w[rs]],
+            dx: g.dx,
+            dy: g.dy,
+            dz: g.dz(k),
+            dz_span: z_above - z_below,
+        }
+    }
+}
+
+impl GradientRows<'_> {
+    /// The gradient tensor at the centre of cell `i` of the row, `ie` and `iw` its east and
+    /// west neighbours: diagonal terms as exact differences across the cell, off-diagonal ones
+    /// as central differences of the centre averages, with the wall ghosts at the ends of each
+    /// column.
+    #[inline(always)]
+    pub fn at(&self, i: usize, ie: usize, iw: usize) -> Matrix3<f64> {
+        let [cu_n, cu_s, cu_a, cu_b] = self.cu;
+        let [cv, cv_a, cv_b] = self.cv;
+        let [cw, cw_n, cw_s] = self.cw;
         Matrix3::new(
-            (vel.u[ie + row] - vel.u[c]) / g.dx,
-            y(&self.u),
-            z(&self.u, 0),
-            x(&self.v),
-            (vel.v[i + nx * (jn + ny * k)] - vel.v[c]) / g.dy,
-            z(&self.v, 1),
-            x(&self.w),
-            y(&self.w),
-            (vel.w[c + plane] - vel.w[c]) / g.dz(k),
+            (self.u[ie] - self.u[i]) / self.dx,
+            (cu_n[i] - cu_s[i]) / (2.0 * self.dy),
+            (cu_a[i] - cu_b[i]) / self.dz_span,
+            (cv[ie] - cv[iw]) / (2.0 * self.dx),
+            (self.v_north[i] - self.v[i]) / self.dy,
+            (cv_a[i] - cv_b[i]) / self.dz_span,
+            (cw[ie] - cw[iw]) / (2.0 * self.dx),
+            (cw_n[i] - cw_s[i]) / (2.0 * self.dy),
+            (self.w_above[i] - self.w[i]) / self.dz,
         )
     }
 }
@@ -104,8 +174,9 @@ mod tests {
             vel.u[c] = top * g.z_centre(c / g.plane()) / h;
         }
         let centred = Centred::of(&g, &nb, &vel);
+        let mut ghosts = GhostRows::default();
         for k in 0..7 {
-            let gr = centred.gradient(&g, &nb, &walls, &vel, 2, 3, k);
+            let gr = centred.rows(&g, &nb, &walls, &vel, 3, k, &mut ghosts).at(2, 3, 1);
             let mut expected = Matrix3::zeros();
             expected[(0, 2)] = top / h;
             assert!((gr - expected).abs().max() < 1e-13, "level {k}: {gr}");

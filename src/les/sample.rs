@@ -4,7 +4,8 @@
 //! the forces of a neutrally buoyant grain agree with the fluid's own acceleration.
 
 use super::channel::ChannelFlow;
-use super::gradient::{Centred, vorticity};
+use super::gradient::{Centred, GhostRows, vorticity};
+use super::grid::along_x;
 use super::interpolation::{Kernel, Location, Mirror, interpolate, stencil};
 use super::projection::{Velocity, subtract_gradient};
 use super::stress::{StressWork, stress_divergence};
@@ -44,15 +45,17 @@ impl Derived {
         );
         let mut vort = [vec![0.0; g.cells()], vec![0.0; g.cells()], vec![0.0; g.cells()]];
         let centred = Centred::of(g, nb, &flow.vel);
+        let mut ghosts = GhostRows::default();
         for k in 0..nz {
             for j in 0..ny {
-                for i in 0..nx {
-                    let w = vorticity(&centred.gradient(g, nb, &flow.walls, &flow.vel, i, j, k));
-                    let c = i + nx * (j + ny * k);
+                let rows = centred.rows(g, nb, &flow.walls, &flow.vel, j, k, &mut ghosts);
+                let row = nx * (j + ny * k);
+                along_x!(nx, |i, ie, iw| {
+                    let w = vorticity(&rows.at(i, ie, iw));
                     for d in 0..3 {
-                        vort[d][c] = w[d];
+                        vort[d][row + i] = w[d];
                     }
-                }
+                });
             }
         }
         Derived { grad_p, div_tau, vorticity: vort, forcing: flow.forcing }

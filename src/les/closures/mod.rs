@@ -7,7 +7,8 @@ mod wale;
 pub use smagorinsky::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, smagorinsky_van_driest};
 pub use wale::{WALE_CONSTANT, wale};
 
-use super::gradient::Centred;
+use super::gradient::{Centred, GhostRows};
+use super::grid::along_x;
 use super::grid::{Grid, Neighbours};
 use super::projection::Velocity;
 use super::walls::Walls;
@@ -29,7 +30,9 @@ pub fn filter_width(g: &Grid, k: usize) -> f64 {
 }
 
 /// Writes the effective viscosity `nu + nu_t` [m^2/s] of every cell into `nu_e`. `u_tau` holds
-/// the friction velocities [m/s] of the bottom and top walls, which van Driest damping needs.
+/// the friction velocities [m/s] of the bottom and top walls, which van Driest damping needs;
+/// `centred` is storage for the centre averages of the velocity.
+#[allow(clippy::too_many_arguments)]
 pub fn effective_viscosity(
     g: &Grid,
     nb: &Neighbours,
@@ -39,6 +42,7 @@ pub fn effective_viscosity(
     nu: f64,
     u_tau: [f64; 2],
     nu_e: &mut [f64],
+    centred: &mut Centred,
     threads: usize,
 ) {
     let [nx, ny, nz] = g.n;
@@ -48,8 +52,10 @@ pub fn effective_viscosity(
         return;
     }
     let plane = g.plane();
-    let centred = Centred::of(g, nb, vel);
+    centred.fill(g, nb, vel);
+    let centred = &*centred;
     super::parallel::by_levels(nz, plane, threads, [nu_e], |k0, k1, [out]| {
+        let mut ghosts = GhostRows::default();
         for k in k0..k1 {
             let delta = filter_width(g, k);
             let z = g.z_centre(k);
@@ -60,16 +66,18 @@ pub fn effective_viscosity(
             );
             let z_plus = if d_bottom <= d_top { d_bottom * u_tau[0] / nu } else { d_top * u_tau[1] / nu };
             for j in 0..ny {
-                for i in 0..nx {
-                    let gr = centred.gradient(g, nb, walls, vel, i, j, k);
-                    let nu_t = match *closure {
-                        Closure::None => 0.0,
-                        Closure::Smagorinsky { constant, a_plus } => {
-                            smagorinsky_van_driest(&gr, delta, constant, z_plus, a_plus)
-                        }
-                        Closure::Wale { constant } => wale(&gr, delta, constant),
-                    };
-                    out[i + nx * (j + ny * (k - k0))] = nu + nu_t;
+                let o = nx * (j + ny * (k - k0))..nx * (j + ny * (k - k0)) + nx;
+                let out = &mut out[o];
+                let rows = centred.rows(g, nb, walls, vel, j, k, &mut ghosts);
+                // One loop per closure, so that each vectorises.
+                match *closure {
+                    Closure::None => out.iter_mut().for_each(|x| *x = nu),
+                    Closure::Smagorinsky { constant, a_plus } => along_x!(nx, |i, ie, iw| {
+                        out[i] = nu + smagorinsky_van_driest(&rows.at(i, ie, iw), delta, constant, z_plus, a_plus);
+                    }),
+                    Closure::Wale { constant } => along_x!(nx, |i, ie, iw| {
+                        out[i] = nu + wale(&rows.at(i, ie, iw), delta, constant);
+                    }),
                 }
             }
         }

@@ -13,6 +13,7 @@ pub const VAN_DRIEST_A_PLUS: f64 = 25.0;
 
 /// Eddy viscosity [m^2/s] for the gradient tensor `g` [1/s], filter width `delta` [m], constant
 /// `cs`, wall distance in wall units `z_plus` (infinite away from walls) and damping `a_plus`.
+#[inline(always)]
 pub fn smagorinsky_van_driest(g: &Matrix3<f64>, delta: f64, cs: f64, z_plus: f64, a_plus: f64) -> f64 {
     let s = 0.5 * (g + g.transpose());
     let s_mag = (2.0 * s.component_mul(&s).sum()).sqrt();

@@ -11,6 +11,7 @@ pub const WALE_CONSTANT: f64 = 0.325;
 
 /// Eddy viscosity [m^2/s] for the gradient tensor `g` [1/s], filter width `delta` [m] and
 /// constant `cw`.
+#[inline(always)]
 pub fn wale(g: &Matrix3<f64>, delta: f64, cw: f64) -> f64 {
     let s = 0.5 * (g + g.transpose());
     let g2 = g * g;
