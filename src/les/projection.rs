@@ -3,7 +3,7 @@
 //! the solver inverts is exactly the divergence of the discrete gradient (with no flux through the
 //! walls), the projected field is divergence-free to round-off.
 
-use super::grid::{Grid, Neighbours};
+use super::grid::{Grid, Neighbours, along_x};
 use super::parallel::by_levels;
 use super::poisson::PoissonSolver;
 
@@ -32,13 +32,14 @@ pub fn divergence_into(g: &Grid, nb: &Neighbours, vel: &Velocity, scale: f64, ou
         for k in k0..k1 {
             let idz = 1.0 / g.dz(k);
             for j in 0..ny {
-                for i in 0..nx {
-                    let c = i + nx * (j + ny * k);
-                    d[c - k0 * plane] = ((u[nb.xp[i] + nx * (j + ny * k)] - u[c]) / g.dx
-                        + (v[i + nx * (nb.yp[j] + ny * k)] - v[c]) / g.dy
-                        + (w[c + plane] - w[c]) * idz)
-                        * scale;
-                }
+                let row = |j: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
+                let r = row(j);
+                let (u, v, v_north) = (&u[r.clone()], &v[r.clone()], &v[row(nb.yp[j])]);
+                let (w, w_above) = (&w[r.clone()], &w[r.start + plane..r.end + plane]);
+                let d = &mut d[r.start - k0 * plane..r.end - k0 * plane];
+                along_x!(nx, |i, ie, _iw| {
+                    d[i] = ((u[ie] - u[i]) / g.dx + (v_north[i] - v[i]) / g.dy + (w_above[i] - w[i]) * idz) * scale;
+                });
             }
         }
     });
@@ -60,14 +61,23 @@ pub fn subtract_gradient(g: &Grid, nb: &Neighbours, p: &[f64], factor: f64, vel:
     let Velocity { u, v, w } = vel;
     by_levels(nz, plane, threads, [&mut u[..], &mut v[..], &mut w[..]], |k0, k1, [u, v, w]| {
         for k in k0..k1 {
+            // The wall faces of w keep their value: the level's rows below stand in unused.
+            let below = k.saturating_sub(1);
+            let dzc = if k > 0 { g.dz_centres(k) } else { 1.0 };
             for j in 0..ny {
-                for i in 0..nx {
-                    let c = i + nx * (j + ny * k);
-                    let l = c - k0 * plane;
-                    u[l] -= factor * (p[c] - p[nb.xm[i] + nx * (j + ny * k)]) / g.dx;
-                    v[l] -= factor * (p[c] - p[i + nx * (nb.ym[j] + ny * k)]) / g.dy;
-                    if k > 0 {
-                        w[l] -= factor * (p[c] - p[c - plane]) / g.dz_centres(k);
+                let row = |j: usize, k: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
+                let r = row(j, k);
+                let (pc, ps, pb) = (&p[r.clone()], &p[row(nb.ym[j], k)], &p[row(j, below)]);
+                let o = r.start - k0 * plane..r.end - k0 * plane;
+                let (u, v) = (&mut u[o.clone()], &mut v[o.clone()]);
+                along_x!(nx, |i, _ie, iw| {
+                    u[i] -= factor * (pc[i] - pc[iw]) / g.dx;
+                    v[i] -= factor * (pc[i] - ps[i]) / g.dy;
+                });
+                if k > 0 {
+                    let w = &mut w[o];
+                    for i in 0..nx {
+                        w[i] -= factor * (pc[i] - pb[i]) / dzc;
                     }
                 }
             }
