@@ -290,11 +290,10 @@ impl ChannelFlow {
         d.resize(g.cells(), 0.0);
         divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut d, self.threads);
         let t1 = std::time::Instant::now();
-        let p = self.solver.solve(&d, self.threads);
+        self.solver.solve_into(&d, self.threads, &mut self.pressure);
         self.divergence = d;
         let t2 = std::time::Instant::now();
-        subtract_gradient(g, &self.nb, &p, alpha_dt, &mut self.vel, self.threads);
-        self.pressure = p;
+        subtract_gradient(g, &self.nb, &self.pressure, alpha_dt, &mut self.vel, self.threads);
         let t3 = std::time::Instant::now();
         ((t2 - t1).as_secs_f64(), (t1 - t0 + (t3 - t2)).as_secs_f64())
     }

@@ -102,6 +102,14 @@ impl PoissonSolver {
     /// volume integral (the Neumann problem's solvability condition; a projection's divergence
     /// has it to round-off).
     pub fn solve(&mut self, f: &[f64], threads: usize) -> Vec<f64> {
+        let mut p = Vec::new();
+        self.solve_into(f, threads, &mut p);
+        p
+    }
+
+    /// [`Self::solve`] into `p`, whose storage is reused (a fresh field each step would cost
+    /// page faults on every call).
+    pub fn solve_into(&mut self, f: &[f64], threads: usize, p: &mut Vec<f64>) {
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
         let plane = nx * ny;
@@ -124,20 +132,21 @@ impl PoissonSolver {
         batched(&*self.fy.0, &mut self.packed, ny, threads);
         // Unpack: F_a(q) = (Z(q) + conj Z(-q)) / 2, F_b(q) = (Z(q) - conj Z(-q)) / 2i, in the
         // transposed layout q = j + n_y i.
-        let mirror = |q: usize| {
-            let (i, j) = (q / ny, q % ny);
-            (ny - j) % ny + ny * ((nx - i) % nx)
-        };
         let packed = &self.packed;
         super::parallel::by_chunks(&mut self.transposed, 2 * plane, threads, |m0, chunk| {
             for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
                 let z = &packed[plane * (m0 + n)..plane * (m0 + n + 1)];
                 let (a, b) = pair.split_at_mut(plane);
-                for q in 0..plane {
-                    let (zq, zm) = (z[q], z[mirror(q)].conj());
-                    a[q] = (zq + zm) * 0.5;
-                    if let Some(b) = b.get_mut(q) {
-                        *b = (zq - zm) * Complex::new(0.0, -0.5);
+                // q = j + n_y i mirrors to -q = (n_y - j) % n_y + n_y ((n_x - i) % n_x).
+                for i in 0..nx {
+                    let row = ny * ((nx - i) % nx);
+                    for j in 0..ny {
+                        let q = j + ny * i;
+                        let (zq, zm) = (z[q], z[(ny - j) % ny + row].conj());
+                        a[q] = (zq + zm) * 0.5;
+                        if let Some(b) = b.get_mut(q) {
+                            *b = (zq - zm) * Complex::new(0.0, -0.5);
+                        }
                     }
                 }
             }
@@ -183,9 +192,9 @@ impl PoissonSolver {
         transpose_planes(&self.packed, &mut self.work[..half * plane], ny, nx, threads);
         batched(&*self.fx.1, &mut self.work[..half * plane], nx, threads);
         let norm = 1.0 / (nx * ny) as f64;
-        let mut p = vec![0.0; g.cells()];
+        p.resize(g.cells(), 0.0);
         let work = &self.work;
-        super::parallel::by_chunks(&mut p, 2 * plane, threads, |m0, chunk| {
+        super::parallel::by_chunks(&mut p[..], 2 * plane, threads, |m0, chunk| {
             for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
                 let w = &work[plane * (m0 + n)..plane * (m0 + n + 1)];
                 let (a, b) = pair.split_at_mut(plane);
@@ -199,9 +208,16 @@ impl PoissonSolver {
         });
         // Zero volume mean.
         let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * plane as f64;
-        let mean = (0..g.cells()).map(|c| p[c] * g.dz(c / plane)).sum::<f64>() / volume;
+        // Level by level, in cell order.
+        let mut weighted = 0.0;
+        for (k, level) in p.chunks_exact(plane).enumerate() {
+            let dz = g.dz(k);
+            for x in level {
+                weighted += x * dz;
+            }
+        }
+        let mean = weighted / volume;
         p.iter_mut().for_each(|v| *v -= mean);
-        p
     }
 }
 
