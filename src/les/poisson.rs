@@ -40,10 +40,8 @@ pub struct PoissonSolver {
     /// inverse pivots and the forward-sweep ratios, fixed by the grid.
     inv_pivot: Vec<f64>,
     sweep: Vec<f64>,
-    work: Vec<Complex<f64>>,
+    /// The spectra of every level, transposed layout.
     transposed: Vec<Complex<f64>>,
-    /// Two real levels per complex plane, transposed layout.
-    packed: Vec<Complex<f64>>,
 }
 
 impl PoissonSolver {
@@ -91,9 +89,7 @@ impl PoissonSolver {
             lower,
             inv_pivot,
             sweep,
-            work: vec![Complex::new(0.0, 0.0); grid.cells()],
             transposed: vec![Complex::new(0.0, 0.0); grid.cells()],
-            packed: vec![Complex::new(0.0, 0.0); grid.plane() * grid.n[2].div_ceil(2)],
             grid: grid.clone(),
         }
     }
@@ -114,38 +110,35 @@ impl PoissonSolver {
         let [nx, ny, nz] = g.n;
         let plane = nx * ny;
         // The data are real: two levels travel as one complex plane (2m + i (2m + 1)) through the
-        // transforms, halving their cost, and are told apart by Hermitian symmetry after.
-        let half = nz.div_ceil(2);
-        super::parallel::by_chunks(&mut self.work[..half * plane], plane, threads, |m0, chunk| {
-            for (n, w) in chunk.chunks_exact_mut(plane).enumerate() {
+        // transforms, halving their cost, and are told apart by Hermitian symmetry after. Each
+        // pair of levels goes through all its steps while it is in cache: packed, its x rows
+        // transformed, transposed so that its y rows are contiguous, those transformed, and
+        // unpacked into both levels' spectra.
+        let (fx, fy) = (&*self.fx.0, &*self.fy.0);
+        super::parallel::by_chunks(&mut self.transposed, 2 * plane, threads, |m0, chunk| {
+            let mut planes = PlaneWork::new(plane, [fx, fy]);
+            for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
                 let (a, b) = (2 * (m0 + n), 2 * (m0 + n) + 1);
+                let PlaneWork { rows, columns, scratch } = &mut planes;
                 for q in 0..plane {
                     let im = if b < nz { f[q + plane * b] } else { 0.0 };
-                    w[q] = Complex::new(f[q + plane * a], im);
+                    rows[q] = Complex::new(f[q + plane * a], im);
                 }
-            }
-        });
-        // x rows are contiguous: one batched transform. Then each plane is transposed so that y
-        // rows are contiguous too.
-        batched(&*self.fx.0, &mut self.work[..half * plane], nx, threads);
-        transpose_planes(&self.work[..half * plane], &mut self.packed, nx, ny, threads);
-        batched(&*self.fy.0, &mut self.packed, ny, threads);
-        // Unpack: F_a(q) = (Z(q) + conj Z(-q)) / 2, F_b(q) = (Z(q) - conj Z(-q)) / 2i, in the
-        // transposed layout q = j + n_y i.
-        let packed = &self.packed;
-        super::parallel::by_chunks(&mut self.transposed, 2 * plane, threads, |m0, chunk| {
-            for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
-                let z = &packed[plane * (m0 + n)..plane * (m0 + n + 1)];
-                let (a, b) = pair.split_at_mut(plane);
-                // q = j + n_y i mirrors to -q = (n_y - j) % n_y + n_y ((n_x - i) % n_x).
+                fx.process_with_scratch(rows, scratch);
+                transpose(rows, columns, nx, ny);
+                fy.process_with_scratch(columns, scratch);
+                // Unpack: F_a(q) = (Z(q) + conj Z(-q)) / 2, F_b(q) = (Z(q) - conj Z(-q)) / 2i, in
+                // the transposed layout q = j + n_y i, which mirrors to -q = (n_y - j) % n_y +
+                // n_y ((n_x - i) % n_x).
+                let (fa, fb) = pair.split_at_mut(plane);
                 for i in 0..nx {
                     let row = ny * ((nx - i) % nx);
                     for j in 0..ny {
                         let q = j + ny * i;
-                        let (zq, zm) = (z[q], z[(ny - j) % ny + row].conj());
-                        a[q] = (zq + zm) * 0.5;
-                        if let Some(b) = b.get_mut(q) {
-                            *b = (zq - zm) * Complex::new(0.0, -0.5);
+                        let (zq, zm) = (columns[q], columns[(ny - j) % ny + row].conj());
+                        fa[q] = (zq + zm) * 0.5;
+                        if let Some(fb) = fb.get_mut(q) {
+                            *fb = (zq - zm) * Complex::new(0.0, -0.5);
                         }
                     }
                 }
@@ -176,32 +169,30 @@ impl PoissonSolver {
                 }
             });
         }
-        // Pack again: the solutions are real too, so a + i b inverts to both at once.
+        // Back the same way, a pair of levels at a time: the solutions are real too, so a + i b
+        // inverts to both at once.
+        let norm = 1.0 / (nx * ny) as f64;
+        let (ix, iy) = (&*self.fx.1, &*self.fy.1);
         let transposed = &self.transposed;
-        super::parallel::by_chunks(&mut self.packed, plane, threads, |m0, chunk| {
-            for (n, out) in chunk.chunks_exact_mut(plane).enumerate() {
+        p.resize(g.cells(), 0.0);
+        super::parallel::by_chunks(&mut p[..], 2 * plane, threads, |m0, chunk| {
+            let mut planes = PlaneWork::new(plane, [ix, iy]);
+            for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
                 let m = m0 + n;
+                let PlaneWork { rows, columns, scratch } = &mut planes;
                 for q in 0..plane {
                     let a = transposed[q + plane * 2 * m];
                     let b = if 2 * m + 1 < nz { transposed[q + plane * (2 * m + 1)] } else { Complex::new(0.0, 0.0) };
-                    out[q] = a + b * Complex::new(0.0, 1.0);
+                    columns[q] = a + b * Complex::new(0.0, 1.0);
                 }
-            }
-        });
-        batched(&*self.fy.1, &mut self.packed, ny, threads);
-        transpose_planes(&self.packed, &mut self.work[..half * plane], ny, nx, threads);
-        batched(&*self.fx.1, &mut self.work[..half * plane], nx, threads);
-        let norm = 1.0 / (nx * ny) as f64;
-        p.resize(g.cells(), 0.0);
-        let work = &self.work;
-        super::parallel::by_chunks(&mut p[..], 2 * plane, threads, |m0, chunk| {
-            for (n, pair) in chunk.chunks_mut(2 * plane).enumerate() {
-                let w = &work[plane * (m0 + n)..plane * (m0 + n + 1)];
+                iy.process_with_scratch(columns, scratch);
+                transpose(columns, rows, ny, nx);
+                ix.process_with_scratch(rows, scratch);
                 let (a, b) = pair.split_at_mut(plane);
                 for q in 0..plane {
-                    a[q] = w[q].re * norm;
+                    a[q] = rows[q].re * norm;
                     if let Some(b) = b.get_mut(q) {
-                        *b = w[q].im * norm;
+                        *b = rows[q].im * norm;
                     }
                 }
             }
@@ -221,28 +212,29 @@ impl PoissonSolver {
     }
 }
 
-/// Transforms every row of `n` values of `data`, the rows shared among `threads` threads.
-fn batched(fft: &dyn Fft<f64>, data: &mut [Complex<f64>], n: usize, threads: usize) {
-    super::parallel::by_chunks(data, n, threads, |_, rows| {
-        let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-        fft.process_with_scratch(rows, &mut scratch);
-    });
+/// One thread's storage for a complex plane on its way through the transforms: in x rows
+/// (x fastest), in y rows (y fastest), and the transforms' scratch.
+struct PlaneWork {
+    rows: Vec<Complex<f64>>,
+    columns: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
 }
 
-/// Transposes each plane of `a x b` values (a fastest) into `b x a` (b fastest).
-fn transpose_planes(src: &[Complex<f64>], dst: &mut [Complex<f64>], a: usize, b: usize, threads: usize) {
-    let plane = a * b;
-    super::parallel::by_chunks(dst, plane, threads, |first, chunk| {
-        for (n, d) in chunk.chunks_exact_mut(plane).enumerate() {
-            let k = first + n;
-            let s = &src[plane * k..plane * (k + 1)];
-            for j in 0..b {
-                for i in 0..a {
-                    d[j + b * i] = s[i + a * j];
-                }
-            }
+impl PlaneWork {
+    fn new(plane: usize, ffts: [&dyn Fft<f64>; 2]) -> Self {
+        let zero = Complex::new(0.0, 0.0);
+        let scratch = ffts.iter().map(|f| f.get_inplace_scratch_len()).max().unwrap_or(0);
+        PlaneWork { rows: vec![zero; plane], columns: vec![zero; plane], scratch: vec![zero; scratch] }
+    }
+}
+
+/// Transposes a plane of `a x b` values (a fastest) into `b x a` (b fastest).
+fn transpose(src: &[Complex<f64>], dst: &mut [Complex<f64>], a: usize, b: usize) {
+    for j in 0..b {
+        for i in 0..a {
+            dst[j + b * i] = src[i + a * j];
         }
-    });
+    }
 }
 
 /// The Thomas sweeps for the wavenumber pairs `q0..q0 + len` of every level: `levels[k]` holds
