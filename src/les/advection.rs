@@ -19,7 +19,8 @@ pub fn advection(g: &Grid, nb: &Neighbours, walls: &Walls, vel: &Velocity, out: 
     by_levels(nz, plane, threads, [&mut out_u[..], &mut out_v[..], &mut out_w[..]], |k0, k1, [ou, ov, ow]| {
         let base = k0 * plane;
         // The wall ghosts of the first and last level's rows, where the column ends.
-        let (mut top_u, mut top_v, mut bottom_u, mut bottom_v) = (vec![0.0; nx], vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]);
+        let (mut top_u, mut top_v, mut bottom_u, mut bottom_v) =
+            (vec![0.0; nx], vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]);
         for k in k0..k1 {
             let idz = 1.0 / g.dz(k);
             // The wall level's w is zero (set below): its rows below stand in for the missing ones.

@@ -123,3 +123,21 @@ pub struct Neighbours {
     pub yp: Vec<usize>,
     pub ym: Vec<usize>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn along_x_visits_each_cell_once_with_the_periodic_neighbours() {
+        for nx in 1..8 {
+            let nb = Grid::channel([nx, 3, 2], [1.0, 1.0, 1.0], 0.0).neighbours();
+            let mut seen = vec![0usize; nx];
+            along_x!(nx, |i, ie, iw| {
+                seen[i] += 1;
+                assert_eq!((ie, iw), (nb.xp[i], nb.xm[i]), "nx = {nx}, cell {i}");
+            });
+            assert!(seen.iter().all(|&n| n == 1), "nx = {nx}: {seen:?}");
+        }
+    }
+}
