@@ -10,7 +10,7 @@ use std::time::Instant;
 pub const PASSES: &[(&str, f64)] = &[
     ("closure: read u, v, w; write nu_e (once a step)", 4.0),
     ("advection x3: read u, v, w; write adv", 3.0 * 6.0),
-    ("stress x3: read u, v, w, nu_e; write 6 stress components; read them; write rhs", 3.0 * 19.0),
+    ("stress x3: read u, v, w, nu_e; write xz, yz; read u, v, w, nu_e, xz, yz; write rhs", 3.0 * 15.0),
     ("update x3: per component read rhs, rhs_prev, adv, source; write u, rhs", 3.0 * 18.0),
     ("divergence x3: read u, v, w; write div", 3.0 * 4.0),
     ("Poisson x3: pack, 4 FFT passes, 2 transposes, unpack, Thomas sweep, pack, unpack, mean", 3.0 * 31.0),
