@@ -287,20 +287,8 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
             let les = les.bypass_change_detection();
             let lengths = |l: &LesFlow| {
                 let f = &l.flow;
-                [
-                    &f.vel.u,
-                    &f.vel.v,
-                    &f.vel.w,
-                    &f.pressure,
-                    &f.nu_e,
-                    &f.source.u,
-                    &f.source.v,
-                    &f.source.w,
-                    &l.impulse.u,
-                    &l.impulse.v,
-                    &l.impulse.w,
-                ]
-                .map(|a| a.len())
+                [&f.vel.u, &f.vel.v, &f.vel.w, &f.pressure, &f.nu_e, &l.impulse.u, &l.impulse.v, &l.impulse.w]
+                    .map(|a| a.len())
             };
             let before = lengths(les);
             Persist::get(&mut les.flow, &mut r)?;
@@ -309,7 +297,11 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
             Persist::get(&mut les.statistics, &mut r)?;
             Persist::get(&mut les.steps, &mut r)?;
             Persist::get(&mut les.last_step, &mut r)?;
-            if lengths(les) != before || !les.statistics.fits(les.flow.grid.n[2]) {
+            // The source is empty until the grains first return momentum (see `ChannelFlow::source`).
+            let (s, v) = (&les.flow.source, &les.flow.vel);
+            let source_fits = [s.u.len(), s.v.len(), s.w.len()] == [0; 3]
+                || [s.u.len(), s.v.len(), s.w.len()] == [v.u.len(), v.v.len(), v.w.len()];
+            if lengths(les) != before || !source_fits || !les.statistics.fits(les.flow.grid.n[2]) {
                 return Err("a flow field of another size than this case's grid".into());
             }
             // What the grains sample is a function of the field, as after every fluid step.

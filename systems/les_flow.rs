@@ -200,10 +200,11 @@ pub fn advance_les(clock: Res<Clock>, mut les: ResMut<LesFlow>, mut fault: ResMu
     let interval = clock.dt * clock.fluid_every as f64;
     if les.two_way {
         let inv = 1.0 / interval;
+        let source = les.flow.source_mut();
         for (s, i) in [
-            (&mut les.flow.source.u, &mut les.impulse.u),
-            (&mut les.flow.source.v, &mut les.impulse.v),
-            (&mut les.flow.source.w, &mut les.impulse.w),
+            (&mut source.u, &mut les.impulse.u),
+            (&mut source.v, &mut les.impulse.v),
+            (&mut source.w, &mut les.impulse.w),
         ] {
             for (a, b) in s.iter_mut().zip(i.iter_mut()) {
                 *a = *b * inv;

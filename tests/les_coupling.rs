@@ -230,7 +230,7 @@ fn a_flow_driven_past_its_stability_limit_stops_naming_the_cell_and_step() {
     {
         let mut les = sim.world_mut().resource_mut::<LesFlow>();
         let c = les.flow.grid.idx(2, 1, 20);
-        les.flow.source.u[c] = 1e9;
+        les.flow.source_mut().u[c] = 1e9;
     }
     match sim.run(|_| {}) {
         Err(saltus::systems::run::RunError::Stopped {

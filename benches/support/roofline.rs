@@ -11,7 +11,7 @@ pub const PASSES: &[(&str, f64)] = &[
     ("closure: read u, v, w; write nu_e (once a step)", 4.0),
     ("advection x3: read u, v, w; write adv", 3.0 * 6.0),
     ("stress x3: read u, v, w, nu_e; write xz, yz; read u, v, w, nu_e, xz, yz; write rhs", 3.0 * 15.0),
-    ("update x3: per component read rhs, rhs_prev, adv, source; write u, rhs", 3.0 * 18.0),
+    ("update x3: per component read u, rhs, rhs_prev, adv (and a coupled flow's source); write u, rhs", 3.0 * 18.0),
     ("divergence x3: read u, v, w; write div", 3.0 * 4.0),
     ("Poisson x3: pack, 4 FFT passes, 2 transposes, unpack, Thomas sweep, pack, unpack, mean", 3.0 * 31.0),
     ("correction x3: read p; read and write u, v, w", 3.0 * 7.0),

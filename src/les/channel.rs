@@ -80,7 +80,8 @@ pub struct ChannelFlow {
     /// Effective viscosity `nu + nu_t` at cell centres [m^2/s], from the last step.
     pub nu_e: Vec<f64>,
     /// Momentum source per unit mass on the velocity faces [m/s^2], held over the next steps
-    /// (the grains' reaction in two-way coupling); zero unless set.
+    /// (the grains' reaction in two-way coupling). Empty (no values) while nothing has set it
+    /// ([`Self::source_mut`]), so that a flow without one reads no source field at each substep.
     pub source: Velocity,
     /// Driving acceleration of the last substep [m/s^2] (the mean `-(1/rho) dP/dx`).
     pub forcing: f64,
@@ -112,7 +113,7 @@ impl ChannelFlow {
             solver: PoissonSolver::new(&grid),
             pressure: vec![0.0; grid.cells()],
             nu_e: vec![nu; grid.cells()],
-            source: zeros.clone(),
+            source: Velocity { u: Vec::new(), v: Vec::new(), w: Vec::new() },
             rhs: zeros.clone(),
             rhs_prev: zeros.clone(),
             divergence: Vec::new(),
@@ -248,14 +249,22 @@ impl ChannelFlow {
         let update = |levels: usize, x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
             by_levels(levels, plane, threads, [x, r], |k0, _, [x, r]| {
                 let o = k0 * plane;
-                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
-                    *r += body - a[o + n] + q[o + n];
-                    *x += gamma_dt * *r + zeta_dt * rp[o + n];
+                if q.is_empty() {
+                    for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                        *r += body - a[o + n];
+                        *x += gamma_dt * *r + zeta_dt * rp[o + n];
+                    }
+                } else {
+                    for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                        *r += body - a[o + n] + q[o + n];
+                        *x += gamma_dt * *r + zeta_dt * rp[o + n];
+                    }
                 }
             });
         };
-        update(nz, &mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &self.source.u, body);
-        update(nz, &mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &self.source.v, 0.0);
+        let q = &self.source;
+        update(nz, &mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &q.u, body);
+        update(nz, &mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &q.v, 0.0);
         let w = plane..plane * nz;
         update(
             nz - 1,
@@ -263,7 +272,7 @@ impl ChannelFlow {
             &mut self.rhs.w[w.clone()],
             &self.rhs_prev.w[w.clone()],
             &self.adv.w[w.clone()],
-            &self.source.w[w],
+            if q.w.is_empty() { &[] } else { &q.w[w] },
             0.0,
         );
         self.forcing = body;
@@ -273,6 +282,14 @@ impl ChannelFlow {
             self.vel.u.iter_mut().for_each(|x| *x += shift);
             self.forcing = shift / (gamma_dt + zeta_dt);
         }
+    }
+
+    /// The momentum source [m/s^2], its fields made (zero) if nothing has set it yet.
+    pub fn source_mut(&mut self) -> &mut Velocity {
+        if self.source.u.is_empty() {
+            self.source = Velocity::zeros(&self.grid);
+        }
+        &mut self.source
     }
 
     /// Projects the current field onto divergence-free fields (for a start field).
