@@ -6,14 +6,19 @@ use std::time::Instant;
 /// Arrays of one f64 per cell that one LES step streams, pass by pass, each array counted once
 /// per pass that reads or writes it (neighbours assumed to come from cache: a lower bound).
 /// Complex arrays of the Poisson solver count as two; its transforms act on half as many
-/// complex values as there are cells (two real levels travel as one complex plane).
+/// complex values as there are cells (two real levels travel as one complex plane), each pair
+/// of levels packed, transformed, transposed and unpacked in cache, so only the spectra cross
+/// memory: written once, read and written by each Thomas sweep, read once.
 pub const PASSES: &[(&str, f64)] = &[
     ("closure: read u, v, w; write nu_e (once a step)", 4.0),
     ("advection x3: read u, v, w; write adv", 3.0 * 6.0),
     ("stress x3: read u, v, w, nu_e; write xz, yz; read u, v, w, nu_e, xz, yz; write rhs", 3.0 * 15.0),
     ("update x3: per component read u, rhs, rhs_prev, adv (and a coupled flow's source); write u, rhs", 3.0 * 18.0),
     ("divergence x3: read u, v, w; write div", 3.0 * 4.0),
-    ("Poisson x3: pack, 4 FFT passes, 2 transposes, unpack, Thomas sweep, pack, unpack, mean", 3.0 * 31.0),
+    (
+        "Poisson x3: read f; write spectra (transforms in cache); Thomas sweep down and up; read spectra; write p; mean",
+        3.0 * 17.0,
+    ),
     ("correction x3: read p; read and write u, v, w", 3.0 * 7.0),
 ];
 
