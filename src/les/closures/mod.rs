@@ -89,10 +89,17 @@ mod tests {
     use super::*;
     use crate::les::Wall;
 
-    /// Plane Couette flow `u = U z / H` (resting bed, lid at U) on a stretched grid: the
-    /// gradient is the shear rate U/H in every cell, the walls' cells and the rows' periodic ends
+    /// The effective viscosity of `closure` [m^2/s] in plane Couette flow `u = U z / H`
+    /// (resting bed, lid at U) on a stretched grid of `n` cells, with the shear rate U/H [1/s]:
+    /// the gradient is that shear in every cell, the walls' cells and the rows' periodic ends
     /// included.
-    fn couette(n: [usize; 3]) -> (Grid, Walls, Velocity, f64) {
+    fn couette_viscosity(
+        n: [usize; 3],
+        closure: &Closure,
+        nu: f64,
+        u_tau: [f64; 2],
+        threads: usize,
+    ) -> (Grid, Vec<f64>, f64) {
         let (h, top) = (0.4, 0.3);
         let g = Grid::channel(n, [1.0, 0.7, h], 1.3);
         let walls = Walls { bottom: Wall::RESTING, top: Wall::NoSlip { velocity: [top, 0.0] } };
@@ -100,30 +107,19 @@ mod tests {
         for c in 0..g.cells() {
             vel.u[c] = top * g.z_centre(c / g.plane()) / h;
         }
-        (g, walls, vel, top / h)
+        let mut nu_e = vec![0.0; g.cells()];
+        let nb = g.neighbours();
+        effective_viscosity(&g, &nb, &walls, &vel, closure, nu, u_tau, &mut nu_e, &mut Centred::default(), threads);
+        (g, nu_e, top / h)
     }
 
     #[test]
     fn smagorinsky_in_couette_flow_is_cs_delta_damped_squared_times_the_shear_in_every_cell() {
         let (nu, u_tau, cs, a_plus) = (1e-3, [0.02, 0.03], 0.1, 25.0);
         for n in [[6, 5, 7], [1, 2, 3], [9, 4, 2]] {
-            let (g, walls, vel, shear) = couette(n);
-            let mut nu_e = vec![0.0; g.cells()];
-            let closure = Closure::Smagorinsky { constant: cs, a_plus };
             for threads in [1, 2] {
-                let mut centred = Centred::default();
-                effective_viscosity(
-                    &g,
-                    &g.neighbours(),
-                    &walls,
-                    &vel,
-                    &closure,
-                    nu,
-                    u_tau,
-                    &mut nu_e,
-                    &mut centred,
-                    threads,
-                );
+                let closure = Closure::Smagorinsky { constant: cs, a_plus };
+                let (g, nu_e, shear) = couette_viscosity(n, &closure, nu, u_tau, threads);
                 let h = g.z_faces[n[2]];
                 for (c, &got) in nu_e.iter().enumerate() {
                     let k = c / g.plane();
@@ -142,21 +138,7 @@ mod tests {
         // Pure shear: WALE's Sd vanishes, so its eddy viscosity does (Nicoud & Ducros 1999).
         let nu = 1e-3;
         for n in [[6, 5, 7], [1, 2, 3]] {
-            let (g, walls, vel, _) = couette(n);
-            let mut nu_e = vec![0.0; g.cells()];
-            let closure = Closure::Wale { constant: WALE_CONSTANT };
-            effective_viscosity(
-                &g,
-                &g.neighbours(),
-                &walls,
-                &vel,
-                &closure,
-                nu,
-                [0.02; 2],
-                &mut nu_e,
-                &mut Centred::default(),
-                1,
-            );
+            let (_, nu_e, _) = couette_viscosity(n, &Closure::Wale { constant: WALE_CONSTANT }, nu, [0.02; 2], 1);
             for (c, &got) in nu_e.iter().enumerate() {
                 assert!((got - nu).abs() < 1e-15, "{n:?} cell {c}: {got}");
             }
