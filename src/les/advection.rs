@@ -18,7 +18,9 @@ pub fn advection(g: &Grid, nb: &Neighbours, walls: &Walls, vel: &Velocity, out: 
     let Velocity { u: out_u, v: out_v, w: out_w } = out;
     by_levels(nz, plane, threads, [&mut out_u[..], &mut out_v[..], &mut out_w[..]], |k0, k1, [ou, ov, ow]| {
         let base = k0 * plane;
-        // The wall ghosts of the first and last level's rows, where the column ends.
+        // The wall ghosts of the first and last level's rows, where the column ends. Filled by
+        // the loops below rather than `Wall::ghost_row`: with it the advection measured 10 to
+        // 20 % slower (its main loop compiled differently), for the same values.
         let (mut top_u, mut top_v, mut bottom_u, mut bottom_v) =
             (vec![0.0; nx], vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]);
         for k in k0..k1 {

@@ -66,9 +66,8 @@ impl Centred {
         }
         for k in 0..nz {
             for j in 0..ny {
-                let row = |j: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
-                let r = row(j);
-                let (u, v, v_north) = (&vel.u[r.clone()], &vel.v[r.clone()], &vel.v[row(nb.yp[j])]);
+                let r = g.row(j, k);
+                let (u, v, v_north) = (&vel.u[r.clone()], &vel.v[r.clone()], &vel.v[g.row(nb.yp[j], k)]);
                 let (w, w_above) = (&vel.w[r.clone()], &vel.w[r.start + plane..r.end + plane]);
                 let (cu, cv, cw) = (&mut self.u[r.clone()], &mut self.v[r.clone()], &mut self.w[r]);
                 along_x!(nx, |i, ie, _iw| {
@@ -93,24 +92,21 @@ impl Centred {
         k: usize,
         ghosts: &'a mut GhostRows,
     ) -> GradientRows<'a> {
-        let [nx, ny, nz] = g.n;
-        let row = |j: usize, k: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
-        let (r, rn, rs) = (row(j, k), row(nb.yp[j], k), row(nb.ym[j], k));
-        if k + 1 == nz {
-            for (c, (ghost, a)) in ghosts.top.iter_mut().zip([&self.u, &self.v]).enumerate() {
-                ghost.clear();
-                ghost.extend(a[r.clone()].iter().map(|&here| walls.top.ghost(c, here)));
-            }
-        }
-        if k == 0 {
-            for (c, (ghost, a)) in ghosts.bottom.iter_mut().zip([&self.u, &self.v]).enumerate() {
-                ghost.clear();
-                ghost.extend(a[r.clone()].iter().map(|&here| walls.bottom.ghost(c, here)));
+        let nz = g.n[2];
+        let (r, rn, rs) = (g.row(j, k), g.row(nb.yp[j], k), g.row(nb.ym[j], k));
+        for (wall, ghosts, at_wall) in
+            [(&walls.top, &mut ghosts.top, k + 1 == nz), (&walls.bottom, &mut ghosts.bottom, k == 0)]
+        {
+            if at_wall {
+                for (c, (ghost, a)) in ghosts.iter_mut().zip([&self.u, &self.v]).enumerate() {
+                    ghost.resize(r.len(), 0.0);
+                    wall.ghost_row(c, &a[r.clone()], ghost);
+                }
             }
         }
         let ghosts = &*ghosts;
-        let above = |a: &'a [f64], c: usize| if k + 1 < nz { &a[row(j, k + 1)] } else { &ghosts.top[c][..] };
-        let below = |a: &'a [f64], c: usize| if k > 0 { &a[row(j, k - 1)] } else { &ghosts.bottom[c][..] };
+        let above = |a: &'a [f64], c: usize| if k + 1 < nz { &a[g.row(j, k + 1)] } else { &ghosts.top[c][..] };
+        let below = |a: &'a [f64], c: usize| if k > 0 { &a[g.row(j, k - 1)] } else { &ghosts.bottom[c][..] };
         let zc = g.z_centre(k);
         let (z_above, z_below) = (
             if k + 1 < nz { g.z_centre(k + 1) } else { 2.0 * g.z_faces[nz] - zc },
@@ -121,7 +117,7 @@ impl Centred {
             v: &vel.v[r.clone()],
             v_north: &vel.v[rn.clone()],
             w: &vel.w[r.clone()],
-            w_above: &vel.w[row(j, k + 1)],
+            w_above: &vel.w[g.row(j, k + 1)],
             cu: [&self.u[rn.clone()], &self.u[rs.clone()], above(&self.u, 0), below(&self.u, 0)],
             cv: [&self.v[r.clone()], above(&self.v, 1), below(&self.v, 1)],
             cw: [&self.w[r], &self.w[rn], &self.w[rs]],

@@ -51,6 +51,14 @@ impl Grid {
         i + self.n[0] * (j + self.n[1] * k)
     }
 
+    /// The indices of row (j, k) along x in a cell-centred array (or in a w array, whose levels
+    /// are faces): `nx` values, contiguous.
+    #[inline]
+    pub fn row(&self, j: usize, k: usize) -> std::ops::Range<usize> {
+        let start = self.idx(0, j, k);
+        start..start + self.n[0]
+    }
+
     pub fn cells(&self) -> usize {
         self.n[0] * self.n[1] * self.n[2]
     }

@@ -32,9 +32,8 @@ pub fn divergence_into(g: &Grid, nb: &Neighbours, vel: &Velocity, scale: f64, ou
         for k in k0..k1 {
             let idz = 1.0 / g.dz(k);
             for j in 0..ny {
-                let row = |j: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
-                let r = row(j);
-                let (u, v, v_north) = (&u[r.clone()], &v[r.clone()], &v[row(nb.yp[j])]);
+                let r = g.row(j, k);
+                let (u, v, v_north) = (&u[r.clone()], &v[r.clone()], &v[g.row(nb.yp[j], k)]);
                 let (w, w_above) = (&w[r.clone()], &w[r.start + plane..r.end + plane]);
                 let d = &mut d[r.start - k0 * plane..r.end - k0 * plane];
                 along_x!(nx, |i, ie, _iw| {
@@ -65,9 +64,8 @@ pub fn subtract_gradient(g: &Grid, nb: &Neighbours, p: &[f64], factor: f64, vel:
             let below = k.saturating_sub(1);
             let dzc = if k > 0 { g.dz_centres(k) } else { 1.0 };
             for j in 0..ny {
-                let row = |j: usize, k: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
-                let r = row(j, k);
-                let (pc, ps, pb) = (&p[r.clone()], &p[row(nb.ym[j], k)], &p[row(j, below)]);
+                let r = g.row(j, k);
+                let (pc, ps, pb) = (&p[r.clone()], &p[g.row(nb.ym[j], k)], &p[g.row(j, below)]);
                 let o = r.start - k0 * plane..r.end - k0 * plane;
                 let (u, v) = (&mut u[o.clone()], &mut v[o.clone()]);
                 along_x!(nx, |i, _ie, iw| {

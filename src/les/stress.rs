@@ -79,9 +79,8 @@ pub fn stress_divergence(
                 }
                 // The interior faces of `face`, row by row.
                 let idzc = 1.0 / g.dz_centres(k);
-                let row = |j: usize, k: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
                 let js = nb.ym[j];
-                let (r, rd, rs, rsd) = (row(j, k), row(j, k - 1), row(js, k), row(js, k - 1));
+                let (r, rd, rs, rsd) = (g.row(j, k), g.row(j, k - 1), g.row(js, k), g.row(js, k - 1));
                 let (nu_c, nu_d, nu_s, nu_sd) = (&nu_e[r.clone()], &nu_e[rd.clone()], &nu_e[rs.clone()], &nu_e[rsd]);
                 let (u_c, u_d, v_c, v_d) = (&u[r.clone()], &u[rd.clone()], &v[r.clone()], &v[rd]);
                 let (w_c, w_s) = (&w[r], &w[rs]);
@@ -114,13 +113,12 @@ pub fn stress_divergence(
             let (below, dzc) = if k > 0 { (k - 1, g.dz_centres(k)) } else { (k, 1.0) };
             let idz_below = 1.0 / g.dz(below);
             for j in 0..ny {
-                let row = |j: usize, k: usize| nx * (j + ny * k)..nx * (j + ny * k) + nx;
                 let (jn, js) = (nb.yp[j], nb.ym[j]);
-                let (r, rn, rs) = (row(j, k), row(jn, k), row(js, k));
+                let (r, rn, rs) = (g.row(j, k), g.row(jn, k), g.row(js, k));
                 let (u_c, u_n, u_s) = (&u[r.clone()], &u[rn.clone()], &u[rs.clone()]);
                 let (v_c, v_n, v_s) = (&v[r.clone()], &v[rn.clone()], &v[rs.clone()]);
                 let (nu_c, nu_n, nu_s) = (&nu_e[r.clone()], &nu_e[rn.clone()], &nu_e[rs]);
-                let (w_c, w_up, w_d) = (&w[r.clone()], &w[row(j, k + 1)], &w[row(j, below)]);
+                let (w_c, w_up, w_d) = (&w[r.clone()], &w[g.row(j, k + 1)], &w[g.row(j, below)]);
                 xx_row(&mut xx_c, nu_c, u_c, idx);
                 xy_row(&mut xy_c, nu_c, nu_s, u_c, u_s, v_c, idx, idy);
                 xy_row(&mut xy_n, nu_n, nu_c, u_n, u_c, v_n, idx, idy);
@@ -128,7 +126,7 @@ pub fn stress_divergence(
                 across_row(&mut yy_s, nu_s, v_s, v_c, idy);
                 across_row(&mut zz_c, nu_c, w_c, w_up, idz);
                 if k > 0 {
-                    across_row(&mut zz_d, &nu_e[row(j, below)], w_d, w_c, idz_below);
+                    across_row(&mut zz_d, &nu_e[g.row(j, below)], w_d, w_c, idz_below);
                 } else {
                     zz_d.copy_from_slice(&zz_c);
                 }

@@ -26,6 +26,15 @@ impl Wall {
         }
     }
 
+    /// The ghosts of component `c` of a row of values next to this wall, into `out` (of the
+    /// row's length).
+    #[inline]
+    pub fn ghost_row(&self, c: usize, inner: &[f64], out: &mut [f64]) {
+        for (g, &x) in out.iter_mut().zip(inner) {
+            *g = self.ghost(c, x);
+        }
+    }
+
     /// Whether this wall holds the fluid (so that wall units and damping refer to it).
     pub fn is_no_slip(&self) -> bool {
         matches!(self, Wall::NoSlip { .. })
