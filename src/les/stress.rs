@@ -39,32 +39,18 @@ pub fn stress_divergence(
     let (idx, idy) = (1.0 / g.dx, 1.0 / g.dy);
 
     let StressWork { xz, yz } = work;
-    // Shear stresses on the z faces: interior faces from the two layers, walls from the ghosts.
-    let face = |k: usize, j: usize, i: usize| -> (f64, f64) {
-        let js = nb.ym[j];
-        let iw = nb.xm[i];
-        let f = i + nx * (j + ny * k);
-        if k == 0 || k == nz {
-            let (wall, kc, sign) = if k == 0 { (&walls.bottom, 0, 1.0) } else { (&walls.top, nz - 1, -1.0) };
-            let c = i + nx * (j + ny * kc);
-            let cw = iw + nx * (j + ny * kc);
-            let cs = i + nx * (js + ny * kc);
-            let h = g.dz(kc);
-            // (inner - ghost) / h, oriented upwards.
-            let dudz = sign * (u[c] - wall.ghost(0, u[c])) / h;
-            let dvdz = sign * (v[c] - wall.ghost(1, v[c])) / h;
-            (0.5 * (nu_e[c] + nu_e[cw]) * dudz, 0.5 * (nu_e[c] + nu_e[cs]) * dvdz)
-        } else {
-            let c = f;
-            let (cw, cs) = (iw + nx * (j + ny * k), i + nx * (js + ny * k));
-            let idzc = 1.0 / g.dz_centres(k);
-            let nu_xz = 0.25 * (nu_e[c] + nu_e[cw] + nu_e[c - plane] + nu_e[cw - plane]);
-            let nu_yz = 0.25 * (nu_e[c] + nu_e[cs] + nu_e[c - plane] + nu_e[cs - plane]);
-            (
-                nu_xz * ((u[c] - u[c - plane]) * idzc + (w[f] - w[cw]) * idx),
-                nu_yz * ((v[c] - v[c - plane]) * idzc + (w[f] - w[cs]) * idy),
-            )
-        }
+    // Shear stresses on the z faces: the walls' from the ghosts here, the interior faces from the
+    // two layers row by row below.
+    let wall_face = |k: usize, j: usize, i: usize| -> (f64, f64) {
+        let (wall, kc, sign) = if k == 0 { (&walls.bottom, 0, 1.0) } else { (&walls.top, nz - 1, -1.0) };
+        let c = i + nx * (j + ny * kc);
+        let cw = nb.xm[i] + nx * (j + ny * kc);
+        let cs = i + nx * (nb.ym[j] + ny * kc);
+        let h = g.dz(kc);
+        // (inner - ghost) / h, oriented upwards.
+        let dudz = sign * (u[c] - wall.ghost(0, u[c])) / h;
+        let dvdz = sign * (v[c] - wall.ghost(1, v[c])) / h;
+        (0.5 * (nu_e[c] + nu_e[cw]) * dudz, 0.5 * (nu_e[c] + nu_e[cs]) * dvdz)
     };
     by_levels(nz, plane, threads, [&mut xz[..], &mut yz[..]], |k0, k1, [txz, tyz]| {
         for k in k0..k1 {
@@ -73,11 +59,10 @@ pub fn stress_divergence(
                 let (txz, tyz) = (&mut txz[o.clone()], &mut tyz[o]);
                 if k == 0 {
                     for i in 0..nx {
-                        (txz[i], tyz[i]) = face(k, j, i);
+                        (txz[i], tyz[i]) = wall_face(k, j, i);
                     }
                     continue;
                 }
-                // The interior faces of `face`, row by row.
                 let idzc = 1.0 / g.dz_centres(k);
                 let js = nb.ym[j];
                 let (r, rd, rs, rsd) = (g.row(j, k), g.row(j, k - 1), g.row(js, k), g.row(js, k - 1));
@@ -96,7 +81,7 @@ pub fn stress_divergence(
     for j in 0..ny {
         for i in 0..nx {
             let f = i + nx * (j + ny * nz);
-            (xz[f], yz[f]) = face(nz, j, i);
+            (xz[f], yz[f]) = wall_face(nz, j, i);
         }
     }
     let (xz, yz) = (&xz[..], &yz[..]);
