@@ -1,7 +1,8 @@
 //! Where two spheres, or a sphere and a plane, touch, and how their surfaces move there: the
 //! [`ContactState`] the law takes. The contact point lies half the overlap inside each surface.
 
-use super::ContactState;
+use super::lanes::{Lane, V3};
+use super::{ContactLanes, ContactState};
 use crate::math::Vec3;
 
 /// Contact of sphere i (radius `ri` [m], velocity `ui` [m/s], spin `wi` [rad/s]) with sphere j,
@@ -10,13 +11,39 @@ use crate::math::Vec3;
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn sphere_sphere(d: Vec3, dist: f64, ri: f64, ui: Vec3, wi: Vec3, rj: f64, uj: Vec3, wj: Vec3) -> ContactState {
+    let c = sphere_sphere_lanes(d.into(), dist, ri, ui.into(), wi.into(), rj, uj.into(), wj.into());
+    ContactState {
+        normal: c.normal.into(),
+        overlap: c.overlap,
+        arm_i: c.arm_i,
+        arm_j: c.arm_j,
+        relative_velocity: c.relative_velocity.into(),
+        relative_spin: c.relative_spin.into(),
+    }
+}
+
+/// [`sphere_sphere`] of one pair or of a batch side by side (see [`Lane`]): the one function
+/// that holds the geometry.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn sphere_sphere_lanes<T: Lane>(
+    d: V3<T>,
+    dist: T,
+    ri: T,
+    ui: V3<T>,
+    wi: V3<T>,
+    rj: T,
+    uj: V3<T>,
+    wj: V3<T>,
+) -> ContactLanes<T> {
     let overlap = ri + rj - dist;
     // One division for the three components.
-    let normal = d * (1.0 / dist);
-    let (arm_i, arm_j) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
-    let vi = ui + wi.cross(&(normal * arm_i));
-    let vj = uj + wj.cross(&(-normal * arm_j));
-    ContactState { normal, overlap, arm_i, arm_j, relative_velocity: vj - vi, relative_spin: wi - wj }
+    let normal = d.scale(T::splat(1.0) / dist);
+    let half = T::splat(0.5);
+    let (arm_i, arm_j) = (ri - half * overlap, rj - half * overlap);
+    let vi = ui + wi.cross(&normal.scale(arm_i));
+    let vj = uj + wj.cross(&(-normal).scale(arm_j));
+    ContactLanes { normal, overlap, arm_i, arm_j, relative_velocity: vj - vi, relative_spin: wi - wj }
 }
 
 /// Contact of a sphere (radius `r` [m], velocity `u` [m/s], spin `w` [rad/s]) with a resting

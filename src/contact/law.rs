@@ -1,5 +1,6 @@
 //! The contact law and its slots.
 
+use super::lanes::{Lane, V3};
 use crate::math::Vec3;
 use std::f64::consts::PI;
 
@@ -100,6 +101,40 @@ pub struct PairForce {
     pub dashpots: (f64, f64),
 }
 
+/// [`PairProperties`] of one contact or of a batch (see [`Lane`]), in the same units.
+#[derive(Clone, Copy, Debug)]
+pub struct PairLanes<T> {
+    /// E* [Pa].
+    pub youngs: T,
+    /// G* [Pa].
+    pub shear: T,
+    /// R* [m].
+    pub radius: T,
+    /// m* [kg].
+    pub mass: T,
+}
+
+/// [`ContactState`] of one contact or of a batch, in the same units.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactLanes<T> {
+    pub normal: V3<T>,
+    pub overlap: T,
+    pub arm_i: T,
+    pub arm_j: T,
+    pub relative_velocity: V3<T>,
+    pub relative_spin: V3<T>,
+}
+
+/// [`PairForce`] of one contact or of a batch, in the same units.
+#[derive(Clone, Copy, Debug)]
+pub struct ForceLanes<T> {
+    pub on_i: V3<T>,
+    pub torque_i: V3<T>,
+    pub torque_j: V3<T>,
+    pub normal: T,
+    pub dashpots: (T, T),
+}
+
 /// `2 sqrt(5/6)`, the damping prefactor of eqs. 26–27.
 pub(crate) const DAMPING_PREFACTOR: f64 = 1.825_741_858_350_553_7;
 
@@ -197,65 +232,97 @@ impl PreparedLaw {
         dt: f64,
         beta: f64,
     ) -> PairForce {
+        let props = PairLanes { youngs: p.youngs, shear: p.shear, radius: p.radius, mass: p.mass };
+        let state = ContactLanes {
+            normal: c.normal.into(),
+            overlap: c.overlap,
+            arm_i: c.arm_i,
+            arm_j: c.arm_j,
+            relative_velocity: c.relative_velocity.into(),
+            relative_spin: c.relative_spin.into(),
+        };
+        let mut lanes = V3::from(*spring);
+        let f = self.hertz_mindlin(&props, &state, &mut lanes, dt, beta);
+        *spring = lanes.into();
+        PairForce {
+            on_i: f.on_i.into(),
+            torque_i: f.torque_i.into(),
+            torque_j: f.torque_j.into(),
+            normal: f.normal,
+            dashpots: f.dashpots,
+        }
+    }
+
+    /// The Hertz–Mindlin force (supplement eqs. 22–30; Zhu et al. 2007) of one contact, or of
+    /// four side by side: the one function that holds the law. Each per-contact branch of the
+    /// law is a per-lane choice, so every lane gets the bits it would get alone.
+    #[inline(always)]
+    pub fn hertz_mindlin<T: Lane>(
+        &self,
+        p: &PairLanes<T>,
+        c: &ContactLanes<T>,
+        spring: &mut V3<T>,
+        dt: f64,
+        beta: T,
+    ) -> ForceLanes<T> {
+        let zero = T::splat(0.0);
         let n = c.normal;
         let root = (p.radius * c.overlap).sqrt();
         // Normal: Hertz spring (eq. 24) and dashpot (eqs. 26, 28).
-        let k_n = 4.0 / 3.0 * p.youngs * root;
-        let gamma_n = -DAMPING_PREFACTOR * beta * (2.0 * p.youngs * root * p.mass).sqrt();
+        let k_n = T::splat(4.0 / 3.0) * p.youngs * root;
+        let gamma_n = T::splat(-DAMPING_PREFACTOR) * beta * (T::splat(2.0) * p.youngs * root * p.mass).sqrt();
         let v_n = c.relative_velocity.dot(&n);
         let mut f_n = k_n * c.overlap - gamma_n * v_n;
         if self.law.floor == NormalFloor::Zero {
-            f_n = f_n.max(0.0);
+            f_n = f_n.max(zero);
         }
-        let mut on_i = -n * f_n;
-        let (mut torque_i, mut torque_j) = (Vec3::zeros(), Vec3::zeros());
-        let mut gamma_tangential = 0.0;
+        let mut on_i = (-n).scale(f_n);
+        let (mut torque_i, mut torque_j) = (V3::zeros(), V3::zeros());
+        let mut gamma_tangential = zero;
 
         if let Some(t) = self.law.tangential {
-            let v_t = c.relative_velocity - n * v_n;
-            // Squared lengths: one square root for the rescaling, none for a fresh spring.
+            let v_t = c.relative_velocity - n.scale(v_n);
+            // The spring turned onto the tangent plane keeping its length; squared lengths, so
+            // one square root for the rescaling.
             let old_len2 = spring.norm_squared();
-            if old_len2 > 0.0 {
-                *spring -= n * spring.dot(&n);
-                let new_len2 = spring.norm_squared();
-                if new_len2 > 0.0 {
-                    *spring *= (old_len2 / new_len2).sqrt();
-                }
-            }
-            *spring += v_t * dt;
+            let projected = *spring - n.scale(spring.dot(&n));
+            let new_len2 = projected.norm_squared();
+            let turned = V3::select(new_len2.gt(zero), projected.scale((old_len2 / new_len2).sqrt()), projected);
+            *spring = V3::select(old_len2.gt(zero), turned, *spring);
+            *spring += v_t.scale(T::splat(dt));
             // Tangential spring and dashpot (eqs. 23, 25, 27, 29).
-            let k_t = 8.0 * p.shear * root;
+            let k_t = T::splat(8.0) * p.shear * root;
             // gamma_t / gamma_n = sqrt(4 G* / E*): a constant of the pair's materials, worked out
             // outside a loop over contacts once this is inlined, where a root per contact was.
-            let gamma_t = gamma_n * (4.0 * p.shear / p.youngs).sqrt();
+            let gamma_t = gamma_n * (T::splat(4.0) * p.shear / p.youngs).sqrt();
             gamma_tangential = gamma_t;
-            let mut f_t = *spring * k_t + v_t * gamma_t;
+            let mut f_t = spring.scale(k_t) + v_t.scale(gamma_t);
             // No adhesion: a pulling normal force (attractive mode) carries no friction.
-            let limit = t.friction * f_n.max(0.0);
+            let limit = T::splat(t.friction) * f_n.max(zero);
             let mag2 = f_t.norm_squared();
-            if mag2 > limit * limit {
-                f_t *= limit / mag2.sqrt();
-                // In sliding the spring holds the whole limited force. Storing `f_t - gamma_t v_t`
-                // instead (LIGGGHTS, LAMMPS) leaves the spring pointing against the slip when the
-                // dashpot dominates, as at first touch; the stiffness then grows with the overlap
-                // and the stored spring reverses the friction force on the next step.
-                *spring = if k_t > 0.0 { f_t / k_t } else { Vec3::zeros() };
-            }
+            let slides = mag2.gt(limit * limit);
+            let limited = f_t.scale(limit / mag2.sqrt());
+            f_t = V3::select(slides, limited, f_t);
+            // In sliding the spring holds the whole limited force. Storing `f_t - gamma_t v_t`
+            // instead (LIGGGHTS, LAMMPS) leaves the spring pointing against the slip when the
+            // dashpot dominates, as at first touch; the stiffness then grows with the overlap
+            // and the stored spring reverses the friction force on the next step.
+            let held = V3::select(k_t.gt(zero), limited.over(k_t), V3::zeros());
+            *spring = V3::select(slides, held, *spring);
             on_i += f_t;
             let lever = n.cross(&f_t);
-            torque_i += lever * c.arm_i;
-            torque_j += lever * c.arm_j;
+            torque_i += lever.scale(c.arm_i);
+            torque_j += lever.scale(c.arm_j);
         }
         if let Some(r) = self.law.rolling {
             let w = c.relative_spin;
-            let wn = w.norm();
-            if wn > 0.0 {
-                let m = w * (-r.coefficient * p.radius * f_n.max(0.0) / wn);
-                torque_i += m;
-                torque_j -= m;
-            }
+            let wn = w.norm_squared().sqrt();
+            let m = w.scale(T::splat(-r.coefficient) * p.radius * f_n.max(zero) / wn);
+            let spins = wn.gt(zero);
+            torque_i = V3::select(spins, torque_i + m, torque_i);
+            torque_j = V3::select(spins, torque_j - m, torque_j);
         }
-        PairForce { on_i, torque_i, torque_j, normal: f_n, dashpots: (gamma_n, gamma_tangential) }
+        ForceLanes { on_i, torque_i, torque_j, normal: f_n, dashpots: (gamma_n, gamma_tangential) }
     }
 }
 

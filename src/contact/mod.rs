@@ -6,6 +6,7 @@
 //! ([`ContactLaw::pair_force`]).
 
 pub mod geometry;
+pub mod lanes;
 mod law;
 mod material;
 mod stable_damping;

@@ -24,6 +24,8 @@
 //! the contact loses the damping that the step cannot carry, and a film-damped contact (whose
 //! rebound is nearly nil anyway) stops a little less abruptly.
 
+use super::lanes::Lane;
+
 /// Rate `gamma_n / m + gamma_t (1/m + a^2 / I)` [1/s] at which one contact's normal and
 /// tangential dashpots `gamma_n`, `gamma_t` [kg/s] damp a grain of translational inertia `m`
 /// [kg] (added mass included) and moment of inertia `I` [kg m^2], touching at lever arm `a` [m]:
@@ -40,6 +42,14 @@ pub const RESOLVED_DASHPOT_RATE: f64 = 0.8;
 pub fn dashpot_scale(rate_step_i: f64, rate_step_j: f64) -> f64 {
     let r = rate_step_i.max(rate_step_j);
     if r <= RESOLVED_DASHPOT_RATE { 1.0 } else { RESOLVED_DASHPOT_RATE / r }
+}
+
+/// [`dashpot_scale`] of a batch of contacts side by side (see [`crate::contact::lanes`]).
+#[inline(always)]
+pub fn dashpot_scale_lanes<T: Lane>(rate_step_i: T, rate_step_j: T) -> T {
+    let r = rate_step_i.max(rate_step_j);
+    let resolved = T::splat(RESOLVED_DASHPOT_RATE);
+    T::select(r.le(resolved), T::splat(1.0), resolved / r)
 }
 
 /// Summed dashpot rate times the step [-] of one contact at the deepest point of a head-on

@@ -5,10 +5,12 @@ use super::candidates::Candidates;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use super::surfaces::{SurfaceModel, SurfaceScene};
+use crate::contact::geometry::sphere_sphere_lanes;
+use crate::contact::lanes::{F64x4, Lane, V3};
 use crate::contact::{
-    ContactLaw, ContactState, ElasticMaterial, PairForce, PairProperties, PreparedLaw, RealisedRestitution,
-    dashpot_rate, dashpot_scale, deep_overlap_cause, effective_shear, effective_youngs, geometry, harmonic,
-    impact_stokes_number, legendre_restitution_log,
+    ContactLaw, ContactState, ElasticMaterial, PairForce, PairLanes, PairProperties, PreparedLaw, RealisedRestitution,
+    dashpot_rate, dashpot_scale, dashpot_scale_lanes, deep_overlap_cause, effective_shear, effective_youngs, geometry,
+    harmonic, impact_stokes_number, legendre_restitution_log,
 };
 use crate::math::Vec3;
 use crate::surface::SurfaceContact;
@@ -215,6 +217,9 @@ type HandRows<'a> =
 struct Sums {
     /// By grain.
     acc: Vec<Accumulated>,
+    /// A block's candidates the walk's second pass takes: slots, [`TOUCHES`] set for grain
+    /// pairs that touch.
+    near: Vec<u32>,
     /// The walk's contacts, when a [`ContactLog`] is kept.
     log: Vec<ContactRecord>,
     /// The first contact deeper than the model allows.
@@ -269,11 +274,125 @@ impl Sums {
         if set.tally {
             self.lowest.resize(n, f64::INFINITY);
         }
-        for pair in blocks.iter_mut().flat_map(|b| b.iter_mut()) {
-            let Some(r) = ready(pair, grains, set) else { continue };
-            let f = set.law.pair_force_damped(&r.props, &r.state, &mut pair.spring, set.dt, r.beta);
-            self.take(&r.contact(f), grains, set, step);
+        // First, with no branch on it (which way it goes is a coin toss in a bed), which grain
+        // pairs touch, and which of the rest still hold a history to forget; then those go in
+        // list order, the touching ones to the law four at a time (see
+        // `crate::contact::lanes`). A batch is flushed before a wall's contact, so every
+        // contact's sums are added in list order.
+        let mut batch = Batch::default();
+        let mut near = std::mem::take(&mut self.near);
+        for block in blocks.iter_mut() {
+            let block: &mut [Candidate] = block;
+            near.resize(block.len(), 0);
+            let mut n = 0;
+            for (k, pair) in block.iter().enumerate() {
+                let (mark, keep) = match pair.key {
+                    PairKey::Grains(i, j) => {
+                        let touches = close(i, j, grains, set);
+                        let s = pair.spring;
+                        let held = (s.x != 0.0) | (s.y != 0.0) | (s.z != 0.0) | !pair.damping.is_nan();
+                        ((touches as u32) << 31, touches | held)
+                    }
+                    PairKey::Wall { .. } => (0, true),
+                };
+                near[n] = k as u32 | mark;
+                n += keep as usize;
+            }
+            for &entry in &near[..n] {
+                let (k, touches) = (entry & !TOUCHES, entry & TOUCHES != 0);
+                let pair = &mut block[k as usize];
+                if let PairKey::Grains(i, j) = pair.key {
+                    if !touches {
+                        pair.part();
+                    } else if let Some(p) = touching(pair, k, i, j, grains, set) {
+                        batch.pending[batch.len] = p;
+                        batch.len += 1;
+                        if batch.len == LANES {
+                            self.flush(&mut batch, block, grains, set, step);
+                        }
+                    }
+                    continue;
+                }
+                self.flush(&mut batch, block, grains, set, step);
+                let pair = &mut block[k as usize];
+                let Some(r) = wall_ready(pair, grains, set) else { continue };
+                let f = set.law.pair_force_damped(&r.props, &r.state, &mut pair.spring, set.dt, r.beta);
+                self.take(&r.contact(f), grains, set, step);
+            }
+            self.flush(&mut batch, block, grains, set, step);
         }
+        self.near = near;
+    }
+
+    /// The forces of the batch's grain pairs, four side by side (a short batch padded with
+    /// copies of its first pair, whose results are dropped), added into the sums in order; the
+    /// batch is left empty.
+    // One copy of the batch's code, not one per place that flushes: the loop then fits the
+    // processor's cache of decoded instructions.
+    #[inline(never)]
+    fn flush(&mut self, batch: &mut Batch, block: &mut [Candidate], g: Grains, set: &Setting, step: u64) {
+        let n = batch.len;
+        if n == 0 {
+            return;
+        }
+        for l in n..LANES {
+            batch.pending[l] = batch.pending[0];
+        }
+        let p = &batch.pending;
+        let (ci, cj) = (|p: &Pending| &g.centres[p.i as usize], |p: &Pending| &g.centres[p.j as usize]);
+        let (ri, rj) = (lanes(p, |p| ci(p)[3]), lanes(p, |p| cj(p)[3]));
+        let d = V3::new(
+            lanes(p, |p| cj(p)[0] - ci(p)[0]),
+            lanes(p, |p| cj(p)[1] - ci(p)[1]),
+            lanes(p, |p| cj(p)[2] - ci(p)[2]),
+        );
+        let d = set.periodic.nearest_lanes(d);
+        let (mi, mj) = (|p: &Pending| &g.motion[p.i as usize], |p: &Pending| &g.motion[p.j as usize]);
+        let state = sphere_sphere_lanes(
+            d,
+            d.norm_squared().sqrt(),
+            ri,
+            vectors(p, |p| mi(p).u),
+            vectors(p, |p| mi(p).w),
+            rj,
+            vectors(p, |p| mj(p).u),
+            vectors(p, |p| mj(p).w),
+        );
+        let (youngs, shear) = set.model.moduli;
+        let props = PairLanes {
+            youngs: F64x4::splat(youngs),
+            shear: F64x4::splat(shear),
+            radius: lanes(p, |p| block[p.slot as usize].pair[0]),
+            mass: lanes(p, |p| block[p.slot as usize].pair[1]),
+        };
+        let beta = match set.model.wet {
+            None => F64x4::splat(set.law.beta()),
+            Some(_) => lanes(p, |p| block[p.slot as usize].damping),
+        };
+        // Dashpots are linear in beta: scaling beta scales both (see `crate::contact::stable_damping`).
+        let scale = dashpot_scale_lanes(lanes(p, |p| mi(p).rate), lanes(p, |p| mj(p).rate));
+        let mut springs = vectors(p, |p| block[p.slot as usize].spring);
+        let f = set.law.hertz_mindlin(&props, &state, &mut springs, set.dt, beta * scale);
+        for (l, p) in p.iter().enumerate().take(n) {
+            block[p.slot as usize].spring = springs.lane(l);
+            let force = PairForce {
+                on_i: f.on_i.lane(l),
+                torque_i: f.torque_i.lane(l),
+                torque_j: f.torque_j.lane(l),
+                normal: f.normal.0[l],
+                dashpots: (f.dashpots.0.0[l], f.dashpots.1.0[l]),
+            };
+            let contact = Contact {
+                i: p.i,
+                j: Some(p.j),
+                overlap: state.overlap.0[l],
+                r_min: ri.0[l].min(rj.0[l]),
+                force,
+                dashpots: unscaled(force.dashpots, scale.0[l]),
+            };
+            self.take(&contact, g, set, step);
+        }
+        batch.len = 0;
     }
 
     /// Adds contact `c`'s force, torques and rates into the sums, and notes what the step keeps
@@ -388,62 +507,104 @@ impl Ready {
     }
 }
 
-/// Candidate `pair` ready for the law (supplement eqs. 22–30), or `None` (its spring zeroed: a
-/// contact that opened forgets it) when the two are apart.
+/// Wall candidate `pair` ready for the law (supplement eqs. 22–30), or `None` (its spring
+/// zeroed: a contact that opened forgets it) when the grain is off the wall.
 #[inline(always)]
-fn ready(pair: &mut Candidate, g: Grains, set: &Setting) -> Option<Ready> {
+fn wall_ready(pair: &mut Candidate, g: Grains, set: &Setting) -> Option<Ready> {
     let model = set.model;
-    let (props, state, i, j, r_min) = match pair.key {
-        PairKey::Wall { grain, wall } => {
-            let wm = &model.walls[wall as usize];
-            let c = &g.centres[grain as usize];
-            let overlap = c[3] - (Vec3::new(c[0], c[1], c[2]) - wm.point).dot(&wm.normal);
-            if overlap <= 0.0 {
-                pair.part();
-                return None;
-            }
-            let (b, mo) = (&g.bodies[grain as usize], &g.motion[grain as usize]);
-            let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
-            let state = geometry::sphere_wall(overlap, wm.normal, b.r, mo.u, mo.w);
-            (props, state, grain, None, b.r)
-        }
-        PairKey::Grains(i, j) => {
-            // Most candidates are apart: decide that from the compact centres alone.
-            let (ci, cj) = (&g.centres[i as usize], &g.centres[j as usize]);
-            let d = set.periodic.nearest(Vec3::new(cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]));
-            let dist2 = d.norm_squared();
-            let reach = ci[3] + cj[3];
-            if dist2 >= reach * reach {
-                pair.part();
-                return None;
-            }
-            if pair.pair[0].is_nan() {
-                pair.pair = pair_constants(&g.bodies[i as usize], &g.bodies[j as usize]);
-            }
-            // Two fixed grains: neither moves, nothing to compute.
-            if pair.pair[1] == 0.0 {
-                return None;
-            }
-            let (youngs, shear) = model.moduli;
-            let props = PairProperties { youngs, shear, radius: pair.pair[0], mass: pair.pair[1] };
-            let (mi, mj) = (&g.motion[i as usize], &g.motion[j as usize]);
-            let state = geometry::sphere_sphere(d, dist2.sqrt(), ci[3], mi.u, mi.w, cj[3], mj.u, mj.w);
-            (props, state, i, Some(j), ci[3].min(cj[3]))
-        }
-    };
+    let PairKey::Wall { grain, wall } = pair.key else { unreachable!("grain pairs go by `touching`") };
+    let wm = &model.walls[wall as usize];
+    let c = &g.centres[grain as usize];
+    let overlap = c[3] - (Vec3::new(c[0], c[1], c[2]) - wm.point).dot(&wm.normal);
+    if overlap <= 0.0 {
+        pair.part();
+        return None;
+    }
+    let (b, mo) = (&g.bodies[grain as usize], &g.motion[grain as usize]);
+    let props = PairProperties { youngs: wm.moduli.0, shear: wm.moduli.1, radius: b.r, mass: b.m };
+    let state = geometry::sphere_wall(overlap, wm.normal, b.r, mo.u, mo.w);
     let beta = match &model.wet {
         None => set.law.beta(),
         Some(wet) => {
             if pair.damping.is_nan() {
                 let approach = (-state.relative_velocity.dot(&state.normal)).max(0.0);
-                pair.damping = wet.beta(wet_pair_mass(g.bodies, i, j), approach, props.radius);
+                pair.damping = wet.beta(wet_pair_mass(g.bodies, grain, None), approach, props.radius);
             }
             pair.damping
         }
     };
     // Dashpots are linear in beta: scaling beta scales both (see `crate::contact::stable_damping`).
-    let scale = dashpot_scale(g.motion[i as usize].rate, j.map_or(0.0, |j| g.motion[j as usize].rate));
-    Some(Ready { i, j, r_min, props, state, beta: beta * scale, scale })
+    let scale = dashpot_scale(mo.rate, 0.0);
+    Some(Ready { i: grain, j: None, r_min: b.r, props, state, beta: beta * scale, scale })
+}
+
+/// Whether grains `i` and `j` overlap (their nearest periodic images).
+#[inline(always)]
+fn close(i: u32, j: u32, g: Grains, set: &Setting) -> bool {
+    let (ci, cj) = (&g.centres[i as usize], &g.centres[j as usize]);
+    let d = set.periodic.nearest(Vec3::new(cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]));
+    let reach = ci[3] + cj[3];
+    d.norm_squared() < reach * reach
+}
+
+/// The bit of a [`Sums::near`] entry that says its grain pair touches (blocks are far shorter
+/// than 2^31 candidates).
+const TOUCHES: u32 = 1 << 31;
+
+/// Contacts the law computes side by side.
+const LANES: usize = 4;
+
+/// A touching grain pair waiting for the law: its slot in its block and its grains.
+#[derive(Clone, Copy, Default)]
+struct Pending {
+    slot: u32,
+    i: u32,
+    j: u32,
+}
+
+/// Grain pairs waiting for the law, at most [`LANES`].
+#[derive(Default)]
+struct Batch {
+    pending: [Pending; LANES],
+    len: usize,
+}
+
+/// One quantity of each pending pair, side by side.
+#[inline(always)]
+fn lanes(p: &[Pending; LANES], f: impl Fn(&Pending) -> f64) -> F64x4 {
+    F64x4(std::array::from_fn(|l| f(&p[l])))
+}
+
+/// One vector of each pending pair, side by side.
+#[inline(always)]
+fn vectors(p: &[Pending; LANES], f: impl Fn(&Pending) -> Vec3) -> V3<F64x4> {
+    V3::gather(std::array::from_fn(|l| f(&p[l])))
+}
+
+/// Touching grain pair `pair` (grains `i < j`, at `slot` of its block) as the law will take it,
+/// or `None` when both are fixed.
+#[inline(always)]
+fn touching(pair: &mut Candidate, slot: u32, i: u32, j: u32, g: Grains, set: &Setting) -> Option<Pending> {
+    if pair.pair[0].is_nan() {
+        pair.pair = pair_constants(&g.bodies[i as usize], &g.bodies[j as usize]);
+    }
+    // Two fixed grains: neither moves, nothing to compute.
+    if pair.pair[1] == 0.0 {
+        return None;
+    }
+    if let Some(wet) = &set.model.wet {
+        if pair.damping.is_nan() {
+            // Once per contact: the approach speed the wet restitution is set by.
+            let (ci, cj) = (&g.centres[i as usize], &g.centres[j as usize]);
+            let d = set.periodic.nearest(Vec3::new(cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]));
+            let dist2 = d.norm_squared();
+            let (mi, mj) = (&g.motion[i as usize], &g.motion[j as usize]);
+            let state = geometry::sphere_sphere(d, dist2.sqrt(), ci[3], mi.u, mi.w, cj[3], mj.u, mj.w);
+            let approach = (-state.relative_velocity.dot(&state.normal)).max(0.0);
+            pair.damping = wet.beta(wet_pair_mass(g.bodies, i, Some(j)), approach, pair.pair[0]);
+        }
+    }
+    Some(Pending { slot, i, j })
 }
 
 /// Dashpots `(gamma_n, gamma_t)` [kg/s] a contact used at dashpot scale `scale`, before it.

@@ -35,8 +35,10 @@ impl PairKey {
     }
 }
 
-/// One candidate pair and its contact history.
+/// One candidate pair and its contact history, in one cache line (the force loop reads every
+/// candidate at every step; one straddling two lines costs two).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(align(64))]
 pub struct Candidate {
     pub key: PairKey,
     /// Accumulated tangential displacement [m]; zero while the pair is apart.

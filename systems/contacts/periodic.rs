@@ -1,3 +1,4 @@
+use crate::contact::lanes::{Lane, V3};
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
@@ -39,6 +40,23 @@ impl Periodic {
             (false, true) => &[2],
             (false, false) => &[],
         }
+    }
+
+    /// [`Self::nearest`] of a batch of separations side by side (see `crate::contact::lanes`),
+    /// each lane's folding a choice of that lane: the bits [`Self::nearest`] gives each.
+    #[inline(always)]
+    pub fn nearest_lanes<T: Lane>(&self, mut d: V3<T>) -> V3<T> {
+        let fold = |b: Option<(f64, f64)>, c: &mut T| {
+            if let Some((lo, hi)) = b {
+                let l = hi - lo;
+                let (half, minus_half) = (T::splat(0.5 * l), T::splat(-0.5 * l));
+                let wrapped = T::select(minus_half.gt(*c), *c + T::splat(l), *c);
+                *c = T::select(c.gt(half), *c - T::splat(l), wrapped);
+            }
+        };
+        fold(self.x, &mut d.x);
+        fold(self.y, &mut d.y);
+        d
     }
 
     /// The periodic copy of the separation `d` [m] nearest to zero: valid for any pair closer
