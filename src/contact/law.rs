@@ -429,4 +429,92 @@ mod tests {
         assert!(law.damping.is_none() && law.tangential.is_some() && law.rolling.is_some());
         assert!(f(0.9, 0.0, 0.0).unwrap().tangential.is_none());
     }
+
+    /// Four contacts through the law side by side give each the bits it gets alone, over
+    /// contacts that stick and slide, fresh springs and held ones, spinning and not, and every
+    /// combination of slots.
+    #[test]
+    fn four_contacts_side_by_side_give_each_the_bits_it_gets_alone() {
+        use crate::contact::lanes::F64x4;
+        let mut rng = crate::rng::SplitMix64::new(7);
+        let mut v =
+            |scale: f64| Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)) * scale;
+        let contacts: Vec<(PairProperties, ContactState, Vec3, f64)> = (0..64)
+            .map(|k| {
+                let normal = v(1.0).normalize();
+                let overlap = 1e-7 * (1.0 + (k % 7) as f64);
+                let props =
+                    PairProperties { youngs: 1e9, shear: 4e8, radius: 1e-3 * (1.0 + 0.1 * (k % 3) as f64), mass: 1e-5 };
+                let state = ContactState {
+                    normal,
+                    overlap,
+                    arm_i: 1e-3 - 0.5 * overlap,
+                    arm_j: 1.2e-3 - 0.5 * overlap,
+                    relative_velocity: v(0.05),
+                    relative_spin: if k % 5 == 0 { Vec3::zeros() } else { v(30.0) },
+                };
+                // Fresh springs, small held ones, and ones long past the Coulomb limit.
+                let spring = match k % 4 {
+                    0 => Vec3::zeros(),
+                    1 | 2 => v(1e-9),
+                    _ => v(1e-5),
+                };
+                (props, state, spring, -0.3 * (k % 3) as f64)
+            })
+            .collect();
+        let (mut slid, mut stuck) = (0, 0);
+        for (floor, friction, rolling) in [
+            (NormalFloor::Zero, 0.5, 0.0),
+            (NormalFloor::Zero, 0.5, 0.1),
+            (NormalFloor::Attractive, 0.3, 0.05),
+            (NormalFloor::Zero, 0.0, 0.0),
+        ] {
+            let law = ContactLaw::from_coefficients(0.6, friction, rolling, floor).unwrap().prepare();
+            for four in contacts.chunks(4) {
+                let lane = |f: &dyn Fn(&(PairProperties, ContactState, Vec3, f64)) -> f64| {
+                    F64x4(std::array::from_fn(|l| f(&four[l])))
+                };
+                let vector = |f: &dyn Fn(&(PairProperties, ContactState, Vec3, f64)) -> Vec3| {
+                    V3::gather(std::array::from_fn(|l| f(&four[l])))
+                };
+                let props = PairLanes {
+                    youngs: lane(&|c| c.0.youngs),
+                    shear: lane(&|c| c.0.shear),
+                    radius: lane(&|c| c.0.radius),
+                    mass: lane(&|c| c.0.mass),
+                };
+                let state = ContactLanes {
+                    normal: vector(&|c| c.1.normal),
+                    overlap: lane(&|c| c.1.overlap),
+                    arm_i: lane(&|c| c.1.arm_i),
+                    arm_j: lane(&|c| c.1.arm_j),
+                    relative_velocity: vector(&|c| c.1.relative_velocity),
+                    relative_spin: vector(&|c| c.1.relative_spin),
+                };
+                let mut springs = vector(&|c| c.2);
+                let f = law.hertz_mindlin(&props, &state, &mut springs, 1e-6, lane(&|c| c.3));
+                for (l, c) in four.iter().enumerate() {
+                    let mut spring = c.2;
+                    let alone = law.pair_force_damped(&c.0, &c.1, &mut spring, 1e-6, c.3);
+                    let bits = |v: Vec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+                    assert_eq!(bits(springs.lane(l)), bits(spring), "spring");
+                    assert_eq!(bits(f.on_i.lane(l)), bits(alone.on_i), "force");
+                    assert_eq!(bits(f.torque_i.lane(l)), bits(alone.torque_i), "torque on i");
+                    assert_eq!(bits(f.torque_j.lane(l)), bits(alone.torque_j), "torque on j");
+                    assert_eq!(f.normal.0[l].to_bits(), alone.normal.to_bits());
+                    assert_eq!(f.dashpots.0.0[l].to_bits(), alone.dashpots.0.to_bits());
+                    assert_eq!(f.dashpots.1.0[l].to_bits(), alone.dashpots.1.to_bits());
+                    if friction > 0.0 {
+                        let elastic = (alone.on_i + c.1.normal * alone.normal).norm();
+                        if (elastic - friction * alone.normal.max(0.0)).abs() < 1e-9 * elastic.max(1e-300) {
+                            slid += 1;
+                        } else {
+                            stuck += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(slid > 10 && stuck > 10, "both branches taken: {slid} sliding, {stuck} sticking");
+    }
 }

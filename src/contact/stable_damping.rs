@@ -85,6 +85,20 @@ mod tests {
     use super::*;
 
     #[test]
+    fn dashpot_scales_side_by_side_are_each_the_scale_alone() {
+        use crate::contact::lanes::F64x4;
+        let rates = [0.0, 0.3, 0.8, 0.8000001, 2.6, 40.0, 0.79, 1e-300];
+        for k in (0..8).step_by(4) {
+            let (i, j) =
+                (F64x4(std::array::from_fn(|l| rates[k + l])), F64x4(std::array::from_fn(|l| rates[7 - k - l])));
+            let four = dashpot_scale_lanes(i, j);
+            for l in 0..4 {
+                assert_eq!(four.0[l].to_bits(), dashpot_scale(i.0[l], j.0[l]).to_bits());
+            }
+        }
+    }
+
+    #[test]
     fn impact_rate_of_a_strongly_damped_wall_impact_is_the_laws_dashpots_over_the_mass() {
         // 0.5 mm quartz (softened E = 1e8) on a rigid wall at 0.5 m/s, e = 0.01 (beta -0.827):
         // the normal dashpot alone, from eq. 26 at the Hertz overlap, and with the tangential

@@ -97,6 +97,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn separations_folded_side_by_side_get_the_bits_of_each_folded_alone() {
+        use crate::contact::lanes::F64x4;
+        let p = Periodic { x: Some((-0.3e-3, 7.1e-3)), y: Some((0.1e-3, 2.3e-3)) };
+        // Inside, beyond either half length, at it exactly, and signed zeros.
+        let xs = [0.0, -0.0, 3.7e-3, -3.7e-3, 3.69e-3, -7.0e-3, 6.9e-3, 1e-4];
+        let ys = [1.1e-3, -1.1e-3, -0.0, 2.0e-3, -2.1e-3, 0.0, 1.0999e-3, -1e-5];
+        for k in (0..8).step_by(4) {
+            let d: [Vec3; 4] = std::array::from_fn(|l| Vec3::new(xs[k + l], ys[k + l], 1e-3 * l as f64));
+            let four = p.nearest_lanes(V3::<F64x4>::gather(d));
+            for (l, d) in d.iter().enumerate() {
+                let alone = p.nearest(*d);
+                let bits = |v: Vec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+                assert_eq!(bits(four.lane(l)), bits(alone), "{d:?}");
+            }
+        }
+    }
+
+    #[test]
     fn wrapping_leaves_a_grain_inside_untouched_and_brings_one_outside_back_by_whole_lengths() {
         let p = Periodic { x: Some((-0.3e-3, 7.1e-3)), y: Some((0.1e-3, 2.3e-3)) };
         let inside = Vec3::new(0.7e-3 + 1e-19, 2.29999e-3, -4.0);
