@@ -102,6 +102,7 @@ impl CellList {
             if let Some(o) = old.next_if(|o| o.key == c.key) {
                 c.spring = o.spring;
                 c.damping = o.damping;
+                c.held = o.held;
             }
         }
         std::mem::swap(&mut self.pairs, &mut self.next);

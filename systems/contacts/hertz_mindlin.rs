@@ -289,9 +289,7 @@ impl Sums {
                 let (mark, keep) = match pair.key {
                     PairKey::Grains(i, j) => {
                         let touches = close(i, j, grains, set);
-                        let s = pair.spring;
-                        let held = (s.x != 0.0) | (s.y != 0.0) | (s.z != 0.0) | !pair.damping.is_nan();
-                        ((touches as u32) << 31, touches | held)
+                        ((touches as u32) << 31, touches | pair.held)
                     }
                     PairKey::Wall { .. } => (0, true),
                 };
@@ -304,7 +302,10 @@ impl Sums {
                 if let PairKey::Grains(i, j) = pair.key {
                     if !touches {
                         pair.part();
-                    } else if let Some(p) = touching(pair, k, i, j, grains, set) {
+                        continue;
+                    }
+                    pair.held = true;
+                    if let Some(p) = touching(pair, k, i, j, grains, set) {
                         batch.pending[batch.len] = p;
                         batch.len += 1;
                         if batch.len == LANES {

@@ -54,6 +54,10 @@ pub struct Candidate {
     /// How many of Rapier's collider pairs stand for this candidate (one or more: a grain and
     /// an image, the other way round, the two real grains; see the module doc).
     refs: u8,
+    /// Whether the pair touched at the last step, so that its spring or wet damping may hold
+    /// a history to forget when it parts: the force loop writes nothing to an apart pair
+    /// without one. Not in snapshots: it follows from the spring and the damping.
+    pub(super) held: bool,
 }
 
 impl Candidate {
@@ -62,11 +66,12 @@ impl Candidate {
     pub(super) fn part(&mut self) {
         self.spring = Vec3::zeros();
         self.damping = f64::NAN;
+        self.held = false;
     }
 
     /// A pair with no spring yet.
     pub(super) fn new(key: PairKey) -> Self {
-        Candidate { key, spring: Vec3::zeros(), damping: f64::NAN, pair: [f64::NAN; 2], refs: 1 }
+        Candidate { key, spring: Vec3::zeros(), damping: f64::NAN, pair: [f64::NAN; 2], refs: 1, held: false }
     }
 }
 
@@ -273,4 +278,19 @@ impl crate::persist::Persist for PairKey {
     }
 }
 
-crate::persist_fields!(Candidate { key, spring, damping, refs });
+impl crate::persist::Persist for Candidate {
+    fn put(&self, w: &mut crate::persist::Writer) {
+        crate::persist::Persist::put(&self.key, w);
+        crate::persist::Persist::put(&self.spring, w);
+        crate::persist::Persist::put(&self.damping, w);
+        crate::persist::Persist::put(&self.refs, w);
+    }
+    fn get(&mut self, r: &mut crate::persist::Reader) -> Result<(), String> {
+        crate::persist::Persist::get(&mut self.key, r)?;
+        crate::persist::Persist::get(&mut self.spring, r)?;
+        crate::persist::Persist::get(&mut self.damping, r)?;
+        crate::persist::Persist::get(&mut self.refs, r)?;
+        self.held = self.spring != Vec3::zeros() || !self.damping.is_nan();
+        Ok(())
+    }
+}
