@@ -253,8 +253,8 @@ mod tests {
             for b in v {
                 let (x, y) = (F64x4([a, b, a, b]), F64x4([b, a, b, a]));
                 let same = |four: F64x4, one: [f64; 4]| {
-                    for l in 0..4 {
-                        assert_eq!(four.0[l].to_bits(), one[l].to_bits(), "{a} {b} lane {l}");
+                    for (l, (x, y)) in four.0.iter().zip(one).enumerate() {
+                        assert_eq!(x.to_bits(), y.to_bits(), "{a} {b} lane {l}");
                     }
                 };
                 same(x + y, [a + b, b + a, a + b, b + a]);

@@ -439,7 +439,9 @@ mod tests {
         let mut rng = crate::rng::SplitMix64::new(7);
         let mut v =
             |scale: f64| Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)) * scale;
-        let contacts: Vec<(PairProperties, ContactState, Vec3, f64)> = (0..64)
+        // A contact's properties, state, spring and damping ratio.
+        type Sample = (PairProperties, ContactState, Vec3, f64);
+        let contacts: Vec<Sample> = (0..64)
             .map(|k| {
                 let normal = v(1.0).normalize();
                 let overlap = 1e-7 * (1.0 + (k % 7) as f64);
@@ -471,12 +473,8 @@ mod tests {
         ] {
             let law = ContactLaw::from_coefficients(0.6, friction, rolling, floor).unwrap().prepare();
             for four in contacts.chunks(4) {
-                let lane = |f: &dyn Fn(&(PairProperties, ContactState, Vec3, f64)) -> f64| {
-                    F64x4(std::array::from_fn(|l| f(&four[l])))
-                };
-                let vector = |f: &dyn Fn(&(PairProperties, ContactState, Vec3, f64)) -> Vec3| {
-                    V3::gather(std::array::from_fn(|l| f(&four[l])))
-                };
+                let lane = |f: &dyn Fn(&Sample) -> f64| F64x4(std::array::from_fn(|l| f(&four[l])));
+                let vector = |f: &dyn Fn(&Sample) -> Vec3| V3::gather(std::array::from_fn(|l| f(&four[l])));
                 let props = PairLanes {
                     youngs: lane(&|c| c.0.youngs),
                     shear: lane(&|c| c.0.shear),

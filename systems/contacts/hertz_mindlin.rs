@@ -593,17 +593,17 @@ fn touching(pair: &mut Candidate, slot: u32, i: u32, j: u32, g: Grains, set: &Se
     if pair.pair[1] == 0.0 {
         return None;
     }
-    if let Some(wet) = &set.model.wet {
-        if pair.damping.is_nan() {
-            // Once per contact: the approach speed the wet restitution is set by.
-            let (ci, cj) = (&g.centres[i as usize], &g.centres[j as usize]);
-            let d = set.periodic.nearest(Vec3::new(cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]));
-            let dist2 = d.norm_squared();
-            let (mi, mj) = (&g.motion[i as usize], &g.motion[j as usize]);
-            let state = geometry::sphere_sphere(d, dist2.sqrt(), ci[3], mi.u, mi.w, cj[3], mj.u, mj.w);
-            let approach = (-state.relative_velocity.dot(&state.normal)).max(0.0);
-            pair.damping = wet.beta(wet_pair_mass(g.bodies, i, Some(j)), approach, pair.pair[0]);
-        }
+    if let Some(wet) = &set.model.wet
+        && pair.damping.is_nan()
+    {
+        // Once per contact: the approach speed the wet restitution is set by.
+        let (ci, cj) = (&g.centres[i as usize], &g.centres[j as usize]);
+        let d = set.periodic.nearest(Vec3::new(cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]));
+        let dist2 = d.norm_squared();
+        let (mi, mj) = (&g.motion[i as usize], &g.motion[j as usize]);
+        let state = geometry::sphere_sphere(d, dist2.sqrt(), ci[3], mi.u, mi.w, cj[3], mj.u, mj.w);
+        let approach = (-state.relative_velocity.dot(&state.normal)).max(0.0);
+        pair.damping = wet.beta(wet_pair_mass(g.bodies, i, Some(j)), approach, pair.pair[0]);
     }
     Some(Pending { slot, i, j })
 }
