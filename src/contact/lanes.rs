@@ -24,7 +24,9 @@ pub trait Lane:
     type Mask: Copy;
     fn splat(v: f64) -> Self;
     fn sqrt(self) -> Self;
-    /// `f64::max` per lane (a NaN gives the other operand).
+    /// Per lane the larger, `other` where `self` is NaN, and `self` where the two are equal: as
+    /// `f64::max`, but with the sign of a zero defined (which `f64::max` leaves to the
+    /// compiler, and a scalar and a vector build could then differ in).
     fn max(self, other: Self) -> Self;
     /// Per lane, whether `self > other`.
     fn gt(self, other: Self) -> Self::Mask;
@@ -46,7 +48,7 @@ impl Lane for f64 {
     }
     #[inline(always)]
     fn max(self, other: Self) -> Self {
-        f64::max(self, other)
+        if other > self || self.is_nan() { other } else { self }
     }
     #[inline(always)]
     fn gt(self, other: Self) -> bool {
@@ -109,7 +111,7 @@ impl Lane for F64x4 {
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
-        F64x4(std::array::from_fn(|l| self.0[l].max(o.0[l])))
+        F64x4(std::array::from_fn(|l| Lane::max(self.0[l], o.0[l])))
     }
     #[inline(always)]
     fn gt(self, o: Self) -> [bool; 4] {
@@ -261,7 +263,10 @@ mod tests {
                 same(x - y, [a - b, b - a, a - b, b - a]);
                 same(x * y, [a * b, b * a, a * b, b * a]);
                 same(x / y, [a / b, b / a, a / b, b / a]);
-                same(x.max(y), [a.max(b), b.max(a), a.max(b), b.max(a)]);
+                let max = <f64 as Lane>::max;
+                same(x.max(y), [max(a, b), max(b, a), max(a, b), max(b, a)]);
+                // f64::max's value, the sign of a zero aside.
+                assert!(max(a, b) == a.max(b) || (a.is_nan() && b.is_nan()), "{a} {b}");
                 same(x.sqrt(), [a.sqrt(), b.sqrt(), a.sqrt(), b.sqrt()]);
                 same(-x, [-a, -b, -a, -b]);
                 assert_eq!(x.gt(y), [a > b, b > a, a > b, b > a]);
