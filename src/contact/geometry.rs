@@ -11,15 +11,7 @@ use crate::math::Vec3;
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn sphere_sphere(d: Vec3, dist: f64, ri: f64, ui: Vec3, wi: Vec3, rj: f64, uj: Vec3, wj: Vec3) -> ContactState {
-    let c = sphere_sphere_lanes(d.into(), dist, ri, ui.into(), wi.into(), rj, uj.into(), wj.into());
-    ContactState {
-        normal: c.normal.into(),
-        overlap: c.overlap,
-        arm_i: c.arm_i,
-        arm_j: c.arm_j,
-        relative_velocity: c.relative_velocity.into(),
-        relative_spin: c.relative_spin.into(),
-    }
+    sphere_sphere_lanes(d.into(), dist, ri, ui.into(), wi.into(), rj, uj.into(), wj.into()).into()
 }
 
 /// [`sphere_sphere`] of one pair or of a batch side by side (see [`Lane`]): the one function

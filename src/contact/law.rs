@@ -125,6 +125,24 @@ pub struct ContactLanes<T> {
     pub relative_spin: V3<T>,
 }
 
+impl From<ContactState> for ContactLanes<f64> {
+    fn from(c: ContactState) -> Self {
+        let ContactState { normal, overlap, arm_i, arm_j, relative_velocity, relative_spin } = c;
+        let (normal, relative_velocity, relative_spin) =
+            (normal.into(), relative_velocity.into(), relative_spin.into());
+        ContactLanes { normal, overlap, arm_i, arm_j, relative_velocity, relative_spin }
+    }
+}
+
+impl From<ContactLanes<f64>> for ContactState {
+    fn from(c: ContactLanes<f64>) -> Self {
+        let ContactLanes { normal, overlap, arm_i, arm_j, relative_velocity, relative_spin } = c;
+        let (normal, relative_velocity, relative_spin) =
+            (normal.into(), relative_velocity.into(), relative_spin.into());
+        ContactState { normal, overlap, arm_i, arm_j, relative_velocity, relative_spin }
+    }
+}
+
 /// [`PairForce`] of one contact or of a batch, in the same units.
 #[derive(Clone, Copy, Debug)]
 pub struct ForceLanes<T> {
@@ -233,16 +251,8 @@ impl PreparedLaw {
         beta: f64,
     ) -> PairForce {
         let props = PairLanes { youngs: p.youngs, shear: p.shear, radius: p.radius, mass: p.mass };
-        let state = ContactLanes {
-            normal: c.normal.into(),
-            overlap: c.overlap,
-            arm_i: c.arm_i,
-            arm_j: c.arm_j,
-            relative_velocity: c.relative_velocity.into(),
-            relative_spin: c.relative_spin.into(),
-        };
         let mut lanes = V3::from(*spring);
-        let f = self.hertz_mindlin(&props, &state, &mut lanes, dt, beta);
+        let f = self.hertz_mindlin(&props, &(*c).into(), &mut lanes, dt, beta);
         *spring = lanes.into();
         PairForce {
             on_i: f.on_i.into(),
