@@ -477,14 +477,13 @@ struct Setting<'a> {
     tally: bool,
 }
 
-/// A touching pair with all the law needs of it but its spring.
+/// A grain touching a wall, with all the law needs of it but its spring.
 #[derive(Clone, Copy)]
 struct Ready {
+    /// The grain.
     i: u32,
-    /// The partner grain, or `None` for a wall.
-    j: Option<u32>,
-    /// The smaller radius of the two [m].
-    r_min: f64,
+    /// Its radius [m].
+    r: f64,
     props: PairProperties,
     state: ContactState,
     /// The contact's damping ratio, its dashpot scale applied [-].
@@ -499,9 +498,9 @@ impl Ready {
     fn contact(&self, force: PairForce) -> Contact {
         Contact {
             i: self.i,
-            j: self.j,
+            j: None,
             overlap: self.state.overlap,
-            r_min: self.r_min,
+            r_min: self.r,
             force,
             dashpots: unscaled(force.dashpots, self.scale),
         }
@@ -536,7 +535,7 @@ fn wall_ready(pair: &mut Candidate, g: Grains, set: &Setting) -> Option<Ready> {
     };
     // Dashpots are linear in beta: scaling beta scales both (see `crate::contact::stable_damping`).
     let scale = dashpot_scale(mo.rate, 0.0);
-    Some(Ready { i: grain, j: None, r_min: b.r, props, state, beta: beta * scale, scale })
+    Some(Ready { i: grain, r: b.r, props, state, beta: beta * scale, scale })
 }
 
 /// Whether grains `i` and `j` overlap (their nearest periodic images).
