@@ -6,10 +6,12 @@
 //! LIGGGHTS and LAMMPS with their ratios.
 //!
 //! Run: `cargo bench --bench contacts -- [N ...] [--steps S] [--threads 1,2] [--detection cells,rapier]
-//! [--skin 0.2] [--repeat R] [--peers csv|run|none] [--collapse-only]` (defaults: N = 1000 10000
-//! 50000, S = 5000, one thread, both detectors, skin 0.2 of the diameter, each figure the fastest
-//! of R = 3 runs, peers read from `target/peers/peers.csv`; `--peers run` runs their harness first,
-//! in this invocation).
+//! [--skin 0.2] [--repeat R] [--peers csv|run|interleave|none] [--collapse-only]` (defaults: N =
+//! 1000 10000 50000, S = 5000, one thread, both detectors, skin 0.2 of the diameter, each figure
+//! the fastest of R = 3 runs, peers read from `target/peers/peers.csv`; `--peers run` runs their
+//! harness first, in this invocation; `--peers interleave` runs it once before each of the R
+//! rounds, each round one run of every saltus workload, and takes the fastest of each code's R
+//! runs: a slow spell of a shared machine then slows one run of every code, not all of one).
 //! Where the harness has written the peers' initial states (`target/peers/data.N<N>`, the jittered
 //! lattice, and `bed.N<N>`, the bed LAMMPS settled), both workloads start from them, so both codes
 //! run the same grains; otherwise from saltus's own lattice, settled by each detector.
@@ -189,7 +191,11 @@ fn main() {
         } else if a == "--repeat" {
             repeat = it.next().and_then(|s| s.parse().ok()).filter(|&r| r > 0).expect("--repeat R (1 or more)");
         } else if a == "--peers" {
-            peer_mode = it.next().cloned().expect("--peers csv|run|none");
+            peer_mode = it
+                .next()
+                .cloned()
+                .filter(|m| ["csv", "run", "interleave", "none"].contains(&m.as_str()))
+                .expect("--peers csv|run|interleave|none");
         } else if let Ok(n) = a.parse::<usize>() {
             sizes.push(n);
         }
@@ -197,17 +203,25 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1000, 10_000, 50_000];
     }
-    if peer_mode == "run" {
+    let harness_args = |repeat: usize| {
         let mut a = vec!["--dem".to_string()];
         a.extend(sizes.iter().map(|n| n.to_string()));
         a.extend(["--steps".to_string(), steps.to_string(), "--repeat".to_string(), repeat.to_string()]);
-        if let Err(e) = peers::run_harness(&a) {
+        a
+    };
+    let harness = |repeat: usize| {
+        if let Err(e) = peers::run_harness(&harness_args(repeat)) {
             eprintln!("{e}");
             std::process::exit(2);
         }
+    };
+    let interleave = peer_mode == "interleave";
+    if peer_mode == "run" {
+        harness(repeat);
     }
     println!(
-        "saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}, detection {detections:?}, skin {skins:?}, fastest of {repeat} runs; {}",
+        "saltus DEM benchmark, {steps} steps per workload, threads {thread_counts:?}, detection {detections:?}, skin {skins:?}, fastest of {repeat} runs{}; {}",
+        if interleave { ", each round after one run of each peer's" } else { "" },
         peers::cpu_model()
     );
     let mut runs = Vec::new();
@@ -216,78 +230,112 @@ fn main() {
             runs.extend(skins.iter().map(|&k| (n, d.as_str(), k)));
         }
     }
-    // (workload, N, detection, threads) -> fastest rate.
+    // Each round runs every workload once (after the peers, when interleaved), so that a slow
+    // spell of this shared machine slows one run of each, not every run of one.
     let mut results: Vec<(&str, usize, String, usize, Rate)> = Vec::new();
-    for (n_asked, detection, skin) in runs {
-        println!("detection {detection}, skin {skin} D");
-        let dir = peers::peers_dir();
-        let from_peers = case_from_state(&dir.join(format!("data.N{n_asked}")), detection, skin);
-        let c = from_peers.clone().unwrap_or_else(|| case(n_asked, detection, skin));
-        println!(
-            "collapse from {}",
-            if from_peers.is_some() {
-                format!("the peers' lattice, target/peers/data.N{n_asked}")
-            } else {
-                "saltus's own lattice".into()
-            }
-        );
-        let n = c.grains().len();
-        let mut settling = None;
-        for &t in &thread_counts {
-            let mut best = None;
-            for _ in 0..repeat {
+    let mut best_peers: Option<peers::Peers> = None;
+    let mut settled: Vec<Option<Simulation>> = runs.iter().map(|_| None).collect();
+    let mut keep = |workload: &'static str, n: usize, detection: &str, t: usize, rate: Rate| match results
+        .iter_mut()
+        .find(|r| r.0 == workload && r.1 == n && r.2 == detection && r.3 == t)
+    {
+        Some(r) => r.4 = fastest(Some(r.4), rate).expect("a rate"),
+        None => results.push((workload, n, detection.to_string(), t, rate)),
+    };
+    for round in 0..repeat {
+        if interleave {
+            harness(1);
+            let now = peers::load();
+            best_peers = match (best_peers, now) {
+                (Some(mut b), Some(p)) => {
+                    b.keep_fastest(p);
+                    Some(b)
+                }
+                (b, p) => b.or(p),
+            };
+        }
+        println!("round {} of {repeat}", round + 1);
+        for (k, &(n_asked, detection, skin)) in runs.iter().enumerate() {
+            println!("detection {detection}, skin {skin} D");
+            let dir = peers::peers_dir();
+            let from_peers = case_from_state(&dir.join(format!("data.N{n_asked}")), detection, skin);
+            let c = from_peers.clone().unwrap_or_else(|| case(n_asked, detection, skin));
+            println!(
+                "collapse from {}",
+                if from_peers.is_some() {
+                    format!("the peers' lattice, target/peers/data.N{n_asked}")
+                } else {
+                    "saltus's own lattice".into()
+                }
+            );
+            let n = c.grains().len();
+            let mut settling = None;
+            for &t in &thread_counts {
                 let mut sim = Simulation::new(&c, None).unwrap();
                 println!("candidate pairs at start: {}", pair_count(&sim));
-                best = fastest(best, measure(&mut sim, steps, "collapse", n, t));
+                keep("collapse", n, detection, t, measure(&mut sim, steps, "collapse", n, t));
                 println!("candidate pairs after the collapse: {}", pair_count(&sim));
                 settling.get_or_insert(sim);
             }
-            results.push(("collapse", n, detection.to_string(), t, best.expect("one run")));
-        }
-        if collapse_only {
-            continue;
-        }
-        let bed = case_from_state(&dir.join(format!("bed.N{n_asked}")), detection, skin);
-        let mut sim = match &bed {
-            Some(b) => {
-                println!("bed from the peers' settled bed, target/peers/bed.N{n_asked}");
-                Simulation::new(b, None).unwrap()
+            if collapse_only {
+                continue;
             }
-            None => {
-                // Settle until still (40000 steps from the lattice in all); the bed is then at
-                // rest, so each run sees the same work.
-                println!("bed settled by saltus from its own lattice");
-                let mut sim = settling.expect("at least one thread count");
-                sim.world_mut().resource_mut::<ContactModel>().threads = *thread_counts.iter().max().unwrap();
-                for _ in 0..(40_000u64.saturating_sub(steps)) {
-                    sim.step_once();
+            let bed = case_from_state(&dir.join(format!("bed.N{n_asked}")), detection, skin);
+            let mut sim = match (&bed, settled[k].take()) {
+                (Some(b), _) => {
+                    println!("bed from the peers' settled bed, target/peers/bed.N{n_asked}");
+                    Simulation::new(b, None).unwrap()
                 }
-                sim
-            }
-        };
-        println!("candidate pairs in the bed: {}", pair_count(&sim));
-        for &t in &thread_counts {
-            let mut best = None;
-            for _ in 0..repeat {
+                (None, Some(sim)) => sim,
+                (None, None) => {
+                    // Settle until still (40000 steps from the lattice in all); the bed is then
+                    // at rest, so each run sees the same work.
+                    println!("bed settled by saltus from its own lattice");
+                    let mut sim = settling.expect("at least one thread count");
+                    sim.world_mut().resource_mut::<ContactModel>().threads = *thread_counts.iter().max().unwrap();
+                    for _ in 0..(40_000u64.saturating_sub(steps)) {
+                        sim.step_once();
+                    }
+                    sim
+                }
+            };
+            println!("candidate pairs in the bed: {}", pair_count(&sim));
+            for &t in &thread_counts {
                 if let Some(b) = &bed {
                     sim = Simulation::new(b, None).unwrap();
                 }
-                best = fastest(best, measure(&mut sim, steps, "bed", n, t));
+                keep("bed", n, detection, t, measure(&mut sim, steps, "bed", n, t));
             }
-            results.push(("bed", n, detection.to_string(), t, best.expect("one run")));
+            if bed.is_none() {
+                settled[k] = Some(sim);
+            }
         }
     }
-    side_by_side(&results, &sizes, peer_mode != "none");
+    let peers = match peer_mode.as_str() {
+        "none" => None,
+        "interleave" => best_peers,
+        _ => peers::load(),
+    };
+    side_by_side(&results, &sizes, peers, interleave.then_some(repeat));
 }
 
 /// The table beside the peers: saltus's fastest wall-clock rate per detector and thread count,
 /// LIGGGHTS's and LAMMPS's, and the ratios.
-fn side_by_side(results: &[(&str, usize, String, usize, Rate)], sizes: &[usize], with_peers: bool) {
-    let peers = if with_peers { peers::load() } else { None };
+fn side_by_side(
+    results: &[(&str, usize, String, usize, Rate)],
+    sizes: &[usize],
+    peers: Option<peers::Peers>,
+    rounds: Option<usize>,
+) {
     println!();
-    match &peers {
-        Some(p) => println!("{}", p.sitting()),
-        None => println!("no peer figures (run `python3 ../shared/peers/run.py`, or this benchmark with --peers run)"),
+    match (&peers, rounds) {
+        (Some(_), Some(r)) => {
+            println!("peers measured in this run, interleaved with saltus's: the fastest of {r} rounds each")
+        }
+        (Some(p), None) => println!("{}", p.sitting()),
+        (None, _) => {
+            println!("no peer figures (run `python3 ../shared/peers/run.py`, or this benchmark with --peers run)")
+        }
     }
     println!(
         "| workload | N | saltus (detector, threads) | particle-steps/s | LIGGGHTS | LAMMPS | vs LIGGGHTS | vs LAMMPS | vs 1 thread |"

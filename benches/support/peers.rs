@@ -86,6 +86,18 @@ impl Peers {
         self.rows.iter().find(|r| r.code == code && r.workload == workload && r.size == size).map(|r| r.per_second)
     }
 
+    /// Keeps, of each figure, the faster of these and `other`'s: the fastest over rounds.
+    #[allow(dead_code)]
+    pub fn keep_fastest(&mut self, other: Peers) {
+        for r in other.rows {
+            match self.rows.iter_mut().find(|m| m.code == r.code && m.workload == r.workload && m.size == r.size) {
+                Some(m) => m.per_second = m.per_second.max(r.per_second),
+                None => self.rows.push(r),
+            }
+        }
+        self.age_hours = self.age_hours.min(other.age_hours);
+    }
+
     /// A line saying when the peers were measured, and whether that is this sitting.
     pub fn sitting(&self) -> String {
         let when = format!("peers measured {:.1} h ago (target/peers/peers.csv)", self.age_hours);
