@@ -203,14 +203,11 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1000, 10_000, 50_000];
     }
-    let harness_args = |repeat: usize| {
+    let harness = |repeat: usize| {
         let mut a = vec!["--dem".to_string()];
         a.extend(sizes.iter().map(|n| n.to_string()));
         a.extend(["--steps".to_string(), steps.to_string(), "--repeat".to_string(), repeat.to_string()]);
-        a
-    };
-    let harness = |repeat: usize| {
-        if let Err(e) = peers::run_harness(&harness_args(repeat)) {
+        if let Err(e) = peers::run_harness(&a) {
             eprintln!("{e}");
             std::process::exit(2);
         }
@@ -224,10 +221,23 @@ fn main() {
         if interleave { ", each round after one run of each peer's" } else { "" },
         peers::cpu_model()
     );
+    // Each workload's cases, read once: the collapse (from the peers' lattice where the harness
+    // wrote one) and, where it wrote one, the peers' settled bed.
+    let dir = peers::peers_dir();
     let mut runs = Vec::new();
-    for &n in &sizes {
+    for &n_asked in &sizes {
         for d in &detections {
-            runs.extend(skins.iter().map(|&k| (n, d.as_str(), k)));
+            for &skin in &skins {
+                let from_peers = case_from_state(&dir.join(format!("data.N{n_asked}")), d, skin);
+                let collapse_from = if from_peers.is_some() {
+                    format!("the peers' lattice, target/peers/data.N{n_asked}")
+                } else {
+                    "saltus's own lattice".into()
+                };
+                let c = from_peers.unwrap_or_else(|| case(n_asked, d, skin));
+                let bed = case_from_state(&dir.join(format!("bed.N{n_asked}")), d, skin);
+                runs.push((n_asked, d.as_str(), skin, c, collapse_from, bed));
+            }
         }
     }
     // Each round runs every workload once (after the peers, when interleaved), so that a slow
@@ -255,23 +265,14 @@ fn main() {
             };
         }
         println!("round {} of {repeat}", round + 1);
-        for (k, &(n_asked, detection, skin)) in runs.iter().enumerate() {
+        for (k, (n_asked, detection, skin, c, collapse_from, bed)) in runs.iter().enumerate() {
+            let detection = *detection;
             println!("detection {detection}, skin {skin} D");
-            let dir = peers::peers_dir();
-            let from_peers = case_from_state(&dir.join(format!("data.N{n_asked}")), detection, skin);
-            let c = from_peers.clone().unwrap_or_else(|| case(n_asked, detection, skin));
-            println!(
-                "collapse from {}",
-                if from_peers.is_some() {
-                    format!("the peers' lattice, target/peers/data.N{n_asked}")
-                } else {
-                    "saltus's own lattice".into()
-                }
-            );
+            println!("collapse from {collapse_from}");
             let n = c.grains().len();
             let mut settling = None;
             for &t in &thread_counts {
-                let mut sim = Simulation::new(&c, None).unwrap();
+                let mut sim = Simulation::new(c, None).unwrap();
                 println!("candidate pairs at start: {}", pair_count(&sim));
                 keep("collapse", n, detection, t, measure(&mut sim, steps, "collapse", n, t));
                 println!("candidate pairs after the collapse: {}", pair_count(&sim));
@@ -280,8 +281,7 @@ fn main() {
             if collapse_only {
                 continue;
             }
-            let bed = case_from_state(&dir.join(format!("bed.N{n_asked}")), detection, skin);
-            let mut sim = match (&bed, settled[k].take()) {
+            let mut sim = match (bed, settled[k].take()) {
                 (Some(b), _) => {
                     println!("bed from the peers' settled bed, target/peers/bed.N{n_asked}");
                     Simulation::new(b, None).unwrap()
@@ -301,7 +301,7 @@ fn main() {
             };
             println!("candidate pairs in the bed: {}", pair_count(&sim));
             for &t in &thread_counts {
-                if let Some(b) = &bed {
+                if let Some(b) = bed {
                     sim = Simulation::new(b, None).unwrap();
                 }
                 keep("bed", n, detection, t, measure(&mut sim, steps, "bed", n, t));

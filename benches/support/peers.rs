@@ -81,16 +81,21 @@ pub fn load() -> Option<Peers> {
     Some(Peers { rows, age_hours })
 }
 
+impl PeerRow {
+    fn is(&self, code: &str, workload: &str, size: usize) -> bool {
+        self.code == code && self.workload == workload && self.size == size
+    }
+}
+
 impl Peers {
     pub fn get(&self, code: &str, workload: &str, size: usize) -> Option<f64> {
-        self.rows.iter().find(|r| r.code == code && r.workload == workload && r.size == size).map(|r| r.per_second)
+        self.rows.iter().find(|r| r.is(code, workload, size)).map(|r| r.per_second)
     }
 
     /// Keeps, of each figure, the faster of these and `other`'s: the fastest over rounds.
-    #[allow(dead_code)]
     pub fn keep_fastest(&mut self, other: Peers) {
         for r in other.rows {
-            match self.rows.iter_mut().find(|m| m.code == r.code && m.workload == r.workload && m.size == r.size) {
+            match self.rows.iter_mut().find(|m| m.is(&r.code, &r.workload, r.size)) {
                 Some(m) => m.per_second = m.per_second.max(r.per_second),
                 None => self.rows.push(r),
             }
