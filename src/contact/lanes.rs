@@ -34,6 +34,10 @@ pub trait Lane:
     fn le(self, other: Self) -> Self::Mask;
     /// Per lane, `a` where `mask` holds, else `b`.
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self;
+    /// Whether `mask` holds in any lane, and in every lane: the law skips work that no lane's
+    /// result selects.
+    fn any(mask: Self::Mask) -> bool;
+    fn all(mask: Self::Mask) -> bool;
 }
 
 impl Lane for f64 {
@@ -61,6 +65,14 @@ impl Lane for f64 {
     #[inline(always)]
     fn select(mask: bool, a: Self, b: Self) -> Self {
         if mask { a } else { b }
+    }
+    #[inline(always)]
+    fn any(mask: bool) -> bool {
+        mask
+    }
+    #[inline(always)]
+    fn all(mask: bool) -> bool {
+        mask
     }
 }
 
@@ -125,6 +137,14 @@ impl Lane for F64x4 {
     fn select(mask: [bool; 4], a: Self, b: Self) -> Self {
         F64x4(std::array::from_fn(|l| if mask[l] { a.0[l] } else { b.0[l] }))
     }
+    #[inline(always)]
+    fn any(mask: [bool; 4]) -> bool {
+        mask.iter().any(|&m| m)
+    }
+    #[inline(always)]
+    fn all(mask: [bool; 4]) -> bool {
+        mask.iter().all(|&m| m)
+    }
 }
 
 /// A 3-vector of lanes, with [`Vec3`]'s arithmetic in [`Vec3`]'s order of operations.
@@ -161,11 +181,6 @@ impl<T: Lane> V3<T> {
     #[inline(always)]
     pub fn scale(&self, s: T) -> Self {
         V3 { x: self.x * s, y: self.y * s, z: self.z * s }
-    }
-    /// Each component over `s`, as `Vec3 / f64` (a division each, not a multiplication).
-    #[inline(always)]
-    pub fn over(&self, s: T) -> Self {
-        V3 { x: self.x / s, y: self.y / s, z: self.z / s }
     }
     /// Per lane, `a` where `mask` holds, else `b`.
     #[inline(always)]
@@ -273,6 +288,9 @@ mod tests {
                 assert_eq!(x.le(y), [a <= b, b <= a, a <= b, b <= a]);
                 let picked = F64x4::select(x.gt(y), x, y);
                 same(picked, std::array::from_fn(|l| if x.0[l] > y.0[l] { x.0[l] } else { y.0[l] }));
+                // Lanes 0 and 2 hold a > b, lanes 1 and 3 b > a: any lane when either does.
+                assert_eq!(F64x4::any(x.gt(y)), a > b || b > a);
+                assert_eq!(F64x4::all(x.le(y)), a <= b && b <= a);
             }
         }
     }
@@ -286,7 +304,6 @@ mod tests {
         assert_eq!(va.norm_squared().to_bits(), a.norm_squared().to_bits());
         assert_eq!(Vec3::from(va.cross(&vb)), a.cross(&b));
         assert_eq!(Vec3::from(va.scale(0.3)), a * 0.3);
-        assert_eq!(Vec3::from(va.over(0.3)), a / 0.3);
         let four = V3::gather([a, b, b, a]);
         assert_eq!(four.cross(&V3::gather([b, a, a, b])).lane(2), b.cross(&a));
     }

@@ -311,14 +311,19 @@ impl PreparedLaw {
             let limit = T::splat(t.friction) * f_n.max(zero);
             let mag2 = f_t.norm_squared();
             let slides = mag2.gt(limit * limit);
-            let limited = f_t.scale(limit / mag2.sqrt());
-            f_t = V3::select(slides, limited, f_t);
-            // In sliding the spring holds the whole limited force. Storing `f_t - gamma_t v_t`
-            // instead (LIGGGHTS, LAMMPS) leaves the spring pointing against the slip when the
-            // dashpot dominates, as at first touch; the stiffness then grows with the overlap
-            // and the stored spring reverses the friction force on the next step.
-            let held = V3::select(k_t.gt(zero), limited.over(k_t), V3::zeros());
-            *spring = V3::select(slides, held, *spring);
+            // Most contacts of a bed stick: the root and divisions of the limit only where one
+            // of the batch slides (a lane that sticks selects its own force either way).
+            if T::any(slides) {
+                let ratio = limit / mag2.sqrt();
+                // In sliding the spring holds the whole limited force. Storing `f_t - gamma_t
+                // v_t` instead (LIGGGHTS, LAMMPS) leaves the spring pointing against the slip
+                // when the dashpot dominates, as at first touch; the stiffness then grows with
+                // the overlap and the stored spring reverses the friction force on the next
+                // step. One division for its three components.
+                let held = V3::select(k_t.gt(zero), f_t.scale(ratio / k_t), V3::zeros());
+                *spring = V3::select(slides, held, *spring);
+                f_t = V3::select(slides, f_t.scale(ratio), f_t);
+            }
             on_i += f_t;
             let lever = n.cross(&f_t);
             torque_i += lever.scale(c.arm_i);
@@ -462,19 +467,23 @@ mod tests {
                     overlap,
                     arm_i: 1e-3 - 0.5 * overlap,
                     arm_j: 1.2e-3 - 0.5 * overlap,
-                    relative_velocity: v(0.05),
+                    // Slow in every other batch, where the held springs stick.
+                    relative_velocity: v(if (k / 4) % 2 == 0 { 1e-6 } else { 0.05 }),
                     relative_spin: if k % 5 == 0 { Vec3::zeros() } else { v(30.0) },
                 };
-                // Fresh springs, small held ones, and ones long past the Coulomb limit.
-                let spring = match k % 4 {
-                    0 => Vec3::zeros(),
-                    1 | 2 => v(1e-9),
-                    _ => v(1e-5),
+                // Fresh springs, small held ones, and ones long past the Coulomb limit (in every
+                // other batch of four only, so that some batches have none sliding).
+                let spring = match k % 8 {
+                    0 | 4 => Vec3::zeros(),
+                    7 => v(1e-5),
+                    _ => v(1e-9),
                 };
                 (props, state, spring, -0.3 * (k % 3) as f64)
             })
             .collect();
         let (mut slid, mut stuck) = (0, 0);
+        // Batches where no lane slides (the law skips the limit) and where some do.
+        let (mut none_slid, mut some_slid) = (0, 0);
         for (floor, friction, rolling) in [
             (NormalFloor::Zero, 0.5, 0.0),
             (NormalFloor::Zero, 0.5, 0.1),
@@ -501,6 +510,7 @@ mod tests {
                 };
                 let mut springs = vector(&|c| c.2);
                 let f = law.hertz_mindlin(&props, &state, &mut springs, 1e-6, lane(&|c| c.3));
+                let slid_before = slid;
                 for (l, c) in four.iter().enumerate() {
                     let mut spring = c.2;
                     let alone = law.pair_force_damped(&c.0, &c.1, &mut spring, 1e-6, c.3);
@@ -521,8 +531,12 @@ mod tests {
                         }
                     }
                 }
+                if friction > 0.0 {
+                    if slid == slid_before { none_slid += 1 } else { some_slid += 1 }
+                }
             }
         }
         assert!(slid > 10 && stuck > 10, "both branches taken: {slid} sliding, {stuck} sticking");
+        assert!(none_slid > 0 && some_slid > 0, "batches: {none_slid} with none sliding, {some_slid} with some");
     }
 }

@@ -49,7 +49,12 @@ pub fn dashpot_scale(rate_step_i: f64, rate_step_j: f64) -> f64 {
 pub fn dashpot_scale_lanes<T: Lane>(rate_step_i: T, rate_step_j: T) -> T {
     let r = rate_step_i.max(rate_step_j);
     let resolved = T::splat(RESOLVED_DASHPOT_RATE);
-    T::select(r.le(resolved), T::splat(1.0), resolved / r)
+    let resolved_here = r.le(resolved);
+    // Most contacts are resolved: no division unless one of the batch is not.
+    if T::all(resolved_here) {
+        return T::splat(1.0);
+    }
+    T::select(resolved_here, T::splat(1.0), resolved / r)
 }
 
 /// Summed dashpot rate times the step [-] of one contact at the deepest point of a head-on
@@ -87,10 +92,15 @@ mod tests {
     #[test]
     fn dashpot_scales_side_by_side_are_each_the_scale_alone() {
         use crate::contact::lanes::F64x4;
-        let rates = [0.0, 0.3, 0.8, 0.8000001, 2.6, 40.0, 0.79, 1e-300];
-        for k in (0..8).step_by(4) {
-            let (i, j) =
-                (F64x4(std::array::from_fn(|l| rates[k + l])), F64x4(std::array::from_fn(|l| rates[7 - k - l])));
+        // Batches mixed, all resolved and none resolved; a NaN rate (a blown-up grain) too.
+        let batches = [
+            ([0.0, 0.3, 0.8, 0.8000001], [2.6, 40.0, 0.79, 1e-300]),
+            ([0.1, 0.2, 0.5, 0.8], [0.79, 0.0, 1e-300, 0.3]),
+            ([3.0, 5.0, 0.1, f64::NAN], [0.2, 0.2, 9.0, 1.5]),
+            ([f64::NAN, 0.1, 0.0, 0.7], [0.5, f64::NAN, 0.0, 0.8]),
+        ];
+        for (i, j) in batches {
+            let (i, j) = (F64x4(i), F64x4(j));
             let four = dashpot_scale_lanes(i, j);
             for l in 0..4 {
                 assert_eq!(four.0[l].to_bits(), dashpot_scale(i.0[l], j.0[l]).to_bits());
