@@ -222,7 +222,7 @@ fn main() {
         peers::cpu_model()
     );
     // Each workload's cases, read once: the collapse (from the peers' lattice where the harness
-    // wrote one) and, where it wrote one, the peers' settled bed.
+    // wrote one) and, where it wrote one and the bed is run, the peers' settled bed.
     let dir = peers::peers_dir();
     let mut runs = Vec::new();
     for &n_asked in &sizes {
@@ -235,7 +235,8 @@ fn main() {
                     "saltus's own lattice".into()
                 };
                 let c = from_peers.unwrap_or_else(|| case(n_asked, d, skin));
-                let bed = case_from_state(&dir.join(format!("bed.N{n_asked}")), d, skin);
+                let bed =
+                    if collapse_only { None } else { case_from_state(&dir.join(format!("bed.N{n_asked}")), d, skin) };
                 runs.push((n_asked, d.as_str(), skin, c, collapse_from, bed));
             }
         }

@@ -34,9 +34,9 @@ pub trait Lane:
     fn le(self, other: Self) -> Self::Mask;
     /// Per lane, `a` where `mask` holds, else `b`.
     fn select(mask: Self::Mask, a: Self, b: Self) -> Self;
-    /// Whether `mask` holds in any lane, and in every lane: the law skips work that no lane's
-    /// result selects.
+    /// Whether `mask` holds in any lane: the law skips work that no lane's result selects.
     fn any(mask: Self::Mask) -> bool;
+    /// Whether `mask` holds in every lane.
     fn all(mask: Self::Mask) -> bool;
 }
 
