@@ -35,7 +35,7 @@ fn case(method: BassetMethod, steps: usize, window: usize) -> Case {
         method,
         history_steps: grunwald.then_some(steps as u64),
         window_steps: (!grunwald).then_some(window as u64),
-        record_every: 1,
+        record_every: None,
     });
     c.validate().unwrap();
     c

@@ -95,7 +95,7 @@ fn main() {
         println!("| {key} off | {t:.1} | {:.1} ({:.0} %) |", base - t, 100.0 * (base - t) / base);
     }
     let mut sparse = all.clone();
-    sparse.forces.basset.as_mut().expect("on").record_every = 10;
+    sparse.forces.basset.as_mut().expect("on").record_every = Some(10);
     let t = time(&sparse);
     println!("| Basset recorded every 10 steps | {t:.1} | {:.1} ({:.0} %) |", base - t, 100.0 * (base - t) / base);
 }

@@ -4,11 +4,11 @@ use super::components::{
 };
 use super::contacts::Periodic;
 use super::resources::{Clock, FluidProperties, IntegratorSettings};
-use super::rows::{TABLES, threads_for};
+use super::rows::{TABLES, threads_for, threads_for_heavy};
 use super::stability::{Watch, motion_passes, spin_passes};
 use super::stage_times::{StageTimes, start, stop};
 use super::workers::StepThreads;
-use crate::integrate::crank_nicolson::{crank_nicolson_drag_step, theta_position};
+use crate::integrate::crank_nicolson::{crank_nicolson_drag_step, theta_position, theta_step};
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
@@ -31,6 +31,8 @@ struct Advance<'a> {
     dt: f64,
     alpha: f64,
     staggered: bool,
+    /// Inside a coupling interval: the drag coefficient of its first step is held.
+    held_drag: bool,
     /// The fluid's density [kg/m^3] and kinematic viscosity [m^2/s], when there is one.
     fluid: Option<(f64, f64)>,
     periodic: Periodic,
@@ -61,6 +63,10 @@ impl Advance<'_> {
             let u_old = u[k].0;
             let f = force[k].0;
             let u_new = match (drag.as_deref_mut(), self.fluid) {
+                (Some(drag), Some(_)) if self.held_drag => {
+                    let k_drag = dt * drag[k].beta / inertia;
+                    theta_step(u_old, fluid_velocity, f / inertia, k_drag, dt, alpha)
+                }
                 (Some(drag), Some((rho, nu))) => {
                     let drag = &mut drag[k];
                     let (law, d) = (drag.law, sphere[k].diameter);
@@ -98,6 +104,8 @@ impl Advance<'_> {
 
 /// Advances every particle by one step: drag implicit (supplement eqs. 31–34, see
 /// [`crate::integrate::crank_nicolson`]), the accumulated forces explicit, added mass as inertia.
+/// Inside a coupling interval the drag coefficient of the interval's first step is held and the
+/// drag stays implicit in the grain's velocity: the theta-step alone, with no re-evaluation.
 /// A grain that left the box through a periodic face re-enters through the opposite one, and the
 /// watchdog's test runs on the new state (see [`Watch`]): both while it is in registers, rather
 /// than in passes of their own over every grain. The grains are shared among the step's threads.
@@ -131,6 +139,7 @@ pub fn integrate_particles(
         dt: clock.dt,
         alpha: settings.alpha,
         staggered: settings.staggered,
+        held_drag: !clock.coupling_due(),
         fluid: fluid.map(|p| (p.density, p.kinematic_viscosity)),
         periodic: *periodic,
         watch: &watch,
@@ -141,6 +150,8 @@ pub fn integrate_particles(
         q.contiguous_iter_mut().expect(TABLES)
     {
         let n = sphere.len();
+        // The drag's implicit update and the history's inertia make a row dear enough to share.
+        let share = if drag.is_some() || basset.is_some() { threads_for_heavy(n, threads) } else { threads_for(n, threads) };
         let rows = (
             sphere,
             force,
@@ -152,7 +163,7 @@ pub fn integrate_particles(
             drag.as_mut().map(|d| d.bypass_change_detection()),
             reaction.as_mut().map(|r| r.bypass_change_detection()),
         );
-        let shares = workers.rows(rows, n, threads_for(n, threads), |r, _| advance.rows(r));
+        let shares = workers.rows(rows, n, share, |r, _| advance.rows(r));
         passed &= shares.into_iter().all(|p| p);
     }
     watch.tripped |= !passed;

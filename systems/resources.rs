@@ -15,11 +15,20 @@ pub struct Clock {
     pub dt: f64,
     /// DEM steps per fluid sample.
     pub fluid_every: u64,
+    /// DEM steps per coupling interval, over which the moving grains' fluid forces are held
+    /// (at most `fluid_every`; every fluid step starts an interval, so its last may be shorter).
+    pub coupling_every: u64,
 }
 
 impl Clock {
     pub fn new(dt: f64) -> Self {
-        Self { step: 0, time: 0.0, dt, fluid_every: 1 }
+        Self { step: 0, time: 0.0, dt, fluid_every: 1, coupling_every: 1 }
+    }
+
+    /// Whether this step starts a coupling interval (every step when the forces are not held).
+    /// Intervals are counted from each fluid step's start: a fluid sample always begins one.
+    pub fn coupling_due(&self) -> bool {
+        (self.step % self.fluid_every).is_multiple_of(self.coupling_every)
     }
 }
 

@@ -14,9 +14,18 @@ pub const MIN_ROWS_PER_THREAD: usize = 2048;
 /// every grain component is stored in tables.
 pub const TABLES: &str = "grain components are stored in tables";
 
+/// Fewer grains than this per thread, and a pass whose row costs tens of nanoseconds or more (a
+/// fluid force, the drag's implicit update) stays on this thread.
+pub const MIN_HEAVY_ROWS_PER_THREAD: usize = 128;
+
 /// Threads a pass over `n` rows uses, of the `threads` the case allows.
 pub fn threads_for(n: usize, threads: usize) -> usize {
     threads.min(n / MIN_ROWS_PER_THREAD).max(1)
+}
+
+/// Threads a pass over `n` rows of tens of nanoseconds each or more uses, of `threads`.
+pub fn threads_for_heavy(n: usize, threads: usize) -> usize {
+    threads.min(n / MIN_HEAVY_ROWS_PER_THREAD).max(1)
 }
 
 /// A table that can be cut in two at a row: a slice, an optional one, or a tuple of them (all

@@ -245,6 +245,12 @@ impl Simulation {
         &self.world
     }
 
+    /// Times each stage of the step from now on, into the world's
+    /// [`StageSplit`](super::stage_times::StageSplit) (for benchmarks).
+    pub fn time_stages(&mut self) {
+        super::stage_times::time_stages(&mut self.world, &mut self.step);
+    }
+
     pub fn world_mut(&mut self) -> &mut World {
         &mut self.world
     }

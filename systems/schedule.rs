@@ -60,7 +60,7 @@ pub fn particle_step(case: &Case) -> Schedule {
             .chain(),
     );
     // Each force that is on, in the fixed order of the registry.
-    registry::add_force_systems(&mut s, &case.forces, StepSet::Forces);
+    registry::add_force_systems(&mut s, &case.forces, StepSet::Forces, registry::holds_forces(case));
     let f = &case.forces;
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les);
     let two_way = les.is_some_and(|l| l.coupling == crate::case::CouplingKind::TwoWay);

@@ -119,7 +119,11 @@ pub fn fluid_field(f: &FluidSpec) -> FluidField {
 /// file the case names can no longer be read (a field to load), with a message naming its key.
 pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
     let rho_f = case.fluid.density;
-    world.insert_resource(Clock { fluid_every: case.time.dem_substeps.max(1) as u64, ..Clock::new(case.dem_step()) });
+    world.insert_resource(Clock {
+        fluid_every: case.time.dem_substeps.max(1) as u64,
+        coupling_every: case.coupling_every(),
+        ..Clock::new(case.dem_step())
+    });
     world.insert_resource(Gravity(vec3(case.gravity)));
     world.insert_resource(FluidProperties { density: rho_f, kinematic_viscosity: case.fluid.nu() });
     world.insert_resource(IntegratorSettings {
@@ -200,6 +204,9 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         }
         for m in registry::enabled(forces) {
             (m.components)(&mut e, case, g);
+        }
+        if registry::holds_forces(case) {
+            e.insert(super::forces::held::HeldForce::default());
         }
     }
     Ok(())

@@ -38,3 +38,47 @@ pub fn stop(t: &mut Option<ResMut<StageTimes>>, begun: Option<Instant>, field: f
         *field(t) += b.elapsed().as_secs_f64();
     }
 }
+
+/// Wall seconds spent in each stage of the particle step ([`StepSet`](super::schedule::StepSet),
+/// in schedule order), when a benchmark asks for them ([`time_stages`]).
+#[derive(Resource, Clone, Debug, Default)]
+pub struct StageSplit {
+    /// Seconds per stage, in the order of [`STAGES`].
+    pub seconds: [f64; 7],
+    lap: Option<Instant>,
+}
+
+/// The stages' names, in schedule order.
+pub const STAGES: [&str; 7] = ["clear", "sample fluid", "contacts", "forces", "integrate", "fluid", "finish"];
+
+impl StageSplit {
+    /// Closes the current lap into stage `k` (a stage's time runs from the end of the one before).
+    fn lap(&mut self, k: Option<usize>) {
+        let now = Instant::now();
+        if let (Some(k), Some(last)) = (k, self.lap) {
+            self.seconds[k] += (now - last).as_secs_f64();
+        }
+        self.lap = Some(now);
+    }
+
+    /// Seconds in all stages.
+    pub fn total(&self) -> f64 {
+        self.seconds.iter().sum()
+    }
+}
+
+/// Adds to `schedule` (the particle step) a clock at the start of the step and after each
+/// stage, and inserts the [`StageSplit`] they add into. Costs a clock reading per stage per step.
+pub fn time_stages(world: &mut World, schedule: &mut Schedule) {
+    use super::schedule::StepSet::*;
+    world.insert_resource(StageSplit::default());
+    let sets = [Clear, SampleFluid, Contacts, Forces, Integrate, Fluid, Finish];
+    schedule.add_systems((|mut t: ResMut<StageSplit>| t.lap(None)).before(Clear));
+    for (k, set) in sets.into_iter().enumerate() {
+        let lap = move |mut t: ResMut<StageSplit>| t.lap(Some(k));
+        match sets.get(k + 1) {
+            Some(next) => schedule.add_systems(lap.after(set).before(*next)),
+            None => schedule.add_systems(lap.after(set)),
+        };
+    }
+}

@@ -38,7 +38,7 @@ fn impulsive_case(method: BassetMethod, per_tau: f64, end: f64) -> Case {
         method,
         history_steps: (method != BassetMethod::WindowTail).then_some(steps),
         window_steps: (method == BassetMethod::WindowTail).then_some(64),
-        record_every: 1,
+        record_every: None,
     });
     c.validate().expect("the impulsive start is a valid case");
     c
@@ -74,7 +74,7 @@ fn case_with(method: BassetMethod, per_tau: f64, end: f64, length: u64) -> Case 
         method,
         history_steps: (method != BassetMethod::WindowTail).then_some(length),
         window_steps: (method == BassetMethod::WindowTail).then_some(length),
-        record_every: 1,
+        record_every: None,
     });
     c.validate().expect("valid");
     c
@@ -186,7 +186,7 @@ fn recording_every_ten_steps_holds_the_impulsive_start_and_most_of_a_wet_rebound
     let p = exact();
     let tau = p.response_time();
     let mut sparse = case_with(BassetMethod::WindowTail, 500.0, 5.0, 64);
-    sparse.forces.basset.as_mut().unwrap().record_every = 10;
+    sparse.forces.basset.as_mut().unwrap().record_every = Some(10);
     let h = response(&sparse);
     for s in [1.0, 5.0] {
         let err = at(&h, s) / p.impulsive(s * tau) - 1.0;
@@ -199,7 +199,7 @@ fn recording_every_ten_steps_holds_the_impulsive_start_and_most_of_a_wet_rebound
     let rebound = |every: u64, basset: bool| {
         let mut c = saltus::case::Case::load(&repo_path("cases/wet_impact.toml")).unwrap();
         if basset {
-            c.forces.basset.as_mut().unwrap().record_every = every;
+            c.forces.basset.as_mut().unwrap().record_every = Some(every);
         } else {
             c.forces.basset = None;
         }

@@ -53,7 +53,7 @@ fn with_method(method: BassetMethod, end_over_tau_p: f64) -> Case {
         method,
         history_steps: (method != BassetMethod::WindowTail).then_some(100_000),
         window_steps: (method == BassetMethod::WindowTail).then_some(64),
-        record_every: 1,
+        record_every: None,
     });
     c.time.step = added_mass_response_time(D, RHO_P, RHO_F, MU / RHO_F, 0.5) / 50.0;
     c.time.end = end_over_tau_p * tau_p();
@@ -106,7 +106,7 @@ fn neutrally_buoyant_particle_moves_with_an_accelerating_flow() {
         method: BassetMethod::WindowTail,
         history_steps: None,
         window_steps: Some(64),
-        record_every: 1,
+        record_every: None,
     });
     case.time.end = 0.2;
     case.validate().unwrap();

@@ -95,7 +95,7 @@ fn a_scene_without_basset_carries_no_history_and_runs_no_basset_system() {
         method: saltus::forces::basset::BassetMethod::WindowTail,
         history_steps: None,
         window_steps: Some(64),
-        record_every: 1,
+        record_every: None,
     });
     case.time.end = 300.0 * case.time.step;
     let mut with = Simulation::new(&case, None).unwrap();

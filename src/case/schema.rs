@@ -351,15 +351,11 @@ pub struct BassetSpec {
     pub history_steps: Option<u64>,
     /// window_tail: steps in the window (older history goes to the exponential tail).
     pub window_steps: Option<u64>,
-    /// DEM steps between history records (1: every step). Between records the history part of
-    /// the force is held and only the slip change since the last record is added, which costs
+    /// DEM steps between history records (default: `time.coupling_substeps`, the interval at
+    /// which the other fluid forces are evaluated). Between records the history part of the
+    /// force is held and only the slip change since the last record is added, which costs
     /// O(1) instead of the window's sum; the window and history lengths count records.
-    #[serde(default = "one_step")]
-    pub record_every: u64,
-}
-
-fn one_step() -> u64 {
-    1
+    pub record_every: Option<u64>,
 }
 
 impl BassetSpec {
@@ -508,6 +504,14 @@ pub struct TimeSpec {
     /// DEM substeps per outer step; the fluid is sampled once per outer step.
     #[serde(default = "default_substeps")]
     pub dem_substeps: u32,
+    /// DEM substeps per coupling interval (default 1: every step). Each moving grain's fluid
+    /// forces are evaluated at the interval's first step and held over it, while what changes
+    /// within a collision stays exact at every step: the drag's dependence on the grain's own
+    /// velocity (implicit, with the held drag coefficient), the added mass's inertia and the
+    /// Basset force. At most `dem_substeps`: intervals are counted from each fluid step's
+    /// start, so every fluid sample begins one (the step's last interval may be shorter).
+    #[serde(default = "default_substeps")]
+    pub coupling_substeps: u32,
     /// Simulated duration [s].
     pub end: f64,
     /// Interval between recorded frames [s].
@@ -552,6 +556,17 @@ impl Case {
     /// The DEM (particle) step [s].
     pub fn dem_step(&self) -> f64 {
         self.time.step / self.time.dem_substeps.max(1) as f64
+    }
+
+    /// DEM steps over which a moving grain's fluid forces are held (`time.coupling_substeps`).
+    pub fn coupling_every(&self) -> u64 {
+        self.time.coupling_substeps.max(1) as u64
+    }
+
+    /// DEM steps between Basset history records: `forces.basset.record_every`, else the
+    /// coupling interval (1 when Basset is off).
+    pub fn basset_record_every(&self) -> u64 {
+        self.forces.basset.as_ref().map_or(1, |b| b.record_every.unwrap_or(self.coupling_every()).max(1))
     }
 
     /// Number of particle steps to reach `time.end`.

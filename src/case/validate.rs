@@ -413,8 +413,8 @@ fn forces_checks(c: &mut Checks, case: &Case) {
                 c.fail(format!("forces.basset.{}", used.0), n, "2 <= value <= 1e7 steps");
             }
         }
-        if !(1..=1_000_000).contains(&b.record_every) {
-            c.fail("forces.basset.record_every", b.record_every, "1 <= value <= 1e6 DEM steps");
+        if let Some(every) = b.record_every.filter(|e| !(1..=1_000_000).contains(e)) {
+            c.fail("forces.basset.record_every", every, "1 <= value <= 1e6 DEM steps");
         }
     }
 }
@@ -424,6 +424,17 @@ fn time_checks(c: &mut Checks, case: &Case) {
     let t = &case.time;
     if t.dem_substeps == 0 {
         c.fail("time.dem_substeps", 0, "an integer >= 1");
+    }
+    // A held force must not outlive the fluid sample it was evaluated from.
+    if t.coupling_substeps == 0 || t.coupling_substeps > t.dem_substeps.max(1) {
+        c.fail(
+            "time.coupling_substeps",
+            t.coupling_substeps,
+            &format!(
+                "1 <= value <= time.dem_substeps = {} DEM steps (1 evaluates the fluid forces at every step)",
+                t.dem_substeps
+            ),
+        );
     }
     c.positive("time.step", t.step, "[s]");
     c.positive("time.end", t.end, "[s]");

@@ -1,23 +1,33 @@
+use super::add_force;
 use super::registry::{ForceModel, no_resources};
 use crate::forces::added_mass::added_mass;
 use crate::forces::added_mass::added_mass_fluid_force;
 use crate::systems::components::{AddedMass, FluidAtParticle, FluidReaction, Force, Sphere};
 use crate::systems::resources::FluidProperties;
+use crate::systems::rows::{TABLES, threads_for};
+use crate::systems::workers::StepThreads;
 use bevy_ecs::prelude::*;
 
 /// The fluid-acceleration part of added mass (supplement eq. 16); the particle-acceleration part
-/// is the [`AddedMass`] inertia the integrator adds to the particle's mass.
+/// is the [`AddedMass`] inertia the integrator adds to the particle's mass. The grains are
+/// shared among the step's threads.
 pub fn added_mass_system(
     fluid: Res<FluidProperties>,
+    mut threads: StepThreads,
     mut q: Query<(&Sphere, &AddedMass, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>)>,
 ) {
-    for (sphere, am, sample, mut f, reaction) in &mut q {
-        let force =
-            added_mass_fluid_force(am.coefficient, fluid.density, sphere.diameter, sample.0.material_derivative);
-        f.bypass_change_detection().0 += force;
-        if let Some(mut r) = reaction {
-            r.reactive += force;
-        }
+    let (workers, threads) = threads.get();
+    let rho = fluid.density;
+    for (sphere, am, sample, mut f, mut reaction) in q.contiguous_iter_mut().expect(TABLES) {
+        let n = sphere.len();
+        let rows = (sphere, am, sample, f.bypass_change_detection(), reaction.as_mut().map(|r| r.bypass_change_detection()));
+        workers.rows(rows, n, threads_for(n, threads), |(sphere, am, sample, f, mut reaction), _| {
+            for i in 0..sphere.len() {
+                let force =
+                    added_mass_fluid_force(am[i].coefficient, rho, sphere[i].diameter, sample[i].0.material_derivative);
+                add_force(&mut f[i], reaction.as_deref_mut().map(|r| &mut r[i]), force);
+            }
+        });
     }
 }
 
@@ -27,6 +37,7 @@ pub const MODEL: ForceModel = ForceModel {
     key: "added_mass",
     samples_fluid: true,
     reactive: true,
+    every_step: false,
     on: |f| f.added_mass.is_some(),
     system: |s, slot| {
         s.add_systems(added_mass_system.in_set(slot));

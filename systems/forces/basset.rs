@@ -2,7 +2,10 @@ use super::registry::ForceModel;
 use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::Vec3;
 use crate::systems::components::{Basset, FluidAtParticle, FluidReaction, Force, Position, Velocity};
+use crate::fluid::FluidSample;
 use crate::systems::resources::{BassetQuadrature, Clock, Fluid, IntegratorSettings};
+use crate::systems::rows::{TABLES, threads_for_heavy};
+use crate::systems::workers::StepThreads;
 use bevy_ecs::prelude::*;
 
 /// Basset history force (supplement eq. 17). Records the slip (fluid sampled at the particle's
@@ -22,6 +25,7 @@ pub fn basset_system(
     settings: Res<IntegratorSettings>,
     clock: Res<Clock>,
     fluid: Option<Res<Fluid>>,
+    mut threads: StepThreads,
     mut q: Query<(&Position, &Velocity, &FluidAtParticle, &mut Basset, &mut Force, Option<&mut FluidReaction>)>,
 ) {
     let k = &quad.kernel;
@@ -36,16 +40,65 @@ pub fn basset_system(
     // the compensation between the newest increment's and the next one's blended point values,
     // and the impulsive start settles 3.6 % low at 5 tau_A).
     let ramp = c0 * (quad.every as f64 / (j + 1) as f64);
-    // The fluid's share of this step's slip change, per DU/Dt (the change up to the step's
-    // start is in the slip itself).
-    let implicit_now = ramp * h;
-    for (x, u, sample, mut b, mut f, reaction) in &mut q {
-        let b = &mut *b;
+    let step = BassetStep {
+        kernel: k,
         // A prescribed field is sampled exactly at the step's start; a resolved flow (no `Fluid`
-        // resource) is sampled once per fluid step, at the step's start already.
-        let fluid_velocity = fluid.as_ref().map_or(sample.0.velocity, |f| f.0.sample(x.0, clock.time).velocity);
-        let slip = fluid_velocity - u.0;
-        if j == 0 {
+        // resource) is sampled once per fluid step, at the step's start already, and so is
+        // every flow when the fluid forces are held over a coupling interval.
+        fresh: fluid.as_deref().filter(|_| clock.coupling_every == 1),
+        time: clock.time,
+        record: j == 0,
+        c0,
+        beta,
+        ramp,
+        // The fluid's share of this step's slip change, per DU/Dt (the change up to the step's
+        // start is in the slip itself).
+        implicit_now: ramp * h,
+    };
+    let (workers, threads) = threads.get();
+    for (x, u, sample, mut b, mut f, mut reaction) in q.contiguous_iter_mut().expect(TABLES) {
+        let n = x.len();
+        let rows =
+            (x, u, sample, b.bypass_change_detection(), f.bypass_change_detection(), reaction.as_mut().map(|r| r.bypass_change_detection()));
+        workers.rows(rows, n, threads_for_heavy(n, threads), |(x, u, sample, b, f, mut reaction), _| {
+            for i in 0..x.len() {
+                let force = step.grain(x[i].0, u[i].0, &sample[i].0, &mut b[i]);
+                f[i].0 += force;
+                if let Some(r) = reaction.as_deref_mut() {
+                    r[i].reactive += force;
+                }
+            }
+        });
+    }
+}
+
+/// What one step of the Basset force is for every grain.
+struct BassetStep<'a> {
+    kernel: &'a BassetKernel,
+    /// The prescribed field, where the slip takes the fluid at the step's start.
+    fresh: Option<&'a Fluid>,
+    /// Time at the step's start [s].
+    time: f64,
+    /// Whether the history records at this step.
+    record: bool,
+    /// The newest increment's weight, the blend of the force at the record and the next
+    /// (dimensionless) and the ramp of the slip change since the record [s^-1/2].
+    c0: f64,
+    beta: f64,
+    ramp: f64,
+    /// The implicit share of this step's slip change [s^1/2].
+    implicit_now: f64,
+}
+
+impl BassetStep<'_> {
+    /// The force on a grain at `x` [m] moving at `u` [m/s] with fluid `sample` and history `b`
+    /// this step [N] (kept in `b.force`, with the implicit inertia in `b.inertia`).
+    #[inline]
+    fn grain(&self, x: Vec3, u: Vec3, sample: &FluidSample, b: &mut Basset) -> Vec3 {
+        let (k, beta, c0) = (self.kernel, self.beta, self.c0);
+        let fluid_velocity = self.fresh.map_or(sample.velocity, |f| f.0.sample(x, self.time).velocity);
+        let slip = fluid_velocity - u;
+        if self.record {
             let increment = b.history.record(k, slip);
             // Force at t_J, known once w_J is; at t = 0 the initial-slip term is left to the jump
             // correction (it is unbounded there) and nothing else acts yet.
@@ -60,14 +113,11 @@ pub fn basset_system(
         // The slip change since the record enters the newest increment, whose last DEM step is
         // implicit (as inertia); zero at a record step.
         let since = slip - b.history.last_slip();
-        b.inertia = beta * b.prefactor * implicit_now;
+        b.inertia = beta * b.prefactor * self.implicit_now;
         b.force = b.held.0
-            + (e_next + since * ramp + sample.0.material_derivative * implicit_now) * (beta * b.prefactor)
+            + (e_next + since * self.ramp + sample.material_derivative * self.implicit_now) * (beta * b.prefactor)
             + b.held.1;
-        f.bypass_change_detection().0 += b.force;
-        if let Some(mut r) = reaction {
-            r.reactive += b.force;
-        }
+        b.force
     }
 }
 
@@ -77,6 +127,7 @@ pub const MODEL: ForceModel = ForceModel {
     key: "basset",
     samples_fluid: true,
     reactive: true,
+    every_step: true,
     on: |f| f.basset.is_some(),
     system: |s, slot| {
         s.add_systems(basset_system.in_set(slot));
@@ -85,7 +136,7 @@ pub const MODEL: ForceModel = ForceModel {
         let b = case.forces.basset.as_ref().expect("Basset is on");
         // The history records once per particle step: its weights are for the DEM step, which
         // a resolved flow's fluid step holds `dem_substeps` times.
-        let every = b.record_every.max(1);
+        let every = case.basset_record_every();
         world.insert_resource(BassetQuadrature {
             kernel: BassetKernel::new(b.method, every as f64 * case.dem_step(), b.length() as usize),
             every,
@@ -105,7 +156,7 @@ pub const MODEL: ForceModel = ForceModel {
     // Over the first record interval the initial-slip term's mean, 2 w(0)/sqrt(H), acts.
     initial: |s| {
         let (d, fl) = (s.grain.diameter, &s.case.fluid);
-        let every = s.case.forces.basset.as_ref().map_or(1, |b| b.record_every.max(1));
+        let every = s.case.basset_record_every();
         2.0 * basset_prefactor(d, fl.density, fl.nu()) * s.slip.norm() / (every as f64 * s.case.dem_step()).sqrt()
     },
 };

@@ -29,6 +29,7 @@ pub const MODEL: ForceModel = ForceModel {
     key: "buoyancy_gravity",
     samples_fluid: false,
     reactive: false,
+    every_step: false,
     on: |f| f.buoyancy_gravity.is_some(),
     system: |s, slot| {
         s.add_systems(buoyancy_gravity_system.in_set(slot));

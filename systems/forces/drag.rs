@@ -1,19 +1,7 @@
 use super::registry::{ForceModel, no_resources};
-use crate::systems::components::{Drag, Fixed, FluidAtParticle, Sphere, Velocity};
+use crate::systems::components::{Drag, Fixed, FluidAtParticle, Sphere};
 use crate::systems::resources::FluidProperties;
 use bevy_ecs::prelude::*;
-
-/// Drag (supplement eqs. 2–4): evaluates the linear coefficient `beta` at the slip at the start
-/// of the step. The force itself is applied implicitly by the integrator.
-pub fn drag_system(
-    fluid: Res<FluidProperties>,
-    mut q: Query<(&Sphere, &Velocity, &FluidAtParticle, &mut Drag), Without<Fixed>>,
-) {
-    for (sphere, u, sample, mut drag) in &mut q {
-        let slip = (sample.0.velocity - u.0).norm();
-        drag.beta = drag.law.beta(slip, sphere.diameter, fluid.density, fluid.kinematic_viscosity);
-    }
-}
 
 /// The same law for fixed bed grains (two-way coupling only), once per fluid step: a grain at
 /// rest in the flow sampled at the interval's start has one drag over the whole interval.
@@ -24,15 +12,16 @@ pub fn bed_drag_system(fluid: Res<FluidProperties>, mut q: Query<(&Sphere, &Flui
     }
 }
 
-/// Drag: the implicit coefficient's law per grain; returns its reaction to a two-way flow.
+/// Drag (supplement eqs. 2–4): the implicit coefficient's law per grain, which the integrator
+/// evaluates itself at the step's slips (no system of its own); returns its reaction to a
+/// two-way flow. Held over a coupling interval: the coefficient, not the force.
 pub const MODEL: ForceModel = ForceModel {
     key: "drag",
     samples_fluid: true,
     reactive: true,
+    every_step: false,
     on: |f| f.drag.is_some(),
-    system: |s, slot| {
-        s.add_systems(drag_system.in_set(slot));
-    },
+    system: |_, _| {},
     resources: no_resources,
     components: |e, case, _| {
         let law = case.forces.drag.as_ref().expect("drag is on").law;

@@ -1,30 +1,35 @@
+use super::add_force;
 use super::registry::{ForceModel, no_components};
 use crate::forces::lift::loth_dorgan_lift;
 use crate::systems::components::{Fixed, FluidAtParticle, FluidReaction, Force, Sphere, Spin, Velocity};
 use crate::systems::resources::{FluidProperties, LiftModel};
+use crate::systems::rows::{TABLES, threads_for_heavy};
+use crate::systems::workers::StepThreads;
 use bevy_ecs::prelude::*;
 
-/// Loth & Dorgan shear + spin lift (supplement eqs. 8–15, directions per anchors section 4).
+/// Loth & Dorgan shear + spin lift (supplement eqs. 8–15, directions per anchors section 4), the
+/// grains shared among the step's threads.
+#[allow(clippy::type_complexity)]
 pub fn lift_system(
     fluid: Res<FluidProperties>,
     model: Res<LiftModel>,
+    mut threads: StepThreads,
     mut q: Query<(&Sphere, &Velocity, &Spin, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>), Without<Fixed>>,
 ) {
-    for (sphere, u, spin, sample, mut f, reaction) in &mut q {
-        let w = sample.0.velocity - u.0;
-        let force = loth_dorgan_lift(
-            w,
-            sample.0.vorticity,
-            spin.0,
-            sphere.diameter,
-            fluid.density,
-            fluid.kinematic_viscosity,
-            model.0,
-        );
-        f.bypass_change_detection().0 += force;
-        if let Some(mut r) = reaction {
-            r.reactive += force;
-        }
+    let (workers, threads) = threads.get();
+    let (rho, nu, mode) = (fluid.density, fluid.kinematic_viscosity, model.0);
+    for (sphere, u, spin, sample, mut f, mut reaction) in q.contiguous_iter_mut().expect(TABLES) {
+        let n = sphere.len();
+        let rows =
+            (sphere, u, spin, sample, f.bypass_change_detection(), reaction.as_mut().map(|r| r.bypass_change_detection()));
+        workers.rows(rows, n, threads_for_heavy(n, threads), |(sphere, u, spin, sample, f, mut reaction), _| {
+            for i in 0..sphere.len() {
+                let s = &sample[i].0;
+                let w = s.velocity - u[i].0;
+                let force = loth_dorgan_lift(w, s.vorticity, spin[i].0, sphere[i].diameter, rho, nu, mode);
+                add_force(&mut f[i], reaction.as_deref_mut().map(|r| &mut r[i]), force);
+            }
+        });
     }
 }
 
@@ -33,6 +38,7 @@ pub const MODEL: ForceModel = ForceModel {
     key: "lift",
     samples_fluid: true,
     reactive: true,
+    every_step: false,
     on: |f| f.lift.is_some(),
     system: |s, slot| {
         s.add_systems(lift_system.in_set(slot));

@@ -5,6 +5,7 @@ mod added_mass;
 mod basset;
 mod buoyancy_gravity;
 mod drag;
+pub mod held;
 mod lift;
 mod pressure_gradient;
 pub mod registry;
@@ -14,14 +15,25 @@ mod viscous_stress;
 pub use added_mass::added_mass_system;
 pub use basset::basset_system;
 pub use buoyancy_gravity::buoyancy_gravity_system;
-pub use drag::{bed_drag_system, drag_system};
+pub use drag::bed_drag_system;
 pub use lift::lift_system;
 pub use pressure_gradient::pressure_gradient_system;
 pub use rotational_drag::rotational_drag_system;
 pub use viscous_stress::viscous_stress_system;
 
 use super::components::{Fixed, FluidReaction, Force, Torque};
+use crate::math::Vec3;
 use bevy_ecs::prelude::*;
+
+/// Adds a fluid force [N] to a grain's accumulator and, where the grain returns its reaction to
+/// a two-way coupled flow, to its reactive sum.
+#[inline(always)]
+fn add_force(f: &mut Force, reaction: Option<&mut FluidReaction>, force: Vec3) {
+    f.0 += force;
+    if let Some(r) = reaction {
+        r.reactive += force;
+    }
+}
 
 /// Clears the force and torque accumulators of the moving grains at the start of a step, in a
 /// scene with no contact law (a fixed grain's are never read).

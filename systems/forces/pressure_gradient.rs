@@ -15,6 +15,7 @@ pub const MODEL: ForceModel = ForceModel {
     key: "pressure_gradient",
     samples_fluid: true,
     reactive: false,
+    every_step: false,
     on: |f| f.pressure_gradient.is_some(),
     system: |s, slot| {
         s.add_systems(pressure_gradient_system.in_set(slot));

@@ -34,9 +34,14 @@ pub struct ForceModel {
     /// Whether its force goes back to a two-way coupled flow (the forces of the disturbance the
     /// grain makes; the undisturbed flow's own pressure and stress forces do not).
     pub reactive: bool,
+    /// Whether it is evaluated at every DEM step even when the case holds the fluid forces
+    /// over a coupling interval (`time.coupling_substeps`): a force that a collision changes
+    /// faster than the interval resolves, or whose own scheme already takes its cost apart.
+    pub every_step: bool,
     /// Whether the case switches it on.
     pub on: fn(&ForcesSpec) -> bool,
-    /// Adds its system to the step, in its slot.
+    /// Adds its system to the step, in its slot (none for a force applied by the integrator
+    /// alone).
     pub system: fn(&mut Schedule, ForceSlot),
     /// Inserts the resources it needs (once per world).
     pub resources: fn(&mut World, &Case),
@@ -73,20 +78,60 @@ pub fn returns_reaction(forces: &ForcesSpec) -> bool {
     enabled(forces).any(|m| m.reactive)
 }
 
-/// Adds the systems of the forces that are on, each in its slot, the slots chained in order
-/// inside `parent`.
-pub fn add_force_systems(s: &mut Schedule, forces: &ForcesSpec, parent: impl SystemSet + Copy) {
-    for k in 0..FORCES.len() {
+/// The stages of the forces when the case holds them over a coupling interval.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum HeldStage {
+    /// The contact force set aside (the interval's first step).
+    SetAside,
+    /// The held forces' sum kept and the contact force added back, or (at a later step) the
+    /// held sum added to the new contact force.
+    Hold,
+}
+
+/// Adds the systems of the forces that are on, each in its slot, the slots chained inside
+/// `parent`: in the registry's order, or, with `held` (a coupling interval of more than one DEM
+/// step), the held forces first, run only at an interval's first step, then those evaluated
+/// at every step.
+pub fn add_force_systems(s: &mut Schedule, forces: &ForcesSpec, parent: impl SystemSet + Copy, held: bool) {
+    let slots: Vec<usize> = if held {
+        let (every, once): (Vec<usize>, Vec<usize>) = (0..FORCES.len()).partition(|&k| FORCES[k].every_step);
+        once.into_iter().chain(every).collect()
+    } else {
+        (0..FORCES.len()).collect()
+    };
+    for (n, &k) in slots.iter().enumerate() {
         s.configure_sets(ForceSlot(k).in_set(parent));
-        if k > 0 {
-            s.configure_sets(ForceSlot(k).after(ForceSlot(k - 1)));
+        if n > 0 {
+            s.configure_sets(ForceSlot(k).after(ForceSlot(slots[n - 1])));
         }
+        if held && !FORCES[k].every_step {
+            s.configure_sets(
+                ForceSlot(k).after(HeldStage::SetAside).before(HeldStage::Hold).run_if(super::held::coupling_due),
+            );
+        }
+        if held && FORCES[k].every_step {
+            s.configure_sets(ForceSlot(k).after(HeldStage::Hold));
+        }
+    }
+    if held {
+        use super::held::{apply_held_forces, coupling_due, coupling_held, hold_forces, set_contact_aside};
+        s.configure_sets((HeldStage::SetAside, HeldStage::Hold).chain().in_set(parent));
+        s.add_systems(set_contact_aside.run_if(coupling_due).in_set(HeldStage::SetAside));
+        s.add_systems(
+            (hold_forces.run_if(coupling_due), apply_held_forces.run_if(coupling_held)).in_set(HeldStage::Hold),
+        );
     }
     for (k, m) in FORCES.iter().enumerate() {
         if (m.on)(forces) {
             (m.system)(s, ForceSlot(k));
         }
     }
+}
+
+/// Whether a case's forces are held over a coupling interval: it is longer than one DEM step
+/// and some held force adds into the accumulators.
+pub fn holds_forces(case: &Case) -> bool {
+    case.coupling_every() > 1 && enabled(&case.forces).any(|m| !m.every_step)
 }
 
 /// No resources.

@@ -21,6 +21,7 @@ pub const MODEL: ForceModel = ForceModel {
     key: "rotational_drag",
     samples_fluid: true,
     reactive: false,
+    every_step: false,
     on: |f| f.rotational_drag.is_some(),
     system: |s, slot| {
         s.add_systems(rotational_drag_system.in_set(slot));

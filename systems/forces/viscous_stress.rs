@@ -15,6 +15,7 @@ pub const MODEL: ForceModel = ForceModel {
     key: "viscous_stress",
     samples_fluid: true,
     reactive: false,
+    every_step: false,
     on: |f| f.viscous_stress.is_some(),
     system: |s, slot| {
         s.add_systems(viscous_stress_system.in_set(slot));
