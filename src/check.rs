@@ -38,6 +38,14 @@ pub fn report(case: &Case) -> String {
     let _ = writeln!(w, "gravity         {:?} m/s^2", case.gravity);
     let on: Vec<_> = registry::enabled(&case.forces).map(|m| m.key).collect();
     let _ = writeln!(w, "forces on       {}", if on.is_empty() { "none".to_string() } else { on.join(", ") });
+    let zero: Vec<_> = registry::enabled(&case.forces).filter(|m| (m.vanishes)(case)).map(|m| m.key).collect();
+    if !zero.is_empty() {
+        let _ = writeln!(
+            w,
+            "exactly zero    {}: this flow has no acceleration, pressure gradient or stress for them to act by, so their systems are left out (an added mass keeps its inertia)",
+            zero.join(", ")
+        );
+    }
     match Simulation::new(case, None) {
         Ok(mut sim) => {
             let _ = writeln!(w, "step schedule   {}", sim.system_names().join(" -> "));
@@ -84,6 +92,19 @@ pub fn report(case: &Case) -> String {
         t.output_interval,
         case.integrator.crank_nicolson_alpha
     );
+    if registry::holds_forces(case) {
+        let held: Vec<_> = registry::enabled(&case.forces).filter(|m| !m.every_step).map(|m| m.key).collect();
+        let every: Vec<_> = registry::enabled(&case.forces).filter(|m| m.every_step).map(|m| m.key).collect();
+        let _ = writeln!(
+            w,
+            "coupling        fluid forces evaluated every {} DEM steps ({:.4e} s) and held between: {}; at every step: the drag's dependence on the grain's velocity (implicit){}{}",
+            case.coupling_every(),
+            case.coupling_every() as f64 * case.dem_step(),
+            held.join(", "),
+            if every.is_empty() { "" } else { ", " },
+            every.join(", ")
+        );
+    }
     let _ = writeln!(w, "output          {}", case.output_path());
 
     let mut classes: Vec<(f64, f64, usize)> = Vec::new();
@@ -208,12 +229,13 @@ fn contact_times(w: &mut String, case: &Case, k: &ContactsSpec, d: f64, rho_p: f
     }
     let _ = writeln!(
         w,
-        "  contact forces on {} (from 4096 candidate pairs per thread)",
+        "  contact forces on {} (from {} candidate pairs per thread)",
         match k.threads {
             0 => "every available core".to_string(),
             1 => "one thread".to_string(),
             n => format!("{n} threads"),
-        }
+        },
+        saltus::systems::contacts::MIN_PAIRS_PER_THREAD
     );
     match k.restitution_model {
         saltus::contact::RestitutionModel::Constant => {

@@ -14,6 +14,8 @@ use crate::les::interpolation::{Kernel, Location, Mirror, interpolate, spread, s
 use crate::les::sample::{Derived, sample};
 use crate::les::statistics::Profiles;
 use crate::les::{ChannelFlow, Velocity};
+use super::rows::{TABLES, threads_for_heavy};
+use super::workers::StepThreads;
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 
@@ -97,10 +99,22 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
     })
 }
 
-/// Samples the flow at every moving grain that needs it (once per fluid step).
-pub fn sample_les(les: Res<LesFlow>, mut q: Query<(&Position, &mut FluidAtParticle), Without<Fixed>>) {
-    for (x, mut s) in &mut q {
-        s.bypass_change_detection().0 = sample(&les.flow, &les.derived, x.0, les.kernel, les.density);
+/// Samples the flow at every moving grain that needs it (once per fluid step), the grains shared
+/// among the step's threads.
+pub fn sample_les(
+    les: Res<LesFlow>,
+    mut threads: StepThreads,
+    mut q: Query<(&Position, &mut FluidAtParticle), Without<Fixed>>,
+) {
+    let (workers, threads) = threads.get();
+    let les = &*les;
+    for (x, mut s) in q.contiguous_iter_mut().expect(TABLES) {
+        let n = x.len();
+        workers.rows((x, s.bypass_change_detection()), n, threads_for_heavy(n, threads), |(x, s), _| {
+            for (x, s) in x.iter().zip(s) {
+                s.0 = sample(&les.flow, &les.derived, x.0, les.kernel, les.density);
+            }
+        });
     }
 }
 
@@ -162,22 +176,39 @@ pub fn sum_bed_reactions(clock: Res<Clock>, mut q: Query<(&mut FluidReaction, &D
 /// instead of once per DEM substep (once per run for fixed grains).
 pub fn spread_reactions(
     mut les: ResMut<LesFlow>,
+    mut threads: StepThreads,
     mut q: Query<(&ParticleId, &Position, &mut FluidReaction, Option<&mut BedStencils>)>,
 ) {
     let les = &mut *les;
     // Sum in particle order so that the same case gives the same field to the bit.
     let mut grains: Vec<_> = q.iter_mut().collect();
     grains.sort_unstable_by_key(|(id, _, _, _)| **id);
-    for (_, x, mut r, cache) in grains {
+    // The moving grains' stencils are built apart, shared among the step's threads (each is the
+    // grain's own); the spreading itself adds into shared cells, in particle order.
+    let moving: Vec<(usize, Vec3)> =
+        grains.iter().enumerate().filter(|(_, g)| g.3.is_none()).map(|(k, g)| (k, g.1.0)).collect();
+    let mut built: Vec<Option<Stencils>> = vec![None; moving.len()];
+    let (workers, threads) = threads.get();
+    let (g, kernel) = (&les.flow.grid, les.kernel);
+    workers.rows((&moving[..], &mut built[..]), moving.len(), threads_for_heavy(moving.len(), threads), |(m, b), _| {
+        for ((_, x), b) in m.iter().zip(b) {
+            *b = Some([Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, *x, kernel)));
+        }
+    });
+    let mut built = moving.iter().map(|m| m.0).zip(built);
+    let mut next = built.next();
+    for (k, (_, x, mut r, cache)) in grains.into_iter().enumerate() {
         let p = -r.impulse / les.density;
         r.impulse = Vec3::zeros();
-        let built;
+        let own;
         let stencils = match cache {
             Some(c) => bed_stencils(les, *x, c.into_inner()),
             None => {
-                let g = &les.flow.grid;
-                built = [Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, x.0, les.kernel));
-                &built
+                let (at, s) = next.take().expect("a stencil for every moving grain");
+                debug_assert_eq!(at, k);
+                own = s.expect("built above");
+                next = built.next();
+                &own
             }
         };
         for (d, (s, field)) in
@@ -187,6 +218,9 @@ pub fn spread_reactions(
         }
     }
 }
+
+/// A grain's sampling stencils at the u, v and w locations.
+type Stencils = [Vec<crate::les::interpolation::Entry>; 3];
 
 /// Whether this DEM step ends a fluid interval.
 pub fn fluid_interval_ends(clock: Res<Clock>) -> bool {

@@ -8,7 +8,7 @@ use super::workers::Workers;
 
 /// Fewer grains than this per thread, and a pass stays on this thread: handing a share to a
 /// worker costs about a microsecond, a grain's row a few nanoseconds.
-pub const MIN_ROWS_PER_THREAD: usize = 2048;
+pub const MIN_ROWS_PER_THREAD: usize = 1024;
 
 /// Why a grain query iterates table by table (`Query::contiguous_iter_mut`) without failing:
 /// every grain component is stored in tables.

@@ -60,7 +60,7 @@ pub fn particle_step(case: &Case) -> Schedule {
             .chain(),
     );
     // Each force that is on, in the fixed order of the registry.
-    registry::add_force_systems(&mut s, &case.forces, StepSet::Forces, registry::holds_forces(case));
+    registry::add_force_systems(&mut s, case, StepSet::Forces, registry::holds_forces(case));
     let f = &case.forces;
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == crate::case::FluidKind::Les);
     let two_way = les.is_some_and(|l| l.coupling == crate::case::CouplingKind::TwoWay);
@@ -73,7 +73,9 @@ pub fn particle_step(case: &Case) -> Schedule {
     } else if reactions {
         s.add_systems(clear_reactions.in_set(StepSet::Clear));
     }
-    if registry::needs_fluid_sample(f) {
+    // Still fluid samples zeros, which the grains' samples already hold from the start.
+    let still = registry::prescribed(case).is_some_and(|f| f == crate::fluid::FluidField::Quiescent);
+    if registry::needs_fluid_sample(f) && !still {
         if les.is_some() {
             s.add_systems(sample_les.run_if(fluid_due).in_set(StepSet::SampleFluid));
         } else {

@@ -55,3 +55,36 @@ fn contacts_and_les_on_two_threads_give_one_threads_bits() {
     assert!(p1 == p2, "grains differ between one and two threads: {dx:e} m");
     assert!(v1 == v2 && q1 == q2, "the flow differs between one and two threads: {du:e} m/s");
 }
+
+/// The full model over a mobile bed (`cases/saltation_les_mobile_t2.toml`: 1322 moving grains
+/// over 758 fixed ones in a two-way coupled LES, fluid forces held over 10 DEM steps) for two
+/// fluid steps on `threads` threads: the grains and the flow at the end.
+fn mobile_les(threads: usize) -> (Vec<saltus::systems::run::ParticleSnapshot>, Vec<f64>, [f64; 3]) {
+    let mut case = Case::load(&repo_path("cases/saltation_les_mobile_t2.toml")).unwrap();
+    case.time.end = 2.0 * case.time.step;
+    case.statistics.as_mut().unwrap().start = 0.0;
+    case.contacts.as_mut().unwrap().threads = threads;
+    case.fluid.les.as_mut().unwrap().threads = threads;
+    case.validate().unwrap();
+    let mut sim = Simulation::new(&case, None).unwrap();
+    for _ in 0..sim.total_steps() {
+        assert_eq!(sim.step_once(), None);
+    }
+    let les = sim.world().resource::<LesFlow>();
+    let returned = [les.returned.x, les.returned.y, les.returned.z];
+    (sim.particles(), les.flow.vel.u.clone(), returned)
+}
+
+#[test]
+fn the_full_model_over_a_mobile_bed_gives_one_threads_bits_on_two() {
+    // On two threads the fluid sampling, the moving grains' stencils for the reactions, the
+    // Basset, lift and added-mass passes, the drag's implicit update, the contact walk, the cell
+    // list and the LES are shared (1322 moving grains, 2080 in all); the rest stays on one.
+    let (p1, u1, r1) = mobile_les(1);
+    let (p2, u2, r2) = mobile_les(2);
+    let moved = p1.iter().map(|p| p.velocity.norm()).fold(0.0, f64::max);
+    assert!(moved > 1e-4, "the grains moved ({moved} m/s)");
+    assert!(p1 == p2, "the grains differ between one and two threads");
+    assert!(r1 != [0.0; 3], "the grains returned momentum to the flow");
+    assert!(u1 == u2 && r1 == r2, "the flow differs between one and two threads");
+}

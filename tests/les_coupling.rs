@@ -105,8 +105,9 @@ fn fluid_momentum(les: &LesFlow) -> [f64; 2] {
 #[test]
 fn two_way_coupling_returns_minus_the_grains_fluid_forces_exactly() {
     // Free-slip walls and no driving (set on the built world): the flow's horizontal momentum
-    // changes only by the grains' reactions. Heavy grains thrown sideways through still fluid.
-    for kernel in ["", "kernel_width = 0.01"] {
+    // changes only by the grains' reactions. Heavy grains thrown sideways through still fluid,
+    // their fluid forces evaluated every DEM step or held over the fluid step.
+    for (kernel, coupling) in [("", 1), ("kernel_width = 0.01", 1), ("kernel_width = 0.01", 5)] {
         let text = format!(
             r#"
 name = "two_way"
@@ -138,6 +139,7 @@ grains = [
 [time]
 step = 1.0e-3
 dem_substeps = 5
+coupling_substeps = {coupling}
 end = 0.05
 output_interval = 1.0
 "#
@@ -182,7 +184,7 @@ output_interval = 1.0
         let err = ((gained[0] - given[0]).abs().max((gained[1] - given[1]).abs())) / scale;
         let spread_err = ((les.returned.x - given[0]).abs().max((les.returned.y - given[1]).abs())) / scale;
         println!(
-            "kernel {:?}: grains' reaction impulse / rho [{:.6e}, {:.6e}] m^4/s, fluid gained [{:.6e}, {:.6e}]: rel. error {err:.2e} (spread {spread_err:.1e})",
+            "kernel {:?}, forces held over {coupling} DEM steps: grains' reaction impulse / rho [{:.6e}, {:.6e}] m^4/s, fluid gained [{:.6e}, {:.6e}]: rel. error {err:.2e} (spread {spread_err:.1e})",
             les.kernel, given[0], given[1], gained[0], gained[1]
         );
         assert!(matches!((kernel.is_empty(), les.kernel), (true, Kernel::Trilinear) | (false, Kernel::Cosine { .. })));

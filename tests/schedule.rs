@@ -21,15 +21,50 @@ fn schedule_and_components_hold_only_the_forces_the_case_switched_on() {
     assert_eq!(world.query::<&AddedMass>().iter(world).count(), 0);
     assert_eq!(world.query::<&FluidAtParticle>().iter(world).count(), 0);
 
+    // Still water: the sample is zeros (left as the grains start) and so is the added mass's
+    // fluid force (its inertia stays, in the integrator).
     let mut full = Simulation::new(&settling_case(), None).unwrap();
     assert_eq!(
         full.system_names(),
+        ["clear_accumulators", "buoyancy_gravity_system", "integrate_particles", "advance_clock", "check_finite"]
+    );
+    let world = full.world_mut();
+    assert_eq!(world.query::<&AddedMass>().iter(world).count(), 1);
+
+    // An accelerating flow: both act, and held over a coupling interval they run between
+    // setting the accumulator aside and holding their sum (the drag's coefficient is held by
+    // the integrator itself).
+    let mut held = settling_case();
+    held.fluid.kind = saltus::case::FluidKind::Uniform;
+    held.fluid.velocity = Some([0.0; 3]);
+    held.fluid.acceleration = Some([0.1, 0.0, 0.0]);
+    held.time.step *= 10.0;
+    held.time.dem_substeps = 10;
+    held.validate().unwrap();
+    assert_eq!(
+        Simulation::new(&held, None).unwrap().system_names(),
         [
             "clear_accumulators",
             "sample_fluid",
-            "drag_system",
             "buoyancy_gravity_system",
             "added_mass_system",
+            "integrate_particles",
+            "advance_clock",
+            "check_finite"
+        ]
+    );
+    held.time.coupling_substeps = 10;
+    held.validate().unwrap();
+    assert_eq!(
+        Simulation::new(&held, None).unwrap().system_names(),
+        [
+            "clear_accumulators",
+            "sample_fluid",
+            "set_contact_aside",
+            "buoyancy_gravity_system",
+            "added_mass_system",
+            "hold_forces",
+            "apply_held_forces",
             "integrate_particles",
             "advance_clock",
             "check_finite"

@@ -57,4 +57,82 @@ impl FluidField {
     }
 }
 
+impl FluidField {
+    /// Whether the material derivative `DU/Dt` is zero everywhere at all times: still fluid,
+    /// a uniform flow that neither accelerates nor oscillates, simple shear, the log law.
+    pub fn never_accelerates(&self) -> bool {
+        match self {
+            FluidField::Uniform(u) => u.acceleration == Vec3::zeros() && u.oscillation_amplitude == Vec3::zeros(),
+            FluidField::Quiescent | FluidField::LinearShear { .. } | FluidField::LogLaw(_) => true,
+        }
+    }
+
+    /// Whether the non-hydrostatic pressure gradient and the stress divergence are zero
+    /// everywhere at all times: a field that never accelerates, but for a log law of finite
+    /// depth, which a pressure gradient drives against its stress.
+    pub fn unforced(&self) -> bool {
+        match self {
+            FluidField::LogLaw(l) => l.depth.is_none(),
+            f => f.never_accelerates(),
+        }
+    }
+}
+
 crate::persist_fields!(FluidSample { velocity, pressure_gradient, stress_divergence, vorticity, material_derivative });
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fields() -> Vec<FluidField> {
+        let uniform = |a: Vec3, amp: Vec3| {
+            FluidField::Uniform(UniformHistory {
+                velocity: Vec3::new(0.1, 0.0, 0.02),
+                acceleration: a,
+                oscillation_amplitude: amp,
+                oscillation_frequency: 3.0,
+                density: 998.2,
+            })
+        };
+        let log = |depth: Option<f64>| {
+            FluidField::LogLaw(LogLaw {
+                friction_velocity: 0.027,
+                z0: 4e-5,
+                bed_level: 1e-3,
+                displacement: -1e-4,
+                depth,
+                nu: 1e-6,
+                density: 998.2,
+            })
+        };
+        vec![
+            FluidField::Quiescent,
+            uniform(Vec3::zeros(), Vec3::zeros()),
+            uniform(Vec3::new(0.5, 0.0, 0.0), Vec3::zeros()),
+            uniform(Vec3::zeros(), Vec3::new(0.0, 0.0, 0.1)),
+            FluidField::LinearShear { base_velocity: Vec3::new(0.05, 0.0, 0.0), shear_rate: 20.0, reference_height: 0.0 },
+            log(None),
+            log(Some(0.1)),
+        ]
+    }
+
+    #[test]
+    fn a_field_said_never_to_accelerate_or_unforced_samples_exact_zeros_there_everywhere() {
+        let points = (0..40).map(|k| {
+            let s = k as f64;
+            (Vec3::new(1e-3 * s, 2e-4 * s, 5e-5 * s), 0.013 * s)
+        });
+        for f in fields() {
+            let mut accelerates = false;
+            let mut forced = false;
+            for (x, t) in points.clone() {
+                let s = f.sample(x, t);
+                accelerates |= s.material_derivative != Vec3::zeros();
+                forced |= s.pressure_gradient != Vec3::zeros() || s.stress_divergence != Vec3::zeros();
+            }
+            // Exactly zero where the field says so, and not zero somewhere where it does not.
+            assert_eq!(accelerates, !f.never_accelerates(), "{f:?}");
+            assert_eq!(forced, !f.unforced(), "{f:?}");
+        }
+    }
+}

@@ -55,6 +55,8 @@ pub fn apply(text: &str, origin: &str, knob: &str, value: &Value) -> Result<Case
             let case = parse(&table, origin)?;
             set(&mut table, "time.step", Value::Float(case.dem_step() * n as f64))?;
             set(&mut table, "time.dem_substeps", Value::Integer(n))?;
+            // A coupling interval is never longer than the fluid step it lies in.
+            set(&mut table, "time.coupling_substeps", Value::Integer((case.coupling_every() as i64).min(n)))?;
         }
         "force_off" => {
             let key = value
@@ -90,11 +92,15 @@ fn number(v: &Value) -> Option<f64> {
 }
 
 /// Sets the DEM step [s]: `time.step` for a case that steps the grains alone, else the
-/// substeps per fluid step nearest to it.
+/// substeps per fluid step nearest to it. A coupling interval keeps its length in time, as
+/// nearly as whole DEM steps allow.
 fn set_dem_step(table: &mut Table, case: &Case, step: f64) -> Result<(), String> {
     if case.time.dem_substeps > 1 {
         let substeps = (case.time.step / step).round().max(1.0) as i64;
-        set(table, "time.dem_substeps", Value::Integer(substeps))
+        set(table, "time.dem_substeps", Value::Integer(substeps))?;
+        let new_step = case.time.step / substeps as f64;
+        let coupling = (case.coupling_every() as f64 * case.dem_step() / new_step).round().clamp(1.0, substeps as f64);
+        set(table, "time.coupling_substeps", Value::Integer(coupling as i64))
     } else {
         set(table, "time.step", Value::Float(step))
     }

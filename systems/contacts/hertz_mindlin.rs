@@ -70,8 +70,9 @@ impl WetDamping {
     }
 }
 
-/// Below this many candidate pairs per thread, starting a thread costs more than it saves.
-const MIN_PAIRS_PER_THREAD: usize = 1024;
+/// Below this many candidate pairs per thread, handing a share to a worker costs more than it
+/// saves (a hand-off about a microsecond; a candidate a few nanoseconds, a touching pair tens).
+pub const MIN_PAIRS_PER_THREAD: usize = 1024;
 
 /// Candidates per block when the list is dealt to several threads, block by block in turn. The
 /// list is sorted by grain, and how many pairs of a stretch of it touch (the costly ones)

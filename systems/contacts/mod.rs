@@ -16,7 +16,9 @@ mod surfaces;
 pub use bridge::{RapierScene, detect_contacts, sync_colliders};
 pub use candidates::{Candidates, detector};
 pub use cell_list::{CellList, refresh_cell_list};
-pub use hertz_mindlin::{ContactLog, ContactModel, ContactRecord, ContactTally, DashpotRates, hertz_mindlin_system};
+pub use hertz_mindlin::{
+    ContactLog, ContactModel, ContactRecord, ContactTally, DashpotRates, MIN_PAIRS_PER_THREAD, hertz_mindlin_system,
+};
 pub use pair_list::{Candidate, PairKey, PairList};
 pub use periodic::Periodic;
 pub use surfaces::{SurfaceModel, SurfaceScene, detect_surface_contacts};

@@ -1,5 +1,5 @@
 use super::add_force;
-use super::registry::{ForceModel, no_resources};
+use super::registry::{ForceModel, no_resources, prescribed};
 use crate::forces::added_mass::added_mass;
 use crate::forces::added_mass::added_mass_fluid_force;
 use crate::systems::components::{AddedMass, FluidAtParticle, FluidReaction, Force, Sphere};
@@ -39,6 +39,7 @@ pub const MODEL: ForceModel = ForceModel {
     reactive: true,
     every_step: false,
     on: |f| f.added_mass.is_some(),
+    vanishes: |c| prescribed(c).is_some_and(|f| f.never_accelerates()),
     system: |s, slot| {
         s.add_systems(added_mass_system.in_set(slot));
     },

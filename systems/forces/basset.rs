@@ -1,4 +1,4 @@
-use super::registry::ForceModel;
+use super::registry::{ForceModel, never};
 use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::Vec3;
 use crate::systems::components::{Basset, FluidAtParticle, FluidReaction, Force, Position, Velocity};
@@ -129,6 +129,7 @@ pub const MODEL: ForceModel = ForceModel {
     reactive: true,
     every_step: true,
     on: |f| f.basset.is_some(),
+    vanishes: never,
     system: |s, slot| {
         s.add_systems(basset_system.in_set(slot));
     },

@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, no_components, no_resources};
+use super::registry::{ForceModel, never, no_components, no_resources};
 use crate::forces::buoyancy_gravity::buoyancy_gravity;
 use crate::systems::components::{Fixed, Force, Sphere};
 use crate::systems::resources::{FluidProperties, Gravity};
@@ -31,6 +31,7 @@ pub const MODEL: ForceModel = ForceModel {
     reactive: false,
     every_step: false,
     on: |f| f.buoyancy_gravity.is_some(),
+    vanishes: never,
     system: |s, slot| {
         s.add_systems(buoyancy_gravity_system.in_set(slot));
     },

@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, no_resources};
+use super::registry::{ForceModel, never, no_resources};
 use crate::systems::components::{Drag, Fixed, FluidAtParticle, Sphere};
 use crate::systems::resources::FluidProperties;
 use bevy_ecs::prelude::*;
@@ -21,6 +21,7 @@ pub const MODEL: ForceModel = ForceModel {
     reactive: true,
     every_step: false,
     on: |f| f.drag.is_some(),
+    vanishes: never,
     system: |_, _| {},
     resources: no_resources,
     components: |e, case, _| {

@@ -1,5 +1,5 @@
 use super::add_force;
-use super::registry::{ForceModel, no_components};
+use super::registry::{ForceModel, never, no_components};
 use crate::forces::lift::loth_dorgan_lift;
 use crate::systems::components::{Fixed, FluidAtParticle, FluidReaction, Force, Sphere, Spin, Velocity};
 use crate::systems::resources::{FluidProperties, LiftModel};
@@ -40,6 +40,7 @@ pub const MODEL: ForceModel = ForceModel {
     reactive: true,
     every_step: false,
     on: |f| f.lift.is_some(),
+    vanishes: never,
     system: |s, slot| {
         s.add_systems(lift_system.in_set(slot));
     },

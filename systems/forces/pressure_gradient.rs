@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, no_components, no_resources};
+use super::registry::{ForceModel, no_components, no_resources, prescribed};
 use crate::forces::pressure_gradient::pressure_gradient_force;
 use crate::systems::components::{Fixed, FluidAtParticle, Force, Sphere};
 use bevy_ecs::prelude::*;
@@ -17,6 +17,7 @@ pub const MODEL: ForceModel = ForceModel {
     reactive: false,
     every_step: false,
     on: |f| f.pressure_gradient.is_some(),
+    vanishes: |c| prescribed(c).is_some_and(|f| f.unforced()),
     system: |s, slot| {
         s.add_systems(pressure_gradient_system.in_set(slot));
     },

@@ -40,6 +40,10 @@ pub struct ForceModel {
     pub every_step: bool,
     /// Whether the case switches it on.
     pub on: fn(&ForcesSpec) -> bool,
+    /// Whether the scene's flow makes it exactly zero at every grain and time (its system then
+    /// stays out of the schedule, while its components, such as the added mass's inertia, stay):
+    /// a prescribed field without the acceleration, pressure gradient or stress it acts by.
+    pub vanishes: fn(&Case) -> bool,
     /// Adds its system to the step, in its slot (none for a force applied by the integrator
     /// alone).
     pub system: fn(&mut Schedule, ForceSlot),
@@ -88,11 +92,26 @@ pub enum HeldStage {
     Hold,
 }
 
-/// Adds the systems of the forces that are on, each in its slot, the slots chained inside
-/// `parent`: in the registry's order, or, with `held` (a coupling interval of more than one DEM
-/// step), the held forces first, run only at an interval's first step, then those evaluated
-/// at every step.
-pub fn add_force_systems(s: &mut Schedule, forces: &ForcesSpec, parent: impl SystemSet + Copy, held: bool) {
+/// The forces that are on and do not vanish in the case's flow: those whose systems run.
+pub fn acting(case: &Case) -> impl Iterator<Item = &'static ForceModel> + '_ {
+    enabled(&case.forces).filter(move |m| !(m.vanishes)(case))
+}
+
+/// A force that no flow makes exactly zero everywhere.
+pub fn never(_: &Case) -> bool {
+    false
+}
+
+/// The case's prescribed field, if its flow is one (not a resolved flow).
+pub fn prescribed(case: &Case) -> Option<crate::fluid::FluidField> {
+    (case.fluid.kind != crate::case::FluidKind::Les).then(|| crate::systems::spawn::fluid_field(&case.fluid))
+}
+
+/// Adds the systems of the forces that act (see [`acting`]), each in its slot, the slots chained
+/// inside `parent`: in the registry's order, or, with `held` (a coupling interval of more than
+/// one DEM step), the held forces first, run only at an interval's first step, then those
+/// evaluated at every step.
+pub fn add_force_systems(s: &mut Schedule, case: &Case, parent: impl SystemSet + Copy, held: bool) {
     let slots: Vec<usize> = if held {
         let (every, once): (Vec<usize>, Vec<usize>) = (0..FORCES.len()).partition(|&k| FORCES[k].every_step);
         once.into_iter().chain(every).collect()
@@ -118,11 +137,11 @@ pub fn add_force_systems(s: &mut Schedule, forces: &ForcesSpec, parent: impl Sys
         s.configure_sets((HeldStage::SetAside, HeldStage::Hold).chain().in_set(parent));
         s.add_systems(set_contact_aside.run_if(coupling_due).in_set(HeldStage::SetAside));
         s.add_systems(
-            (hold_forces.run_if(coupling_due), apply_held_forces.run_if(coupling_held)).in_set(HeldStage::Hold),
+            (hold_forces.run_if(coupling_due), apply_held_forces.run_if(coupling_held)).chain().in_set(HeldStage::Hold),
         );
     }
     for (k, m) in FORCES.iter().enumerate() {
-        if (m.on)(forces) {
+        if (m.on)(&case.forces) && !(m.vanishes)(case) {
             (m.system)(s, ForceSlot(k));
         }
     }
@@ -131,7 +150,7 @@ pub fn add_force_systems(s: &mut Schedule, forces: &ForcesSpec, parent: impl Sys
 /// Whether a case's forces are held over a coupling interval: it is longer than one DEM step
 /// and some held force adds into the accumulators.
 pub fn holds_forces(case: &Case) -> bool {
-    case.coupling_every() > 1 && enabled(&case.forces).any(|m| !m.every_step)
+    case.coupling_every() > 1 && acting(case).any(|m| !m.every_step)
 }
 
 /// No resources.

@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, no_resources};
+use super::registry::{ForceModel, never, no_resources};
 use crate::forces::rotational_drag::rotational_drag_coefficient;
 use crate::forces::rotational_drag::rotational_drag_torque;
 use crate::systems::components::{FluidAtParticle, RotationalDrag, Sphere};
@@ -23,6 +23,7 @@ pub const MODEL: ForceModel = ForceModel {
     reactive: false,
     every_step: false,
     on: |f| f.rotational_drag.is_some(),
+    vanishes: never,
     system: |s, slot| {
         s.add_systems(rotational_drag_system.in_set(slot));
     },
