@@ -71,8 +71,8 @@ fn mobile_les(threads: usize) -> (Vec<saltus::systems::run::ParticleSnapshot>, V
         assert_eq!(sim.step_once(), None);
     }
     let les = sim.world().resource::<LesFlow>();
-    let returned = [les.returned.x, les.returned.y, les.returned.z];
-    (sim.particles(), les.flow.vel.u.clone(), returned)
+    let (returned, u) = ([les.returned.x, les.returned.y, les.returned.z], les.flow.vel.u.clone());
+    (sim.particles(), u, returned)
 }
 
 #[test]
