@@ -2,7 +2,8 @@
 //! supplement and rotational drag, no contacts (so the work per step does not depend on where
 //! the grains go), timed with all forces on and with each switched off in turn, and with the
 //! Basset history recorded every 10 steps. Fastest of three runs each; ns per particle-step and
-//! the share of the all-forces step each force takes.
+//! the share of the all-forces step each force takes; then the fluid sampled every 10 steps, and
+//! the forces held over those 10 steps too (multi-rate coupling).
 //!
 //! Run: `cargo bench --bench forces [-- --grains N --steps S]`
 
@@ -98,4 +99,19 @@ fn main() {
     sparse.forces.basset.as_mut().expect("on").record_every = Some(10);
     let t = time(&sparse);
     println!("| Basset recorded every 10 steps | {t:.1} | {:.1} ({:.0} %) |", base - t, 100.0 * (base - t) / base);
+    // The fluid sampled every 10 DEM steps (the saltation cases' fluid step), then the forces
+    // held over those 10 steps as well (the cases' coupling interval).
+    let mut sampled = all.clone();
+    sampled.time.step *= 10.0;
+    sampled.time.dem_substeps = 10;
+    let t = time(&sampled);
+    println!("| fluid sampled every 10 steps | {t:.1} | {:.1} ({:.0} %) |", base - t, 100.0 * (base - t) / base);
+    let mut held = sampled.clone();
+    held.time.coupling_substeps = 10;
+    let t = time(&held);
+    println!(
+        "| and every force held over 10 steps (Basset recorded every 10) | {t:.1} | {:.1} ({:.0} %) |",
+        base - t,
+        100.0 * (base - t) / base
+    );
 }

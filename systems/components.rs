@@ -80,6 +80,9 @@ pub struct Basset {
     /// blended force at the record, `(1 - beta) F_B(t_J)`, and the initial-slip term's
     /// correction to its mean over the interval.
     pub held: (Vec3, Vec3),
+    /// The prescribed flow's velocity at the grain at the last record [m/s], which the slip
+    /// takes until the next when the fluid forces are held over a coupling interval.
+    pub fluid_at_record: Vec3,
 }
 
 /// Viscous torque toward half the fluid vorticity, treated implicitly by the spin update.
@@ -133,6 +136,6 @@ crate::persist_fields!(Torque { 0 });
 crate::persist_fields!(FluidAtParticle { 0 });
 // The law and the grain's properties come from the case; beta is the last evaluation.
 crate::persist_fields!(Drag { beta });
-crate::persist_fields!(Basset { history, force, pending, held });
+crate::persist_fields!(Basset { history, force, pending, held, fluid_at_record });
 crate::persist_fields!(RotationalDrag { coefficient, target });
 crate::persist_fields!(FluidReaction { reactive, force, impulse });

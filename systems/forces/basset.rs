@@ -42,10 +42,10 @@ pub fn basset_system(
     let ramp = c0 * (quad.every as f64 / (j + 1) as f64);
     let step = BassetStep {
         kernel: k,
-        // A prescribed field is sampled exactly at the step's start; a resolved flow (no `Fluid`
-        // resource) is sampled once per fluid step, at the step's start already, and so is
-        // every flow when the fluid forces are held over a coupling interval.
-        fresh: fluid.as_deref().filter(|_| clock.coupling_every == 1),
+        // A prescribed field is sampled exactly at the step's start, or, with the fluid forces
+        // held over a coupling interval, at each record and held until the next; a resolved flow
+        // (no `Fluid` resource) is sampled once per fluid step, at the step's start already.
+        fresh: fluid.as_deref().map(|f| (f, clock.coupling_every == 1)),
         time: clock.time,
         record: j == 0,
         c0,
@@ -75,8 +75,9 @@ pub fn basset_system(
 /// What one step of the Basset force is for every grain.
 struct BassetStep<'a> {
     kernel: &'a BassetKernel,
-    /// The prescribed field, where the slip takes the fluid at the step's start.
-    fresh: Option<&'a Fluid>,
+    /// The prescribed field, where the slip takes the fluid at the step's start, and whether
+    /// it is sampled at every step (else at records only).
+    fresh: Option<(&'a Fluid, bool)>,
     /// Time at the step's start [s].
     time: f64,
     /// Whether the history records at this step.
@@ -96,7 +97,14 @@ impl BassetStep<'_> {
     #[inline]
     fn grain(&self, x: Vec3, u: Vec3, sample: &FluidSample, b: &mut Basset) -> Vec3 {
         let (k, beta, c0) = (self.kernel, self.beta, self.c0);
-        let fluid_velocity = self.fresh.map_or(sample.velocity, |f| f.0.sample(x, self.time).velocity);
+        let fluid_velocity = match self.fresh {
+            Some((f, every)) if every || self.record => {
+                b.fluid_at_record = f.0.sample(x, self.time).velocity;
+                b.fluid_at_record
+            }
+            Some(_) => b.fluid_at_record,
+            None => sample.velocity,
+        };
         let slip = fluid_velocity - u;
         if self.record {
             let increment = b.history.record(k, slip);
@@ -152,6 +160,7 @@ pub const MODEL: ForceModel = ForceModel {
             force: Default::default(),
             pending: None,
             held: Default::default(),
+            fluid_at_record: Default::default(),
         });
     },
     // Over the first record interval the initial-slip term's mean, 2 w(0)/sqrt(H), acts.
