@@ -93,8 +93,11 @@ pub fn report(case: &Case) -> String {
         case.integrator.crank_nicolson_alpha
     );
     if registry::holds_forces(case) {
-        let held: Vec<_> = registry::enabled(&case.forces).filter(|m| !m.every_step).map(|m| m.key).collect();
-        let every: Vec<_> = registry::enabled(&case.forces).filter(|m| m.every_step).map(|m| m.key).collect();
+        let held: Vec<_> = registry::acting(case)
+            .filter(|m| !m.every_step)
+            .map(|m| if m.key == "drag" { "drag's coefficient" } else { m.key })
+            .collect();
+        let every: Vec<_> = registry::acting(case).filter(|m| m.every_step).map(|m| m.key).collect();
         let _ = writeln!(
             w,
             "coupling        fluid forces evaluated every {} DEM steps ({:.4e} s) and held between: {}; at every step: the drag's dependence on the grain's velocity (implicit){}{}",

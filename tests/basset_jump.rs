@@ -225,25 +225,23 @@ fn recording_every_ten_steps_holds_the_impulsive_start_and_most_of_a_wet_rebound
 }
 
 #[test]
-fn a_coupling_interval_records_the_history_at_its_own_interval_and_holds_the_impulsive_start() {
-    // The impulsive start at dt = tau_A/500 with the fluid forces held over 10 DEM steps (the
-    // fluid step 10 DEM steps too): the history records every 10 steps by default, and Stokes
-    // drag, whose coefficient does not depend on the slip, is the same held or not. So the run
-    // is the one recorded every 10 steps with nothing held, to round-off, and within 1 % of
-    // the exact solution at 1 and 5 tau_A.
+fn holding_stokes_drag_over_ten_steps_leaves_the_impulsive_start_unchanged() {
+    // The impulsive start at dt = tau_A/500, the history recorded every 10 steps, with the fluid
+    // forces held over those 10 steps too (the fluid step 10 DEM steps): Stokes drag's
+    // coefficient does not depend on the slip, so holding it is exact, and the run is the one
+    // with nothing held, to round-off, within 1 % of the exact solution at 1 and 5 tau_A.
     let p = exact();
     let tau = p.response_time();
     let mut sparse = case_with(BassetMethod::WindowTail, 500.0, 5.0, 64);
     sparse.forces.basset.as_mut().unwrap().record_every = Some(10);
-    let mut held = case_with(BassetMethod::WindowTail, 500.0, 5.0, 64);
+    let mut held = sparse.clone();
     held.time.step *= 10.0;
     held.time.dem_substeps = 10;
     held.time.coupling_substeps = 10;
     held.validate().unwrap();
-    assert_eq!(held.basset_record_every(), 10);
     let (a, b) = (response(&sparse), response(&held));
     let worst = a.iter().zip(&b).map(|(x, y)| (x.1 - y.1).abs()).fold(0.0, f64::max);
-    println!("held over 10 steps against recorded every 10: max |du|/U0 = {worst:.2e}");
+    println!("held over 10 steps against nothing held: max |du|/U0 = {worst:.2e}");
     assert!(worst < 1e-12, "{worst:e}");
     for s in [1.0, 5.0] {
         let err = at(&b, s) / p.impulsive(s * tau) - 1.0;

@@ -146,7 +146,8 @@ fn a_wet_rebound_under_held_forces_keeps_the_every_step_restitution() {
     let e1 = restitution(&wet_impact());
     let e10 = restitution(&held(&wet_impact(), 10));
     println!("wet rebound: e = {e1:.5} every step, {e10:.5} held over 10 steps ({:+.3} %)", 100.0 * (e10 / e1 - 1.0));
-    // The held forces are the drag's coefficient and the Basset record of every 10 steps (the
-    // drag itself stays implicit in the grain's velocity): within 0.5 % (README, Choosing accuracy).
-    assert!((e10 / e1 - 1.0).abs() < 5e-3, "e {e10} vs {e1}");
+    // Held over the 26-step contact: the drag's coefficient (the drag itself stays implicit in
+    // the grain's velocity); the added mass is inertia and the Basset force is evaluated at
+    // every step. Measured +0.001 %; asserted within 0.05 %.
+    assert!((e10 / e1 - 1.0).abs() < 5e-4, "e {e10} vs {e1}");
 }

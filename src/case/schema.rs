@@ -351,10 +351,10 @@ pub struct BassetSpec {
     pub history_steps: Option<u64>,
     /// window_tail: steps in the window (older history goes to the exponential tail).
     pub window_steps: Option<u64>,
-    /// DEM steps between history records (default: `time.coupling_substeps`, the interval at
-    /// which the other fluid forces are evaluated). Between records the history part of the
-    /// force is held and only the slip change since the last record is added, which costs
-    /// O(1) instead of the window's sum; the window and history lengths count records.
+    /// DEM steps between history records (default 1: every step, whatever the coupling
+    /// interval). Between records the history part of the force is held and only the slip
+    /// change since the last record is added, which costs O(1) instead of the window's sum; the
+    /// window and history lengths count records.
     pub record_every: Option<u64>,
 }
 
@@ -563,10 +563,10 @@ impl Case {
         self.time.coupling_substeps.max(1) as u64
     }
 
-    /// DEM steps between Basset history records: `forces.basset.record_every`, else the
-    /// coupling interval (1 when Basset is off).
+    /// DEM steps between Basset history records: `forces.basset.record_every`, else 1 (every
+    /// step; also when Basset is off).
     pub fn basset_record_every(&self) -> u64 {
-        self.forces.basset.as_ref().map_or(1, |b| b.record_every.unwrap_or(self.coupling_every()).max(1))
+        self.forces.basset.as_ref().and_then(|b| b.record_every).unwrap_or(1).max(1)
     }
 
     /// Number of particle steps to reach `time.end`.

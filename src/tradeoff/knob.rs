@@ -92,15 +92,23 @@ fn number(v: &Value) -> Option<f64> {
 }
 
 /// Sets the DEM step [s]: `time.step` for a case that steps the grains alone, else the
-/// substeps per fluid step nearest to it. A coupling interval keeps its length in time, as
-/// nearly as whole DEM steps allow.
+/// substeps per fluid step nearest to it. A coupling interval and a Basset record interval the
+/// case sets keep their lengths in time, as nearly as whole DEM steps allow.
 fn set_dem_step(table: &mut Table, case: &Case, step: f64) -> Result<(), String> {
     if case.time.dem_substeps > 1 {
         let substeps = (case.time.step / step).round().max(1.0) as i64;
         set(table, "time.dem_substeps", Value::Integer(substeps))?;
         let new_step = case.time.step / substeps as f64;
         let coupling = (case.coupling_every() as f64 * case.dem_step() / new_step).round().clamp(1.0, substeps as f64);
-        set(table, "time.coupling_substeps", Value::Integer(coupling as i64))
+        set(table, "time.coupling_substeps", Value::Integer(coupling as i64))?;
+        // So does a Basset record interval the case sets.
+        match case.forces.basset.as_ref().and_then(|b| b.record_every) {
+            Some(every) => {
+                let every = (every as f64 * case.dem_step() / new_step).round().max(1.0);
+                set(table, "forces.basset.record_every", Value::Integer(every as i64))
+            }
+            None => Ok(()),
+        }
     } else {
         set(table, "time.step", Value::Float(step))
     }
