@@ -5,16 +5,14 @@ use crate::math::Vec3;
 
 /// von Kármán constant.
 pub const KARMAN: f64 = 0.41;
-/// Exponent of the blend between the viscous sublayer and the log law.
-const BLEND_EXPONENT: f64 = 4.0;
-
 /// Streamwise (x) mean velocity over a bed at `z = bed_level`, as a function of the height
 /// `y = z - bed_level - displacement` above the zero plane:
 ///
 /// - log law `U_log = (u*/kappa) ln(1 + y/z0)` with `z0 = nu/(9 u*) + ks/30` (hydraulically
 ///   smooth plus rough, Christoffersen & Jonsson 1985) unless `z0` is given;
 /// - viscous sublayer `U_vis = u*^2 y / nu`;
-/// - blended as `U = (U_vis^-4 + U_log^-4)^(-1/4)`, which follows the smaller of the two.
+/// - blended as `U = (U_vis^-4 + U_log^-4)^(-1/4)`, which follows the smaller of the two (the
+///   exponent 4 is written into `profile`'s products and roots).
 ///
 /// On a smooth wall the blend is within 4 % of Moser, Kim & Mansour (1999) at y+ = 1–150 (see the
 /// tests). `U = 0` below the zero plane.
@@ -57,11 +55,15 @@ impl LogLaw {
         let du_vis = us * us / self.nu;
         let u_log = us / KARMAN * (1.0 + y / self.z0).ln();
         let du_log = us / KARMAN / (self.z0 + y);
-        let n = BLEND_EXPONENT;
-        let s = u_vis.powf(-n) + u_log.powf(-n);
-        let u = s.powf(-1.0 / n);
-        // dU/dy = U^(n+1) (U_vis^-(n+1) dU_vis + U_log^-(n+1) dU_log)
-        let du = u.powf(n + 1.0) * (u_vis.powf(-n - 1.0) * du_vis + u_log.powf(-n - 1.0) * du_log);
+        // The blend's exponent is 4, so its powers are products and square roots: the profile is
+        // sampled at every Basset record of every moving grain, where six pow calls were a fifth
+        // of a hex-bed step.
+        let a = 1.0 / (u_vis * u_vis * (u_vis * u_vis));
+        let b = 1.0 / (u_log * u_log * (u_log * u_log));
+        let s = a + b;
+        let u = 1.0 / s.sqrt().sqrt();
+        // dU/dy = U^5 (U_vis^-5 dU_vis + U_log^-5 dU_log), with U^4 = 1/s
+        let du = u / s * (a / u_vis * du_vis + b / u_log * du_log);
         (u, du)
     }
 
@@ -122,6 +124,22 @@ mod tests {
             assert!((fd / l.profile(y).1 - 1.0).abs() < 1e-6, "y {y}");
         }
         assert_eq!(l.profile(-1e-3), (0.0, 0.0));
+    }
+
+    #[test]
+    fn profile_is_the_fourth_power_blend_to_round_off() {
+        let (us, nu) = (0.03, 1e-6);
+        let mut l = smooth(us, nu);
+        l.z0 = LogLaw::roughness_length(us, 1.25e-3, nu);
+        for i in 0..=80 {
+            let y = 10f64.powf(-9.0 + 8.0 * i as f64 / 80.0);
+            let (uv, ul) = (us * us * y / nu, us / KARMAN * (1.0 + y / l.z0).ln());
+            let (duv, dul) = (us * us / nu, us / KARMAN / (l.z0 + y));
+            let u = (uv.powf(-4.0) + ul.powf(-4.0)).powf(-0.25);
+            let du = u.powf(5.0) * (uv.powf(-5.0) * duv + ul.powf(-5.0) * dul);
+            let (pu, pdu) = l.profile(y);
+            assert!((pu / u - 1.0).abs() < 1e-14 && (pdu / du - 1.0).abs() < 1e-13, "y {y}: {pu} {u}, {pdu} {du}");
+        }
     }
 
     #[test]

@@ -187,8 +187,10 @@ pub struct Scratch {
     dt: f64,
     /// One set of sums per lane (see the system).
     sums: Vec<Sums>,
-    /// Ids of the fixed grains, whose sums no grain reads but which are zeroed for the next walk.
-    fixed: Vec<u32>,
+    /// Where each grain's sums go, by grain id: its own entry, or for a fixed grain (whose sums
+    /// no grain reads) one shared entry past the last grain's, so that a step zeroes one entry
+    /// for the bed rather than one per bed grain (a seventh of a hex-bed step).
+    sink: Vec<u32>,
 }
 
 /// One grain's sums over its contacts, in one cache line.
@@ -262,7 +264,7 @@ impl Sums {
     /// Walks the candidates of `blocks`, adding each contact's force and torques into the sums,
     /// which are zero: the last step's hand-off took them (see [`Accumulated::take_summed`]).
     fn walk(&mut self, blocks: &mut [&mut [Candidate]], grains: Grains, set: &Setting, step: u64) {
-        let n = grains.bodies.len();
+        let n = grains.bodies.len() + 1;
         if self.acc.len() != n {
             self.acc.clear();
             self.acc.resize(n, Accumulated::default());
@@ -273,7 +275,7 @@ impl Sums {
         self.touching = 0;
         self.deepest = 0.0;
         if set.tally {
-            self.lowest.resize(n, f64::INFINITY);
+            self.lowest.resize(grains.bodies.len(), f64::INFINITY);
         }
         // First, with no branch on it (which way it goes is a coin toss in a bed), which grain
         // pairs touch, and which of the rest still hold a history to forget; then those go in
@@ -405,13 +407,13 @@ impl Sums {
             self.too_deep = Some(*c);
         }
         let f = c.force;
-        let a = &mut self.acc[c.i as usize];
+        let a = &mut self.acc[grains.sink[c.i as usize] as usize];
         a.force += f.on_i;
         a.torque += f.torque_i;
         a.dashpots.0 += c.dashpots.0;
         a.dashpots.1 += c.dashpots.1;
         if let Some(j) = c.j {
-            let b = &mut self.acc[j as usize];
+            let b = &mut self.acc[grains.sink[j as usize] as usize];
             b.force -= f.on_i;
             b.torque += f.torque_j;
             b.dashpots.0 += c.dashpots.0;
@@ -464,6 +466,8 @@ struct Grains<'a> {
     centres: &'a [[f64; 4]],
     motion: &'a [Motion],
     bodies: &'a [Body],
+    /// Where each grain's sums go (see [`Scratch::sink`]).
+    sink: &'a [u32],
 }
 
 /// What every pair's force needs to know of the step.
@@ -699,10 +703,11 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         s.motion.resize(n, Motion::default());
         s.centres.resize(n, [0.0; 4]);
         s.dt = clock.dt;
-        s.fixed = bed.iter().map(|(id, _, _)| id.0).collect();
+        s.sink = (0..n as u32).collect();
         for (id, x, sph) in &bed {
             let r = 0.5 * sph.diameter;
             s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true };
+            s.sink[id.0 as usize] = n as u32;
             s.rates[id.0 as usize] = RatePerDashpot::default();
             s.motion[id.0 as usize] = Motion::default();
             s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
@@ -756,7 +761,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     // uses: one and two threads give the same result to the bit.
     let lanes = model.threads.max(MIN_LANES);
     s.sums.resize_with(lanes, Sums::default);
-    let grains = Grains { centres: &s.centres, motion: &s.motion, bodies: &s.bodies };
+    let grains = Grains { centres: &s.centres, motion: &s.motion, bodies: &s.bodies, sink: &s.sink };
     let set = &set;
     workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, grains, set, step));
     let total = &mut s.sums[0];
@@ -836,8 +841,6 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
             }
         }
     }
-    for &k in &s.fixed {
-        Accumulated::take_summed(s.sums.iter_mut().map(|l| &mut l.acc[k as usize]));
-    }
+    Accumulated::take_summed(s.sums.iter_mut().map(|l| &mut l.acc[n]));
     stop(&mut times, begun, |t| &mut t.forces);
 }
