@@ -1,4 +1,5 @@
-//! Saltation on a small bed: grains hop, and the run's statistics are finite and physical.
+//! Saltation on a small bed: grains hop, the run's statistics are finite and physical, and a 3 s run
+//! stays within the stored reference's intervals.
 
 mod common;
 use common::*;
@@ -12,6 +13,11 @@ use saltus::systems::statistics::Saltation;
 /// (E = 1e7 Pa, a 3e-6 s step) to keep the test to seconds: the restitution and the flow do
 /// not change with E, the contact time does.
 fn small_saltation(restitution_model: &str) -> Case {
+    small_saltation_to(restitution_model, "0.12")
+}
+
+/// [`small_saltation`] run to `end` [s] (a TOML number).
+fn small_saltation_to(restitution_model: &str, end: &str) -> Case {
     let case = std::fs::read_to_string(repo_path("cases/saltation_loglaw_hex_t2.toml")).unwrap();
     let text = case
         .replace("youngs_modulus = 1.0e8", "youngs_modulus = 1.0e7")
@@ -23,7 +29,7 @@ fn small_saltation(restitution_model: &str) -> Case {
         .replace("spacing = 1.5e-3", "spacing = 2.0e-3")
         .replace("start = 0.3 ", "start = 0.02 ")
         .replace("step = 1.0e-5 ", "step = 3.0e-5 ")
-        .replace("end = 1.0 ", "end = 0.12 ");
+        .replace("end = 1.0 ", &format!("end = {end} "));
     Case::from_toml_str(&text, "small_saltation").expect("the small saltation case is valid")
 }
 
@@ -133,4 +139,69 @@ fn the_les_saltation_demo_gives_the_same_bits_on_one_thread_and_on_two() {
     assert!(moved > 0.0, "the grains moved");
     assert!(one.1 == two.1, "the flow differs between one and two threads");
     assert!(one.0 == two.0, "the grains differ between one and two threads");
+}
+
+/// The stored reference of the small scene (`tests/reference/small_saltation.json`): each
+/// statistic's mean and the half-width of its 95 % interval, and what produced them.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Reference {
+    /// How the reference was made.
+    made_by: String,
+    /// Simulated end of the run [s].
+    end: f64,
+    hops: u64,
+    /// Hs/D, Ls/D, Up/sqrt(RgD), q*: mean and 95 % half-width (1.96 standard errors: hops for the
+    /// first three, batch means for q*).
+    statistics: Vec<(String, f64, f64)>,
+}
+
+const REFERENCE: &str = "tests/reference/small_saltation.json";
+
+/// The checkout's commit, for the reference's note of what made it.
+fn head_commit() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map_or("(unknown)".into(), |o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+const REFERENCE_END: &str = "3.0";
+
+/// The small scene run for 3 s, its statistics set beside the stored reference: each must lie
+/// within the 99 % interval of the difference of two independent estimates,
+/// `2.58 sqrt(se_ref^2 + se_run^2)`. A change of the physics that moves hops by more than a few
+/// per cent fails (the Basset-step bug moved them by 29 %); a change that only alters round-off
+/// gives a run that diverges like an independent sample and passes 99 % of the time per
+/// statistic. `SALTUS_WRITE_REFERENCE=1 tests/run --test saltation the_small_scene` rewrites the
+/// reference after a change that is meant to move the hops (say why in its commit).
+#[test]
+fn the_small_scene_keeps_its_hops_within_the_stored_reference_intervals() {
+    let case = small_saltation_to("stokes", REFERENCE_END);
+    let mut sim = Simulation::new(&case, None).unwrap();
+    sim.run(|_| {}).unwrap();
+    let s = sim.world().resource::<Saltation>().summary(0.0);
+    let named = [("Hs/D", s.height_centroid), ("Ls/D", s.length), ("Up/sqrt(RgD)", s.velocity), ("q*", s.einstein_number)];
+    let path = repo_path(REFERENCE);
+    if std::env::var_os("SALTUS_WRITE_REFERENCE").is_some() {
+        let r = Reference {
+            made_by: format!("SALTUS_WRITE_REFERENCE=1 tests/run --test saltation the_small_scene at commit {}", head_commit()),
+            end: REFERENCE_END.parse().unwrap(),
+            hops: s.hops,
+            statistics: named.iter().map(|(n, st)| (n.to_string(), st.mean, 1.96 * st.std_error)).collect(),
+        };
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, serde_json::to_string_pretty(&r).unwrap() + "\n").unwrap();
+    }
+    let r: Reference = serde_json::from_str(&std::fs::read_to_string(&path).expect(REFERENCE)).expect(REFERENCE);
+    assert_eq!(r.end, REFERENCE_END.parse::<f64>().unwrap(), "the reference was made for another window");
+    println!("{} hops (reference {})", s.hops, r.hops);
+    for ((name, st), (rname, mean, half)) in named.iter().zip(&r.statistics) {
+        assert_eq!(name, rname);
+        let (se_ref, se_run) = (half / 1.96, st.std_error);
+        assert!(se_ref.is_finite() && se_run.is_finite() && st.count >= 10, "{name}: {st:?}");
+        let allowed = 2.58 * (se_ref * se_ref + se_run * se_run).sqrt();
+        println!("{name}: {:.4} against {:.4} +- {:.4} (allowed difference {:.4}, {:.1} %)", st.mean, mean, half, allowed, 100.0 * allowed / mean);
+        assert!((st.mean - mean).abs() <= allowed, "{name} {} against the reference {mean} +- {half}: off by more than {allowed}", st.mean);
+    }
 }
