@@ -185,6 +185,20 @@ const MISTAKES: &[Mistake] = &[
         "kernel_width = 1.0e-5",
         "fluid.les.kernel_width",
     ),
+    m(
+        "les_rough_wall_start_without_its_zero_plane",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"rough_wall\"",
+        "fluid.les.initial",
+    ),
+    m(
+        "les_zero_plane_above_half_the_channel",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"perturbed\"\nzero_plane = 0.5",
+        "fluid.les.zero_plane",
+    ),
     m("les_unknown_coupling", LES, "coupling = \"two_way\"", "coupling = \"three_way\"", "coupling"),
     m("les_unknown_closure", LES, "closure = \"wale\"", "closure = \"dynamic\"", "closure"),
     m(

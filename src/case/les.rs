@@ -49,6 +49,11 @@ pub enum InitialKind {
     /// A turbulent mean profile (Reichardt) with streaks and seeded noise that trip transition.
     #[default]
     Perturbed,
+    /// The rough-wall log law `U = (u*/kappa) ln(1 + y/z0)` over the bed's zero plane
+    /// (`zero_plane`, `roughness`), zero below it, with the same streaks and noise: a start
+    /// consistent with a bed of grains, whose flow is otherwise some 25 % too fast and takes
+    /// many `h U_b / u*^2` to slow.
+    RoughWall,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -68,6 +73,13 @@ pub struct LesSpec {
     pub friction_velocity: Option<f64>,
     /// Drive by holding this bulk velocity [m/s].
     pub bulk_velocity: Option<f64>,
+    /// Height of a bed's zero plane above z = 0 [m]: the driving `rho u*^2 / (h - zero_plane)`
+    /// then gives the bed the stress `rho u*^2` at its zero plane (the fluid above carries the
+    /// gradient; the bed's pores carry their own to the grains below), and `initial =
+    /// "rough_wall"` starts the log law there. Absent: the wall at z = 0 is the bed.
+    pub zero_plane: Option<f64>,
+    /// Equivalent sand roughness ks of the bed [m], for `initial = "rough_wall"`.
+    pub roughness: Option<f64>,
     #[serde(default)]
     pub closure: ClosureKind,
     /// C_s (Smagorinsky) or C_w (WALE); default 0.1 or 0.325.
@@ -123,10 +135,11 @@ impl LesSpec {
         self.slice_height.unwrap_or(SLICE_HEIGHT_OF_DEPTH * self.size[2])
     }
 
-    /// Height over which the driving pressure gradient balances the wall shear [m].
+    /// Height over which the driving pressure gradient balances the wall shear [m]: from the
+    /// bed's zero plane (or the wall) to the free surface, or half a closed channel.
     pub fn shear_height(&self) -> f64 {
         match self.top {
-            TopKind::FreeSlip => self.size[2],
+            TopKind::FreeSlip => self.size[2] - self.zero_plane.unwrap_or(0.0),
             TopKind::NoSlip => 0.5 * self.size[2],
         }
     }

@@ -27,6 +27,24 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
             "exactly one of friction_velocity [m/s] (constant pressure gradient) and bulk_velocity [m/s]",
         ),
     }
+    if let Some(zp) = les.zero_plane {
+        c.within(key("zero_plane"), zp, 0.0, 0.5 * les.size[2], "[m] (a bed's zero plane, in the lower half of the channel)");
+        if les.top != super::les::TopKind::FreeSlip {
+            c.fail(key("zero_plane"), zp, "absent with top = \"no_slip\" (a bed under an open channel only)");
+        }
+    }
+    if let Some(ks) = les.roughness {
+        c.within(key("roughness"), ks, 0.0, 0.5 * les.size[2], "[m] (ks, in the lower half of the channel)");
+    }
+    if les.initial == super::les::InitialKind::RoughWall
+        && (les.zero_plane.is_none() || les.roughness.is_none() || les.friction_velocity.is_none())
+    {
+        c.fail(
+            key("initial"),
+            "\"rough_wall\"",
+            "given with fluid.les.zero_plane [m], fluid.les.roughness [m] and fluid.les.friction_velocity [m/s]",
+        );
+    }
     if let Some(k) = les.closure_constant {
         if les.closure == ClosureKind::None {
             c.fail(key("closure_constant"), k, "absent with closure = \"none\"");

@@ -58,6 +58,18 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
     } else {
         // Mean profile: the turbulent one for a friction velocity, the laminar one for a bulk.
         let mean: Box<dyn Fn(f64) -> f64> = match (spec.friction_velocity, spec.bulk_velocity) {
+            (Some(ut), _) if spec.initial == InitialKind::RoughWall => {
+                let law = crate::fluid::LogLaw {
+                    friction_velocity: ut,
+                    z0: crate::fluid::LogLaw::roughness_length(ut, spec.roughness.unwrap_or(0.0), nu),
+                    bed_level: spec.zero_plane.unwrap_or(0.0),
+                    displacement: 0.0,
+                    depth: None,
+                    nu,
+                    density: 1.0,
+                };
+                Box::new(move |z: f64| law.profile(z - law.bed_level).0)
+            }
             (Some(ut), _) => Box::new(move |z: f64| ut * reichardt_u_plus(walls.wall_distance(z, h) * ut / nu)),
             (None, Some(ub)) => Box::new(move |z: f64| laminar_profile(&walls, z, h, ub)),
             _ => Box::new(|_| 0.0),
@@ -74,7 +86,7 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
                     flow.vel.u[c] = laminar_profile(&walls, grid.z_centre(c / grid.plane()), h, bulk);
                 }
             }
-            InitialKind::Perturbed => {
+            InitialKind::Perturbed | InitialKind::RoughWall => {
                 let bulk = (0..grid.n[2]).map(|k| mean(grid.z_centre(k)) * grid.dz(k)).sum::<f64>() / h;
                 let spacing = spec
                     .friction_velocity
@@ -85,4 +97,53 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
         }
     }
     Ok(flow)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An open channel of 8 mm over a bed whose zero plane is at 2 mm, ks 1.25 mm, u* 0.03 m/s.
+    fn bed_channel(extra: &str) -> LesSpec {
+        let text = format!(
+            "cells = [8, 4, 16]\nsize = [4.0e-3, 2.0e-3, 8.0e-3]\nfriction_velocity = 0.03\n\
+             zero_plane = 2.0e-3\nroughness = 1.25e-3\n{extra}"
+        );
+        toml::from_str(&text).expect("a valid [fluid.les] table")
+    }
+
+    #[test]
+    fn rough_wall_start_is_the_log_law_over_the_zero_plane() {
+        let nu = 1.0e-6;
+        let spec = bed_channel("initial = \"rough_wall\"\nperturbation = 0.0");
+        let flow = channel_flow(&spec, nu).unwrap();
+        let law = crate::fluid::LogLaw {
+            friction_velocity: 0.03,
+            z0: crate::fluid::LogLaw::roughness_length(0.03, 1.25e-3, nu),
+            bed_level: 2.0e-3,
+            displacement: 0.0,
+            depth: None,
+            nu,
+            density: 1.0,
+        };
+        let g = &flow.grid;
+        for k in 0..g.n[2] {
+            let z = g.z_centre(k);
+            let expected = law.profile(z - 2.0e-3).0;
+            let u = flow.vel.u[g.idx(3, 1, k)];
+            assert!((u - expected).abs() <= 1e-12 * expected.max(1e-3), "z {z}: {u} vs {expected}");
+            if z < 2.0e-3 {
+                assert_eq!(u, 0.0, "no flow below the zero plane");
+            }
+        }
+    }
+
+    #[test]
+    fn a_zero_plane_drives_the_fluid_above_it_with_the_bed_stress() {
+        // The gradient over the depth above the zero plane, h - zp = 6 mm, gives the bed rho u*^2.
+        let flow = channel_flow(&bed_channel(""), 1.0e-6).unwrap();
+        assert_eq!(flow.driving, Driving::PressureGradient(0.03 * 0.03 / 6.0e-3));
+        let wall: LesSpec = toml::from_str("cells = [8, 4, 16]\nsize = [4.0e-3, 2.0e-3, 8.0e-3]\nfriction_velocity = 0.03").unwrap();
+        assert_eq!(channel_flow(&wall, 1.0e-6).unwrap().driving, Driving::PressureGradient(0.03 * 0.03 / 8.0e-3));
+    }
 }

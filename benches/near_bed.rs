@@ -1,0 +1,192 @@
+//! The LES's mean flow over a frozen bed of grains against the rough-wall log law: the docs'
+//! near-bed table, one row per candidate of grid, box and kernel.
+//!
+//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME,NAME]`
+//!
+//! Each candidate is `cases/saltation_les_mobile_t2.toml` with every grain fixed (the bed
+//! tiled across the span when the box is wider), started from the rough-wall log law over the
+//! bed's zero plane and driven to give it the stress rho u*^2, run to `--end` seconds with the
+//! mean profiles taken from `--from`. Printed per candidate: the least-squares log law through
+//! the levels from 1 D above the zero plane to 0.2 of the depth above it (slope as a multiple of
+//! u*, ks as `30 z0`), the rms deviation from the law of ks = 2.5 D, the zero plane where the
+//! grains' drag acts (the centroid of the drag the stress profile implies, Jackson 1981), the
+//! bulk velocity over the last quarter against the rough-wall law's, and whether it is
+//! stationary (its trend over the last quarter within twice the trend's standard error).
+
+use saltus::case::{Case, InitialKind, LesSpec};
+use saltus::fluid::LogLaw;
+use saltus::saltation::near_bed::compare_with_log_law;
+use saltus::systems::les_flow::LesFlow;
+use saltus::systems::run::Simulation;
+
+const CASE: &str = "cases/saltation_les_mobile_t2.toml";
+/// Grain diameter [m], bed top [m] and the zero plane a quarter diameter below it [m].
+const D: f64 = 5.0e-4;
+const BED_TOP: f64 = 2.492e-3;
+const ZERO_PLANE: f64 = BED_TOP - 0.25 * D;
+/// The comparison law's roughness [m].
+const KS: f64 = 2.5 * D;
+
+/// A candidate: its name, kernel width [m] (None: trilinear), span tiles of the 6 mm bed, and
+/// z cells with their stretch.
+struct Candidate {
+    name: &'static str,
+    kernel: Option<f64>,
+    tiles: usize,
+    z_cells: usize,
+    stretch: f64,
+}
+
+const CANDIDATES: [Candidate; 6] = [
+    Candidate { name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)", kernel: Some(1.5e-3), tiles: 1, z_cells: 32, stretch: 1.2 },
+    Candidate { name: "trilinear, 6 mm span", kernel: None, tiles: 1, z_cells: 32, stretch: 1.2 },
+    Candidate { name: "trilinear, 12 mm span", kernel: None, tiles: 2, z_cells: 32, stretch: 1.2 },
+    Candidate { name: "trilinear, 18 mm span", kernel: None, tiles: 3, z_cells: 32, stretch: 1.2 },
+    Candidate { name: "3 D cosine, 18 mm span", kernel: Some(1.5e-3), tiles: 3, z_cells: 32, stretch: 1.2 },
+    Candidate { name: "trilinear, 18 mm span, 64 z (uniform)", kernel: None, tiles: 3, z_cells: 64, stretch: 0.0 },
+];
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let (mut end, mut from, mut only) = (12.0, 6.0, None::<Vec<String>>);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let v = it.next().unwrap_or_else(|| panic!("{a} takes a value"));
+        match a.as_str() {
+            "--end" => end = v.parse().expect("--end takes seconds"),
+            "--from" => from = v.parse().expect("--from takes seconds"),
+            "--only" => only = Some(v.split(',').map(str::to_string).collect()),
+            other => panic!("unknown argument {other}"),
+        }
+    }
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).expect("repository root");
+    let base = Case::load(std::path::Path::new(CASE)).expect(CASE);
+    println!("zero plane {:.3} mm (bed top - D/4), ks = 2.5 D, profiles from {from} s to {end} s\n", ZERO_PLANE * 1e3);
+    println!("| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | U_b [m/s] | rough-wall U_b | stationary | wall s |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| c.name.contains(n.as_str())))) {
+        let case = frozen(&base, c, end, from);
+        let les = case.fluid.les.clone().expect("a resolved flow");
+        let began = std::time::Instant::now();
+        let mut sim = Simulation::new(&case, None).unwrap_or_else(|e| panic!("{}: {e}", c.name));
+        let mut bulk = Vec::new();
+        while sim.clock().time < end - 1e-9 {
+            if let Some(f) = sim.step_once() {
+                panic!("{}: {f:?}", c.name);
+            }
+            bulk.push((sim.clock().time, sim.world().resource::<LesFlow>().flow.bulk_velocity()));
+        }
+        let wall = began.elapsed().as_secs_f64();
+        let lf = sim.world().resource::<LesFlow>();
+        let m = lf.statistics.means(&lf.flow).expect("profiles sampled");
+        let u_star = les.friction_velocity.expect("driven by u*");
+        let h = les.size[2];
+        let nu = case.fluid.nu();
+        let range = [D, 0.2 * (h - ZERO_PLANE)];
+        let fit = compare_with_log_law(&m.z, &m.u, ZERO_PLANE, range, u_star, KS, nu).expect("levels in range");
+        let drag_plane = drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE));
+        let last: Vec<(f64, f64)> = bulk.iter().copied().filter(|(t, _)| *t >= end - 0.25 * (end - from)).collect();
+        let (mean, trend, trend_se) = trend(&last);
+        println!(
+            "| {} | {} | {:.3} | {:.2} | {:.1} % | {:.3} | {mean:.4} | {:.4} | {} ({:+.1e} ± {:.1e} m/s over the quarter) | {wall:.0} |",
+            c.name,
+            fit.levels,
+            fit.fitted_friction_velocity / u_star,
+            fit.fitted_roughness / D,
+            100.0 * fit.rms_deviation,
+            drag_plane * 1e3,
+            rough_wall_bulk(u_star, nu, h),
+            if trend.abs() <= 2.0 * trend_se { "yes" } else { "no" },
+            trend,
+            trend_se,
+        );
+    }
+}
+
+/// The candidate's frozen-bed flow case.
+fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
+    let mut case = base.clone();
+    case.name = format!("near_bed_{}", c.tiles);
+    case.statistics = None;
+    let span = base.domain.periodic_y.expect("periodic in y")[1];
+    let bed = std::mem::take(&mut case.particles.loaded_bed);
+    for t in 0..c.tiles {
+        for g in &bed {
+            let mut g = g.clone();
+            g.position[1] += t as f64 * span;
+            g.fixed = true;
+            case.particles.loaded_bed.push(g);
+        }
+    }
+    case.domain.periodic_y = Some([0.0, span * c.tiles as f64]);
+    case.time.step = 2.0e-3;
+    case.time.dem_substeps = 1;
+    case.time.coupling_substeps = 1;
+    case.time.end = end;
+    let les: &mut LesSpec = case.fluid.les.as_mut().expect("a resolved flow");
+    les.size[1] = span * c.tiles as f64;
+    les.cells[1] *= c.tiles;
+    les.cells[2] = c.z_cells;
+    les.stretch = c.stretch;
+    les.kernel_width = c.kernel;
+    les.initial = InitialKind::RoughWall;
+    les.zero_plane = Some(ZERO_PLANE);
+    les.roughness = Some(KS);
+    les.statistics_from = from;
+    les.save = None;
+    les.profiles = None;
+    case
+}
+
+/// Height [m] at which the grains' drag acts: the centroid of the drag density that the mean
+/// momentum balance gives, `f = G + d tau / dz` with `tau = -<u'w'> + (nu + nu_t) dU/dz` and
+/// `G` the driving [m/s^2], over the levels below 1.5 D above the bed top (where the stress has
+/// reached its outer value).
+fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64) -> f64 {
+    let n = z.len();
+    let face = |k: usize| 0.5 * (z[k] + z[k + 1]);
+    let tau = |k: usize| -0.5 * (uw[k] + uw[k + 1]) + (nu + 0.5 * (nu_t[k] + nu_t[k + 1])) * (u[k + 1] - u[k]) / (z[k + 1] - z[k]);
+    let (mut moment, mut total) = (0.0, 0.0);
+    for k in 1..n - 1 {
+        if z[k] > BED_TOP + 1.5 * D {
+            break;
+        }
+        let dz = face(k) - face(k - 1);
+        let f = (g + (tau(k) - tau(k - 1)) / dz) * dz;
+        moment += z[k] * f;
+        total += f;
+    }
+    moment / total
+}
+
+/// The rough-wall law's bulk velocity [m/s] over the whole channel (zero in the bed below the
+/// zero plane), as the LES reports it.
+fn rough_wall_bulk(u_star: f64, nu: f64, h: f64) -> f64 {
+    let law = LogLaw {
+        friction_velocity: u_star,
+        z0: LogLaw::roughness_length(u_star, KS, nu),
+        bed_level: ZERO_PLANE,
+        displacement: 0.0,
+        depth: None,
+        nu,
+        density: 1.0,
+    };
+    let n = 4000;
+    let dz = h / n as f64;
+    (0..n).map(|i| law.profile((i as f64 + 0.5) * dz - ZERO_PLANE).0 * dz).sum::<f64>() / h
+}
+
+/// Mean, least-squares trend over the span of the series and the trend's standard error, of
+/// `(t, value)` points.
+fn trend(points: &[(f64, f64)]) -> (f64, f64, f64) {
+    let n = points.len() as f64;
+    let (mt, mv) = points.iter().fold((0.0, 0.0), |(a, b), (t, v)| (a + t / n, b + v / n));
+    let (stv, stt) = points.iter().fold((0.0, 0.0), |(a, b), (t, v)| (a + (t - mt) * (v - mv), b + (t - mt) * (t - mt)));
+    let slope = stv / stt;
+    let resid = points.iter().map(|(t, v)| (v - mv - slope * (t - mt)).powi(2)).sum::<f64>() / (n - 2.0);
+    // The samples are correlated over about h / u* (0.6 s here): the error counts one per that.
+    let span = points.last().map_or(0.0, |p| p.0) - points.first().map_or(0.0, |p| p.0);
+    let independent = (span / 0.6).max(3.0);
+    let se = (resid / stt * n / independent).sqrt();
+    (mv, slope * span, se * span)
+}
