@@ -8,6 +8,7 @@ use super::resources::Clock;
 use crate::case::{Case, FluidKind, StatisticsSpec};
 use crate::math::{Vec3, sphere_volume};
 use crate::saltation::flume::{
+    lajeunesse_velocity,
     SklarDietrich, dimensionless_grain_size, einstein_number, meyer_peter_muller, shields_number,
     soulsby_whitehouse_threshold, transport_stage, wong_parker,
 };
@@ -15,9 +16,15 @@ use crate::saltation::hops::{GrainSample, Hop, HopRules, HopTracker, Landing, Un
 use crate::saltation::moments::{Moments, batch_means};
 use crate::saltation::near_bed::{NearBedFlow, compare_with_log_law};
 use crate::saltation::summary::{Scene, Stat, Summary};
+use crate::saltation::moving::MovingVelocity;
 use crate::saltation::transport::TransportRate;
 use bevy_ecs::prelude::*;
 use std::path::{Path, PathBuf};
+
+/// The default speed above which a loose grain counts as moving, as a fraction of `sqrt(R g D)`
+/// (for 0.5 mm quartz in water 9 mm/s): far above a bed grain's jiggle, far below a
+/// rolling grain's speed.
+pub const MOVING_SPEED_OF_SCALE: f64 = 0.1;
 
 /// One moving grain's detector state.
 #[derive(Clone, Debug, Default)]
@@ -69,6 +76,10 @@ pub struct Saltation {
     /// Flights after `spec.start` that stayed below the lift-off threshold.
     pub bounces: u64,
     pub transport: TransportRate,
+    /// The top-view mean velocity of the moving grains.
+    pub moving: MovingVelocity,
+    /// Speed above which a loose grain is moving [m/s].
+    pub moving_speed: f64,
     /// The resolved flow's mean profile against the rough-wall log law, once measured.
     pub near_bed: Option<NearBedFlow>,
 }
@@ -78,6 +89,8 @@ impl Saltation {
     pub fn of(case: &Case) -> Option<Saltation> {
         let spec = case.statistics.clone()?;
         let scene = scene_of(case);
+        let scale = (scene.submerged_specific_gravity() * scene.gravity * scene.diameter).sqrt();
+        let moving_speed = spec.moving_speed.unwrap_or(MOVING_SPEED_OF_SCALE * scale);
         let rules =
             HopRules { rest_level: spec.rest_level, bed_top: spec.bed_top, lift_off: spec.lift_off * scene.diameter };
         Some(Saltation {
@@ -88,6 +101,8 @@ impl Saltation {
             hops: Vec::new(),
             bounces: 0,
             transport: TransportRate::default(),
+            moving: MovingVelocity::default(),
+            moving_speed,
             near_bed: None,
         })
     }
@@ -157,6 +172,14 @@ impl Saltation {
             sklar_dietrich: fits.map(|f| [f.height, f.length, f.velocity]),
             meyer_peter_muller: theta.map(meyer_peter_muller),
             wong_parker: theta.map(wong_parker),
+            moving_velocity: {
+                let (mean, se) = self.moving.mean_and_error();
+                Some(Stat { mean: mean / vel_scale, std_error: se / vel_scale, count: self.moving.batches() as u64 })
+            },
+            moving_speed: Some(self.moving_speed),
+            lajeunesse: sc.friction_velocity.map(|u| {
+                lajeunesse_velocity(u, (theta_c * r * g * d).sqrt()) / vel_scale
+            }),
             run_seconds,
             near_bed_flow: self.near_bed.clone(),
         }
@@ -236,6 +259,8 @@ pub fn track_saltation(
     let on_bed_below = stats.rules.rest_level + stats.rules.lift_off;
     let counting = clock.time >= stats.spec.start;
     let (mut flux, mut crossed) = (0.0, 0.0);
+    let (mut moving_u, mut moving) = (0.0, 0usize);
+    let fast = stats.moving_speed * stats.moving_speed;
     for (id, x, u, sphere) in &q {
         let k = id.0 as usize;
         if stats.follow.len() <= k {
@@ -253,6 +278,10 @@ pub fn track_saltation(
         crossed += (laps - f.laps) as f64 * f.volume;
         f.laps = laps;
         flux += f.volume * u.0.x;
+        if u.0.norm_squared() > fast {
+            moving_u += u.0.x;
+            moving += 1;
+        }
         let lowest = tally.lowest_partner.get(k).copied().unwrap_or(f64::INFINITY);
         let sample = GrainSample { time: clock.time, position, velocity: u.0, on_bed: lowest < on_bed_below };
         match f.tracker.step(sample, f.radius, &stats.rules) {
@@ -263,9 +292,10 @@ pub fn track_saltation(
     }
     if counting {
         stats.transport.add(flux, crossed, clock.dt, area, stats.spec.batch);
+        stats.moving.add(moving_u, moving, clock.dt, stats.spec.batch);
     }
 }
 
 crate::persist_fields!(Follow { tracker, unwrap, laps, radius, volume });
 // What the statistics have gathered so far; the comparison with the log law is made at the end.
-crate::persist_fields!(Saltation { follow, hops, bounces, transport });
+crate::persist_fields!(Saltation { follow, hops, bounces, transport, moving });

@@ -150,8 +150,8 @@ struct Reference {
     /// Simulated end of the run [s].
     end: f64,
     hops: u64,
-    /// Hs/D, Ls/D, Up/sqrt(RgD), q*: mean and 95 % half-width (1.96 standard errors: hops for the
-    /// first three, batch means for q*).
+    /// Hs/D, Ls/D, Up/sqrt(RgD), q* and the top-view velocity of the moving grains u_s: mean and
+    /// 95 % half-width (1.96 standard errors: hops for the first three, batch means for the rest).
     statistics: Vec<(String, f64, f64)>,
 }
 
@@ -181,7 +181,9 @@ fn the_small_scene_keeps_its_hops_within_the_stored_reference_intervals() {
     let mut sim = Simulation::new(&case, None).unwrap();
     sim.run(|_| {}).unwrap();
     let s = sim.world().resource::<Saltation>().summary(0.0);
-    let named = [("Hs/D", s.height_centroid), ("Ls/D", s.length), ("Up/sqrt(RgD)", s.velocity), ("q*", s.einstein_number)];
+    let u_s = s.moving_velocity.expect("the top-view velocity is measured");
+    let named =
+        [("Hs/D", s.height_centroid), ("Ls/D", s.length), ("Up/sqrt(RgD)", s.velocity), ("q*", s.einstein_number), ("u_s/sqrt(RgD)", u_s)];
     let path = repo_path(REFERENCE);
     if std::env::var_os("SALTUS_WRITE_REFERENCE").is_some() {
         let r = Reference {
@@ -196,6 +198,7 @@ fn the_small_scene_keeps_its_hops_within_the_stored_reference_intervals() {
     let r: Reference = serde_json::from_str(&std::fs::read_to_string(&path).expect(REFERENCE)).expect(REFERENCE);
     assert_eq!(r.end, REFERENCE_END.parse::<f64>().unwrap(), "the reference was made for another window");
     println!("{} hops (reference {})", s.hops, r.hops);
+    assert_eq!(named.len(), r.statistics.len(), "the reference holds every statistic");
     for ((name, st), (rname, mean, half)) in named.iter().zip(&r.statistics) {
         assert_eq!(name, rname);
         let (se_ref, se_run) = (half / 1.96, st.std_error);

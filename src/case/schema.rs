@@ -70,6 +70,9 @@ pub struct StatisticsSpec {
     /// Length of the batches of the transport rate's batch-means error [s].
     #[serde(default = "default_batch")]
     pub batch: f64,
+    /// Speed above which a loose grain counts as moving for the top-view mean velocity [m/s];
+    /// absent: a tenth of `sqrt(R g D)` of the scene's grains.
+    pub moving_speed: Option<f64>,
 }
 
 fn default_lift_off() -> f64 {

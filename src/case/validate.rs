@@ -261,6 +261,9 @@ fn statistics_checks(c: &mut Checks, case: &Case) {
     c.within("statistics.lift_off", s.lift_off, 0.0, 10.0, "(grain diameters)");
     c.within("statistics.theta_c_comparison", s.theta_c_comparison, 1e-3, 1.0, "");
     c.positive("statistics.batch", s.batch, "[s]");
+    if let Some(v) = s.moving_speed {
+        c.positive("statistics.moving_speed", v, "[m/s] (a loose grain faster than this is moving)");
+    }
     if case.contacts.is_none() {
         c.fail("statistics", "given without [contacts]", "hops are told from bed contacts: add a [contacts] table");
     }

@@ -61,6 +61,18 @@ pub fn einstein_number(q_s: f64, submerged_specific_gravity: f64, g: f64, diamet
     q_s / (submerged_specific_gravity * g * diameter.powi(3)).sqrt()
 }
 
+/// Mean streamwise velocity of the moving grains [m/s] at friction velocity `u_star` [m/s] over a
+/// bed whose threshold friction velocity is `u_star_c` [m/s]: `4.4 (u* - u*_c)`, zero below the
+/// threshold (Lajeunesse, Malverti & Charru 2010, J. Geophys. Res. 115, F04001: 1.15–5.5 mm
+/// grains over mobile beds in water, filmed from above, every grain above a velocity threshold
+/// counted, rolling and saltating alike).
+pub fn lajeunesse_velocity(u_star: f64, u_star_c: f64) -> f64 {
+    LAJEUNESSE_SLOPE * (u_star - u_star_c).max(0.0)
+}
+
+/// The slope `a` of Lajeunesse, Malverti & Charru's `u_s = a (u* - u*_c)`.
+pub const LAJEUNESSE_SLOPE: f64 = 4.4;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -88,5 +100,11 @@ mod tests {
         assert!((meyer_peter_muller(0.147) - 8.0 * 0.1f64.powf(1.5)).abs() < 1e-15);
         assert_eq!((meyer_peter_muller(0.04), wong_parker(0.049)), (0.0, 0.0));
         assert!((wong_parker(0.1495) - 3.97e-1 * 0.1f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lajeunesse_velocity_is_linear_in_the_excess_friction_velocity() {
+        assert_eq!(lajeunesse_velocity(0.01, 0.02), 0.0);
+        assert!((lajeunesse_velocity(0.03, 0.02) - 0.044).abs() < 1e-15);
     }
 }

@@ -6,6 +6,7 @@
 pub mod flume;
 pub mod hops;
 pub mod moments;
+pub mod moving;
 pub mod near_bed;
 pub mod plot;
 pub mod raster;

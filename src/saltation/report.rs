@@ -86,6 +86,27 @@ pub fn markdown(runs: &[Summary]) -> String {
             r.run_seconds
         );
     }
+    let top_view: Vec<_> = runs.iter().filter_map(|r| r.moving_velocity.map(|m| (r, m))).collect();
+    if !top_view.is_empty() {
+        md += "\nMoving grains seen from above: the mean streamwise velocity of every loose grain faster than \
+               the threshold, at every instant, rolling and hopping alike (batch-means error), against \
+               Lajeunesse, Malverti & Charru (2010: 1.15–5.5 mm grains over mobile beds in water) \
+               `u_s = 4.4 (u* - u*_c)`, taken with the Soulsby–Whitehouse threshold; a regime apart from \
+               0.5 mm sand, so a reference, not a target.\n\n";
+        md += "| case | threshold [m/s] | u_s | Lajeunesse et al. | ratio |\n";
+        md += "|---|---|---|---|---|\n";
+        for (r, m) in top_view {
+            let l = r.lajeunesse.unwrap_or(f64::NAN);
+            md += &format!(
+                "| {} | {:.4} | {} | {:.3} | {} |\n",
+                r.scene.case,
+                r.moving_speed.unwrap_or(f64::NAN),
+                cell(&m),
+                l,
+                ratio(m.mean, l)
+            );
+        }
+    }
     let resolved: Vec<_> = runs.iter().filter_map(|r| r.near_bed_flow.as_ref().map(|n| (r, n))).collect();
     if !resolved.is_empty() {
         md += "\nNear-bed flow of the resolved runs: the mean velocity against the rough-wall log law the \

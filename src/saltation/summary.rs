@@ -123,6 +123,18 @@ pub struct Summary {
     pub transport_rate_through_face: f64,
     /// q* with its batch-means error (count: batches).
     pub einstein_number: Stat,
+    /// Mean streamwise velocity of every loose grain faster than `moving_speed`, at every
+    /// instant [sqrt(R g D)], with its batch-means error (count: batches); absent in summaries
+    /// written before it was measured.
+    #[serde(default)]
+    pub moving_velocity: Option<Stat>,
+    /// The speed threshold of `moving_velocity` [m/s].
+    #[serde(default)]
+    pub moving_speed: Option<f64>,
+    /// Lajeunesse, Malverti & Charru's `4.4 (u* - u*_c)` at the run's u* with the Soulsby–
+    /// Whitehouse threshold [sqrt(R g D)].
+    #[serde(default)]
+    pub lajeunesse: Option<f64>,
     /// Sklar & Dietrich's Hs/D, Ls/D, Up/sqrt(RgD) at the comparison's stage.
     pub sklar_dietrich: Option<[f64; 3]>,
     /// Meyer-Peter & Müller and Wong & Parker q* at this theta.
