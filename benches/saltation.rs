@@ -4,10 +4,13 @@
 //! report (`report.md`, SVG and PNG plots) beside them, with the cost per simulated second of each run.
 //!
 //! `cargo bench --bench saltation -- [--family all|loglaw_hex|loglaw_mobile|les_hex|les_mobile]
-//!  [--stages 0.5,1,2,3,4] [--ablate 2] [--end S] [--start S] [--spin-up S] [--threads N]`
+//!  [--stages 0.5,1,2,3,4] [--ablate 2] [--ablations lift,basset,...] [--end S] [--start S]
+//!  [--spin-up S] [--threads N]`
 //!
 //! Without options, the full sweep: every family at its stages with its ablations (`FAMILIES`);
-//! `--stages` and `--ablate` replace a family's own lists (an empty `--ablate ""`: none).
+//! `--stages` and `--ablate` replace a family's own lists (an empty `--ablate ""`: none);
+//! `--ablations` runs only the ablations named (`wet_restitution` alone: the supplement's own
+//! configuration, the dry restitution, beside ours).
 //! `--end` and `--start` override the cases' `time.end` and `statistics.start` (shorter runs for
 //! a first look; the cases' own values for the record). For a resolved flow (`fluid.kind =
 //! "les"`), `--spin-up S` (default 3 s) first develops the flow over the bed alone (released
@@ -28,7 +31,7 @@ use std::time::Instant;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let list = |s: &str| s.split(',').map(str::to_string).collect::<Vec<_>>();
-    let (mut family, mut stages, mut ablate) = ("all".to_string(), None, None);
+    let (mut family, mut stages, mut ablate, mut ablations) = ("all".to_string(), None, None, None::<Vec<String>>);
     let (mut end, mut start, mut threads, mut spin_up) = (None::<f64>, None::<f64>, 2usize, 3.0);
     let mut it = args.iter();
     // Every option takes one value.
@@ -38,6 +41,7 @@ fn main() {
             "--family" => family = v,
             "--stages" => stages = Some(list(&v)),
             "--ablate" => ablate = Some(list(&v)),
+            "--ablations" => ablations = Some(list(&v)),
             "--end" => end = v.parse().ok(),
             "--start" => start = v.parse().ok(),
             "--threads" => threads = v.parse().unwrap_or(2),
@@ -95,7 +99,7 @@ fn main() {
             flows.push(flow);
         }
         if ablated {
-            for (tag, off) in ABLATIONS {
+            for (tag, off) in ABLATIONS.iter().filter(|(t, _)| ablations.as_ref().is_none_or(|a| a.iter().any(|n| n == t))) {
                 let mut c = case.clone();
                 off(&mut c);
                 c.name = format!("{}_no_{tag}", case.name);
