@@ -75,7 +75,7 @@ fn grains_hop_over_the_bed_with_finite_physical_statistics() {
     let md = std::fs::read_to_string(dir.join("report/report.md")).unwrap();
     let fit = saltus::saltation::flume::SklarDietrich::at(s.transport_stage_comparison.unwrap());
     assert!(md.contains(&format!("| {} |", s.scene.case)) && md.contains(&format!("| {:.2} |", fit.height)), "{md}");
-    for stem in ["height", "length", "velocity", "transport"] {
+    for stem in ["height", "length", "velocity", "transport", "moving"] {
         let svg = std::fs::read_to_string(dir.join(format!("report/{stem}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.ends_with("</svg>\n"), "{stem}.svg");
         let png = std::fs::read(dir.join(format!("report/{stem}.png"))).unwrap();

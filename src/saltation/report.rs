@@ -3,7 +3,7 @@
 //! and their factor-2 band at the stage their threshold (theta_c = 0.03) gives; the transport
 //! rate against Meyer-Peter & Müller and Wong & Parker at the run's Shields number.
 
-use super::flume::{SklarDietrich, meyer_peter_muller, wong_parker};
+use super::flume::{SklarDietrich, lajeunesse_velocity, meyer_peter_muller, wong_parker};
 use super::plot::{Anchor, Shape};
 use super::raster::Canvas;
 use super::summary::{Stat, Summary};
@@ -291,7 +291,7 @@ pub fn plots(runs: &[Summary]) -> Vec<(&'static str, String, Vec<u8>)> {
         ],
         x_range: (0.0, (theta_max * 20.0).ceil() / 20.0),
     };
-    let panels = [
+    let mut panels = vec![
         (
             "height",
             hop(
@@ -313,6 +313,27 @@ pub fn plots(runs: &[Summary]) -> Vec<(&'static str, String, Vec<u8>)> {
         ),
         ("transport", q),
     ];
+    let top_view: Vec<_> = runs
+        .iter()
+        .filter_map(|r| Some((series_of(&r.scene.case), r.shields?, r.moving_velocity?)))
+        .map(|(series, theta, m)| (series, theta, m.mean, m.std_error))
+        .collect();
+    if let Some(first) = runs.iter().find(|r| r.moving_velocity.is_some()) {
+        // u_s / sqrt(R g D) = 4.4 (sqrt(theta) - sqrt(theta_c)), theta_c of the first run's grains.
+        let theta_c = first.theta_c_soulsby_whitehouse;
+        let relation = move |theta: f64| lajeunesse_velocity(theta.max(0.0).sqrt(), theta_c.sqrt());
+        panels.push((
+            "moving",
+            Panel {
+                title: "Moving grains seen from above",
+                x_label: "Shields number theta",
+                y_label: "u_s / sqrt(R g D)",
+                points: top_view,
+                curves: vec![("Lajeunesse et al. (2010)", Box::new(relation), false)],
+                x_range: (0.0, (theta_max * 20.0).ceil() / 20.0),
+            },
+        ));
+    }
     // One drawing per plot, written both ways.
     panels
         .into_iter()
