@@ -15,6 +15,7 @@
 
 use saltus::case::{Case, InitialKind, LesSpec};
 use saltus::fluid::LogLaw;
+use saltus::les::stationary::trend;
 use saltus::saltation::near_bed::compare_with_log_law;
 use saltus::systems::les_flow::LesFlow;
 use saltus::systems::run::Simulation;
@@ -86,7 +87,9 @@ fn main() {
         let fit = compare_with_log_law(&m.z, &m.u, ZERO_PLANE, range, u_star, KS, nu).expect("levels in range");
         let drag_plane = drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE));
         let last: Vec<(f64, f64)> = bulk.iter().copied().filter(|(t, _)| *t >= end - 0.25 * (end - from)).collect();
-        let (mean, trend, trend_se) = trend(&last);
+        // The bulk velocity's samples are correlated over about h / u*.
+        let t = trend(&last, h / u_star).expect("samples in the last quarter");
+        let (mean, trend, trend_se) = (t.mean, t.change, t.change_error);
         println!(
             "| {} | {} | {:.3} | {:.2} | {:.1} % | {:.3} | {mean:.4} | {:.4} | {} ({:+.1e} ± {:.1e} m/s over the quarter) | {wall:.0} |",
             c.name,
@@ -96,7 +99,7 @@ fn main() {
             100.0 * fit.rms_deviation,
             drag_plane * 1e3,
             rough_wall_bulk(u_star, nu, h),
-            if trend.abs() <= 2.0 * trend_se { "yes" } else { "no" },
+            if t.stationary() { "yes" } else { "no" },
             trend,
             trend_se,
         );
@@ -174,19 +177,4 @@ fn rough_wall_bulk(u_star: f64, nu: f64, h: f64) -> f64 {
     let n = 4000;
     let dz = h / n as f64;
     (0..n).map(|i| law.profile((i as f64 + 0.5) * dz - ZERO_PLANE).0 * dz).sum::<f64>() / h
-}
-
-/// Mean, least-squares trend over the span of the series and the trend's standard error, of
-/// `(t, value)` points.
-fn trend(points: &[(f64, f64)]) -> (f64, f64, f64) {
-    let n = points.len() as f64;
-    let (mt, mv) = points.iter().fold((0.0, 0.0), |(a, b), (t, v)| (a + t / n, b + v / n));
-    let (stv, stt) = points.iter().fold((0.0, 0.0), |(a, b), (t, v)| (a + (t - mt) * (v - mv), b + (t - mt) * (t - mt)));
-    let slope = stv / stt;
-    let resid = points.iter().map(|(t, v)| (v - mv - slope * (t - mt)).powi(2)).sum::<f64>() / (n - 2.0);
-    // The samples are correlated over about h / u* (0.6 s here): the error counts one per that.
-    let span = points.last().map_or(0.0, |p| p.0) - points.first().map_or(0.0, |p| p.0);
-    let independent = (span / 0.6).max(3.0);
-    let se = (resid / stt * n / independent).sqrt();
-    (mv, slope * span, se * span)
 }

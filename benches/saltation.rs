@@ -13,15 +13,19 @@
 //! configuration, the dry restitution, beside ours).
 //! `--end` and `--start` override the cases' `time.end` and `statistics.start` (shorter runs for
 //! a first look; the cases' own values for the record). For a resolved flow (`fluid.kind =
-//! "les"`), `--spin-up S` (default 3 s) first develops the flow over the bed alone (released
-//! grains left out, a loaded bed frozen) for S
-//! seconds, once per stage, saves it to `target/saltation/<case>.flow.les`, and starts every
+//! "les"`), the flow is first developed over the bed alone (released grains left out, a loaded
+//! bed frozen), once per stage, for at least `--spin-up S` (default 3 s) and then until its bulk
+//! velocity is stationary (its trend over the last h U_b / u*^2, the time the flow's momentum
+//! adjusts over, and at least 5 h/u*, within twice its error, checked every 0.25 s;
+//! `saltus::les::stationary`) or `--spin-up-max S` (default 30 s) has passed, whichever is first; it is saved to `target/saltation/<case>.flow.les`, and starts every
 //! run of that stage from it (the grains released into developed turbulence); the mean
 //! profiles for the near-bed check are averaged from `statistics.start` on.
 
 use saltus::case::Case;
 use saltus::contact::RestitutionModel;
+use saltus::les::stationary::trend;
 use saltus::saltation::report;
+use saltus::systems::les_flow::LesFlow;
 use saltus::systems::run::Simulation;
 use saltus::systems::statistics::Saltation;
 use std::path::Path;
@@ -32,7 +36,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let list = |s: &str| s.split(',').map(str::to_string).collect::<Vec<_>>();
     let (mut family, mut stages, mut ablate, mut ablations) = ("all".to_string(), None, None, None::<Vec<String>>);
-    let (mut end, mut start, mut threads, mut spin_up) = (None::<f64>, None::<f64>, 2usize, 3.0);
+    let (mut end, mut start, mut threads, mut spin_up, mut spin_up_max) = (None::<f64>, None::<f64>, 2usize, 3.0_f64, 30.0_f64);
     let mut it = args.iter();
     // Every option takes one value.
     while let Some(a) = it.next() {
@@ -46,6 +50,7 @@ fn main() {
             "--start" => start = v.parse().ok(),
             "--threads" => threads = v.parse().unwrap_or(2),
             "--spin-up" => spin_up = v.parse().expect("--spin-up takes seconds"),
+            "--spin-up-max" => spin_up_max = v.parse().expect("--spin-up-max takes seconds"),
             other => panic!("unknown argument {other}"),
         }
     }
@@ -80,7 +85,7 @@ fn main() {
             flow.particles.lattice = None;
             flow.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
             flow.statistics = None;
-            flow.time.end = spin_up;
+            flow.time.end = spin_up.max(spin_up_max);
             flow.time.dem_substeps = 1;
             // No moving grains: the fluid step is bounded only by the flow's Courant number, which
             // the LES keeps by taking several steps per fluid step where it must.
@@ -112,8 +117,38 @@ fn main() {
     on_threads(threads, flows, |case| {
         let began = Instant::now();
         let mut sim = Simulation::new(&case, None).expect("the flow case builds");
-        sim.run(|_| {}).unwrap_or_else(|e| panic!("{}: {e}", case.name));
-        println!("{:<44} flow developed over {} s in {:.0} s", case.name, case.time.end, began.elapsed().as_secs_f64());
+        let les = case.fluid.les.as_ref().expect("les");
+        // The bulk velocity's samples are correlated over about h / u*; the flow's momentum
+        // adjusts over h U_b / u*^2 (the time the driving takes to supply its momentum), which
+        // the window spans, so that a drift on that scale shows.
+        let (h, u_star) = (les.size[2], les.friction_velocity.unwrap_or(f64::NAN));
+        let correlation = h / u_star;
+        let mut window = 5.0 * correlation;
+        let (mut bulk, mut next_check) = (Vec::new(), spin_up);
+        let (time, settled) = loop {
+            if let Some(f) = sim.step_once() {
+                panic!("{}: {f:?}", case.name);
+            }
+            let t = sim.clock().time;
+            bulk.push((t, sim.world().resource::<LesFlow>().flow.bulk_velocity()));
+            if t >= next_check - 1e-9 && t >= window {
+                next_check += 0.25;
+                let u_b = bulk.last().map_or(0.0, |b: &(f64, f64)| b.1);
+                window = (5.0 * correlation).max(h * u_b / (u_star * u_star));
+                let recent: Vec<_> = bulk.iter().copied().filter(|(s, _)| *s >= t - window).collect();
+                let tr = trend(&recent, correlation);
+                if tr.is_some_and(|tr| tr.stationary()) || t >= case.time.end - 1e-9 {
+                    break (t, tr);
+                }
+            }
+        };
+        sim.world().resource::<LesFlow>().write_outputs().unwrap_or_else(|e| panic!("{}: {e}", case.name));
+        let verdict = match settled {
+            Some(tr) if tr.stationary() => format!("stationary: U_b {:.4} m/s, {:+.1e} ± {:.1e} over the last {window:.1} s", tr.mean, tr.change, tr.change_error),
+            Some(tr) => format!("NOT stationary at the limit: U_b {:.4} m/s, {:+.1e} ± {:.1e} over the last {window:.1} s", tr.mean, tr.change, tr.change_error),
+            None => "no trend (too few samples)".into(),
+        };
+        println!("{:<44} flow developed over {time:.2} s in {:.0} s; {verdict}", case.name, began.elapsed().as_secs_f64());
     });
     println!("{} runs on {threads} threads -> {}", jobs.len(), out.display());
     let done = Mutex::new(Vec::new());

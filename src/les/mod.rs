@@ -16,6 +16,7 @@ pub mod poisson;
 pub mod projection;
 pub mod restart;
 pub mod sample;
+pub mod stationary;
 pub mod statistics;
 pub mod stress;
 pub mod walls;
