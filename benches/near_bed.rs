@@ -39,7 +39,13 @@ struct Candidate {
 }
 
 const CANDIDATES: [Candidate; 6] = [
-    Candidate { name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)", kernel: Some(1.5e-3), tiles: 1, z_cells: 32, stretch: 1.2 },
+    Candidate {
+        name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)",
+        kernel: Some(1.5e-3),
+        tiles: 1,
+        z_cells: 32,
+        stretch: 1.2,
+    },
     Candidate { name: "trilinear, 6 mm span", kernel: None, tiles: 1, z_cells: 32, stretch: 1.2 },
     Candidate { name: "trilinear, 12 mm span", kernel: None, tiles: 2, z_cells: 32, stretch: 1.2 },
     Candidate { name: "trilinear, 18 mm span", kernel: None, tiles: 3, z_cells: 32, stretch: 1.2 },
@@ -63,7 +69,9 @@ fn main() {
     std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).expect("repository root");
     let base = Case::load(std::path::Path::new(CASE)).expect(CASE);
     println!("zero plane {:.3} mm (bed top - D/4), ks = 2.5 D, profiles from {from} s to {end} s\n", ZERO_PLANE * 1e3);
-    println!("| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | U_b [m/s] | rough-wall U_b | stationary | wall s |");
+    println!(
+        "| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | U_b [m/s] | rough-wall U_b | stationary | wall s |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| c.name.contains(n.as_str())))) {
         let case = frozen(&base, c, end, from);
@@ -148,7 +156,9 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
 fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64) -> f64 {
     let n = z.len();
     let face = |k: usize| 0.5 * (z[k] + z[k + 1]);
-    let tau = |k: usize| -0.5 * (uw[k] + uw[k + 1]) + (nu + 0.5 * (nu_t[k] + nu_t[k + 1])) * (u[k + 1] - u[k]) / (z[k + 1] - z[k]);
+    let tau = |k: usize| {
+        -0.5 * (uw[k] + uw[k + 1]) + (nu + 0.5 * (nu_t[k] + nu_t[k + 1])) * (u[k + 1] - u[k]) / (z[k + 1] - z[k])
+    };
     let (mut moment, mut total) = (0.0, 0.0);
     for k in 1..n - 1 {
         if z[k] > BED_TOP + 1.5 * D {

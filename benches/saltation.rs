@@ -36,7 +36,8 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let list = |s: &str| s.split(',').map(str::to_string).collect::<Vec<_>>();
     let (mut family, mut stages, mut ablate, mut ablations) = ("all".to_string(), None, None, None::<Vec<String>>);
-    let (mut end, mut start, mut threads, mut spin_up, mut spin_up_max) = (None::<f64>, None::<f64>, 2usize, 3.0_f64, 30.0_f64);
+    let (mut end, mut start, mut threads, mut spin_up, mut spin_up_max) =
+        (None::<f64>, None::<f64>, 2usize, 3.0_f64, 30.0_f64);
     let mut it = args.iter();
     // Every option takes one value.
     while let Some(a) = it.next() {
@@ -104,7 +105,9 @@ fn main() {
             flows.push(flow);
         }
         if ablated {
-            for (tag, off) in ABLATIONS.iter().filter(|(t, _)| ablations.as_ref().is_none_or(|a| a.iter().any(|n| n == t))) {
+            for (tag, off) in
+                ABLATIONS.iter().filter(|(t, _)| ablations.as_ref().is_none_or(|a| a.iter().any(|n| n == t)))
+            {
                 let mut c = case.clone();
                 off(&mut c);
                 c.name = format!("{}_no_{tag}", case.name);
@@ -144,11 +147,21 @@ fn main() {
         };
         sim.world().resource::<LesFlow>().write_outputs().unwrap_or_else(|e| panic!("{}: {e}", case.name));
         let verdict = match settled {
-            Some(tr) if tr.stationary() => format!("stationary: U_b {:.4} m/s, {:+.1e} ± {:.1e} over the last {window:.1} s", tr.mean, tr.change, tr.change_error),
-            Some(tr) => format!("NOT stationary at the limit: U_b {:.4} m/s, {:+.1e} ± {:.1e} over the last {window:.1} s", tr.mean, tr.change, tr.change_error),
+            Some(tr) if tr.stationary() => format!(
+                "stationary: U_b {:.4} m/s, {:+.1e} ± {:.1e} over the last {window:.1} s",
+                tr.mean, tr.change, tr.change_error
+            ),
+            Some(tr) => format!(
+                "NOT stationary at the limit: U_b {:.4} m/s, {:+.1e} ± {:.1e} over the last {window:.1} s",
+                tr.mean, tr.change, tr.change_error
+            ),
             None => "no trend (too few samples)".into(),
         };
-        println!("{:<44} flow developed over {time:.2} s in {:.0} s; {verdict}", case.name, began.elapsed().as_secs_f64());
+        println!(
+            "{:<44} flow developed over {time:.2} s in {:.0} s; {verdict}",
+            case.name,
+            began.elapsed().as_secs_f64()
+        );
     });
     println!("{} runs on {threads} threads -> {}", jobs.len(), out.display());
     let done = Mutex::new(Vec::new());

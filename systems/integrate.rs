@@ -151,7 +151,8 @@ pub fn integrate_particles(
     {
         let n = sphere.len();
         // The drag's implicit update and the history's inertia make a row dear enough to share.
-        let share = if drag.is_some() || basset.is_some() { threads_for_heavy(n, threads) } else { threads_for(n, threads) };
+        let share =
+            if drag.is_some() || basset.is_some() { threads_for_heavy(n, threads) } else { threads_for(n, threads) };
         let rows = (
             sphere,
             force,

@@ -8,14 +8,14 @@
 
 use super::components::{BedStencils, Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
 use super::resources::{Clock, Fault, FaultKind};
+use super::rows::{TABLES, threads_for_heavy};
+use super::workers::StepThreads;
 use crate::case::{CouplingKind, LesSpec};
 use crate::les::channel::ADVECTIVE_LIMIT;
 use crate::les::interpolation::{Kernel, Location, Mirror, interpolate, spread, stencil};
 use crate::les::sample::{Derived, sample};
 use crate::les::statistics::Profiles;
 use crate::les::{ChannelFlow, Velocity};
-use super::rows::{TABLES, threads_for_heavy};
-use super::workers::StepThreads;
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
 

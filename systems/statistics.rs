@@ -8,15 +8,14 @@ use super::resources::Clock;
 use crate::case::{Case, FluidKind, StatisticsSpec};
 use crate::math::{Vec3, sphere_volume};
 use crate::saltation::flume::{
-    lajeunesse_velocity,
-    SklarDietrich, dimensionless_grain_size, einstein_number, meyer_peter_muller, shields_number,
+    SklarDietrich, dimensionless_grain_size, einstein_number, lajeunesse_velocity, meyer_peter_muller, shields_number,
     soulsby_whitehouse_threshold, transport_stage, wong_parker,
 };
 use crate::saltation::hops::{GrainSample, Hop, HopRules, HopTracker, Landing, Unwrapper};
 use crate::saltation::moments::{Moments, batch_means};
+use crate::saltation::moving::MovingVelocity;
 use crate::saltation::near_bed::{NearBedFlow, compare_with_log_law};
 use crate::saltation::summary::{Scene, Stat, Summary};
-use crate::saltation::moving::MovingVelocity;
 use crate::saltation::transport::TransportRate;
 use bevy_ecs::prelude::*;
 use std::path::{Path, PathBuf};
@@ -177,9 +176,7 @@ impl Saltation {
                 Some(Stat { mean: mean / vel_scale, std_error: se / vel_scale, count: self.moving.batches() as u64 })
             },
             moving_speed: Some(self.moving_speed),
-            lajeunesse: sc.friction_velocity.map(|u| {
-                lajeunesse_velocity(u, (theta_c * r * g * d).sqrt()) / vel_scale
-            }),
+            lajeunesse: sc.friction_velocity.map(|u| lajeunesse_velocity(u, (theta_c * r * g * d).sqrt()) / vel_scale),
             run_seconds,
             near_bed_flow: self.near_bed.clone(),
         }

@@ -103,7 +103,11 @@ fn settling_response(case: &Case) -> (f64, f64) {
 fn held_drag_stays_implicit_and_settles_at_the_terminal_velocity() {
     let (w1, t1) = settling_response(&settling());
     let (w10, t10) = settling_response(&held(&settling(), 10));
-    println!("every step: w_t {w1:.8} m/s, t_63 {:.5} ms; held over 10: w_t {w10:.8} m/s, t_63 {:.5} ms", t1 * 1e3, t10 * 1e3);
+    println!(
+        "every step: w_t {w1:.8} m/s, t_63 {:.5} ms; held over 10: w_t {w10:.8} m/s, t_63 {:.5} ms",
+        t1 * 1e3,
+        t10 * 1e3
+    );
     // The held coefficient is refreshed every interval, so the fixed point is the same drag law's.
     assert!((w10 / w1 - 1.0).abs() < 1e-9, "terminal velocity moved: {w10} vs {w1}");
     // Holding the coefficient over 0.1 ms (0.02 of the response time) is first order in the

@@ -182,12 +182,20 @@ fn the_small_scene_keeps_its_hops_within_the_stored_reference_intervals() {
     sim.run(|_| {}).unwrap();
     let s = sim.world().resource::<Saltation>().summary(0.0);
     let u_s = s.moving_velocity.expect("the top-view velocity is measured");
-    let named =
-        [("Hs/D", s.height_centroid), ("Ls/D", s.length), ("Up/sqrt(RgD)", s.velocity), ("q*", s.einstein_number), ("u_s/sqrt(RgD)", u_s)];
+    let named = [
+        ("Hs/D", s.height_centroid),
+        ("Ls/D", s.length),
+        ("Up/sqrt(RgD)", s.velocity),
+        ("q*", s.einstein_number),
+        ("u_s/sqrt(RgD)", u_s),
+    ];
     let path = repo_path(REFERENCE);
     if std::env::var_os("SALTUS_WRITE_REFERENCE").is_some() {
         let r = Reference {
-            made_by: format!("SALTUS_WRITE_REFERENCE=1 tests/run --test saltation the_small_scene at commit {}", head_commit()),
+            made_by: format!(
+                "SALTUS_WRITE_REFERENCE=1 tests/run --test saltation the_small_scene at commit {}",
+                head_commit()
+            ),
             end: REFERENCE_END.parse().unwrap(),
             hops: s.hops,
             statistics: named.iter().map(|(n, st)| (n.to_string(), st.mean, 1.96 * st.std_error)).collect(),
@@ -204,7 +212,18 @@ fn the_small_scene_keeps_its_hops_within_the_stored_reference_intervals() {
         let (se_ref, se_run) = (half / 1.96, st.std_error);
         assert!(se_ref.is_finite() && se_run.is_finite() && st.count >= 10, "{name}: {st:?}");
         let allowed = 2.58 * (se_ref * se_ref + se_run * se_run).sqrt();
-        println!("{name}: {:.4} against {:.4} +- {:.4} (allowed difference {:.4}, {:.1} %)", st.mean, mean, half, allowed, 100.0 * allowed / mean);
-        assert!((st.mean - mean).abs() <= allowed, "{name} {} against the reference {mean} +- {half}: off by more than {allowed}", st.mean);
+        println!(
+            "{name}: {:.4} against {:.4} +- {:.4} (allowed difference {:.4}, {:.1} %)",
+            st.mean,
+            mean,
+            half,
+            allowed,
+            100.0 * allowed / mean
+        );
+        assert!(
+            (st.mean - mean).abs() <= allowed,
+            "{name} {} against the reference {mean} +- {half}: off by more than {allowed}",
+            st.mean
+        );
     }
 }

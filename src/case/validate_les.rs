@@ -28,7 +28,13 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
         ),
     }
     if let Some(zp) = les.zero_plane {
-        c.within(key("zero_plane"), zp, 0.0, 0.5 * les.size[2], "[m] (a bed's zero plane, in the lower half of the channel)");
+        c.within(
+            key("zero_plane"),
+            zp,
+            0.0,
+            0.5 * les.size[2],
+            "[m] (a bed's zero plane, in the lower half of the channel)",
+        );
         if les.top != super::les::TopKind::FreeSlip {
             c.fail(key("zero_plane"), zp, "absent with top = \"no_slip\" (a bed under an open channel only)");
         }

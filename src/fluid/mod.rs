@@ -110,7 +110,11 @@ mod tests {
             uniform(Vec3::zeros(), Vec3::zeros()),
             uniform(Vec3::new(0.5, 0.0, 0.0), Vec3::zeros()),
             uniform(Vec3::zeros(), Vec3::new(0.0, 0.0, 0.1)),
-            FluidField::LinearShear { base_velocity: Vec3::new(0.05, 0.0, 0.0), shear_rate: 20.0, reference_height: 0.0 },
+            FluidField::LinearShear {
+                base_velocity: Vec3::new(0.05, 0.0, 0.0),
+                shear_rate: 20.0,
+                reference_height: 0.0,
+            },
             log(None),
             log(Some(0.1)),
         ]

@@ -143,7 +143,8 @@ mod tests {
         // The gradient over the depth above the zero plane, h - zp = 6 mm, gives the bed rho u*^2.
         let flow = channel_flow(&bed_channel(""), 1.0e-6).unwrap();
         assert_eq!(flow.driving, Driving::PressureGradient(0.03 * 0.03 / 6.0e-3));
-        let wall: LesSpec = toml::from_str("cells = [8, 4, 16]\nsize = [4.0e-3, 2.0e-3, 8.0e-3]\nfriction_velocity = 0.03").unwrap();
+        let wall: LesSpec =
+            toml::from_str("cells = [8, 4, 16]\nsize = [4.0e-3, 2.0e-3, 8.0e-3]\nfriction_velocity = 0.03").unwrap();
         assert_eq!(channel_flow(&wall, 1.0e-6).unwrap().driving, Driving::PressureGradient(0.03 * 0.03 / 8.0e-3));
     }
 }

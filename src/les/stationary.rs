@@ -30,7 +30,8 @@ pub fn trend(points: &[(f64, f64)], correlation: f64) -> Option<Trend> {
     }
     let n = points.len() as f64;
     let (mt, mv) = points.iter().fold((0.0, 0.0), |(a, b), (t, v)| (a + t / n, b + v / n));
-    let (stv, stt) = points.iter().fold((0.0, 0.0), |(a, b), (t, v)| (a + (t - mt) * (v - mv), b + (t - mt) * (t - mt)));
+    let (stv, stt) =
+        points.iter().fold((0.0, 0.0), |(a, b), (t, v)| (a + (t - mt) * (v - mv), b + (t - mt) * (t - mt)));
     if stt <= 0.0 {
         return None;
     }

@@ -54,7 +54,14 @@ impl MovingVelocity {
     }
 }
 
-crate::persist_fields!(MovingVelocity { velocity_integral, count_integral, series, batch_velocity, batch_count, batch_time });
+crate::persist_fields!(MovingVelocity {
+    velocity_integral,
+    count_integral,
+    series,
+    batch_velocity,
+    batch_count,
+    batch_time
+});
 
 #[cfg(test)]
 mod tests {

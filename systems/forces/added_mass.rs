@@ -20,7 +20,8 @@ pub fn added_mass_system(
     let rho = fluid.density;
     for (sphere, am, sample, mut f, mut reaction) in q.contiguous_iter_mut().expect(TABLES) {
         let n = sphere.len();
-        let rows = (sphere, am, sample, f.bypass_change_detection(), reaction.as_mut().map(|r| r.bypass_change_detection()));
+        let rows =
+            (sphere, am, sample, f.bypass_change_detection(), reaction.as_mut().map(|r| r.bypass_change_detection()));
         workers.rows(rows, n, threads_for(n, threads), |(sphere, am, sample, f, mut reaction), _| {
             for i in 0..sphere.len() {
                 let force =

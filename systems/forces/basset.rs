@@ -1,8 +1,8 @@
 use super::registry::{ForceModel, never};
+use crate::fluid::FluidSample;
 use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::Vec3;
 use crate::systems::components::{Basset, FluidAtParticle, FluidReaction, Force, Position, Velocity};
-use crate::fluid::FluidSample;
 use crate::systems::resources::{BassetQuadrature, Clock, Fluid, IntegratorSettings};
 use crate::systems::rows::{TABLES, threads_for_heavy};
 use crate::systems::workers::StepThreads;
@@ -58,8 +58,14 @@ pub fn basset_system(
     let (workers, threads) = threads.get();
     for (x, u, sample, mut b, mut f, mut reaction) in q.contiguous_iter_mut().expect(TABLES) {
         let n = x.len();
-        let rows =
-            (x, u, sample, b.bypass_change_detection(), f.bypass_change_detection(), reaction.as_mut().map(|r| r.bypass_change_detection()));
+        let rows = (
+            x,
+            u,
+            sample,
+            b.bypass_change_detection(),
+            f.bypass_change_detection(),
+            reaction.as_mut().map(|r| r.bypass_change_detection()),
+        );
         workers.rows(rows, n, threads_for_heavy(n, threads), |(x, u, sample, b, f, mut reaction), _| {
             for i in 0..x.len() {
                 let force = step.grain(x[i].0, u[i].0, &sample[i].0, &mut b[i]);

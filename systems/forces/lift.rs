@@ -20,8 +20,14 @@ pub fn lift_system(
     let (rho, nu, mode) = (fluid.density, fluid.kinematic_viscosity, model.0);
     for (sphere, u, spin, sample, mut f, mut reaction) in q.contiguous_iter_mut().expect(TABLES) {
         let n = sphere.len();
-        let rows =
-            (sphere, u, spin, sample, f.bypass_change_detection(), reaction.as_mut().map(|r| r.bypass_change_detection()));
+        let rows = (
+            sphere,
+            u,
+            spin,
+            sample,
+            f.bypass_change_detection(),
+            reaction.as_mut().map(|r| r.bypass_change_detection()),
+        );
         workers.rows(rows, n, threads_for_heavy(n, threads), |(sphere, u, spin, sample, f, mut reaction), _| {
             for i in 0..sphere.len() {
                 let s = &sample[i].0;
