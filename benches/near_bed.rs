@@ -175,15 +175,7 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
 /// The rough-wall law's bulk velocity [m/s] over the whole channel (zero in the bed below the
 /// zero plane), as the LES reports it.
 fn rough_wall_bulk(u_star: f64, nu: f64, h: f64) -> f64 {
-    let law = LogLaw {
-        friction_velocity: u_star,
-        z0: LogLaw::roughness_length(u_star, KS, nu),
-        bed_level: ZERO_PLANE,
-        displacement: 0.0,
-        depth: None,
-        nu,
-        density: 1.0,
-    };
+    let law = LogLaw::rough_wall(u_star, KS, ZERO_PLANE, nu);
     let n = 4000;
     let dz = h / n as f64;
     (0..n).map(|i| law.profile((i as f64 + 0.5) * dz - ZERO_PLANE).0 * dz).sum::<f64>() / h

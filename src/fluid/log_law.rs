@@ -45,6 +45,21 @@ impl LogLaw {
         nu / (9.0 * friction_velocity) + ks / 30.0
     }
 
+    /// The rough-wall law of friction velocity `u_star` [m/s] and sand roughness `ks` [m] over
+    /// the zero plane at height `zero_plane` [m], in a fluid of kinematic viscosity `nu`
+    /// [m^2/s], of unbounded depth: the profile a bed of grains is compared with and started from.
+    pub fn rough_wall(u_star: f64, ks: f64, zero_plane: f64, nu: f64) -> LogLaw {
+        LogLaw {
+            friction_velocity: u_star,
+            z0: LogLaw::roughness_length(u_star, ks, nu),
+            bed_level: zero_plane,
+            displacement: 0.0,
+            depth: None,
+            nu,
+            density: 1.0,
+        }
+    }
+
     /// Mean velocity [m/s] and its height derivative [1/s] at height `y` above the zero plane.
     pub fn profile(&self, y: f64) -> (f64, f64) {
         if y <= 0.0 {

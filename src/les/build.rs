@@ -59,15 +59,12 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
         // Mean profile: the turbulent one for a friction velocity, the laminar one for a bulk.
         let mean: Box<dyn Fn(f64) -> f64> = match (spec.friction_velocity, spec.bulk_velocity) {
             (Some(ut), _) if spec.initial == InitialKind::RoughWall => {
-                let law = crate::fluid::LogLaw {
-                    friction_velocity: ut,
-                    z0: crate::fluid::LogLaw::roughness_length(ut, spec.roughness.unwrap_or(0.0), nu),
-                    bed_level: spec.zero_plane.unwrap_or(0.0),
-                    displacement: 0.0,
-                    depth: None,
+                let law = crate::fluid::LogLaw::rough_wall(
+                    ut,
+                    spec.roughness.unwrap_or(0.0),
+                    spec.zero_plane.unwrap_or(0.0),
                     nu,
-                    density: 1.0,
-                };
+                );
                 Box::new(move |z: f64| law.profile(z - law.bed_level).0)
             }
             (Some(ut), _) => Box::new(move |z: f64| ut * reichardt_u_plus(walls.wall_distance(z, h) * ut / nu)),
@@ -117,15 +114,7 @@ mod tests {
         let nu = 1.0e-6;
         let spec = bed_channel("initial = \"rough_wall\"\nperturbation = 0.0");
         let flow = channel_flow(&spec, nu).unwrap();
-        let law = crate::fluid::LogLaw {
-            friction_velocity: 0.03,
-            z0: crate::fluid::LogLaw::roughness_length(0.03, 1.25e-3, nu),
-            bed_level: 2.0e-3,
-            displacement: 0.0,
-            depth: None,
-            nu,
-            density: 1.0,
-        };
+        let law = crate::fluid::LogLaw::rough_wall(0.03, 1.25e-3, 2.0e-3, nu);
         let g = &flow.grid;
         for k in 0..g.n[2] {
             let z = g.z_centre(k);

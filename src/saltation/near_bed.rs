@@ -42,15 +42,7 @@ pub fn compare_with_log_law(
     ks: f64,
     nu: f64,
 ) -> Option<NearBedFlow> {
-    let law = LogLaw {
-        friction_velocity: u_star,
-        z0: LogLaw::roughness_length(u_star, ks, nu),
-        bed_level: zero_plane,
-        displacement: 0.0,
-        depth: None,
-        nu,
-        density: 1.0,
-    };
+    let law = LogLaw::rough_wall(u_star, ks, zero_plane, nu);
     let pts: Vec<(f64, f64)> =
         z.iter().zip(u).map(|(&z, &u)| (z - zero_plane, u)).filter(|&(y, _)| y >= range[0] && y <= range[1]).collect();
     if pts.len() < 2 {
