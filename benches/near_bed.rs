@@ -1,7 +1,7 @@
 //! The LES's mean flow over a frozen bed of grains against the rough-wall log law: the docs'
 //! near-bed table, one row per candidate of grid, box and kernel.
 //!
-//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME,NAME]`
+//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;NAME]`
 //!
 //! Each candidate is `cases/saltation_les_mobile_t2.toml` with every grain fixed (the bed
 //! tiled across the span when the box is wider), started from the rough-wall log law over the
@@ -13,7 +13,7 @@
 //! bulk velocity over the last quarter against the rough-wall law's, and whether it is
 //! stationary (its trend over the last quarter within twice the trend's standard error).
 
-use saltus::case::{Case, InitialKind, LesSpec};
+use saltus::case::{BottomKind, Case, InitialKind, LesSpec};
 use saltus::fluid::LogLaw;
 use saltus::les::stationary::trend;
 use saltus::saltation::near_bed::compare_with_log_law;
@@ -36,21 +36,71 @@ struct Candidate {
     tiles: usize,
     z_cells: usize,
     stretch: f64,
+    /// The fixed grains as a rough-wall floor at the zero plane (`bottom = "rough_wall"`)
+    /// instead of grains in the flow.
+    wall: bool,
 }
 
-const CANDIDATES: [Candidate; 6] = [
+const CANDIDATES: [Candidate; 10] = [
     Candidate {
         name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)",
         kernel: Some(1.5e-3),
         tiles: 1,
         z_cells: 32,
         stretch: 1.2,
+        wall: false,
     },
-    Candidate { name: "trilinear, 6 mm span", kernel: None, tiles: 1, z_cells: 32, stretch: 1.2 },
-    Candidate { name: "trilinear, 12 mm span", kernel: None, tiles: 2, z_cells: 32, stretch: 1.2 },
-    Candidate { name: "trilinear, 18 mm span", kernel: None, tiles: 3, z_cells: 32, stretch: 1.2 },
-    Candidate { name: "3 D cosine, 18 mm span", kernel: Some(1.5e-3), tiles: 3, z_cells: 32, stretch: 1.2 },
-    Candidate { name: "trilinear, 18 mm span, 64 z (uniform)", kernel: None, tiles: 3, z_cells: 64, stretch: 0.0 },
+    Candidate { name: "trilinear, 6 mm span", kernel: None, tiles: 1, z_cells: 32, stretch: 1.2, wall: false },
+    Candidate { name: "trilinear, 12 mm span", kernel: None, tiles: 2, z_cells: 32, stretch: 1.2, wall: false },
+    Candidate { name: "trilinear, 18 mm span", kernel: None, tiles: 3, z_cells: 32, stretch: 1.2, wall: false },
+    Candidate {
+        name: "3 D cosine, 18 mm span",
+        kernel: Some(1.5e-3),
+        tiles: 3,
+        z_cells: 32,
+        stretch: 1.2,
+        wall: false,
+    },
+    Candidate {
+        name: "trilinear, 18 mm span, 64 z (uniform)",
+        kernel: None,
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        wall: false,
+    },
+    Candidate {
+        name: "wall model, 6 mm span, 32 z (stretch 1.2)",
+        kernel: Some(1.5e-3),
+        tiles: 1,
+        z_cells: 32,
+        stretch: 1.2,
+        wall: true,
+    },
+    Candidate {
+        name: "wall model, 6 mm span, 32 z (uniform)",
+        kernel: Some(1.5e-3),
+        tiles: 1,
+        z_cells: 32,
+        stretch: 0.0,
+        wall: true,
+    },
+    Candidate {
+        name: "wall model, 18 mm span, 32 z (stretch 1.2)",
+        kernel: Some(1.5e-3),
+        tiles: 3,
+        z_cells: 32,
+        stretch: 1.2,
+        wall: true,
+    },
+    Candidate {
+        name: "wall model, 12 mm span, 32 z (uniform)",
+        kernel: Some(1.5e-3),
+        tiles: 2,
+        z_cells: 32,
+        stretch: 0.0,
+        wall: true,
+    },
 ];
 
 fn main() {
@@ -62,7 +112,7 @@ fn main() {
         match a.as_str() {
             "--end" => end = v.parse().expect("--end takes seconds"),
             "--from" => from = v.parse().expect("--from takes seconds"),
-            "--only" => only = Some(v.split(',').map(str::to_string).collect()),
+            "--only" => only = Some(v.split(';').map(str::to_string).collect()),
             other => panic!("unknown argument {other}"),
         }
     }
@@ -70,9 +120,9 @@ fn main() {
     let base = Case::load(std::path::Path::new(CASE)).expect(CASE);
     println!("zero plane {:.3} mm (bed top - D/4), ks = 2.5 D, profiles from {from} s to {end} s\n", ZERO_PLANE * 1e3);
     println!(
-        "| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | U_b [m/s] | rough-wall U_b | stationary | wall s |"
+        "| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | about it: slope / u*, ks / D, rms | U_b [m/s] | rough-wall U_b | stationary | wall s |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| c.name.contains(n.as_str())))) {
         let case = frozen(&base, c, end, from);
         let les = case.fluid.les.clone().expect("a resolved flow");
@@ -93,20 +143,32 @@ fn main() {
         let nu = case.fluid.nu();
         let range = [D, 0.2 * (h - ZERO_PLANE)];
         let fit = compare_with_log_law(&m.z, &m.u, ZERO_PLANE, range, u_star, KS, nu).expect("levels in range");
-        let drag_plane = drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE));
+        // Over the wall model no grain's drag is in the flow: the zero plane is the floor's.
+        let drag_plane = if c.wall {
+            ZERO_PLANE
+        } else {
+            drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE))
+        };
+        let floor = lf.flow.grid.floor();
+        // The same fit about the zero plane where the drag acts (Jackson 1981).
+        let own = compare_with_log_law(&m.z, &m.u, drag_plane, [D, 0.2 * (h - drag_plane)], u_star, KS, nu)
+            .expect("levels in range");
         let last: Vec<(f64, f64)> = bulk.iter().copied().filter(|(t, _)| *t >= end - 0.25 * (end - from)).collect();
         // The bulk velocity's samples are correlated over about h / u*.
         let t = trend(&last, h / u_star).expect("samples in the last quarter");
         let (mean, trend, trend_se) = (t.mean, t.change, t.change_error);
         println!(
-            "| {} | {} | {:.3} | {:.2} | {:.1} % | {:.3} | {mean:.4} | {:.4} | {} ({:+.1e} ± {:.1e} m/s over the quarter) | {wall:.0} |",
+            "| {} | {} | {:.3} | {:.2} | {:.1} % | {:.3} | {:.3}, {:.2}, {:.1} % | {mean:.4} | {:.4} | {} ({:+.1e} ± {:.1e} m/s over the quarter) | {wall:.0} |",
             c.name,
             fit.levels,
             fit.fitted_friction_velocity / u_star,
             fit.fitted_roughness / D,
             100.0 * fit.rms_deviation,
             drag_plane * 1e3,
-            rough_wall_bulk(u_star, nu, h),
+            own.fitted_friction_velocity / u_star,
+            own.fitted_roughness / D,
+            100.0 * own.rms_deviation,
+            rough_wall_bulk(u_star, nu, floor, h),
             if t.stationary() { "yes" } else { "no" },
             trend,
             trend_se,
@@ -143,6 +205,9 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     les.initial = InitialKind::RoughWall;
     les.zero_plane = Some(ZERO_PLANE);
     les.roughness = Some(KS);
+    if c.wall {
+        les.bottom = BottomKind::RoughWall;
+    }
     les.statistics_from = from;
     les.save = None;
     les.profiles = None;
@@ -172,11 +237,11 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
     moment / total
 }
 
-/// The rough-wall law's bulk velocity [m/s] over the whole channel (zero in the bed below the
-/// zero plane), as the LES reports it.
-fn rough_wall_bulk(u_star: f64, nu: f64, h: f64) -> f64 {
+/// The rough-wall law's bulk velocity [m/s] over the channel from its floor to `h` (zero in
+/// the bed below the zero plane), as the LES reports it.
+fn rough_wall_bulk(u_star: f64, nu: f64, floor: f64, h: f64) -> f64 {
     let law = LogLaw::rough_wall(u_star, KS, ZERO_PLANE, nu);
     let n = 4000;
-    let dz = h / n as f64;
-    (0..n).map(|i| law.profile((i as f64 + 0.5) * dz - ZERO_PLANE).0 * dz).sum::<f64>() / h
+    let dz = (h - floor) / n as f64;
+    (0..n).map(|i| law.profile(floor + (i as f64 + 0.5) * dz - ZERO_PLANE).0 * dz).sum::<f64>() / (h - floor)
 }

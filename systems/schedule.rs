@@ -83,7 +83,11 @@ pub fn particle_step(case: &Case) -> Schedule {
         }
     }
     // Fixed bed grains couple to a two-way flow through their drag alone, once per fluid step.
-    let bed_coupled = two_way && f.drag.is_some() && case.grains().iter().any(|g| g.fixed);
+    // Over a rough-wall bottom the fixed grains are the wall and leave the coupling.
+    let bed_coupled = two_way
+        && f.drag.is_some()
+        && case.grains().iter().any(|g| g.fixed)
+        && !case.fluid.les.as_ref().is_some_and(|l| l.bed_is_wall());
     if les.is_some() {
         if reactions {
             s.add_systems(

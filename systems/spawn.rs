@@ -140,6 +140,7 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         None => world.insert_resource(Fluid(fluid_field(&case.fluid))),
     }
     let two_way = les.is_some_and(|s| s.coupling == crate::case::CouplingKind::TwoWay);
+    let bed_is_wall = les.is_some_and(|s| s.bed_is_wall());
     for m in registry::enabled(&case.forces) {
         (m.resources)(world, case);
     }
@@ -186,7 +187,7 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
             // A bed grain never moves: it needs the fluid only to return its drag to a
             // two-way coupled flow, and nothing else (no history, lift, added mass or spin).
             e.insert(Fixed);
-            if let (true, Some(drag)) = (two_way, &forces.drag) {
+            if let (true, false, Some(drag)) = (two_way, bed_is_wall, &forces.drag) {
                 e.insert((
                     FluidAtParticle::default(),
                     FluidReaction::default(),

@@ -57,7 +57,17 @@ impl Watch {
     pub fn of(model: Option<&ContactModel>, les: Option<&LesFlow>) -> Self {
         Watch {
             walls: model.map_or(Vec::new(), |m| m.walls.iter().map(|w| (w.point, w.normal)).collect()),
-            depth: les.and_then(|l| Some((*l.flow.grid.z_faces.first()?, *l.flow.grid.z_faces.last()?))),
+            // Under a rough-wall floor lies the bed it stands for, where loose grains rest and
+            // roll at no flow; the contact walls hold them there.
+            depth: les.map(|l| {
+                let g = &l.flow.grid;
+                let bed = if matches!(l.flow.walls.bottom, crate::les::Wall::Rough { .. }) {
+                    f64::NEG_INFINITY
+                } else {
+                    g.floor()
+                };
+                (bed, g.top())
+            }),
             tripped: false,
         }
     }

@@ -249,3 +249,75 @@ fn a_flow_driven_past_its_stability_limit_stops_naming_the_cell_and_step() {
         other => panic!("expected a fluid fault, got {other:?}"),
     }
 }
+
+#[test]
+fn over_a_rough_wall_floor_the_fixed_grains_are_the_wall_and_the_loose_ones_exchange_exactly() {
+    // The floor at the zero plane, 2 mm up: the fixed grain under it leaves the coupling, a
+    // loose grain under it samples the resting bed and returns its drag to the first level, one
+    // above it returns its forces where it is. Free-slip walls and no driving set on the built
+    // world close the box for horizontal momentum.
+    let text = r#"
+name = "rough_floor"
+gravity = [0.0, 0.0, -1.0]
+[fluid]
+kind = "les"
+density = 1000.0
+kinematic_viscosity = 1.0e-6
+[fluid.les]
+cells = [8, 8, 8]
+size = [0.02, 0.02, 0.012]
+top = "free_slip"
+bottom = "rough_wall"
+zero_plane = 2.0e-3
+roughness = 1.0e-3
+bulk_velocity = 1e-9
+closure = "wale"
+initial = "rest"
+coupling = "two_way"
+[forces.drag]
+[forces.buoyancy_gravity]
+[forces.lift]
+[forces.added_mass]
+[particles]
+grains = [
+  { diameter = 1e-3, density = 2650.0, position = [0.0031, 0.0117, 0.006], velocity = [0.3, -0.1, 0.0] },
+  { diameter = 1e-3, density = 2650.0, position = [0.0152, 0.0042, 0.0015], velocity = [-0.1, 0.25, 0.0] },
+  { diameter = 1e-3, density = 2650.0, position = [0.0100, 0.0100, 0.0010], fixed = true },
+]
+[time]
+step = 1.0e-3
+dem_substeps = 5
+end = 0.05
+output_interval = 1.0
+"#;
+    let case = Case::from_toml_str(text, "rough floor test").unwrap();
+    let mut sim = Simulation::new(&case, None).unwrap();
+    {
+        let mut les = sim.world_mut().resource_mut::<LesFlow>();
+        assert!((les.flow.grid.floor() - 2.0e-3).abs() < 1e-18, "the grid stands on the zero plane");
+        les.flow.driving = saltus::les::Driving::None;
+        les.flow.walls.bottom = saltus::les::Wall::FreeSlip;
+    }
+    let m0 = fluid_momentum(sim.world().resource::<LesFlow>());
+    let dt = sim.clock().dt;
+    let mut given = [0.0; 2];
+    for _ in 0..sim.total_steps() {
+        if let Some(f) = sim.step_once() {
+            panic!("{f:?}");
+        }
+        let world = sim.world_mut();
+        let mut q = world.query::<(&ParticleId, &FluidReaction)>();
+        for (id, r) in q.iter(world) {
+            assert_ne!(id.0, 2, "the fixed grain is the wall: no reaction of its own");
+            given[0] -= r.force.x * dt / 1000.0;
+            given[1] -= r.force.y * dt / 1000.0;
+        }
+    }
+    let m1 = fluid_momentum(sim.world().resource::<LesFlow>());
+    let gained = [m1[0] - m0[0], m1[1] - m0[1]];
+    let scale = given[0].abs().max(given[1].abs());
+    let err = ((gained[0] - given[0]).abs().max((gained[1] - given[1]).abs())) / scale;
+    println!("rough floor: reaction impulse / rho {given:?} m^4/s, fluid gained {gained:?}: rel. error {err:.2e}");
+    assert!(scale > 1e-12, "the grains must exchange momentum: {given:?}");
+    assert!(err < 1e-12, "{err}");
+}

@@ -193,6 +193,13 @@ const MISTAKES: &[Mistake] = &[
         "fluid.les.initial",
     ),
     m(
+        "les_rough_wall_floor_without_its_roughness",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"perturbed\"\nbottom = \"rough_wall\"\nzero_plane = 2.0e-3",
+        "fluid.les.bottom",
+    ),
+    m(
         "les_zero_plane_above_half_the_channel",
         LES,
         "initial = \"perturbed\"",

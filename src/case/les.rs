@@ -14,6 +14,21 @@ pub enum TopKind {
     NoSlip,
 }
 
+/// Condition at the bottom of the channel.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BottomKind {
+    /// A resting wall at z = 0: a smooth wall, or the floor under a bed of grains whose drag
+    /// the flow feels grain by grain (fixed and loose).
+    #[default]
+    NoSlip,
+    /// The bed's zero plane (`zero_plane`) as the channel's floor, carrying the stress of the
+    /// rough-wall law of `roughness` under the first cell's velocity (an equilibrium wall
+    /// model, Schumann 1975): the fixed grains are that wall and leave the coupling; the loose
+    /// ones feel the flow above it and return their reactions two-way.
+    RoughWall,
+}
+
 /// Subgrid closure.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
@@ -68,6 +83,8 @@ pub struct LesSpec {
     pub stretch: f64,
     #[serde(default)]
     pub top: TopKind,
+    #[serde(default)]
+    pub bottom: BottomKind,
     /// Drive by the mean pressure gradient `u*^2 / h` of this friction velocity [m/s]
     /// (h = height for an open channel, half-height for a closed one).
     pub friction_velocity: Option<f64>,
@@ -78,7 +95,8 @@ pub struct LesSpec {
     /// gradient; the bed's pores carry their own to the grains below), and `initial =
     /// "rough_wall"` starts the log law there. Absent: the wall at z = 0 is the bed.
     pub zero_plane: Option<f64>,
-    /// Equivalent sand roughness ks of the bed [m], for `initial = "rough_wall"`.
+    /// Equivalent sand roughness ks of the bed [m], for `initial = "rough_wall"` and
+    /// `bottom = "rough_wall"`.
     pub roughness: Option<f64>,
     #[serde(default)]
     pub closure: ClosureKind,
@@ -133,6 +151,17 @@ impl LesSpec {
     /// Height of the wall-parallel velocity slice in the output [m].
     pub fn slice_height(&self) -> f64 {
         self.slice_height.unwrap_or(SLICE_HEIGHT_OF_DEPTH * self.size[2])
+    }
+
+    /// Whether the bed's fixed grains are the channel's floor (`bottom = "rough_wall"`) rather
+    /// than grains in the flow.
+    pub fn bed_is_wall(&self) -> bool {
+        self.bottom == BottomKind::RoughWall
+    }
+
+    /// Height of the channel's floor [m]: the zero plane over a rough-wall bottom, else 0.
+    pub fn floor(&self) -> f64 {
+        if self.bed_is_wall() { self.zero_plane.unwrap_or(0.0) } else { 0.0 }
     }
 
     /// Height over which the driving pressure gradient balances the wall shear [m]: from the

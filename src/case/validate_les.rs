@@ -42,6 +42,19 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
     if let Some(ks) = les.roughness {
         c.within(key("roughness"), ks, 0.0, 0.5 * les.size[2], "[m] (ks, in the lower half of the channel)");
     }
+    if les.bed_is_wall() {
+        match (les.zero_plane, les.roughness) {
+            (Some(_), Some(ks)) if ks > 0.0 => {}
+            (_, ks) => c.fail(
+                key("bottom"),
+                "\"rough_wall\"",
+                &format!(
+                    "given with fluid.les.zero_plane [m] (the floor) and fluid.les.roughness > 0 [m] (its ks){}",
+                    ks.map_or(String::new(), |k| format!("; roughness is {k}"))
+                ),
+            ),
+        }
+    }
     if les.initial == super::les::InitialKind::RoughWall
         && (les.zero_plane.is_none() || les.roughness.is_none() || les.friction_velocity.is_none())
     {

@@ -18,9 +18,14 @@ pub const LAMINAR_SPACING_OF_SPAN: f64 = 0.25;
 /// The flow of `spec` in a fluid of kinematic viscosity `nu` [m^2/s]; an error names
 /// `fluid.les.load` when the saved field cannot be read or does not fit the grid.
 pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
-    let grid = Grid::channel(spec.cells, spec.size, spec.stretch);
+    let floor = spec.floor();
+    let grid = Grid::channel_above(floor, spec.cells, [spec.size[0], spec.size[1], spec.size[2] - floor], spec.stretch);
     let walls = Walls {
-        bottom: Wall::RESTING,
+        bottom: if spec.bed_is_wall() {
+            Wall::Rough { roughness: spec.roughness.unwrap_or(0.0), nu }
+        } else {
+            Wall::RESTING
+        },
         top: match spec.top {
             TopKind::FreeSlip => Wall::FreeSlip,
             TopKind::NoSlip => Wall::RESTING,
@@ -42,7 +47,7 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
     };
     let mut flow = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
     flow.threads = crate::case::Case::thread_count(spec.threads);
-    let h = spec.size[2];
+    let h = grid.height();
     if let Some(path) = &spec.load {
         let snap =
             super::restart::load(std::path::Path::new(path)).map_err(|e| format!("`fluid.les.load` = {path}: {e}"))?;
@@ -67,7 +72,7 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
                 );
                 Box::new(move |z: f64| law.profile(z - law.bed_level).0)
             }
-            (Some(ut), _) => Box::new(move |z: f64| ut * reichardt_u_plus(walls.wall_distance(z, h) * ut / nu)),
+            (Some(ut), _) => Box::new(move |z: f64| ut * reichardt_u_plus(walls.wall_distance(z - floor, h) * ut / nu)),
             (None, Some(ub)) => Box::new(move |z: f64| laminar_profile(&walls, z, h, ub)),
             _ => Box::new(|_| 0.0),
         };
@@ -80,7 +85,7 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
                     g * h_shear * h_shear / (3.0 * nu)
                 });
                 for c in 0..grid.cells() {
-                    flow.vel.u[c] = laminar_profile(&walls, grid.z_centre(c / grid.plane()), h, bulk);
+                    flow.vel.u[c] = laminar_profile(&walls, grid.z_centre(c / grid.plane()) - floor, h, bulk);
                 }
             }
             InitialKind::Perturbed | InitialKind::RoughWall => {

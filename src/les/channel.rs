@@ -15,7 +15,7 @@ use super::parallel::by_levels;
 use super::poisson::PoissonSolver;
 use super::projection::{Velocity, divergence_into, subtract_gradient};
 use super::stress::{StressWork, stress_divergence};
-use super::walls::Walls;
+use super::walls::{Wall, Walls};
 
 /// Wray's coefficients.
 const GAMMA: [f64; 3] = [8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0];
@@ -142,7 +142,7 @@ impl ChannelFlow {
     }
 
     /// Friction velocities `sqrt(nu |d U/dz|)` [m/s] of the bottom and top walls from the
-    /// plane-averaged wall shear (zero for a free-slip wall).
+    /// plane-averaged wall shear (zero for a free-slip wall; a rough wall's from its law's stress).
     pub fn friction_velocities(&self) -> [f64; 2] {
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
@@ -150,6 +150,17 @@ impl ChannelFlow {
         let mut out = [0.0; 2];
         for (side, wall, k) in [(0, &self.walls.bottom, 0), (1, &self.walls.top, nz - 1)] {
             if !wall.is_no_slip() {
+                continue;
+            }
+            if let Wall::Rough { roughness, nu } = *wall {
+                let (mut tx, mut ty) = (0.0, 0.0);
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let (x, y) = super::stress::rough_wall_face(g, &self.nb, &self.vel, k, j, i, roughness, nu);
+                        (tx, ty) = (tx + x, ty + y);
+                    }
+                }
+                out[side] = ((tx / plane).hypot(ty / plane)).sqrt();
                 continue;
             }
             let (mut su, mut sv) = (0.0, 0.0);
@@ -171,7 +182,7 @@ impl ChannelFlow {
         for k in 0..g.n[2] {
             sum += self.vel.u[plane * k..plane * (k + 1)].iter().sum::<f64>() * g.dz(k);
         }
-        sum / (plane as f64 * g.z_faces[g.n[2]])
+        sum / (plane as f64 * g.height())
     }
 
     /// The largest stable step [s] for this field at Courant number `cfl` (1 = the scheme's

@@ -110,7 +110,7 @@ impl Centred {
         let zc = g.z_centre(k);
         let (z_above, z_below) = (
             if k + 1 < nz { g.z_centre(k + 1) } else { 2.0 * g.z_faces[nz] - zc },
-            if k > 0 { g.z_centre(k - 1) } else { -zc },
+            if k > 0 { g.z_centre(k - 1) } else { 2.0 * g.floor() - zc },
         );
         GradientRows {
             u: &vel.u[r.clone()],

@@ -10,7 +10,8 @@ pub struct Grid {
     /// Uniform spacings in x and y [m].
     pub dx: f64,
     pub dy: f64,
-    /// Heights of the z faces, from the bottom wall to the top [m] (n_z + 1 values).
+    /// Heights of the z faces, from the bottom wall to the top [m] (n_z + 1 values). The bottom
+    /// wall is at z = 0 unless the channel stands on a bed's zero plane ([`Grid::channel_above`]).
     pub z_faces: Vec<f64>,
 }
 
@@ -18,17 +19,39 @@ impl Grid {
     /// A grid of `n` cells over `lengths` [m], with z faces clustered toward both walls by a
     /// hyperbolic-tangent map of strength `stretch` (0: uniform).
     pub fn channel(n: [usize; 3], lengths: [f64; 3], stretch: f64) -> Self {
+        Grid::channel_above(0.0, n, lengths, stretch)
+    }
+
+    /// As [`Grid::channel`], with the bottom wall at height `floor` [m] and the top at
+    /// `floor + lengths[2]`.
+    pub fn channel_above(floor: f64, n: [usize; 3], lengths: [f64; 3], stretch: f64) -> Self {
         let z_faces = (0..=n[2])
             .map(|k| {
                 let s = k as f64 / n[2] as f64;
-                if stretch == 0.0 {
-                    s * lengths[2]
-                } else {
-                    0.5 * lengths[2] * (1.0 + (stretch * (2.0 * s - 1.0)).tanh() / stretch.tanh())
-                }
+                floor
+                    + if stretch == 0.0 {
+                        s * lengths[2]
+                    } else {
+                        0.5 * lengths[2] * (1.0 + (stretch * (2.0 * s - 1.0)).tanh() / stretch.tanh())
+                    }
             })
             .collect();
         Grid { n, dx: lengths[0] / n[0] as f64, dy: lengths[1] / n[1] as f64, z_faces }
+    }
+
+    /// Height of the bottom wall [m].
+    pub fn floor(&self) -> f64 {
+        self.z_faces[0]
+    }
+
+    /// Height of the top wall [m].
+    pub fn top(&self) -> f64 {
+        self.z_faces[self.n[2]]
+    }
+
+    /// Distance between the walls [m].
+    pub fn height(&self) -> f64 {
+        self.top() - self.floor()
     }
 
     /// Height of cell k [m].
@@ -70,7 +93,7 @@ impl Grid {
 
     /// Domain extents along x, y, z [m].
     pub fn lengths(&self) -> [f64; 3] {
-        [self.dx * self.n[0] as f64, self.dy * self.n[1] as f64, self.z_faces[self.n[2]]]
+        [self.dx * self.n[0] as f64, self.dy * self.n[1] as f64, self.height()]
     }
 
     /// Cell volume of layer k [m^3].

@@ -44,7 +44,7 @@ pub fn perturbed(
     let beta = 2.0 * PI * modes_y / ly;
     let alpha = 2.0 * PI / lx;
     let envelope = |z: f64| {
-        let d = walls.wall_distance(z, h);
+        let d = walls.wall_distance(z - g.floor(), h);
         if d.is_finite() { (PI * (d / h).min(0.5)).sin() } else { 1.0 }
     };
     let mut rng = SplitMix64::new(seed);

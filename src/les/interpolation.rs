@@ -100,10 +100,10 @@ pub fn stencil(g: &Grid, loc: Location, x: Vec3, kernel: Kernel) -> Vec<Entry> {
             let (i0, fx) = (xs.floor() as i64, xs - xs.floor());
             let (j0, fy) = (ys.floor() as i64, ys - ys.floor());
             // z: between two nodes, or between a ghost (mirror of the first/last centre) and it.
-            let h = g.z_faces[nz];
-            let z = x.z.clamp(0.0, h);
+            let (floor, h) = (g.floor(), g.top());
+            let z = x.z.clamp(floor, h);
             let (lower, upper, fz) = if loc != Location::W && z < z_of(0) {
-                let zg = -z_of(0);
+                let zg = 2.0 * floor - z_of(0);
                 ((0, Ghost::Bottom), (0, Ghost::None), (z - zg) / (z_of(0) - zg))
             } else if loc != Location::W && z > z_of(nz - 1) {
                 let zg = 2.0 * h - z_of(nz - 1);
@@ -200,37 +200,59 @@ mod tests {
     use super::*;
 
     #[test]
-    fn trilinear_reproduces_linear_fields_at_every_location() {
-        let g = Grid::channel([8, 6, 10], [0.08, 0.06, 0.05], 1.2);
-        let walls = Walls { bottom: super::super::walls::Wall::FreeSlip, top: super::super::walls::Wall::FreeSlip };
-        let p = Vec3::new(0.0312, 0.0177, 0.0213);
-        for loc in [Location::U, Location::V, Location::W, Location::Centre] {
-            // A field linear in x, y within one period's interior and linear in z.
-            let node = |i: usize, j: usize, k: usize| {
-                let (ox, oy) = match loc {
-                    Location::U => (0.0, 0.5),
-                    Location::V => (0.5, 0.0),
-                    _ => (0.5, 0.5),
+    fn trilinear_reproduces_linear_fields_at_every_location_on_a_floor_at_zero_or_above() {
+        for floor in [0.0, 0.0031] {
+            let g = Grid::channel_above(floor, [8, 6, 10], [0.08, 0.06, 0.05], 1.2);
+            let walls = Walls { bottom: super::super::walls::Wall::FreeSlip, top: super::super::walls::Wall::FreeSlip };
+            let p = Vec3::new(0.0312, 0.0177, 0.0213 + floor);
+            for loc in [Location::U, Location::V, Location::W, Location::Centre] {
+                // A field linear in x, y within one period's interior and linear in z.
+                let node = |i: usize, j: usize, k: usize| {
+                    let (ox, oy) = match loc {
+                        Location::U => (0.0, 0.5),
+                        Location::V => (0.5, 0.0),
+                        _ => (0.5, 0.5),
+                    };
+                    let z = if loc == Location::W { g.z_faces[k] } else { g.z_centre(k) };
+                    ((i as f64 + ox) * g.dx, (j as f64 + oy) * g.dy, z)
                 };
-                let z = if loc == Location::W { g.z_faces[k] } else { g.z_centre(k) };
-                ((i as f64 + ox) * g.dx, (j as f64 + oy) * g.dy, z)
-            };
-            let f = |x: f64, y: f64, z: f64| 1.0 + 2.0 * x - 3.0 * y + 5.0 * z;
-            let nzn = if loc == Location::W { 11 } else { 10 };
-            let mut field = vec![0.0; 8 * 6 * nzn];
-            for k in 0..nzn {
-                for j in 0..6 {
-                    for i in 0..8 {
-                        let (x, y, z) = node(i, j, k);
-                        field[i + 8 * (j + 6 * k)] = f(x, y, z);
+                let f = |x: f64, y: f64, z: f64| 1.0 + 2.0 * x - 3.0 * y + 5.0 * z;
+                let nzn = if loc == Location::W { 11 } else { 10 };
+                let mut field = vec![0.0; 8 * 6 * nzn];
+                for k in 0..nzn {
+                    for j in 0..6 {
+                        for i in 0..8 {
+                            let (x, y, z) = node(i, j, k);
+                            field[i + 8 * (j + 6 * k)] = f(x, y, z);
+                        }
                     }
                 }
+                let s = stencil(&g, loc, p, Kernel::Trilinear);
+                let got = interpolate(&s, &field, &walls, Mirror::Even);
+                assert!((got - f(p.x, p.y, p.z)).abs() < 1e-12, "{loc:?}: {got} vs {}", f(p.x, p.y, p.z));
+                assert!((s.iter().map(|e| e.weight).sum::<f64>() - 1.0).abs() < 1e-14);
             }
-            let s = stencil(&g, loc, p, Kernel::Trilinear);
-            let got = interpolate(&s, &field, &walls, Mirror::Even);
-            assert!((got - f(p.x, p.y, p.z)).abs() < 1e-12, "{loc:?}: {got} vs {}", f(p.x, p.y, p.z));
-            assert!((s.iter().map(|e| e.weight).sum::<f64>() - 1.0).abs() < 1e-14);
         }
+    }
+
+    #[test]
+    fn below_a_rough_floor_the_flow_is_at_rest_and_a_reaction_still_reaches_the_first_level() {
+        // A grain in the bed under the zero plane samples the resting bed; what it returns
+        // goes whole into the level above.
+        let g = Grid::channel_above(2e-3, [4, 4, 6], [4e-3, 4e-3, 6e-3], 1.0);
+        let walls = Walls {
+            bottom: super::super::walls::Wall::Rough { roughness: 1e-3, nu: 1e-6 },
+            top: super::super::walls::Wall::FreeSlip,
+        };
+        let field = vec![0.7; g.cells()];
+        let x = Vec3::new(1.3e-3, 2.1e-3, 1.6e-3);
+        let s = stencil(&g, Location::U, x, Kernel::Trilinear);
+        assert!(interpolate(&s, &field, &walls, Mirror::Velocity(0)).abs() < 1e-15);
+        let mut f = vec![0.0; g.cells()];
+        let added = spread(&s, &mut f, 2.5e-6);
+        assert!((added / 2.5e-6 - 1.0).abs() < 1e-14);
+        let first: f64 = (0..g.plane()).map(|c| f[c] * g.volume(0)).sum();
+        assert!((first / 2.5e-6 - 1.0).abs() < 1e-14, "{first}");
     }
 
     #[test]

@@ -19,6 +19,7 @@ pub mod sample;
 pub mod stationary;
 pub mod statistics;
 pub mod stress;
+pub mod wall_model;
 pub mod walls;
 
 pub use channel::{ChannelFlow, Driving};

@@ -8,7 +8,8 @@
 use super::grid::{Grid, Neighbours, along_x};
 use super::parallel::by_levels;
 use super::projection::Velocity;
-use super::walls::Walls;
+use super::wall_model::rough_wall_stress;
+use super::walls::{Wall, Walls};
 
 /// The shear stresses on the z faces of one evaluation [m^2/s^2], kept so that the allocation
 /// is reused. The normal stresses and xy are worked out row by row where the divergence needs
@@ -47,6 +48,10 @@ pub fn stress_divergence(
         let cw = nb.xm[i] + nx * (j + ny * kc);
         let cs = i + nx * (nb.ym[j] + ny * kc);
         let h = g.dz(kc);
+        if let Wall::Rough { roughness, nu } = *wall {
+            let (tx, ty) = rough_wall_face(g, nb, vel, kc, j, i, roughness, nu);
+            return (sign * tx, sign * ty);
+        }
         // (inner - ghost) / h, oriented upwards.
         let dudz = sign * (u[c] - wall.ghost(0, u[c])) / h;
         let dvdz = sign * (v[c] - wall.ghost(1, v[c])) / h;
@@ -134,6 +139,33 @@ pub fn stress_divergence(
         }
     });
     out_w[plane * nz..].iter_mut().for_each(|x| *x = 0.0);
+}
+
+/// The rough-wall law's kinematic shear stress [m^2/s^2] (xz at the u node, yz at the v node of
+/// column (i, j)) on the wall face next to level `kc`, under the velocity at the nodes of that
+/// level, half a cell from the wall: the other horizontal component averaged from its four
+/// nearest nodes.
+#[allow(clippy::too_many_arguments)]
+pub fn rough_wall_face(
+    g: &Grid,
+    nb: &Neighbours,
+    vel: &Velocity,
+    kc: usize,
+    j: usize,
+    i: usize,
+    roughness: f64,
+    nu: f64,
+) -> (f64, f64) {
+    let [nx, ny, _] = g.n;
+    let (u, v) = (&vel.u[..], &vel.v[..]);
+    let at = |a: &[f64], ii: usize, jj: usize| a[ii + nx * (jj + ny * kc)];
+    let (ie, iw, jn, js) = (nb.xp[i], nb.xm[i], nb.yp[j], nb.ym[j]);
+    let v_at_u = 0.25 * (at(v, i, j) + at(v, iw, j) + at(v, i, jn) + at(v, iw, jn));
+    let u_at_v = 0.25 * (at(u, i, j) + at(u, ie, j) + at(u, i, js) + at(u, ie, js));
+    let y = 0.5 * g.dz(kc);
+    let (tx, _) = rough_wall_stress(at(u, i, j), v_at_u, y, roughness, nu);
+    let (_, ty) = rough_wall_stress(u_at_v, at(v, i, j), y, roughness, nu);
+    (tx, ty)
 }
 
 /// xx = 2 nu_e du/dx [m^2/s^2] at the centres of a row, from its u and nu_e rows; `idx` = 1/dx

@@ -9,6 +9,12 @@ pub enum Wall {
     NoSlip { velocity: [f64; 2] },
     /// Free slip (zero shear): the free surface of an open channel, as a rigid lid.
     FreeSlip,
+    /// The zero plane of a bed of grains the grid does not resolve, at rest: its shear stress is
+    /// that of the rough-wall law of sand roughness `roughness` [m] under the first cell's
+    /// velocity in a fluid of kinematic viscosity `nu` [m^2/s] (the law's smooth part)
+    /// ([`super::wall_model`]); read across for sampling and gradients as a resting no-slip
+    /// wall, so that the flow vanishes at the zero plane as the law's does.
+    Rough { roughness: f64, nu: f64 },
 }
 
 impl Wall {
@@ -22,6 +28,7 @@ impl Wall {
     pub fn ghost(&self, c: usize, inner: f64) -> f64 {
         match self {
             Wall::NoSlip { velocity } => 2.0 * velocity[c] - inner,
+            Wall::Rough { .. } => -inner,
             Wall::FreeSlip => inner,
         }
     }
@@ -37,7 +44,7 @@ impl Wall {
 
     /// Whether this wall holds the fluid (so that wall units and damping refer to it).
     pub fn is_no_slip(&self) -> bool {
-        matches!(self, Wall::NoSlip { .. })
+        matches!(self, Wall::NoSlip { .. } | Wall::Rough { .. })
     }
 }
 

@@ -55,10 +55,10 @@ pub fn flow_field(t: f64, flow: &ChannelFlow, density: f64) -> FlowField {
 pub fn voxel_grid(t: f64, flow: &ChannelFlow, density: f64) -> foxglove::messages::VoxelGrid {
     let g = &flow.grid;
     let [nx, ny, nz] = g.n;
-    let dz = g.z_faces[nz] / nz as f64;
+    let dz = g.height() / nz as f64;
     let mut data = Vec::with_capacity(16 * g.cells());
     for r in 0..nz {
-        let (k, f) = uniform_row(flow, (r as f64 + 0.5) * dz);
+        let (k, f) = uniform_row(flow, g.floor() + (r as f64 + 0.5) * dz);
         let above = (k + 1).min(nz - 1);
         for j in 0..ny {
             for i in 0..nx {
@@ -74,7 +74,7 @@ pub fn voxel_grid(t: f64, flow: &ChannelFlow, density: f64) -> foxglove::message
     foxglove::messages::VoxelGrid {
         timestamp: Some(timestamp(t)),
         frame_id: "world".into(),
-        pose: Some(pose_at_origin(Vec3::zeros())),
+        pose: Some(pose_at_origin(Vec3::new(0.0, 0.0, g.floor()))),
         row_count: ny as u32,
         column_count: nx as u32,
         cell_size: Some(foxglove::messages::Vector3 { x: g.dx, y: g.dy, z: dz }),

@@ -52,16 +52,16 @@ pub fn wall_parallel(flow: &ChannelFlow, k: usize) -> Slice {
 pub fn cross_section(flow: &ChannelFlow) -> Slice {
     let g = &flow.grid;
     let [_, ny, nz] = g.n;
-    let dz = g.z_faces[nz] / nz as f64;
+    let dz = g.height() / nz as f64;
     let mut values = Vec::with_capacity(ny * nz);
     for r in 0..nz {
-        let (k, f) = uniform_row(flow, (r as f64 + 0.5) * dz);
+        let (k, f) = uniform_row(flow, g.floor() + (r as f64 + 0.5) * dz);
         for j in 0..ny {
             let v = (1.0 - f) * centre_u(flow, 0, j, k) + f * centre_u(flow, 0, j, k + 1);
             values.push(v as f32);
         }
     }
-    Slice { values, columns: ny, rows: nz, cell: [g.dy, dz], pose: cross_stream_pose(Vec3::zeros()) }
+    Slice { values, columns: ny, rows: nz, cell: [g.dy, dz], pose: cross_stream_pose(Vec3::new(0.0, 0.0, g.floor())) }
 }
 
 /// The level below height `z` [m] among the stretched centres and the weight of the one above.

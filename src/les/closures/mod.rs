@@ -46,7 +46,7 @@ pub fn effective_viscosity(
     threads: usize,
 ) {
     let [nx, ny, nz] = g.n;
-    let h = g.z_faces[nz];
+    let h = g.height();
     if matches!(closure, Closure::None) {
         nu_e.iter_mut().for_each(|x| *x = nu);
         return;
@@ -58,7 +58,7 @@ pub fn effective_viscosity(
         let mut ghosts = GhostRows::default();
         for k in k0..k1 {
             let delta = filter_width(g, k);
-            let z = g.z_centre(k);
+            let z = g.z_centre(k) - g.floor();
             // Wall units from the nearer no-slip wall.
             let (d_bottom, d_top) = (
                 if walls.bottom.is_no_slip() { z } else { f64::INFINITY },
