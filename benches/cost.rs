@@ -1,5 +1,5 @@
 //! What the saltation scenes cost per simulated second, and where a step's time goes: the
-//! README's cost table.
+//! table in docs/benchmarks/saltation-cost.md.
 //!
 //! `cargo bench --bench cost -- [--scenes loglaw_mobile,les_mobile,loglaw_hex,demo]
 //!  [--repeat 3] [--threads 2] [--spin-up 3] [--before BIN --before-rev REV]`

@@ -1,4 +1,4 @@
-"""The README's picture of a run, from its MCAP file alone.
+"""The picture of a run (README, docs/guide/output.md), drawn from its MCAP file alone.
 
 Usage: python3 docs/picture.py FILE.mcap OUT.png [TIME]
 Needs the PyPI packages mcap, mcap-protobuf-support and matplotlib (tests/run installs the

@@ -1,5 +1,5 @@
 //! The `[fluid.les]` table: a resolved turbulent channel flow. Units SI; defaults and ranges are
-//! in the README's case-file reference and checked by [`super::validate`].
+//! in the case-file reference (docs/guide/case-files.md) and checked by [`super::validate`].
 
 use serde::Deserialize;
 

@@ -1,5 +1,5 @@
-//! Case-file schema. Every key, its unit, default and allowed range are listed in the README's
-//! case-file reference; presence of a table under `[forces]` switches that force on.
+//! Case-file schema. Every key, its unit, default and allowed range are listed in the case-file
+//! reference (docs/guide/case-files.md); presence of a table under `[forces]` switches that force on.
 
 use crate::forces::basset::BassetMethod;
 use crate::forces::drag::DragLaw;
@@ -444,7 +444,7 @@ fn default_skin() -> f64 {
 }
 
 /// The contact detector. Both list every touching pair (`tests/contact_detection.rs`) and give
-/// the same forces; they differ in speed (the README's contact benchmark).
+/// the same forces; they differ in speed (docs/benchmarks/contacts.md).
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Detection {

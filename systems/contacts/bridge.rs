@@ -6,8 +6,8 @@
 //! Those events feed the [`PairList`]; the Hertz–Mindlin system then computes exact sphere
 //! geometry and forces for each candidate. Rapier's narrow phase is not run: with every pair
 //! refused to it by a contact hook (its manifolds would never be read), it still visited every
-//! pair every step to ask the hook, which was a quarter of the step (see the README's contact
-//! benchmark); its solver and integrator are never used.
+//! pair every step to ask the hook, which was a quarter of the step (see the contact
+//! benchmark, docs/benchmarks/contacts.md); its solver and integrator are never used.
 //!
 //! Walls are not in the tree. A plane's box spans all space, so it would sit in every branch of
 //! the tree and every moved box would be tested down to it (a quarter of a collapse's step went

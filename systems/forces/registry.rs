@@ -2,7 +2,7 @@
 //! the forces' resources, the case validator's fluid check and `saltus check` are all derived.
 //! Each force's [`ForceModel`] lives in its system's file; this list orders them. Adding a
 //! force: its kernel in `src/forces/`, its system and model in `systems/forces/`, its table in
-//! `ForcesSpec` (its parameters, typed), and one line here (the README's key table is checked
+//! `ForcesSpec` (its parameters, typed), and one line here (the case-file reference's key table, docs/guide/case-files.md, is checked
 //! against this list by a test).
 
 use crate::case::{Case, ForcesSpec, GrainSpec};
@@ -190,10 +190,14 @@ mod tests {
     }
 
     #[test]
-    fn the_readme_key_table_lists_every_force() {
-        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    fn the_case_file_reference_lists_every_force() {
+        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/guide/case-files.md")).unwrap();
         for m in FORCES {
-            assert!(readme.contains(&format!("`[forces.{}]`", m.key)), "README lacks `[forces.{}]`", m.key);
+            assert!(
+                readme.contains(&format!("`[forces.{}]`", m.key)),
+                "docs/guide/case-files.md lacks `[forces.{}]`",
+                m.key
+            );
         }
     }
 }
