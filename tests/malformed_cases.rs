@@ -58,6 +58,20 @@ const LES: &str = "cases/saltation_demo.toml";
 const RIPPLES: &str = "cases/rippled_bed.toml";
 
 const MISTAKES: &[Mistake] = &[
+    m(
+        "lattice_origin_outside_the_periodic_box",
+        HEX,
+        "origin = [0.75e-3, 1.0e-3, 2.0e-3]",
+        "origin = [0.75e-3, -1.0e-3, 2.0e-3]",
+        "particles.lattice.origin[1]",
+    ),
+    m(
+        "listed_grain_inside_the_hex_bed",
+        HEX,
+        "[particles.hex_bed]",
+        "[[particles.grains]]\ndiameter = 5.0e-4\ndensity = 2650.0\nposition = [1.0e-2, 5.0e-3, 5.0e-4]\n\n[particles.hex_bed]",
+        "particles.grains[0]",
+    ),
     // The scene.
     m("name_with_a_path", SETTLING, "name = \"settling_grain\"", "name = \"a/b\"", "name"),
     m("gravity_not_finite", SETTLING, "gravity = [0.0, 0.0, -9.81]", "gravity = [0.0, nan, -9.81]", "gravity"),

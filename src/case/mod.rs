@@ -6,6 +6,7 @@ mod les;
 mod schema;
 mod surfaces;
 mod validate;
+mod validate_grains;
 mod validate_les;
 
 pub use error::{CaseError, Invalid};

@@ -540,6 +540,10 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
     c.finite_vec("gravity", case.gravity, "[m/s^2]");
     fluid_checks(&mut c, case);
     particles_checks(&mut c, case);
+    // The sources' grains are built only from valid keys.
+    if c.0.is_empty() {
+        super::validate_grains::grain_checks(&mut c, case);
+    }
     forces_checks(&mut c, case);
     contacts_checks(&mut c, case);
     super::surfaces::surface_checks(&mut c, case);
