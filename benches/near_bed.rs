@@ -36,29 +36,57 @@ struct Candidate {
     tiles: usize,
     z_cells: usize,
     stretch: f64,
+    /// Horizontal cells per 0.5 mm (1: the cases' cells, one diameter across).
+    refine: usize,
     /// The fixed grains as a rough-wall floor at the zero plane (`bottom = "rough_wall"`)
     /// instead of grains in the flow.
     wall: bool,
 }
 
-const CANDIDATES: [Candidate; 10] = [
+const CANDIDATES: [Candidate; 11] = [
     Candidate {
         name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)",
         kernel: Some(1.5e-3),
         tiles: 1,
         z_cells: 32,
         stretch: 1.2,
+        refine: 1,
         wall: false,
     },
-    Candidate { name: "trilinear, 6 mm span", kernel: None, tiles: 1, z_cells: 32, stretch: 1.2, wall: false },
-    Candidate { name: "trilinear, 12 mm span", kernel: None, tiles: 2, z_cells: 32, stretch: 1.2, wall: false },
-    Candidate { name: "trilinear, 18 mm span", kernel: None, tiles: 3, z_cells: 32, stretch: 1.2, wall: false },
+    Candidate {
+        name: "trilinear, 6 mm span",
+        kernel: None,
+        tiles: 1,
+        z_cells: 32,
+        stretch: 1.2,
+        refine: 1,
+        wall: false,
+    },
+    Candidate {
+        name: "trilinear, 12 mm span",
+        kernel: None,
+        tiles: 2,
+        z_cells: 32,
+        stretch: 1.2,
+        refine: 1,
+        wall: false,
+    },
+    Candidate {
+        name: "trilinear, 18 mm span",
+        kernel: None,
+        tiles: 3,
+        z_cells: 32,
+        stretch: 1.2,
+        refine: 1,
+        wall: false,
+    },
     Candidate {
         name: "3 D cosine, 18 mm span",
         kernel: Some(1.5e-3),
         tiles: 3,
         z_cells: 32,
         stretch: 1.2,
+        refine: 1,
         wall: false,
     },
     Candidate {
@@ -67,6 +95,7 @@ const CANDIDATES: [Candidate; 10] = [
         tiles: 3,
         z_cells: 64,
         stretch: 0.0,
+        refine: 1,
         wall: false,
     },
     Candidate {
@@ -75,6 +104,7 @@ const CANDIDATES: [Candidate; 10] = [
         tiles: 1,
         z_cells: 32,
         stretch: 1.2,
+        refine: 1,
         wall: true,
     },
     Candidate {
@@ -83,6 +113,7 @@ const CANDIDATES: [Candidate; 10] = [
         tiles: 1,
         z_cells: 32,
         stretch: 0.0,
+        refine: 1,
         wall: true,
     },
     Candidate {
@@ -91,6 +122,7 @@ const CANDIDATES: [Candidate; 10] = [
         tiles: 3,
         z_cells: 32,
         stretch: 1.2,
+        refine: 1,
         wall: true,
     },
     Candidate {
@@ -99,7 +131,17 @@ const CANDIDATES: [Candidate; 10] = [
         tiles: 2,
         z_cells: 32,
         stretch: 0.0,
+        refine: 1,
         wall: true,
+    },
+    Candidate {
+        name: "trilinear, 12 mm span, 0.25 mm cells, 64 z (uniform)",
+        kernel: None,
+        tiles: 2,
+        z_cells: 64,
+        stretch: 0.0,
+        refine: 2,
+        wall: false,
     },
 ];
 
@@ -198,7 +240,8 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     case.time.end = end;
     let les: &mut LesSpec = case.fluid.les.as_mut().expect("a resolved flow");
     les.size[1] = span * c.tiles as f64;
-    les.cells[1] *= c.tiles;
+    les.cells[0] *= c.refine;
+    les.cells[1] *= c.tiles * c.refine;
     les.cells[2] = c.z_cells;
     les.stretch = c.stretch;
     les.kernel_width = c.kernel;
