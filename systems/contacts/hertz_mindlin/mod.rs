@@ -1,0 +1,252 @@
+//! Hertz–Mindlin forces of the candidate pairs the case's detector found, with each pair's
+//! tangential spring kept beside it: the system here; the scene's model and its wet first-touch
+//! rule in `model.rs`, the grains' and sums' memory layout in `layout.rs`, the walk through the
+//! candidate list with its four-lane batches in `walk.rs`, a grain against a plane wall or a
+//! surface in `boundary.rs`, and what a step keeps of its contacts (records, tally, the fault of
+//! a contact too deep) in `records.rs`.
+
+use super::candidates::Candidates;
+use super::pair_list::{Candidate, PairKey};
+use super::periodic::Periodic;
+use super::surfaces::{SurfaceModel, SurfaceScene};
+use crate::contact::geometry::sphere_sphere_lanes;
+use crate::contact::lanes::{F64x4, Lane, V3};
+use crate::contact::{
+    ContactLaw, ContactState, ElasticMaterial, PairForce, PairLanes, PairProperties, PreparedLaw, RealisedRestitution,
+    dashpot_rate, dashpot_scale, dashpot_scale_lanes, deep_overlap_cause, effective_shear, effective_youngs, geometry,
+    harmonic, impact_stokes_number, legendre_restitution_log,
+};
+use crate::math::Vec3;
+use crate::surface::SurfaceContact;
+use crate::systems::components::{AddedMass, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
+use crate::systems::resources::{Clock, Fault, FaultKind};
+use crate::systems::rows::{TABLES, id_range, threads_for};
+use crate::systems::stage_times::{StageTimes, start, stop};
+use crate::systems::workers::StepThreads;
+use bevy_ecs::component::Mutable;
+use bevy_ecs::prelude::*;
+
+mod boundary;
+mod layout;
+mod model;
+mod records;
+mod walk;
+
+use boundary::*;
+pub use layout::DashpotRates;
+use layout::*;
+pub use model::{ContactModel, WallModel, WetDamping, moduli};
+use records::overlap_fault;
+pub use records::{ContactLog, ContactRecord, ContactTally};
+use walk::*;
+
+/// Below this many candidate pairs per thread, handing a share to a worker costs more than it
+/// saves (a hand-off about a microsecond; a candidate a few nanoseconds, a touching pair tens).
+pub const MIN_PAIRS_PER_THREAD: usize = 1024;
+
+/// Candidates per block when the list is dealt to several threads, block by block in turn. The
+/// list is sorted by grain, and how many pairs of a stretch of it touch (the costly ones)
+/// depends on where its grains are: in a collapse the bottom layers touch while the top ones
+/// still fall free, so halves of the list would leave one thread most of the work.
+const BLOCK: usize = 512;
+
+/// Lanes the candidate list is summed in, at the least (see the system).
+const MIN_LANES: usize = 2;
+
+/// What one touching pair gives this step.
+#[derive(Clone, Copy, Debug)]
+struct Contact {
+    i: u32,
+    /// The partner grain, or `None` for a wall.
+    j: Option<u32>,
+    /// Overlap [m].
+    overlap: f64,
+    /// The smaller radius of the two [m].
+    r_min: f64,
+    force: PairForce,
+    /// The contact's unscaled normal and tangential dashpots [kg/s].
+    dashpots: (f64, f64),
+}
+
+/// The grains as the force loop reads them, by grain id.
+#[derive(Clone, Copy)]
+struct Grains<'a> {
+    centres: &'a [[f64; 4]],
+    motion: &'a [Motion],
+    bodies: &'a [Body],
+    /// Where each grain's sums go (see [`Scratch::sink`]).
+    sink: &'a [u32],
+}
+
+/// What every pair's force needs to know of the step.
+struct Setting<'a> {
+    model: &'a ContactModel,
+    law: PreparedLaw,
+    periodic: Periodic,
+    dt: f64,
+    /// Whether each contact is recorded.
+    logging: bool,
+    /// Whether each grain's lowest partner is kept.
+    tally: bool,
+}
+
+/// Dashpots `(gamma_n, gamma_t)` [kg/s] a contact used at dashpot scale `scale`, before it.
+#[inline(always)]
+fn unscaled(dashpots: (f64, f64), scale: f64) -> (f64, f64) {
+    let unscale = if scale < 1.0 { 1.0 / scale } else { 1.0 };
+    (dashpots.0 * unscale, dashpots.1 * unscale)
+}
+
+/// Computes the Hertz–Mindlin force of every candidate pair (supplement eqs. 22–30) and adds it
+/// into the grains' force and torque accumulators; `D` is the case's detector.
+#[allow(clippy::too_many_arguments)]
+pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mutable>>(
+    clock: Res<Clock>,
+    model: Res<ContactModel>,
+    mut detector: ResMut<D>,
+    periodic: Res<Periodic>,
+    mut log: Option<ResMut<ContactLog>>,
+    mut tally: Option<ResMut<ContactTally>>,
+    mut fault: ResMut<Fault>,
+    mut scratch: Local<Scratch>,
+    mut threads: StepThreads,
+    mut carried: ResMut<DashpotRates>,
+    mut times: Option<ResMut<StageTimes>>,
+    mut surfaces: Option<ResMut<SurfaceScene>>,
+    mut q: Query<
+        (&ParticleId, &Position, &Velocity, &Spin, &Sphere, Option<&AddedMass>, &mut Force, &mut Torque),
+        Without<Fixed>,
+    >,
+    bed: Query<(&ParticleId, &Position, &Sphere), With<Fixed>>,
+) {
+    let begun = start(&mut times);
+    let s = &mut *scratch;
+    let n = q.iter().len() + bed.iter().len();
+    carried.0.resize(n, 0.0);
+    // Fixed grains never move, and no grain changes its size or mass: those are copied once
+    // (again if the step changes, which the dashpot rates depend on), and only the moving
+    // grains' positions and velocities at every step.
+    if s.bodies.len() != n || s.dt != clock.dt {
+        s.bodies.resize(n, Body::default());
+        s.rates.resize(n, RatePerDashpot::default());
+        s.motion.resize(n, Motion::default());
+        s.centres.resize(n, [0.0; 4]);
+        s.dt = clock.dt;
+        s.sink = (0..n as u32).collect();
+        for (id, x, sph) in &bed {
+            let r = 0.5 * sph.diameter;
+            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true };
+            s.sink[id.0 as usize] = n as u32;
+            s.rates[id.0 as usize] = RatePerDashpot::default();
+            s.motion[id.0 as usize] = Motion::default();
+            s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
+        }
+        for (id, _, _, _, sph, added, _, _) in &q {
+            let m_wet = sph.mass + added.map_or(0.0, |a| a.mass);
+            let r = 0.5 * sph.diameter;
+            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet, fixed: false };
+            s.rates[id.0 as usize] = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
+            s.centres[id.0 as usize][3] = r;
+        }
+    }
+    let (workers, threads) = threads.get();
+    for (ids, x, u, w, _, _, _, _) in q.contiguous_iter_mut().expect(TABLES) {
+        let n = ids.len();
+        let copy = |(x, u, w, mo, c, rate): MotionRows, _| {
+            for k in 0..x.len() {
+                (mo[k].u, mo[k].w, mo[k].rate) = (u[k].0, w[k].0, rate[k]);
+                (c[k][0], c[k][1], c[k][2]) = (x[k].0.x, x[k].0.y, x[k].0.z);
+            }
+        };
+        match id_range(ids) {
+            Some(a) => {
+                let b = a + n;
+                let rows = (x, u, w, &mut s.motion[a..b], &mut s.centres[a..b], &carried.0[a..b]);
+                workers.rows(rows, n, threads_for(n, threads), copy);
+            }
+            None => {
+                for (k, id) in ids.iter().enumerate() {
+                    let i = id.0 as usize;
+                    let (mo, c) = (&mut s.motion[i..=i], &mut s.centres[i..=i]);
+                    copy((&x[k..=k], &u[k..=k], &w[k..=k], mo, c, &carried.0[i..=i]), 0);
+                }
+            }
+        }
+    }
+    let step = clock.step;
+    let set = Setting {
+        model: &model,
+        law: model.law.prepare(),
+        periodic: *periodic,
+        dt: clock.dt,
+        logging: log.is_some(),
+        tally: tally.is_some(),
+    };
+    let pairs = detector.as_mut().candidates_mut();
+    let threads = model.threads.min(pairs.len() / MIN_PAIRS_PER_THREAD).max(1);
+    // The list's blocks are dealt into lanes, each summed on its own (each pair owns its
+    // spring, so no two threads write the same one), and the lanes added in order. The lanes
+    // depend on the case's thread setting only (at least two), not on how many threads a step
+    // uses: one and two threads give the same result to the bit.
+    let lanes = model.threads.max(MIN_LANES);
+    s.sums.resize_with(lanes, Sums::default);
+    let grains = Grains { centres: &s.centres, motion: &s.motion, bodies: &s.bodies, sink: &s.sink };
+    let set = &set;
+    workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, grains, set, step));
+    let total = &mut s.sums[0];
+    if let Some(scene) = surfaces.as_deref_mut() {
+        let SurfaceScene { contacts, models, .. } = scene;
+        for sc in contacts.iter_mut() {
+            let c = surface_contact(sc, &models[sc.hit.surface as usize], grains, set);
+            total.take(&c, grains, set, step);
+        }
+    }
+    if let Some(c) = s.sums.iter().find_map(|p| p.too_deep) {
+        fault.raise(overlap_fault(&c, &s.bodies, &s.motion, &model, &clock));
+    }
+    if let Some(log) = log.as_deref_mut() {
+        for part in &mut s.sums {
+            log.0.append(&mut part.log);
+        }
+    }
+    if let Some(tally) = tally.as_deref_mut() {
+        tally.lowest_partner.clear();
+        tally.lowest_partner.resize(n, f64::INFINITY);
+        tally.touching = s.sums.iter().map(|p| p.touching).sum();
+        tally.deepest = s.sums.iter().map(|p| p.deepest).fold(0.0, f64::max);
+        for part in &s.sums {
+            for (a, b) in tally.lowest_partner.iter_mut().zip(&part.lowest) {
+                *a = a.min(*b);
+            }
+        }
+    }
+    // The lanes are added grain by grain into the accumulators, which this system is the step's
+    // first to write (the schedule clears them only where no contact law runs); this step's
+    // dashpot rates are the next step's (a fixed grain's stays zero).
+    let hand = |(mut lanes, rates, force, torque, rate): HandRows, _| {
+        for k in 0..rates.len() {
+            let a = Accumulated::take_summed(lanes.iter_mut().map(|l| &mut l[k]));
+            a.hand_to(&rates[k], &mut force[k], &mut torque[k], &mut rate[k]);
+        }
+    };
+    for (ids, _, _, _, _, _, mut force, mut torque) in q.contiguous_iter_mut().expect(TABLES) {
+        let (n, force, torque) = (ids.len(), force.bypass_change_detection(), torque.bypass_change_detection());
+        match id_range(ids) {
+            Some(a) => {
+                let b = a + n;
+                let lanes = s.sums.iter_mut().map(|l| &mut l.acc[a..b]).collect();
+                let rows = (lanes, &s.rates[a..b], force, torque, &mut carried.0[a..b]);
+                workers.rows(rows, n, threads_for(n, threads), hand);
+            }
+            None => {
+                for (k, id) in ids.iter().enumerate() {
+                    let i = id.0 as usize;
+                    let a = Accumulated::take_summed(s.sums.iter_mut().map(|l| &mut l.acc[i]));
+                    a.hand_to(&s.rates[i], &mut force[k], &mut torque[k], &mut carried.0[i]);
+                }
+            }
+        }
+    }
+    Accumulated::take_summed(s.sums.iter_mut().map(|l| &mut l.acc[n]));
+    stop(&mut times, begun, |t| &mut t.forces);
+}
