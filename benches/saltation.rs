@@ -15,7 +15,8 @@
 //! a first look; the cases' own values for the record). For a resolved flow (`fluid.kind =
 //! "les"`), the flow is first developed over the bed alone (released grains left out, a loaded
 //! bed frozen), once per stage, for at least `--spin-up S` (default 3 s) and then until its bulk
-//! velocity is stationary (its trend over the last h U_b / u*^2, the time the flow's momentum
+//! velocity and its bed stress (the fixed grains' drag and the floor's shear per unit bed area)
+//! are stationary (each one's trend over the last h U_b / u*^2, the time the flow's momentum
 //! adjusts over, and at least 5 h/u*, within twice its error, checked every 0.25 s;
 //! `saltus::les::stationary`) or `--spin-up-max S` (default 30 s) has passed, whichever is first; it is saved to `target/saltation/<case>.flow.les`, and starts every
 //! run of that stage from it (the grains released into developed turbulence); the mean
@@ -25,6 +26,7 @@ use saltus::case::Case;
 use saltus::contact::RestitutionModel;
 use saltus::les::stationary::trend;
 use saltus::saltation::report;
+use saltus::systems::components::{Fixed, FluidReaction};
 use saltus::systems::les_flow::LesFlow;
 use saltus::systems::run::Simulation;
 use saltus::systems::statistics::Saltation;
@@ -127,25 +129,38 @@ fn main() {
         let (h, u_star) = (les.size[2], les.friction_velocity.unwrap_or(f64::NAN));
         let correlation = h / u_star;
         let mut window = 5.0 * correlation;
-        let (mut bulk, mut next_check) = (Vec::new(), spin_up);
-        let (time, settled) = loop {
+        let (mut bulk, mut stress, mut next_check) = (Vec::new(), Vec::new(), spin_up);
+        let area = les.size[0] * les.size[1];
+        let (time, settled, stress_trend) = loop {
             if let Some(f) = sim.step_once() {
                 panic!("{}: {f:?}", case.name);
             }
             let t = sim.clock().time;
             bulk.push((t, sim.world().resource::<LesFlow>().flow.bulk_velocity()));
+            stress.push((t, bed_stress(&mut sim, area, case.fluid.density)));
             if t >= next_check - 1e-9 && t >= window {
                 next_check += 0.25;
                 let u_b = bulk.last().map_or(0.0, |b: &(f64, f64)| b.1);
                 window = (5.0 * correlation).max(h * u_b / (u_star * u_star));
-                let recent: Vec<_> = bulk.iter().copied().filter(|(s, _)| *s >= t - window).collect();
-                let tr = trend(&recent, correlation);
-                if tr.is_some_and(|tr| tr.stationary()) || t >= case.time.end - 1e-9 {
-                    break (t, tr);
+                let recent = |v: &[(f64, f64)]| v.iter().copied().filter(|(s, _)| *s >= t - window).collect::<Vec<_>>();
+                let (tr, ts) = (trend(&recent(&bulk), correlation), trend(&recent(&stress), correlation));
+                let both = tr.is_some_and(|tr| tr.stationary()) && ts.is_some_and(|ts| ts.stationary());
+                if both || t >= case.time.end - 1e-9 {
+                    break (t, tr, ts);
                 }
             }
         };
         sim.world().resource::<LesFlow>().write_outputs().unwrap_or_else(|e| panic!("{}: {e}", case.name));
+        let stress_verdict = stress_trend.map_or("bed stress: no trend".into(), |ts| {
+            format!(
+                "bed stress {:.4} Pa ({:.3} rho u*^2), {:+.1e} ± {:.1e} ({})",
+                ts.mean,
+                ts.mean / (case.fluid.density * u_star * u_star),
+                ts.change,
+                ts.change_error,
+                if ts.stationary() { "stationary" } else { "NOT stationary" }
+            )
+        });
         let verdict = match settled {
             Some(tr) if tr.stationary() => format!(
                 "stationary: U_b {:.4} m/s, {:+.1e} ± {:.1e} over the last {window:.1} s",
@@ -158,7 +173,7 @@ fn main() {
             None => "no trend (too few samples)".into(),
         };
         println!(
-            "{:<44} flow developed over {time:.2} s in {:.0} s; {verdict}",
+            "{:<44} flow developed over {time:.2} s in {:.0} s; {verdict}; {stress_verdict}",
             case.name,
             began.elapsed().as_secs_f64()
         );
@@ -234,3 +249,13 @@ const ABLATIONS: [(&str, fn(&mut Case)); 5] = [
         }
     }),
 ];
+
+/// The stress [Pa] the bed takes from the flow: the fixed grains' drag (their reactions of the
+/// last fluid interval) and the floor's shear, per unit bed area `area` [m^2].
+fn bed_stress(sim: &mut Simulation, area: f64, density: f64) -> f64 {
+    let world = sim.world_mut();
+    let drag: f64 =
+        world.query_filtered::<&FluidReaction, bevy_ecs::query::With<Fixed>>().iter(world).map(|r| r.force.x).sum();
+    let floor = world.resource::<LesFlow>().flow.friction_velocities()[0];
+    drag / area + density * floor * floor
+}
