@@ -1,8 +1,78 @@
-//! Bed and packing generators, and the bed file format. Seeded: the same spec gives the same
-//! grains on every machine.
+//! Bed and packing generators, the grain and bed specifications they read (the case file's
+//! `[[particles.grains]]`, `[particles.lattice]` and `[particles.hex_bed]`, re-exported by the
+//! case schema), and the bed file format. Seeded: the same spec gives the same grains on every
+//! machine.
 
-use crate::case::{GrainSpec, HexBedSpec, LatticeSpec};
 use crate::rng::SplitMix64;
+use serde::Deserialize;
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GrainSpec {
+    /// Diameter [m].
+    pub diameter: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+    /// Initial centre [m].
+    pub position: [f64; 3],
+    /// Initial velocity [m/s].
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Initial angular velocity [rad/s].
+    #[serde(default)]
+    pub spin: [f64; 3],
+    /// A fixed grain takes part in contacts but never moves (bed grains).
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+impl GrainSpec {
+    /// A grain at rest (no velocity, no spin) of `diameter` [m] and `density` [kg/m^3] centred at
+    /// `position` [m].
+    pub fn at_rest(diameter: f64, density: f64, position: [f64; 3], fixed: bool) -> GrainSpec {
+        GrainSpec { diameter, density, position, velocity: [0.0; 3], spin: [0.0; 3], fixed }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeSpec {
+    /// Grains along x, y, z.
+    pub counts: [u32; 3],
+    /// Lattice spacing [m].
+    pub spacing: f64,
+    /// Centre of the first grain [m].
+    pub origin: [f64; 3],
+    /// Each coordinate jittered uniformly by +- this [m].
+    #[serde(default)]
+    pub jitter: f64,
+    #[serde(default)]
+    pub seed: u64,
+    /// Diameter [m].
+    pub diameter: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HexBedSpec {
+    /// Number of close-packed layers.
+    pub layers: u32,
+    /// Extent of the bed in x and y [m]; with periodic directions, the box size.
+    pub extent: [f64; 2],
+    /// Height of the lowest layer's centres [m].
+    pub base: f64,
+    /// Diameter [m].
+    pub diameter: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+    /// Each coordinate jittered uniformly by +- this fraction of the diameter.
+    #[serde(default)]
+    pub jitter: f64,
+    #[serde(default)]
+    pub seed: u64,
+}
 
 /// Simple cubic lattice with each coordinate jittered uniformly by `+- jitter`.
 pub fn lattice_grains(l: &LatticeSpec) -> Vec<GrainSpec> {

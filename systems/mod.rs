@@ -18,4 +18,5 @@ pub mod spawn;
 pub mod stability;
 pub mod stage_times;
 pub mod statistics;
+pub mod step_set;
 pub mod workers;

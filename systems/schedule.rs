@@ -13,28 +13,10 @@ use super::les_flow::{
 use super::sample_fluid::{fluid_due, sample_fluid};
 use super::stability::check_finite;
 use super::statistics::track_saltation;
+pub use super::step_set::StepSet;
 use crate::case::Case;
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::ScheduleLabel;
-
-/// Stages of one particle step, run in this order.
-#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum StepSet {
-    /// Zero the force and torque accumulators.
-    Clear,
-    /// Sample the fluid at the particles.
-    SampleFluid,
-    /// Detect contacts and add their forces.
-    Contacts,
-    /// Each enabled force adds its contribution.
-    Forces,
-    /// Advance velocities, positions and spins.
-    Integrate,
-    /// Return the grains' reactions to the resolved flow and advance it at the interval's end.
-    Fluid,
-    /// Advance the clock and check the new state.
-    Finish,
-}
 
 /// The contact forces, which the saltation statistics read (each grain's bed contacts).
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -8,7 +8,7 @@ use crate::case::{Case, ContactsSpec, Detection, FluidKind, FluidSpec};
 use crate::contact::{ContactLaw, ElasticMaterial};
 use crate::fluid::{FluidField, LogLaw, UniformHistory};
 use crate::math::{sphere_volume, vec3};
-use crate::systems::contacts::hertz_mindlin::{WallModel, WetDamping, moduli};
+use crate::systems::contacts::model::{WallModel, WetDamping, moduli};
 use crate::systems::forces::registry;
 use bevy_ecs::prelude::*;
 

@@ -39,7 +39,7 @@ pub fn stop(t: &mut Option<ResMut<StageTimes>>, begun: Option<Instant>, field: f
     }
 }
 
-/// Wall seconds spent in each stage of the particle step ([`StepSet`](super::schedule::StepSet),
+/// Wall seconds spent in each stage of the particle step ([`StepSet`](super::step_set::StepSet),
 /// in schedule order), when a benchmark asks for them ([`time_stages`]).
 #[derive(Resource, Clone, Debug, Default)]
 pub struct StageSplit {
@@ -70,7 +70,7 @@ impl StageSplit {
 /// Adds to `schedule` (the particle step) a clock at the start of the step and after each
 /// stage, and inserts the [`StageSplit`] they add into. Costs a clock reading per stage per step.
 pub fn time_stages(world: &mut World, schedule: &mut Schedule) {
-    use super::schedule::StepSet::*;
+    use super::step_set::StepSet::*;
     world.insert_resource(StageSplit::default());
     let sets = [Clear, SampleFluid, Contacts, Forces, Integrate, Fluid, Finish];
     schedule.add_systems((|mut t: ResMut<StageSplit>| t.lap(None)).before(Clear));

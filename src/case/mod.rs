@@ -1,6 +1,7 @@
 //! The case file: a declarative description of one scene (TOML). Parsing refuses unknown keys;
 //! [`validate`] then checks every value against its allowed range before any work is done.
 
+mod checks;
 mod error;
 mod les;
 mod schema;

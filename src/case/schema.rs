@@ -1,6 +1,7 @@
 //! Case-file schema. Every key, its unit, default and allowed range are listed in the case-file
 //! reference (docs/guide/case-files.md); presence of a table under `[forces]` switches that force on.
 
+pub use crate::bed::{GrainSpec, HexBedSpec, LatticeSpec};
 use crate::forces::basset::BassetMethod;
 use crate::forces::drag::DragLaw;
 use crate::forces::lift::SpinLift;
@@ -215,80 +216,12 @@ pub struct ParticlesSpec {
 
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct LatticeSpec {
-    /// Grains along x, y, z.
-    pub counts: [u32; 3],
-    /// Lattice spacing [m].
-    pub spacing: f64,
-    /// Centre of the first grain [m].
-    pub origin: [f64; 3],
-    /// Each coordinate jittered uniformly by +- this [m].
-    #[serde(default)]
-    pub jitter: f64,
-    #[serde(default)]
-    pub seed: u64,
-    /// Diameter [m].
-    pub diameter: f64,
-    /// Density [kg/m^3].
-    pub density: f64,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HexBedSpec {
-    /// Number of close-packed layers.
-    pub layers: u32,
-    /// Extent of the bed in x and y [m]; with periodic directions, the box size.
-    pub extent: [f64; 2],
-    /// Height of the lowest layer's centres [m].
-    pub base: f64,
-    /// Diameter [m].
-    pub diameter: f64,
-    /// Density [kg/m^3].
-    pub density: f64,
-    /// Each coordinate jittered uniformly by +- this fraction of the diameter.
-    #[serde(default)]
-    pub jitter: f64,
-    #[serde(default)]
-    pub seed: u64,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct BedFileSpec {
     /// CSV written by `saltus bed` (relative to the working directory, or else to the case
     /// file's folder).
     pub path: String,
     /// Grains whose centres lie below this height [m] are loaded as fixed.
     pub fixed_below: Option<f64>,
-}
-
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GrainSpec {
-    /// Diameter [m].
-    pub diameter: f64,
-    /// Density [kg/m^3].
-    pub density: f64,
-    /// Initial centre [m].
-    pub position: [f64; 3],
-    /// Initial velocity [m/s].
-    #[serde(default)]
-    pub velocity: [f64; 3],
-    /// Initial angular velocity [rad/s].
-    #[serde(default)]
-    pub spin: [f64; 3],
-    /// A fixed grain takes part in contacts but never moves (bed grains).
-    #[serde(default)]
-    pub fixed: bool,
-}
-
-impl GrainSpec {
-    /// A grain at rest (no velocity, no spin) of `diameter` [m] and `density` [kg/m^3] centred at
-    /// `position` [m].
-    pub fn at_rest(diameter: f64, density: f64, position: [f64; 3], fixed: bool) -> GrainSpec {
-        GrainSpec { diameter, density, position, velocity: [0.0; 3], spin: [0.0; 3], fixed }
-    }
 }
 
 #[derive(Clone, Debug, Deserialize)]

@@ -2,8 +2,8 @@
 //! primitive shape. Rapier's narrow phase finds where grains touch them and hands each contact to
 //! the Hertz–Mindlin law (`systems/contacts/surfaces.rs`).
 
+use super::checks::Checks;
 use super::error::Invalid;
-use super::validate::Checks;
 use crate::surface::{Geometry, Surface, read_heightfield_csv, read_obj};
 use serde::Deserialize;
 use std::path::Path;

@@ -1,63 +1,10 @@
 //! Range checks on a parsed case. Each check names the key, the value and the allowed range.
 
+use super::checks::Checks;
 use super::error::Invalid;
 use super::schema::{Case, FluidKind, FluidSpec};
 use crate::forces::basset::BassetMethod;
 use crate::integrate::crank_nicolson::ALPHA_STABLE_MIN;
-
-pub(super) struct Checks(Vec<Invalid>);
-
-impl Checks {
-    pub(super) fn fail(&mut self, key: impl Into<String>, value: impl std::fmt::Display, allowed: &str) {
-        self.0.push(Invalid { key: key.into(), value: value.to_string(), allowed: allowed.into() });
-    }
-
-    pub(super) fn positive(&mut self, key: impl Into<String>, v: f64, unit: &str) {
-        if !(v.is_finite() && v > 0.0) {
-            self.fail(key, v, &format!("a finite number > 0 {unit}"));
-        }
-    }
-
-    pub(super) fn within(&mut self, key: impl Into<String>, v: f64, lo: f64, hi: f64, unit: &str) {
-        if !(v.is_finite() && v >= lo && v <= hi) {
-            self.fail(key, v, &format!("{lo} <= value <= {hi} {unit}"));
-        }
-    }
-
-    pub(super) fn finite(&mut self, key: impl Into<String>, v: f64, unit: &str) {
-        if !v.is_finite() {
-            self.fail(key, v, &format!("a finite number {unit}"));
-        }
-    }
-
-    pub(super) fn non_negative(&mut self, key: impl Into<String>, v: f64, unit: &str) {
-        if !(v.is_finite() && v >= 0.0) {
-            self.fail(key, v, &format!("a finite number >= 0 {unit}"));
-        }
-    }
-
-    /// The elastic material of a wall or surface under `prefix`: both moduli or neither (rigid).
-    pub(super) fn material(&mut self, prefix: &str, youngs: Option<f64>, poisson: Option<f64>) {
-        match (youngs, poisson) {
-            (Some(e), Some(nu)) => {
-                self.positive(format!("{prefix}.youngs_modulus"), e, "[Pa]");
-                self.within(format!("{prefix}.poisson_ratio"), nu, -1.0, 0.5, "");
-            }
-            (None, None) => {}
-            _ => self.fail(
-                format!("{prefix}.youngs_modulus"),
-                "given without the other",
-                "both youngs_modulus and poisson_ratio, or neither (rigid)",
-            ),
-        }
-    }
-
-    pub(super) fn finite_vec(&mut self, key: impl Into<String>, v: [f64; 3], unit: &str) {
-        if v.iter().any(|c| !c.is_finite()) {
-            self.fail(key, format!("{v:?}"), &format!("three finite numbers {unit}"));
-        }
-    }
-}
 
 fn fluid_kind_keys(c: &mut Checks, fluid: &FluidSpec) {
     let allowed = FluidSpec::keys_of(fluid.kind);
@@ -187,7 +134,7 @@ fn contacts_checks(c: &mut Checks, case: &Case) {
         .fold(f64::INFINITY, f64::min);
     let dt = case.dem_step();
     let limit = k.max_step_fraction_of_rayleigh * t_r;
-    if t_r.is_finite() && dt > limit && !k.allow_large_step && c.0.is_empty() {
+    if t_r.is_finite() && dt > limit && !k.allow_large_step && c.is_empty() {
         c.fail(
             "time.step",
             format!("{} (DEM step {dt:.4e} s with time.dem_substeps = {})", case.time.step, case.time.dem_substeps),
@@ -217,7 +164,7 @@ fn damping_resolution_check(
     if k.restitution_model != crate::contact::RestitutionModel::Constant
         || !(k.restitution > 0.0 && k.restitution < 1.0)
         || k.allow_large_step
-        || !c.0.is_empty()
+        || !c.is_empty()
     {
         return;
     }
@@ -529,10 +476,10 @@ fn memory_check(c: &mut Checks, case: &Case) -> bool {
 }
 
 pub(super) fn problems(case: &Case) -> Vec<Invalid> {
-    let mut c = Checks(Vec::new());
+    let mut c = Checks::default();
     // Before any check that builds the grains: a case beyond the machine is refused on its keys.
     if !memory_check(&mut c, case) {
-        return c.0;
+        return c.into_problems();
     }
     if case.name.is_empty() || case.name.contains(['/', '\\']) {
         c.fail("name", format!("{:?}", case.name), "a non-empty name without path separators");
@@ -541,7 +488,7 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
     fluid_checks(&mut c, case);
     particles_checks(&mut c, case);
     // The sources' grains are built only from valid keys.
-    if c.0.is_empty() {
+    if c.is_empty() {
         super::validate_grains::grain_checks(&mut c, case);
     }
     forces_checks(&mut c, case);
@@ -553,5 +500,5 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
     }
     time_checks(&mut c, case);
     output_checks(&mut c, case);
-    c.0
+    c.into_problems()
 }

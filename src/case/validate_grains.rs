@@ -3,8 +3,8 @@
 //! rule: a lattice's spacing, a settled bed's contacts). Without them such a case passes
 //! `check` and stops at its first step with the overlap as an unstable contact.
 
+use super::checks::Checks;
 use super::schema::{Case, GrainSpec};
-use super::validate::Checks;
 
 /// Overlaps of centres closer than the sum of radii by more than this fraction of it: a bed
 /// file written from a settled run carries its own contacts' overlaps, far below it.

@@ -1,9 +1,9 @@
 //! Checks of the `[fluid.les]` table: every value in range, the driving given once, the
 //! smoothing kernel resolved by the grid, and a field to load matching the grid.
 
+use super::checks::Checks;
 use super::les::{ClosureKind, LesSpec};
 use super::schema::Case;
-use super::validate::Checks;
 use crate::les::channel::{ADVECTIVE_LIMIT, DIFFUSIVE_LIMIT};
 
 pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {

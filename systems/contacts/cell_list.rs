@@ -12,7 +12,7 @@
 
 use super::candidates::Candidates;
 use super::cell_grid::CellGrid;
-use super::hertz_mindlin::WallModel;
+use super::model::WallModel;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use crate::math::Vec3;

@@ -1,5 +1,5 @@
 use super::add_force;
-use super::registry::{ForceModel, no_resources, prescribed};
+use super::model::{ForceModel, no_resources, prescribed};
 use crate::forces::added_mass::added_mass;
 use crate::forces::added_mass::added_mass_fluid_force;
 use crate::systems::components::{AddedMass, FluidAtParticle, FluidReaction, Force, Sphere};

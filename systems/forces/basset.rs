@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, never};
+use super::model::{ForceModel, never};
 use crate::fluid::FluidSample;
 use crate::forces::basset::{BassetKernel, basset_prefactor};
 use crate::math::Vec3;

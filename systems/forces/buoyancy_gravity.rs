@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, never, no_components, no_resources};
+use super::model::{ForceModel, never, no_components, no_resources};
 use crate::forces::buoyancy_gravity::buoyancy_gravity;
 use crate::systems::components::{Fixed, Force, Sphere};
 use crate::systems::resources::{FluidProperties, Gravity};

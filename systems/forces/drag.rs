@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, never, no_resources};
+use super::model::{ForceModel, never, no_resources};
 use crate::systems::components::{Drag, Fixed, FluidAtParticle, Sphere};
 use crate::systems::resources::FluidProperties;
 use bevy_ecs::prelude::*;

@@ -1,5 +1,5 @@
 use super::add_force;
-use super::registry::{ForceModel, never, no_components};
+use super::model::{ForceModel, never, no_components};
 use crate::forces::lift::loth_dorgan_lift;
 use crate::systems::components::{Fixed, FluidAtParticle, FluidReaction, Force, Sphere, Spin, Velocity};
 use crate::systems::resources::{FluidProperties, LiftModel};

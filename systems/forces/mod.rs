@@ -7,6 +7,7 @@ mod buoyancy_gravity;
 mod drag;
 pub mod held;
 mod lift;
+mod model;
 mod pressure_gradient;
 pub mod registry;
 mod rotational_drag;

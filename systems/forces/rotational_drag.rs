@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, never, no_resources};
+use super::model::{ForceModel, never, no_resources};
 use crate::forces::rotational_drag::rotational_drag_coefficient;
 use crate::forces::rotational_drag::rotational_drag_torque;
 use crate::systems::components::{FluidAtParticle, RotationalDrag, Sphere};

@@ -1,4 +1,4 @@
-use super::registry::{ForceModel, no_components, no_resources, prescribed};
+use super::model::{ForceModel, no_components, no_resources, prescribed};
 use crate::forces::viscous_stress::viscous_stress_force;
 use crate::systems::components::{Fixed, FluidAtParticle, Force, Sphere};
 use bevy_ecs::prelude::*;

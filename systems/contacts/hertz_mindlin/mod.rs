@@ -1,6 +1,6 @@
 //! Hertz–Mindlin forces of the candidate pairs the case's detector found, with each pair's
 //! tangential spring kept beside it: the system here; the scene's model and its wet first-touch
-//! rule in `model.rs`, the grains' and sums' memory layout in `layout.rs`, the walk through the
+//! rule in `../model.rs`, the grains' and sums' memory layout in `layout.rs`, the walk through the
 //! candidate list with its four-lane batches in `walk.rs`, a grain against a plane wall or a
 //! surface in `boundary.rs`, and what a step keeps of its contacts (records, tally, the fault of
 //! a contact too deep) in `records.rs`.
@@ -12,9 +12,8 @@ use super::surfaces::{SurfaceModel, SurfaceScene};
 use crate::contact::geometry::sphere_sphere_lanes;
 use crate::contact::lanes::{F64x4, Lane, V3};
 use crate::contact::{
-    ContactLaw, ContactState, ElasticMaterial, PairForce, PairLanes, PairProperties, PreparedLaw, RealisedRestitution,
-    dashpot_rate, dashpot_scale, dashpot_scale_lanes, deep_overlap_cause, effective_shear, effective_youngs, geometry,
-    harmonic, impact_stokes_number, legendre_restitution_log,
+    ContactState, PairForce, PairLanes, PairProperties, PreparedLaw, dashpot_rate, dashpot_scale, dashpot_scale_lanes,
+    deep_overlap_cause, geometry, harmonic,
 };
 use crate::math::Vec3;
 use crate::surface::SurfaceContact;
@@ -28,14 +27,13 @@ use bevy_ecs::prelude::*;
 
 mod boundary;
 mod layout;
-mod model;
 mod records;
 mod walk;
 
+pub use super::model::{ContactModel, WallModel, WetDamping, moduli};
 use boundary::*;
 pub use layout::DashpotRates;
 use layout::*;
-pub use model::{ContactModel, WallModel, WetDamping, moduli};
 use records::overlap_fault;
 pub use records::{ContactLog, ContactRecord, ContactTally};
 use walk::*;

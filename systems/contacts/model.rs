@@ -1,6 +1,11 @@
 //! The contact model of a scene: the law, the walls it acts against, the wet damping rule.
 
-use super::*;
+use crate::contact::{
+    ContactLaw, ContactState, ElasticMaterial, RealisedRestitution, effective_shear, effective_youngs,
+    impact_stokes_number, legendre_restitution_log,
+};
+use crate::math::Vec3;
+use bevy_ecs::prelude::*;
 
 /// A plane wall.
 #[derive(Clone, Copy, Debug, PartialEq)]
