@@ -3,6 +3,7 @@
 
 mod checks;
 mod error;
+mod extends;
 mod les;
 mod schema;
 mod surfaces;
@@ -26,6 +27,8 @@ pub const DEFAULT_CASE_ORIGIN: &str = "cases/saltation_demo.toml (embedded)";
 impl Case {
     /// Parses and validates a case from TOML text; `origin` names it in error messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Case, CaseError> {
+        let merged = extends::resolve(text, origin)?;
+        let text = merged.as_deref().unwrap_or(text);
         let mut case: Case = toml::from_str(text).map_err(|e| CaseError::Parse {
             origin: origin.to_string(),
             message: error::with_suggestion(&e.to_string()),
@@ -64,11 +67,14 @@ impl Case {
     }
 
     /// Reads, parses and validates a case file; returns the case and the text it was read from
-    /// (attached to the run's output).
+    /// (attached to the run's output), with its base merged in where it `extends` one, so that
+    /// the attachment is the whole case.
     pub fn load_with_text(path: &Path) -> Result<(Case, String), CaseError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CaseError::Io { path: path.display().to_string(), message: e.to_string() })?;
-        Ok((Case::from_toml_str(&text, &path.display().to_string())?, text))
+        let origin = path.display().to_string();
+        let text = extends::resolve(&text, &origin)?.unwrap_or(text);
+        Ok((Case::from_toml_str(&text, &origin)?, text))
     }
 
     /// Threads a `threads` key asks for: 0 means every core.
