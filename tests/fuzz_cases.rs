@@ -21,7 +21,8 @@ fn cases() -> &'static [(PathBuf, String)] {
                 p.extension().is_some_and(|e| e == "toml") && !p.file_name().unwrap().to_string_lossy().starts_with('.')
             })
             .map(|p| {
-                let text = std::fs::read_to_string(&p).unwrap();
+                // The case as run: a case that extends another, merged with its base.
+                let (_, text) = Case::load_with_text(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
                 (p, text)
             })
             .collect();
