@@ -140,6 +140,12 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Print the case-file reference: every key with its unit, default and allowed values.
+    Schema {
+        /// As the Markdown table of docs/guide/case-files.md (which is generated this way).
+        #[arg(long)]
+        markdown: bool,
+    },
 }
 
 fn load(path: Option<&Path>) -> Result<(Case, String), CaseError> {
@@ -505,6 +511,23 @@ fn refuse(e: &CaseError) -> ExitCode {
     ExitCode::from(EXIT_BAD_INPUT)
 }
 
+/// The case-file reference, as Markdown or as one key per line.
+fn schema(markdown: bool) -> String {
+    use saltus::case::keys;
+    if markdown {
+        return keys::reference_markdown();
+    }
+    let plain = |s: &str| s.replace('`', "");
+    keys::rows()
+        .map(|k| {
+            let fields = [("unit", k.unit), ("default", k.default), ("allowed", k.allowed)];
+            let facts: Vec<String> =
+                fields.iter().filter(|f| !f.1.is_empty()).map(|(n, v)| format!("{n}: {}", plain(v))).collect();
+            format!("{}\n    {}\n    {}\n", plain(k.name), facts.join("; "), plain(k.meaning))
+        })
+        .collect()
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match &cli.command {
@@ -530,6 +553,10 @@ fn main() -> ExitCode {
             },
             EXIT_BAD_INPUT,
         ),
+        Command::Schema { markdown } => {
+            print!("{}", schema(*markdown));
+            ExitCode::SUCCESS
+        }
         Command::Check { case } => match load(Some(case)) {
             Ok((case, _)) => {
                 print!("{}", check::report(&case));

@@ -1,7 +1,39 @@
-//! The `[fluid.les]` table: a resolved turbulent channel flow. Units SI; defaults and ranges are
-//! in the case-file reference (docs/guide/case-files.md) and checked by [`super::validate`].
+//! The `[fluid.les]` table: a resolved turbulent channel flow. Units SI; its keys, their
+//! reference rows (docs/guide/case-files.md) and their checks.
 
+use super::checks::Checks;
+use super::keys::Key;
+use super::schema::Case;
+use crate::les::channel::{ADVECTIVE_LIMIT, DIFFUSIVE_LIMIT};
 use serde::Deserialize;
+
+/// The reference rows of `[fluid.les]`.
+#[rustfmt::skip]
+pub(super) const KEYS: &[Key] = &[
+    Key { name: "`[fluid.les]`", unit: "", default: "required for `les`", allowed: "", meaning: "resolved channel flow on a staggered grid, x and y periodic, bed wall at z = 0" },
+    Key { name: "`fluid.les.cells`", unit: "–", default: "required", allowed: "x, y: 1 to 1024; z: 2 to 1024", meaning: "cells along x, y, z" },
+    Key { name: "`fluid.les.size`", unit: "m", default: "required", allowed: "> 0", meaning: "periodic lengths in x, y; height in z" },
+    Key { name: "`fluid.les.stretch`", unit: "–", default: "`0`", allowed: "0 to 5", meaning: "tanh clustering of z faces toward both walls (0 = uniform)" },
+    Key { name: "`fluid.les.top`", unit: "–", default: r#"`"free_slip"`"#, allowed: r#"`"free_slip"`, `"no_slip"`"#, meaning: "open channel (rigid lid) or closed channel" },
+    Key { name: "`fluid.les.bottom`", unit: "–", default: r#"`"no_slip"`"#, allowed: r#"`"no_slip"`, `"rough_wall"`"#, meaning: "a resting wall at z = 0 (the flow feels every grain), or the floor at `zero_plane` carrying the rough-wall law of `roughness` under the first cell's velocity (the fixed grains leave the coupling); see docs/validation/near-bed-flow.md for what it gives on the saltation grids" },
+    Key { name: "`fluid.les.friction_velocity`", unit: "m/s", default: "one of the two", allowed: "> 0", meaning: "drive by the mean pressure gradient rho u*²/h (h: height above the zero plane, or half-height when closed)" },
+    Key { name: "`fluid.les.bulk_velocity`", unit: "m/s", default: "one of the two", allowed: "> 0", meaning: "drive by holding the bulk velocity" },
+    Key { name: "`fluid.les.zero_plane`", unit: "m", default: "absent (the wall at z = 0)", allowed: "0 to half the height; open channels", meaning: "a bed's zero plane: the gradient rho u*²/(h − zero_plane) gives it the stress rho u*²" },
+    Key { name: "`fluid.les.roughness`", unit: "m", default: "absent", allowed: "0 to half the height", meaning: r#"the bed's equivalent sand roughness ks, for `initial = "rough_wall"` and `bottom = "rough_wall"` (> 0 there)"# },
+    Key { name: "`fluid.les.closure`", unit: "–", default: r#"`"wale"`"#, allowed: r#"`"wale"`, `"smagorinsky"`, `"none"`"#, meaning: "subgrid model (`none`: DNS)" },
+    Key { name: "`fluid.les.closure_constant`", unit: "–", default: "`0.325` (WALE), `0.1` (Smagorinsky)", allowed: "1e-6 to 1", meaning: "C_w or C_s" },
+    Key { name: "`fluid.les.cfl`", unit: "–", default: "`0.9`", allowed: "0 < cfl <= 1", meaning: "Courant number relative to the RK3 limits (advective sqrt 3, diffusive 1.65); the flow takes as many steps per fluid step as it needs" },
+    Key { name: "`fluid.les.coupling`", unit: "–", default: r#"`"one_way"`"#, allowed: r#"`"one_way"`, `"two_way"`"#, meaning: "whether the grains' drag, lift, added mass and Basset forces return to the flow" },
+    Key { name: "`fluid.les.kernel_width`", unit: "m", default: "absent = trilinear", allowed: "2 largest cells to half the box", meaning: "smoothing kernel at the grains (about 3 D)" },
+    Key { name: "`fluid.les.initial`", unit: "–", default: r#"`"perturbed"`"#, allowed: r#"`"perturbed"`, `"rough_wall"`, `"laminar"`, `"rest"`"#, meaning: "start field: Reichardt mean + streaks + noise (trips turbulence), the rough-wall log law over `zero_plane` with `roughness` + the same streaks and noise, laminar profile, or rest" },
+    Key { name: "`fluid.les.perturbation`, `.seed`", unit: "–, –", default: "`0.1`, `0`", allowed: "0 to 1, u64", meaning: "amplitude relative to the bulk velocity; seed of the noise" },
+    Key { name: "`fluid.les.load`, `.save`", unit: "–", default: "none", allowed: "file paths", meaning: "start from a saved field (its grid must match) / save the final field" },
+    Key { name: "`fluid.les.profiles`", unit: "–", default: "none", allowed: "file path", meaning: "time- and plane-averaged profiles (CSV) written at the end" },
+    Key { name: "`fluid.les.statistics_from`", unit: "s", default: "`0`", allowed: ">= 0", meaning: "start of the averaging" },
+    Key { name: "`fluid.les.slice_height`", unit: "m", default: "a tenth of the height", allowed: "0 to the height", meaning: "level of the wall-parallel velocity slice in the MCAP" },
+    Key { name: "`fluid.les.field_interval`", unit: "s", default: "absent (slices only)", allowed: "> 0", meaning: "interval of the whole field's frames in the MCAP (`/fluid/field`, `/fluid/field/voxels`)" },
+    Key { name: "`fluid.les.threads`", unit: "–", default: "`0` (all cores)", allowed: "0 to 256", meaning: "solver threads; results are bit-identical for any count" },
+];
 
 /// Condition at the top of the channel.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
@@ -170,6 +202,146 @@ impl LesSpec {
         match self.top {
             TopKind::FreeSlip => self.size[2] - self.zero_plane.unwrap_or(0.0),
             TopKind::NoSlip => 0.5 * self.size[2],
+        }
+    }
+}
+
+/// Checks of the `[fluid.les]` table: every value in range, the driving given once, the
+/// smoothing kernel resolved by the grid, and a field to load matching the grid.
+pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
+    let key = |k: &str| format!("fluid.les.{k}");
+    for (d, &n) in les.cells.iter().enumerate() {
+        let lo = if d == 2 { 2 } else { 1 };
+        if !(lo..=1024).contains(&n) {
+            c.fail(format!("fluid.les.cells[{d}]"), n, &format!("an integer in {lo}..=1024"));
+        }
+    }
+    for (d, &l) in les.size.iter().enumerate() {
+        c.positive(format!("fluid.les.size[{d}]"), l, "[m]");
+    }
+    c.within(key("stretch"), les.stretch, 0.0, 5.0, "(0 = uniform z faces)");
+    match (les.friction_velocity, les.bulk_velocity) {
+        (Some(u), None) => c.positive(key("friction_velocity"), u, "[m/s]"),
+        (None, Some(u)) => c.positive(key("bulk_velocity"), u, "[m/s]"),
+        (a, _) => c.fail(
+            key("friction_velocity"),
+            if a.is_some() { "given with bulk_velocity" } else { "missing" },
+            "exactly one of friction_velocity [m/s] (constant pressure gradient) and bulk_velocity [m/s]",
+        ),
+    }
+    if let Some(zp) = les.zero_plane {
+        c.within(
+            key("zero_plane"),
+            zp,
+            0.0,
+            0.5 * les.size[2],
+            "[m] (a bed's zero plane, in the lower half of the channel)",
+        );
+        if les.top != super::les::TopKind::FreeSlip {
+            c.fail(key("zero_plane"), zp, "absent with top = \"no_slip\" (a bed under an open channel only)");
+        }
+    }
+    if let Some(ks) = les.roughness {
+        c.within(key("roughness"), ks, 0.0, 0.5 * les.size[2], "[m] (ks, in the lower half of the channel)");
+    }
+    if les.bed_is_wall() {
+        match (les.zero_plane, les.roughness) {
+            (Some(_), Some(ks)) if ks > 0.0 => {}
+            (_, ks) => c.fail(
+                key("bottom"),
+                "\"rough_wall\"",
+                &format!(
+                    "given with fluid.les.zero_plane [m] (the floor) and fluid.les.roughness > 0 [m] (its ks){}",
+                    ks.map_or(String::new(), |k| format!("; roughness is {k}"))
+                ),
+            ),
+        }
+    }
+    if les.initial == super::les::InitialKind::RoughWall
+        && (les.zero_plane.is_none() || les.roughness.is_none() || les.friction_velocity.is_none())
+    {
+        c.fail(
+            key("initial"),
+            "\"rough_wall\"",
+            "given with fluid.les.zero_plane [m], fluid.les.roughness [m] and fluid.les.friction_velocity [m/s]",
+        );
+    }
+    if let Some(k) = les.closure_constant {
+        if les.closure == ClosureKind::None {
+            c.fail(key("closure_constant"), k, "absent with closure = \"none\"");
+        } else {
+            c.within(key("closure_constant"), k, 1e-6, 1.0, "(C_s or C_w, dimensionless)");
+        }
+    }
+    if !(les.cfl > 0.0 && les.cfl <= 1.0) {
+        c.fail(
+            key("cfl"),
+            les.cfl,
+            &format!(
+                "0 < cfl <= 1, where 1 is the RK3 stability limit (advective {ADVECTIVE_LIMIT:.4}, diffusive {DIFFUSIVE_LIMIT})"
+            ),
+        );
+    }
+    if les.threads > 256 {
+        c.fail(key("threads"), les.threads, "0 (every available core) to 256");
+    }
+    c.within(key("perturbation"), les.perturbation, 0.0, 1.0, "(relative to the bulk velocity)");
+    c.non_negative(key("statistics_from"), les.statistics_from, "[s]");
+    if let Some(t) = les.field_interval {
+        c.positive(key("field_interval"), t, "[s] (simulated time between frames of the whole field)");
+    }
+    if let Some(z) = les.slice_height {
+        c.within(key("slice_height"), z, 0.0, les.size[2], "[m] (within the channel height fluid.les.size[2])");
+    }
+    let sizes_ok = les.cells.iter().all(|&n| (1..=1024).contains(&n)) && les.size.iter().all(|&l| l > 0.0);
+    if let (Some(w), true) = (les.kernel_width, sizes_ok) {
+        let g = crate::les::Grid::channel(les.cells, les.size, les.stretch);
+        let dz_max = (0..g.n[2]).map(|k| g.dz(k)).fold(0.0, f64::max);
+        let need = 2.0 * g.dx.max(g.dy).max(dz_max);
+        let most = 0.5 * les.size[0].min(les.size[1]);
+        if !(w >= need && w <= most) {
+            c.fail(
+                key("kernel_width"),
+                w,
+                &format!(
+                    "{need:.4e} <= width <= {most:.4e} [m]: at least two of the largest cells, at most half the box"
+                ),
+            );
+        }
+    }
+    for (axis, bounds, length) in
+        [("x", case.domain.periodic_x, les.size[0]), ("y", case.domain.periodic_y, les.size[1])]
+    {
+        if let Some([a, b]) = bounds {
+            if a != 0.0 || (b - length).abs() > 1e-12 * length {
+                c.fail(
+                    format!("domain.periodic_{axis}"),
+                    format!("[{a}, {b}]"),
+                    &format!("[0, {length}]: the LES box (fluid.les.size)"),
+                );
+            }
+        }
+    }
+    if let (Some(path), true) = (&les.load, sizes_ok) {
+        match crate::les::restart::load(std::path::Path::new(path)) {
+            Err(e) => c.fail(key("load"), path, &format!("a field saved by fluid.les.save ({e})")),
+            Ok(snap) => {
+                let g = crate::les::Grid::channel(les.cells, les.size, les.stretch);
+                let same = snap.grid.n == g.n
+                    && (snap.grid.dx - g.dx).abs() <= 1e-12 * g.dx
+                    && (snap.grid.dy - g.dy).abs() <= 1e-12 * g.dy
+                    && snap.grid.z_faces.iter().zip(&g.z_faces).all(|(a, b)| (a - b).abs() <= 1e-12 * les.size[2]);
+                if !same {
+                    c.fail(
+                        key("load"),
+                        path,
+                        &format!(
+                            "a field on this case's grid ({:?} cells, size {:?}, stretch {}); it holds {:?} cells",
+                            les.cells, les.size, les.stretch, snap.grid.n
+                        ),
+                    );
+                }
+            }
         }
     }
 }

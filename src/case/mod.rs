@@ -2,19 +2,31 @@
 //! [`validate`] then checks every value against its allowed range before any work is done.
 
 mod checks;
+mod contacts;
 mod error;
 mod extends;
+mod fluid;
+mod forces;
+pub mod keys;
 mod les;
+mod particles;
 mod schema;
+mod statistics;
 mod surfaces;
+mod time;
 mod validate;
 mod validate_grains;
-mod validate_les;
 
+pub use contacts::{ContactsSpec, Detection, WallSpec};
 pub use error::{CaseError, Invalid};
+pub use fluid::{FluidKind, FluidSpec};
+pub use forces::{AddedMassSpec, BassetSpec, DragSpec, ForcesSpec, LiftSpec, NoKeys};
 pub use les::*;
+pub use particles::{BedFileSpec, GeneratorSpec, ParticlesSpec};
 pub use schema::*;
+pub use statistics::StatisticsSpec;
 pub use surfaces::{SurfaceShape, SurfaceSpec};
+pub use time::{IntegratorSpec, OutputSpec, TimeSpec};
 
 use crate::rng::SplitMix64;
 use std::path::Path;

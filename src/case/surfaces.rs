@@ -4,9 +4,22 @@
 
 use super::checks::Checks;
 use super::error::Invalid;
+use super::keys::Key;
 use crate::surface::{Geometry, Surface, read_heightfield_csv, read_obj};
 use serde::Deserialize;
 use std::path::Path;
+
+/// The reference rows of `[[surfaces]]`.
+#[rustfmt::skip]
+pub(super) const KEYS: &[Key] = &[
+    Key { name: "`[[surfaces]]` `shape`", unit: "–", default: "required", allowed: r#"`"heightfield"`, `"mesh"`, `"box"`, `"ball"`, `"cylinder"`"#, meaning: "a fixed boundary that is not a plane (Contacts, surfaces that are not planes); needs `[contacts]`" },
+    Key { name: "`surfaces[i].heights` or `.file`", unit: "m", default: "required for a heightfield", allowed: "a grid of at least 2 x 2 finite heights, rows along y (first row the smallest y); the file is CSV, one row per line, `#` comments", meaning: "in a periodic direction the field must span the period exactly, first sample on the lower bound, last samples equal to the first" },
+    Key { name: "`surfaces[i].origin`, `.spacing`", unit: "m", default: "required for a heightfield", allowed: "finite; spacing > 0", meaning: "x, y of the first sample; sample spacing in x and y" },
+    Key { name: "`surfaces[i].vertices`, `.triangles` or `.file`", unit: "m, –", default: "required for a mesh", allowed: "finite vertices; triangles of vertex indices from 0, with area; the file is Wavefront OBJ (`v`, `f`; polygons split into fans)", meaning: "" },
+    Key { name: "`surfaces[i].half_extents` / `.radius` / `.half_height`", unit: "m", default: "required for box / ball and cylinder / cylinder", allowed: "> 0", meaning: "a cylinder's axis is its local z" },
+    Key { name: "`surfaces[i].translation`, `.rotation`", unit: "m, rad", default: "none", allowed: "finite; rotation (axis-angle) for mesh, box, cylinder", meaning: "where the shape's local origin sits (a mesh: added to its vertices) and how it is turned about it" },
+    Key { name: "`surfaces[i].youngs_modulus`, `.poisson_ratio`", unit: "Pa, –", default: "absent = rigid", allowed: "both or neither", meaning: "" },
+];
 
 /// The kind of a surface.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]

@@ -1,0 +1,237 @@
+//! The `[fluid]` table: the carrier fluid (none, a prescribed field, or the resolved LES of
+//! `[fluid.les]`), its keys, their reference rows and their checks.
+
+use super::checks::Checks;
+use super::keys::Key;
+use super::schema::Case;
+use serde::Deserialize;
+
+/// The reference rows of `[fluid]` (docs/guide/case-files.md).
+#[rustfmt::skip]
+pub(super) const KEYS: &[Key] = &[
+    Key { name: "`[fluid]`", unit: "", default: "absent = vacuum", allowed: "", meaning: "the carrier fluid; in vacuum only gravity and contacts act" },
+    Key { name: "`fluid.kind`", unit: "–", default: r#"required in `[fluid]` (no `[fluid]`: `"vacuum"`)"#, allowed: r#"`"vacuum"`, `"quiescent"`, `"uniform"`, `"linear_shear"`, `"log_law"`, `"les"`"#, meaning: "prescribed fluid field, or `les`: a resolved channel flow (`[fluid.les]`)" },
+    Key { name: "`fluid.density`", unit: "kg/m³", default: "required (0 in vacuum)", allowed: "> 0", meaning: "fluid density rho_f" },
+    Key { name: "`fluid.kinematic_viscosity`", unit: "m²/s", default: "one of the two", allowed: "> 0", meaning: "nu" },
+    Key { name: "`fluid.dynamic_viscosity`", unit: "Pa s", default: "one of the two", allowed: "> 0", meaning: "mu = rho_f nu" },
+    Key { name: "`fluid.kind` values", unit: "", default: "", allowed: "", meaning: "`quiescent`: still; `uniform`: U(t) = velocity + acceleration t + oscillation_amplitude sin(2 pi f t); `linear_shear`: U_x = velocity_x + shear_rate (z - reference_height); `log_law`: mean flow over a bed" },
+    Key { name: "`fluid.velocity`", unit: "m/s", default: "required for `uniform`; `[0,0,0]` for `linear_shear`", allowed: "finite", meaning: "velocity at t = 0 (uniform) or at the reference height (shear)" },
+    Key { name: "`fluid.acceleration`", unit: "m/s²", default: "`[0, 0, 0]`", allowed: "finite", meaning: "`uniform` only" },
+    Key { name: "`fluid.oscillation_amplitude`", unit: "m/s", default: "`[0, 0, 0]`", allowed: "finite", meaning: "`uniform` only" },
+    Key { name: "`fluid.oscillation_frequency`", unit: "Hz", default: "`0`", allowed: ">= 0", meaning: "`uniform` only" },
+    Key { name: "`fluid.shear_rate`", unit: "1/s", default: "required for `linear_shear`", allowed: "finite", meaning: "dU_x/dz" },
+    Key { name: "`fluid.reference_height`", unit: "m", default: "`0`", allowed: "finite", meaning: "`linear_shear` only" },
+    Key { name: "`fluid.friction_velocity`", unit: "m/s", default: "required for `log_law`", allowed: "> 0", meaning: "u*" },
+    Key { name: "`fluid.roughness_length`", unit: "m", default: "one of the two for `log_law`", allowed: "> 0", meaning: "z0" },
+    Key { name: "`fluid.roughness_height`", unit: "m", default: "one of the two for `log_law`", allowed: ">= 0", meaning: "ks; z0 = nu/(9 u*) + ks/30" },
+    Key { name: "`fluid.bed_level`", unit: "m", default: "`0`", allowed: "finite", meaning: "`log_law`: height of the bed" },
+    Key { name: "`fluid.displacement`", unit: "m", default: "`0`", allowed: "finite", meaning: "`log_law`: zero plane above the bed level (negative: below)" },
+    Key { name: "`fluid.depth`", unit: "m", default: "none (unbounded)", allowed: "> 0", meaning: "`log_law`: flow depth; sets the driving pressure gradient and stress divergence rho u*²/H" },
+];
+
+/// Which prescribed fluid field the scene has.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FluidKind {
+    /// No fluid: only gravity and contacts act.
+    #[default]
+    Vacuum,
+    Quiescent,
+    Uniform,
+    LinearShear,
+    LogLaw,
+    /// A resolved turbulent channel flow (`[fluid.les]`).
+    Les,
+}
+
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    pub kind: FluidKind,
+    /// Fluid density [kg/m^3]; 0 for vacuum.
+    #[serde(default)]
+    pub density: f64,
+    /// Kinematic viscosity [m^2/s]; give this or `dynamic_viscosity`.
+    pub kinematic_viscosity: Option<f64>,
+    /// Dynamic viscosity [Pa s]; give this or `kinematic_viscosity`.
+    pub dynamic_viscosity: Option<f64>,
+    /// `uniform`: velocity at t = 0 [m/s]; `linear_shear`: velocity at the reference height.
+    pub velocity: Option<[f64; 3]>,
+    /// `uniform`: constant acceleration [m/s^2].
+    pub acceleration: Option<[f64; 3]>,
+    /// `uniform`: amplitude of a sinusoidal oscillation added to the velocity [m/s].
+    pub oscillation_amplitude: Option<[f64; 3]>,
+    /// `uniform`: frequency of that oscillation [Hz].
+    pub oscillation_frequency: Option<f64>,
+    /// `linear_shear`: dU_x/dz [1/s].
+    pub shear_rate: Option<f64>,
+    /// `linear_shear`: height where U = `velocity` [m].
+    pub reference_height: Option<f64>,
+    /// `log_law`: friction velocity u* [m/s].
+    pub friction_velocity: Option<f64>,
+    /// `log_law`: roughness length z0 [m]; give this or `roughness_height`.
+    pub roughness_length: Option<f64>,
+    /// `log_law`: equivalent sand roughness ks [m] (z0 = nu/(9 u*) + ks/30).
+    pub roughness_height: Option<f64>,
+    /// `log_law`: height of the bed [m].
+    pub bed_level: Option<f64>,
+    /// `log_law`: zero-plane height above the bed level [m].
+    pub displacement: Option<f64>,
+    /// `log_law`: flow depth [m]; without it, no driving pressure gradient or stress divergence.
+    pub depth: Option<f64>,
+    /// `les`: the resolved flow.
+    pub les: Option<super::les::LesSpec>,
+}
+
+impl FluidSpec {
+    /// The keys each kind takes beyond density and viscosity; any other given key is refused.
+    pub fn keys_of(kind: FluidKind) -> &'static [&'static str] {
+        match kind {
+            FluidKind::Vacuum | FluidKind::Quiescent => &[],
+            FluidKind::Uniform => &["velocity", "acceleration", "oscillation_amplitude", "oscillation_frequency"],
+            FluidKind::LinearShear => &["velocity", "shear_rate", "reference_height"],
+            FluidKind::LogLaw => {
+                &["friction_velocity", "roughness_length", "roughness_height", "bed_level", "displacement", "depth"]
+            }
+            FluidKind::Les => &["les"],
+        }
+    }
+
+    /// The kind-specific keys this table gives, by name.
+    pub fn given_keys(&self) -> Vec<&'static str> {
+        let mut k = Vec::new();
+        let mut add = |name, present: bool| {
+            if present {
+                k.push(name)
+            }
+        };
+        add("velocity", self.velocity.is_some());
+        add("acceleration", self.acceleration.is_some());
+        add("oscillation_amplitude", self.oscillation_amplitude.is_some());
+        add("oscillation_frequency", self.oscillation_frequency.is_some());
+        add("shear_rate", self.shear_rate.is_some());
+        add("reference_height", self.reference_height.is_some());
+        add("friction_velocity", self.friction_velocity.is_some());
+        add("roughness_length", self.roughness_length.is_some());
+        add("roughness_height", self.roughness_height.is_some());
+        add("bed_level", self.bed_level.is_some());
+        add("displacement", self.displacement.is_some());
+        add("depth", self.depth.is_some());
+        add("les", self.les.is_some());
+        k
+    }
+
+    /// Kinematic viscosity [m^2/s], from whichever viscosity the case gave.
+    pub fn nu(&self) -> f64 {
+        match (self.kinematic_viscosity, self.dynamic_viscosity) {
+            (Some(nu), _) => nu,
+            (None, Some(mu)) => mu / self.density,
+            (None, None) => f64::NAN,
+        }
+    }
+}
+
+/// The `[fluid]` table: what each kind needs, density and one viscosity.
+pub(super) fn fluid_checks(c: &mut Checks, case: &Case) {
+    let fluid = &case.fluid;
+    if fluid.kind == FluidKind::Vacuum {
+        if fluid.density != 0.0 {
+            c.fail("fluid.density", fluid.density, "0 or absent for kind = \"vacuum\"");
+        }
+        if fluid.kinematic_viscosity.is_some() || fluid.dynamic_viscosity.is_some() {
+            c.fail("fluid.kinematic_viscosity", "given", "absent for kind = \"vacuum\"");
+        }
+        for m in crate::systems::forces::registry::enabled(&case.forces).filter(|m| m.samples_fluid) {
+            c.fail(format!("forces.{}", m.key), "on", "off in vacuum: it needs a fluid (give a [fluid] table)");
+        }
+    } else {
+        c.positive("fluid.density", fluid.density, "[kg/m^3]");
+    }
+    match (fluid.kinematic_viscosity, fluid.dynamic_viscosity) {
+        _ if fluid.kind == FluidKind::Vacuum => {}
+        (Some(nu), None) => c.positive("fluid.kinematic_viscosity", nu, "[m^2/s]"),
+        (None, Some(mu)) => c.positive("fluid.dynamic_viscosity", mu, "[Pa s]"),
+        (Some(_), Some(_)) => c.fail(
+            "fluid.kinematic_viscosity",
+            "given together with fluid.dynamic_viscosity",
+            "exactly one of kinematic_viscosity [m^2/s] and dynamic_viscosity [Pa s]",
+        ),
+        (None, None) => c.fail(
+            "fluid.kinematic_viscosity",
+            "missing",
+            "exactly one of kinematic_viscosity [m^2/s] and dynamic_viscosity [Pa s]",
+        ),
+    }
+    fluid_kind_keys(c, fluid);
+}
+
+fn fluid_kind_keys(c: &mut Checks, fluid: &FluidSpec) {
+    let allowed = FluidSpec::keys_of(fluid.kind);
+    for key in fluid.given_keys() {
+        if !allowed.contains(&key) {
+            let list = if allowed.is_empty() { "none".to_string() } else { allowed.join(", ") };
+            c.fail(format!("fluid.{key}"), "given", &format!("absent: kind = {:?} takes {list}", fluid.kind));
+        }
+    }
+    let need = |c: &mut Checks, key: &str, present: bool| {
+        if !present {
+            c.fail(format!("fluid.{key}"), "missing", &format!("required for kind = {:?}", fluid.kind));
+        }
+    };
+    for (key, v) in [
+        ("velocity", fluid.velocity),
+        ("acceleration", fluid.acceleration),
+        ("oscillation_amplitude", fluid.oscillation_amplitude),
+    ] {
+        if let Some(v) = v {
+            c.finite_vec(format!("fluid.{key}"), v, "[m/s or m/s^2]");
+        }
+    }
+    match fluid.kind {
+        FluidKind::Vacuum | FluidKind::Quiescent => {}
+        FluidKind::Les => need(c, "les", fluid.les.is_some()),
+        FluidKind::Uniform => {
+            need(c, "velocity", fluid.velocity.is_some());
+            if let Some(f) = fluid.oscillation_frequency {
+                c.non_negative("fluid.oscillation_frequency", f, "[Hz]");
+            }
+        }
+        FluidKind::LinearShear => {
+            need(c, "shear_rate", fluid.shear_rate.is_some());
+            if let Some(s) = fluid.shear_rate {
+                c.finite("fluid.shear_rate", s, "[1/s]");
+            }
+            if let Some(z) = fluid.reference_height {
+                c.finite("fluid.reference_height", z, "[m]");
+            }
+        }
+        FluidKind::LogLaw => {
+            need(c, "friction_velocity", fluid.friction_velocity.is_some());
+            if let Some(u) = fluid.friction_velocity {
+                c.positive("fluid.friction_velocity", u, "[m/s]");
+            }
+            match (fluid.roughness_length, fluid.roughness_height) {
+                (Some(_), Some(_)) => c.fail(
+                    "fluid.roughness_length",
+                    "given with fluid.roughness_height",
+                    "exactly one of roughness_length (z0) [m] and roughness_height (ks) [m]",
+                ),
+                (None, None) => c.fail(
+                    "fluid.roughness_length",
+                    "missing",
+                    "exactly one of roughness_length (z0) [m] and roughness_height (ks) [m]",
+                ),
+                (Some(z0), None) => c.positive("fluid.roughness_length", z0, "[m]"),
+                (None, Some(ks)) => c.non_negative("fluid.roughness_height", ks, "[m] (0 for a smooth bed)"),
+            }
+            for (key, v) in [("bed_level", fluid.bed_level), ("displacement", fluid.displacement)] {
+                if let Some(v) = v {
+                    c.finite(format!("fluid.{key}"), v, "[m]");
+                }
+            }
+            if let Some(h) = fluid.depth {
+                c.positive("fluid.depth", h, "[m]");
+            }
+        }
+    }
+}
