@@ -131,11 +131,14 @@ fn measure(sim: &mut Simulation, steps: u64, label: &str, n: usize, threads: usi
     let builds = |sim: &Simulation| sim.world().get_resource::<CellList>().map(|c| c.builds);
     let builds_before = builds(sim);
     let (w0, c0) = (Instant::now(), cpu_seconds());
-    for _ in 0..steps {
-        if let Some(f) = sim.step_once() {
-            panic!("{label}: {f:?}");
+    // Inside the step's pool, as a run steps (`Simulation::run`).
+    sim.in_step_pool(|sim| {
+        for _ in 0..steps {
+            if let Some(f) = sim.step_once() {
+                panic!("{label}: {f:?}");
+            }
         }
-    }
+    });
     let (wall, cpu) = (w0.elapsed().as_secs_f64(), cpu_seconds() - c0);
     let t = sim.world().resource::<StageTimes>().clone();
     let ps = (n as f64 * steps as f64) / cpu.max(1e-9);
@@ -222,8 +225,14 @@ fn main() {
         peers::cpu_model()
     );
     // Each workload's cases, read once: the collapse (from the peers' lattice where the harness
-    // wrote one) and, where it wrote one and the bed is run, the peers' settled bed.
+    // wrote one) and, where it wrote one and the bed is run, the peers' settled bed. On a machine
+    // where the harness has not run yet, an interleaved sitting runs it first (as its first
+    // round's peer run), so that both codes start from the same grains.
     let dir = peers::peers_dir();
+    let harness_first = interleave && sizes.iter().any(|n| !dir.join(format!("data.N{n}")).exists());
+    if harness_first {
+        harness(1);
+    }
     let mut runs = Vec::new();
     for &n_asked in &sizes {
         for d in &detections {
@@ -255,7 +264,9 @@ fn main() {
     };
     for round in 0..repeat {
         if interleave {
-            harness(1);
+            if !(round == 0 && harness_first) {
+                harness(1);
+            }
             let now = peers::load();
             best_peers = match (best_peers, now) {
                 (Some(mut b), Some(p)) => {

@@ -2,10 +2,12 @@
 //! record at the output interval until the end time.
 
 use super::components::{ParticleId, Position, Spin, Velocity};
+use super::contacts::ContactModel;
 use super::recorder::{Recorder, record_frame};
 use super::resources::{Clock, Fault, FaultKind};
 use super::schedule::particle_step;
 use super::spawn::populate;
+use super::workers::Workers;
 use crate::case::Case;
 use crate::math::Vec3;
 use bevy_ecs::prelude::*;
@@ -318,8 +320,25 @@ impl Simulation {
         self.interrupt = Some(flag);
     }
 
+    /// Runs `f` with this thread inside the particle step's worker pool (started for
+    /// `contacts.threads`), so that each pass waits for its shares inside the pool
+    /// (`systems/workers.rs`); without contact threads, here.
+    pub fn in_step_pool<R: Send>(&mut self, f: impl FnOnce(&mut Self) -> R + Send) -> R {
+        let threads = self.world.get_resource::<ContactModel>().map_or(1, |m| m.threads);
+        let pool = {
+            let mut workers = self.world.get_resource_or_insert_with(Workers::default);
+            workers.ensure(threads);
+            workers.handle()
+        };
+        pool.install(|| f(self))
+    }
+
     /// Runs to the end time, calling `progress` now and then, and closes the output.
-    pub fn run(&mut self, mut progress: impl FnMut(Progress)) -> Result<Summary, RunError> {
+    pub fn run(&mut self, progress: impl FnMut(Progress) + Send) -> Result<Summary, RunError> {
+        self.in_step_pool(|sim| sim.run_here(progress))
+    }
+
+    fn run_here(&mut self, mut progress: impl FnMut(Progress)) -> Result<Summary, RunError> {
         let began = std::time::Instant::now();
         self.record_if_due();
         let report_every = (self.steps / 1000).max(1);

@@ -1,86 +1,46 @@
-//! Worker threads kept from step to step for the particle step's shares: the contact forces and
-//! every pass over the grains (see [`super::rows`]).
+//! The particle step's worker threads, for the contact forces and every pass over the grains
+//! (see [`super::rows`]): a rayon pool kept from step to step, each pass's shares spawned in one
+//! of its scopes.
 //!
-//! On the 2-core machine the benchmark ran on, starting a thread for each step's share cost about
-//! 100 us, and a worker asleep between steps woke 70 to 140 us after its job was sent and then
-//! ran its share slower than this thread ran the same work; a share lasts a few hundred us. So
-//! the threads are started once, and a worker spins waiting for its next job for up to `SPIN`
-//! (longer than a step of 50000 grains takes) before it sleeps on its channel: it then starts a
-//! job within a microsecond, at the price of keeping its core busy while the step runs. The
-//! calling thread spins too while it waits for the shares to finish.
+//! A run steps with its thread inside the pool ([`Workers::install`], as `Simulation::run`
+//! does), so that the caller waits for the shares by taking work in the pool rather than asleep
+//! outside it. Measured on the N = 10000 collapse and bed at 2 threads (two sittings,
+//! docs/benchmarks/contacts.md): stepping inside the pool is within the machine's scatter of a
+//! hand-written pool of spinning threads (collapse 4-5 % slower at the fastest of 3 and of 5
+//! runs, bed 1 % slower and 21 % faster), while calling into the pool from outside it is 10-19 %
+//! slower on the collapse.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc::{Sender, channel};
-use std::thread::JoinHandle;
 
 use super::contacts::ContactModel;
 use bevy_ecs::prelude::*;
 use bevy_ecs::system::SystemParam;
 
-/// How long a worker spins waiting for its next job before it sleeps: a run that stops stepping
-/// (or has too few candidates for two threads) gives its cores back after this.
-const SPIN: std::time::Duration = std::time::Duration::from_millis(2);
-
-/// A job borrowing from the caller's frame, passed to a worker as if it did not (see `scope`).
-type Job = Box<dyn FnOnce() + Send + 'static>;
-
-/// How many jobs are still running, and whether one panicked.
-#[derive(Default)]
-struct Latch {
-    pending: AtomicUsize,
-    panicked: AtomicBool,
-}
-
-struct Worker {
-    tasks: Sender<(Job, Arc<Latch>)>,
-    handle: Option<JoinHandle<()>>,
-}
-
-/// Threads that run jobs handed to them by [`Workers::scope`], one set for the whole step, so
-/// that a worker still spinning after one pass takes the next pass's share at once.
+/// A pool for one pass's shares: the calling thread and [`Workers::len`] more.
 #[derive(Resource, Default)]
 pub struct Workers {
-    threads: Vec<Worker>,
+    pool: Option<Arc<rayon::ThreadPool>>,
 }
 
 impl Workers {
-    /// `n` sleeping worker threads.
+    /// A pool of `n` workers besides the calling thread (`n + 1` threads, so that a caller
+    /// stepping inside it still has `n` others to hand shares to).
     pub fn new(n: usize) -> Self {
-        let threads = (0..n)
-            .map(|k| {
-                let (tasks, inbox) = channel::<(Job, Arc<Latch>)>();
-                let handle = std::thread::Builder::new()
-                    .name(format!("saltus-step-{k}"))
-                    .spawn(move || {
-                        loop {
-                            let spin_from = std::time::Instant::now();
-                            let next = loop {
-                                match inbox.try_recv() {
-                                    Ok(t) => break Some(t),
-                                    Err(std::sync::mpsc::TryRecvError::Disconnected) => break None,
-                                    Err(_) if spin_from.elapsed() < SPIN => std::hint::spin_loop(),
-                                    Err(_) => break inbox.recv().ok(),
-                                }
-                            };
-                            let Some((job, latch)) = next else { break };
-                            if catch_unwind(AssertUnwindSafe(job)).is_err() {
-                                latch.panicked.store(true, Ordering::Release);
-                            }
-                            latch.pending.fetch_sub(1, Ordering::AcqRel);
-                        }
-                    })
-                    .expect("a worker thread starts");
-                Worker { tasks, handle: Some(handle) }
-            })
-            .collect();
-        Workers { threads }
+        if n == 0 {
+            return Workers { pool: None };
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n + 1)
+            .thread_name(|k| format!("saltus-step-{k}"))
+            .build()
+            .expect("the step's worker threads start");
+        Workers { pool: Some(Arc::new(pool)) }
     }
 
+    /// Workers besides the calling thread.
     #[allow(clippy::len_without_is_empty)]
     pub fn len(&self) -> usize {
-        self.threads.len()
+        self.pool.as_ref().map_or(0, |p| p.current_num_threads() - 1)
     }
 
     /// Starts workers so that `threads` threads (this one and `threads - 1` workers) can share a
@@ -90,6 +50,20 @@ impl Workers {
         if self.len() < threads.max(1) - 1 {
             *self = Workers::new(threads.max(1) - 1);
         }
+    }
+
+    /// Runs `f` on a thread of the pool (or here, without workers): passes called from it wait
+    /// for their shares inside the pool.
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(p) => p.install(f),
+            None => f(),
+        }
+    }
+
+    /// A handle to the pool, for stepping inside it while the world holds this resource.
+    pub fn handle(&self) -> Workers {
+        Workers { pool: self.pool.clone() }
     }
 
     /// Deals `items` in blocks of `block` round-robin into `sums.len()` lanes and runs
@@ -137,34 +111,20 @@ impl Workers {
         });
     }
 
-    /// Runs each of `jobs` on a worker of its own (at most [`Self::len`] of them) and `mine` on
-    /// this thread, and returns once all have finished.
+    /// Runs each of `jobs` on a worker (at most [`Self::len`] of them) and `mine` on this
+    /// thread, and returns once all have finished; a panic in any of them is raised here after
+    /// all have finished.
     pub fn scope<'a>(&self, jobs: Vec<Box<dyn FnOnce() + Send + 'a>>, mine: impl FnOnce()) {
-        assert!(jobs.len() <= self.threads.len(), "more jobs than workers");
-        let latch = Arc::new(Latch::default());
-        latch.pending.store(jobs.len(), Ordering::Release);
-        // Waits for every job when dropped, so that even if `mine` panics this frame (which the
-        // jobs borrow from) outlives them.
-        let _wait = WaitFor(&latch);
-        for (job, worker) in jobs.into_iter().zip(&self.threads) {
-            // SAFETY: the job borrows data of lifetime 'a, which outlives this call. `_wait`
-            // keeps this call from returning or unwinding until `pending` is zero, and a worker
-            // decrements it only after the job has returned (or panicked, caught) and been
-            // dropped with its borrows; a job that could not be sent is run here before the
-            // count moves. So no borrow is used after this call ends, on any path (tested:
-            // `the_caller_waits_for_the_jobs_even_when_its_own_share_panics`). The transmute only
-            // erases the lifetime; the layout of the two box types is the same.
-            let job: Job = unsafe { std::mem::transmute::<Box<dyn FnOnce() + Send + 'a>, Job>(job) };
-            if let Err(returned) = worker.tasks.send((job, latch.clone())) {
-                // The worker is gone: run its job here instead.
-                let (job, latch) = returned.0;
-                job();
-                latch.pending.fetch_sub(1, Ordering::AcqRel);
-            }
+        assert!(jobs.len() <= self.len(), "more jobs than workers");
+        match &self.pool {
+            Some(pool) => pool.in_place_scope(|s| {
+                for job in jobs {
+                    s.spawn(move |_| job());
+                }
+                mine();
+            }),
+            None => mine(),
         }
-        mine();
-        drop(_wait);
-        assert!(!latch.panicked.load(Ordering::Acquire), "a worker of the particle step panicked");
     }
 }
 
@@ -185,38 +145,11 @@ impl StepThreads<'_> {
     }
 }
 
-struct WaitFor<'l>(&'l Latch);
-
-impl Drop for WaitFor<'_> {
-    fn drop(&mut self) {
-        let mut spins = 0u32;
-        while self.0.pending.load(Ordering::Acquire) > 0 {
-            spins += 1;
-            if spins < 1 << 20 {
-                std::hint::spin_loop();
-            } else {
-                std::thread::yield_now();
-            }
-        }
-    }
-}
-
-impl Drop for Workers {
-    fn drop(&mut self) {
-        for w in &mut self.threads {
-            // Closing the channel ends the worker's loop.
-            let (closed, _) = channel();
-            drop(std::mem::replace(&mut w.tasks, closed));
-            if let Some(h) = w.handle.take() {
-                let _ = h.join();
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::panic::{AssertUnwindSafe, catch_unwind};
+    use std::sync::atomic::{AtomicBool, Ordering};
 
     #[test]
     fn every_job_runs_once_and_sees_the_callers_data() {

@@ -13,12 +13,21 @@ fn case(threads: usize, detection: &str) -> saltus::case::Case {
     crowded_fall(&format!("threads = {threads}\ndetection = \"{detection}\"\nskin = {skin}"))
 }
 
-fn run(threads: usize, detection: &str) -> (Vec<ParticleSnapshot>, usize) {
+/// Steps from outside the worker pool, or (`inside`) with the stepping thread in it, as a run
+/// steps.
+fn run(threads: usize, detection: &str, inside: bool) -> (Vec<ParticleSnapshot>, usize) {
     let mut sim = Simulation::new(&case(threads, detection), None).unwrap();
     let mut fewest = usize::MAX;
-    for _ in 0..sim.total_steps() {
-        assert!(sim.step_once().is_none());
-        fewest = fewest.min(detector(sim.world()).unwrap().candidates().len());
+    let mut go = |sim: &mut Simulation| {
+        for _ in 0..sim.total_steps() {
+            assert!(sim.step_once().is_none());
+            fewest = fewest.min(detector(sim.world()).unwrap().candidates().len());
+        }
+    };
+    if inside {
+        sim.in_step_pool(go)
+    } else {
+        go(&mut sim)
     }
     (sim.particles(), fewest)
 }
@@ -34,9 +43,9 @@ fn two_threads_on_the_cell_list_give_one_threads_motion_to_the_bit() {
 }
 
 fn two_threads_agree_with_one(detection: &str) {
-    let (one, fewest) = run(1, detection);
-    let (two, _) = run(2, detection);
-    let (again, _) = run(2, detection);
+    let (one, fewest) = run(1, detection, false);
+    let (two, _) = run(2, detection, false);
+    let (again, _) = run(2, detection, true);
     // Two shares of at least 4096 candidates each: the threaded walk ran at every step.
     assert!(fewest >= 8192, "only {fewest} candidates: the list was walked on one thread");
     let d = 1e-3;
@@ -50,7 +59,7 @@ fn two_threads_agree_with_one(detection: &str) {
     // The list is summed in the same two lanes, added in the same order, on one thread or two.
     assert!(moved > 0.1, "the grains fell and collided");
     assert!(dx == 0.0 && du == 0.0 && one == two, "one and two threads differ: {dx:e} D, {du:e} m/s");
-    assert!(two == again, "a rerun on two threads differs");
+    assert!(two == again, "a rerun on two threads, stepping inside their pool, differs");
 }
 
 /// Every pass over the grains (integration and its periodic wrap, spins, weight, the contact

@@ -136,14 +136,16 @@ pub fn measure(case: &Case, scene: Scene) -> Result<Measured, String> {
     Ok(Measured { observed, cost: started.elapsed().as_secs_f64() / case.time.end })
 }
 
-fn step_all(sim: &mut Simulation, mut each: impl FnMut(&mut Simulation)) -> Result<(), String> {
-    for _ in 0..sim.total_steps() {
-        if let Some(fault) = sim.step_once() {
-            return Err(format!("the run stopped at t = {:.6e} s: {fault}", sim.clock().time));
+fn step_all(sim: &mut Simulation, mut each: impl FnMut(&mut Simulation) + Send) -> Result<(), String> {
+    sim.in_step_pool(|sim| {
+        for _ in 0..sim.total_steps() {
+            if let Some(fault) = sim.step_once() {
+                return Err(format!("the run stopped at t = {:.6e} s: {fault}", sim.clock().time));
+            }
+            each(sim);
         }
-        each(sim);
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// First time [s] `history` (t, value) reaches `level`, linearly interpolated.
