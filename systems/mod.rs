@@ -7,6 +7,7 @@ pub mod contacts;
 pub mod footprint;
 pub mod forces;
 pub mod integrate;
+pub mod les_build;
 pub mod les_flow;
 pub mod recorder;
 pub mod resources;

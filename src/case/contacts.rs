@@ -2,9 +2,11 @@
 //! rows and checks, the DEM step against the Rayleigh time and the dashpots among them.
 
 use super::checks::Checks;
+use super::domain::DomainSpec;
 use super::fluid::FluidKind;
-use super::keys::Key;
-use super::schema::Case;
+use super::key::Key;
+use super::time::TimeSpec;
+use crate::bed::GrainSpec;
 use serde::Deserialize;
 
 /// The reference rows of `[contacts]` and `[[walls]]`.
@@ -12,7 +14,8 @@ use serde::Deserialize;
 pub(super) const KEYS: &[Key] = &[
     Key { name: "`[contacts]`", unit: "", default: "absent = no contacts", allowed: "", meaning: "Hertz–Mindlin contacts (supplement eqs. 22–30)" },
     Key { name: "`contacts.youngs_modulus`", unit: "Pa", default: "`73.1e9` (fused silica)", allowed: "> 0", meaning: "grains' E; softening is allowed and reported by `check`" },
-    Key { name: "`contacts.poisson_ratio`", unit: "–", default: "`0.17`", allowed: "-1 to 0.5", meaning: "" }, Key { name: "`contacts.restitution`", unit: "–", default: "`0.95`", allowed: "0 < e <= 1", meaning: "damping slot; 1 switches it off" },
+    Key { name: "`contacts.poisson_ratio`", unit: "–", default: "`0.17`", allowed: "-1 to 0.5", meaning: "" },
+    Key { name: "`contacts.restitution`", unit: "–", default: "`0.95`", allowed: "0 < e <= 1", meaning: "damping slot; 1 switches it off" },
     Key { name: "`contacts.friction`", unit: "–", default: "`0.9`", allowed: ">= 0", meaning: "tangential slot (Mindlin spring + Coulomb limit); 0 switches it off" },
     Key { name: "`contacts.rolling_friction`", unit: "–", default: "`0`", allowed: ">= 0, needs friction > 0", meaning: "rolling slot (constant directional torque)" },
     Key { name: "`contacts.normal_floor`", unit: "–", default: r#"`"zero"`"#, allowed: r#"`"zero"`, `"attractive"`"#, meaning: "whether the damped normal force may pull at the end of contact" },
@@ -122,8 +125,18 @@ pub struct WallSpec {
     pub poisson_ratio: Option<f64>,
 }
 
-pub(super) fn contacts_checks(c: &mut Checks, case: &Case) {
-    for (i, w) in case.walls.iter().enumerate() {
+/// The `[contacts]` table and the walls, with what they depend on: the grains, the periodic
+/// box, the fluid (for the Stokes restitution) and the DEM step.
+pub(super) fn contacts_checks(
+    c: &mut Checks,
+    contacts: Option<&ContactsSpec>,
+    walls: &[WallSpec],
+    grains: &[GrainSpec],
+    domain: &DomainSpec,
+    fluid: FluidKind,
+    time: &TimeSpec,
+) {
+    for (i, w) in walls.iter().enumerate() {
         c.finite_vec(format!("walls[{i}].point"), w.point, "[m]");
         let n = w.normal;
         if !(n.iter().all(|v| v.is_finite()) && n.iter().map(|v| v * v).sum::<f64>() > 0.0) {
@@ -131,9 +144,8 @@ pub(super) fn contacts_checks(c: &mut Checks, case: &Case) {
         }
         c.material(&format!("walls[{i}]"), w.youngs_modulus, w.poisson_ratio);
     }
-    let grains = case.grains();
     let d_max = grains.iter().map(|g| g.diameter).fold(0.0, f64::max);
-    for (key, b) in [("domain.periodic_x", case.domain.periodic_x), ("domain.periodic_y", case.domain.periodic_y)] {
+    for (key, b) in [("domain.periodic_x", domain.periodic_x), ("domain.periodic_y", domain.periodic_y)] {
         if let Some([lo, hi]) = b {
             if !(lo.is_finite() && hi.is_finite() && hi - lo > 2.0 * d_max) {
                 c.fail(
@@ -144,8 +156,8 @@ pub(super) fn contacts_checks(c: &mut Checks, case: &Case) {
             }
         }
     }
-    let Some(k) = &case.contacts else {
-        if !case.walls.is_empty() {
+    let Some(k) = contacts else {
+        if !walls.is_empty() {
             c.fail("walls", "given without [contacts]", "walls act only through contacts: add a [contacts] table");
         }
         return;
@@ -164,7 +176,7 @@ pub(super) fn contacts_checks(c: &mut Checks, case: &Case) {
     // lists more than its neighbours' neighbours. Neither is wrong, both only slow.
     c.within("contacts.skin", k.skin, 0.01, 1.0, "(fraction of the smallest diameter)");
     c.within("contacts.max_step_fraction_of_rayleigh", k.max_step_fraction_of_rayleigh, 1e-6, 1.0, "");
-    if k.restitution_model == crate::contact::RestitutionModel::Stokes && case.fluid.kind == FluidKind::Vacuum {
+    if k.restitution_model == crate::contact::RestitutionModel::Stokes && fluid == FluidKind::Vacuum {
         c.fail(
             "contacts.restitution_model",
             "\"stokes\"",
@@ -177,19 +189,19 @@ pub(super) fn contacts_checks(c: &mut Checks, case: &Case) {
         .iter()
         .map(|g| crate::contact::rayleigh_time(0.5 * g.diameter, g.density, &mat))
         .fold(f64::INFINITY, f64::min);
-    let dt = case.dem_step();
+    let dt = time.dem_step();
     let limit = k.max_step_fraction_of_rayleigh * t_r;
     if t_r.is_finite() && dt > limit && !k.allow_large_step && c.is_empty() {
         c.fail(
             "time.step",
-            format!("{} (DEM step {dt:.4e} s with time.dem_substeps = {})", case.time.step, case.time.dem_substeps),
+            format!("{} (DEM step {dt:.4e} s with time.dem_substeps = {})", time.step, time.dem_substeps),
             &format!(
                 "a DEM step <= {limit:.4e} s = contacts.max_step_fraction_of_rayleigh ({}) x Rayleigh time {t_r:.4e} s; lower time.step, raise time.dem_substeps, soften contacts.youngs_modulus, or set contacts.allow_large_step = true",
                 k.max_step_fraction_of_rayleigh
             ),
         );
     }
-    damping_resolution_check(c, case, k, &mat, &grains, dt);
+    damping_resolution_check(c, !walls.is_empty(), k, &mat, grains, dt);
 }
 
 /// A dry restitution whose dashpots the step cannot carry would be cut to what it can (see
@@ -199,10 +211,10 @@ pub(super) fn contacts_checks(c: &mut Checks, case: &Case) {
 /// model) barely rebound either way and are left to the limiter.
 fn damping_resolution_check(
     c: &mut Checks,
-    case: &Case,
-    k: &crate::case::ContactsSpec,
+    wall: bool,
+    k: &ContactsSpec,
     mat: &crate::contact::ElasticMaterial,
-    grains: &[crate::case::GrainSpec],
+    grains: &[GrainSpec],
     dt: f64,
 ) {
     use crate::contact::{RESOLVED_DASHPOT_RATE, effective_shear, effective_youngs, impact_rate_step};
@@ -215,7 +227,6 @@ fn damping_resolution_check(
     }
     let beta = crate::contact::Damping { restitution: k.restitution }.beta();
     let speed = grains.iter().map(|g| crate::math::vec3(g.velocity).norm()).fold(1.0, f64::max);
-    let wall = !case.walls.is_empty();
     let worst = grains
         .iter()
         .filter(|g| !g.fixed)

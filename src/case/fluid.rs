@@ -2,8 +2,8 @@
 //! `[fluid.les]`), its keys, their reference rows and their checks.
 
 use super::checks::Checks;
-use super::keys::Key;
-use super::schema::Case;
+use super::forces::ForcesSpec;
+use super::key::Key;
 use serde::Deserialize;
 
 /// The reference rows of `[fluid]` (docs/guide/case-files.md).
@@ -132,8 +132,7 @@ impl FluidSpec {
 }
 
 /// The `[fluid]` table: what each kind needs, density and one viscosity.
-pub(super) fn fluid_checks(c: &mut Checks, case: &Case) {
-    let fluid = &case.fluid;
+pub(super) fn fluid_checks(c: &mut Checks, fluid: &FluidSpec, forces: &ForcesSpec) {
     if fluid.kind == FluidKind::Vacuum {
         if fluid.density != 0.0 {
             c.fail("fluid.density", fluid.density, "0 or absent for kind = \"vacuum\"");
@@ -141,7 +140,7 @@ pub(super) fn fluid_checks(c: &mut Checks, case: &Case) {
         if fluid.kinematic_viscosity.is_some() || fluid.dynamic_viscosity.is_some() {
             c.fail("fluid.kinematic_viscosity", "given", "absent for kind = \"vacuum\"");
         }
-        for m in crate::systems::forces::registry::enabled(&case.forces).filter(|m| m.samples_fluid) {
+        for m in crate::systems::forces::registry::enabled(forces).filter(|m| m.samples_fluid) {
             c.fail(format!("forces.{}", m.key), "on", "off in vacuum: it needs a fluid (give a [fluid] table)");
         }
     } else {

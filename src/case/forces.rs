@@ -2,8 +2,7 @@
 //! and checks.
 
 use super::checks::Checks;
-use super::keys::Key;
-use super::schema::Case;
+use super::key::Key;
 use crate::forces::basset::BassetMethod;
 use crate::forces::drag::DragLaw;
 use crate::forces::lift::SpinLift;
@@ -108,12 +107,12 @@ fn default_added_mass_coefficient() -> f64 {
 }
 
 /// The `[forces]` tables' own parameters.
-pub(super) fn forces_checks(c: &mut Checks, case: &Case) {
-    if let Some(am) = &case.forces.added_mass {
+pub(super) fn forces_checks(c: &mut Checks, forces: &ForcesSpec) {
+    if let Some(am) = &forces.added_mass {
         c.within("forces.added_mass.coefficient", am.coefficient, 0.0, 10.0, "(dimensionless; 0.5 for a sphere)");
     }
 
-    if let Some(b) = &case.forces.basset {
+    if let Some(b) = &forces.basset {
         let (used, unused) = match b.method {
             BassetMethod::WindowTail => (("window_steps", b.window_steps), ("history_steps", b.history_steps)),
             _ => (("history_steps", b.history_steps), ("window_steps", b.window_steps)),

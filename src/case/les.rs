@@ -2,8 +2,8 @@
 //! reference rows (docs/guide/case-files.md) and their checks.
 
 use super::checks::Checks;
-use super::keys::Key;
-use super::schema::Case;
+use super::domain::DomainSpec;
+use super::key::Key;
 use crate::les::channel::{ADVECTIVE_LIMIT, DIFFUSIVE_LIMIT};
 use serde::Deserialize;
 
@@ -208,7 +208,7 @@ impl LesSpec {
 
 /// Checks of the `[fluid.les]` table: every value in range, the driving given once, the
 /// smoothing kernel resolved by the grid, and a field to load matching the grid.
-pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
+pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
     let key = |k: &str| format!("fluid.les.{k}");
     for (d, &n) in les.cells.iter().enumerate() {
         let lo = if d == 2 { 2 } else { 1 };
@@ -309,9 +309,7 @@ pub(super) fn les_checks(c: &mut Checks, case: &Case, les: &LesSpec) {
             );
         }
     }
-    for (axis, bounds, length) in
-        [("x", case.domain.periodic_x, les.size[0]), ("y", case.domain.periodic_y, les.size[1])]
-    {
+    for (axis, bounds, length) in [("x", domain.periodic_x, les.size[0]), ("y", domain.periodic_y, les.size[1])] {
         if let Some([a, b]) = bounds {
             if a != 0.0 || (b - length).abs() > 1e-12 * length {
                 c.fail(

@@ -3,10 +3,12 @@
 
 mod checks;
 mod contacts;
+mod domain;
 mod error;
 mod extends;
 mod fluid;
 mod forces;
+mod key;
 pub mod keys;
 mod les;
 mod particles;
@@ -18,6 +20,7 @@ mod validate;
 mod validate_grains;
 
 pub use contacts::{ContactsSpec, Detection, WallSpec};
+pub use domain::DomainSpec;
 pub use error::{CaseError, Invalid};
 pub use fluid::{FluidKind, FluidSpec};
 pub use forces::{AddedMassSpec, BassetSpec, DragSpec, ForcesSpec, LiftSpec, NoKeys};

@@ -4,15 +4,17 @@
 
 use super::checks::Checks;
 use super::fluid::FluidKind;
-use super::keys::Key;
-use super::schema::{Case, GrainSpec, HexBedSpec, LatticeSpec};
+use super::key::Key;
+use crate::bed::{GrainSpec, HexBedSpec, LatticeSpec};
 use serde::Deserialize;
 
 /// The reference rows of `[particles]`.
 #[rustfmt::skip]
 pub(super) const KEYS: &[Key] = &[
     Key { name: "`[[particles.grains]]`", unit: "", default: "at least one grain or a generator (none with `les`)", allowed: "", meaning: "one grain per entry" },
-    Key { name: "`particles.grains[i].diameter`", unit: "m", default: "required", allowed: "> 0", meaning: "" }, Key { name: "`particles.grains[i].density`", unit: "kg/m³", default: "required", allowed: "> 0", meaning: "" }, Key { name: "`particles.grains[i].position`", unit: "m", default: "required", allowed: "finite", meaning: "initial centre" },
+    Key { name: "`particles.grains[i].diameter`", unit: "m", default: "required", allowed: "> 0", meaning: "" },
+    Key { name: "`particles.grains[i].density`", unit: "kg/m³", default: "required", allowed: "> 0", meaning: "" },
+    Key { name: "`particles.grains[i].position`", unit: "m", default: "required", allowed: "finite", meaning: "initial centre" },
     Key { name: "`particles.grains[i].velocity`", unit: "m/s", default: "`[0, 0, 0]`", allowed: "finite", meaning: "initial velocity" },
     Key { name: "`particles.grains[i].spin`", unit: "rad/s", default: "`[0, 0, 0]`", allowed: "finite", meaning: "initial angular velocity" },
     Key { name: "`particles.grains[i].fixed`", unit: "–", default: "`false`", allowed: "bool", meaning: "a fixed grain takes part in contacts but never moves" },
@@ -27,7 +29,8 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`particles.hex_bed.layers`", unit: "–", default: "required", allowed: ">= 1", meaning: "close-packed (ABAB) layers of fixed grains" },
     Key { name: "`particles.hex_bed.extent`", unit: "m", default: "required", allowed: "each >= 2 D", meaning: "bed size in x, y (the periodic box)" },
     Key { name: "`particles.hex_bed.base`", unit: "m", default: "required", allowed: "finite", meaning: "height of the lowest layer's centres" },
-    Key { name: "`particles.hex_bed.jitter`", unit: "fraction of D", default: "`0`", allowed: "0 to 0.2", meaning: "" }, Key { name: "`particles.hex_bed.seed`, `.diameter`, `.density`", unit: "–, m, kg/m³", default: "`0`, required, required", allowed: "", meaning: "" },
+    Key { name: "`particles.hex_bed.jitter`", unit: "fraction of D", default: "`0`", allowed: "0 to 0.2", meaning: "" },
+    Key { name: "`particles.hex_bed.seed`, `.diameter`, `.density`", unit: "–, m, kg/m³", default: "`0`, required, required", allowed: "", meaning: "" },
     Key { name: "`particles.bed_file.path`", unit: "–", default: "required", allowed: "a CSV from `saltus bed`", meaning: "grains loaded from a saved bed; a relative path is taken from the working directory, or else from the case file's folder" },
     Key { name: "`particles.bed_file.fixed_below`", unit: "m", default: "none", allowed: "finite", meaning: "grains with centres below this are fixed" },
 ];
@@ -83,8 +86,7 @@ pub struct GeneratorSpec {
 }
 
 /// The `[particles]` sources: each one's values, and at least one grain unless the scene is flow alone.
-pub(super) fn particles_checks(c: &mut Checks, case: &Case) {
-    let p = &case.particles;
+pub(super) fn particles_checks(c: &mut Checks, p: &ParticlesSpec, fluid: FluidKind) {
     for (i, g) in p.grains.iter().enumerate() {
         let key = |k: &str| format!("particles.grains[{i}].{k}");
         c.positive(key("diameter"), g.diameter, "[m]");
@@ -153,7 +155,7 @@ pub(super) fn particles_checks(c: &mut Checks, case: &Case) {
         || p.lattice.is_some()
         || p.hex_bed.is_some()
         || !p.loaded_bed.is_empty();
-    if !any_grain && case.fluid.kind != FluidKind::Les {
+    if !any_grain && fluid != FluidKind::Les {
         c.fail(
             "particles",
             "no grains",

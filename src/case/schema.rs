@@ -4,9 +4,10 @@
 //! (`saltus schema --markdown`).
 
 use super::contacts::{ContactsSpec, WallSpec};
+use super::domain::DomainSpec;
 use super::fluid::FluidSpec;
 use super::forces::ForcesSpec;
-use super::keys::Key;
+use super::key::Key;
 use super::particles::ParticlesSpec;
 use super::statistics::StatisticsSpec;
 use super::time::{IntegratorSpec, OutputSpec, TimeSpec};
@@ -18,17 +19,9 @@ use serde::Deserialize;
 pub(super) const KEYS: &[Key] = &[
     Key { name: "`extends`", unit: "–", default: "absent", allowed: "a case file's path (as given, or beside this file)", meaning: "this case is that one with this file's keys over it: tables merge key by key, any other value replaces the base's; the run's output attaches the merged case" },
     Key { name: "`name`", unit: "–", default: r#"`"saltus"`"#, allowed: "non-empty, no `/`", meaning: "scenario name; default output `<name>.mcap`" },
-    Key { name: "`description`", unit: "–", default: r#"`""`"#, allowed: "text", meaning: "shown by `check`" }, Key { name: "`gravity`", unit: "m/s²", default: "`[0, 0, -9.81]`", allowed: "finite", meaning: "gravitational acceleration (z up); acts through `[forces.buoyancy_gravity]`" },
+    Key { name: "`description`", unit: "–", default: r#"`""`"#, allowed: "text", meaning: "shown by `check`" },
+    Key { name: "`gravity`", unit: "m/s²", default: "`[0, 0, -9.81]`", allowed: "finite", meaning: "gravitational acceleration (z up); acts through `[forces.buoyancy_gravity]`" },
 ];
-
-/// The reference rows of `[domain]`.
-pub(super) const DOMAIN_KEYS: &[Key] = &[Key {
-    name: "`domain.periodic_x`, `domain.periodic_y`",
-    unit: "m",
-    default: "none",
-    allowed: "bounds more than 2 D apart",
-    meaning: "periodic directions",
-}];
 
 /// One scene.
 #[derive(Clone, Debug, Deserialize)]
@@ -79,15 +72,6 @@ fn default_gravity() -> [f64; 3] {
     [0.0, 0.0, -9.81]
 }
 
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DomainSpec {
-    /// Periodic in x between these bounds [m].
-    pub periodic_x: Option<[f64; 2]>,
-    /// Periodic in y between these bounds [m].
-    pub periodic_y: Option<[f64; 2]>,
-}
-
 impl Case {
     /// The output file this case writes when the command line names none.
     pub fn output_path(&self) -> String {
@@ -96,7 +80,7 @@ impl Case {
 
     /// The DEM (particle) step [s].
     pub fn dem_step(&self) -> f64 {
-        self.time.step / self.time.dem_substeps.max(1) as f64
+        self.time.dem_step()
     }
 
     /// DEM steps over which a moving grain's fluid forces are held (`time.coupling_substeps`).

@@ -2,8 +2,9 @@
 //! reference rows and checks.
 
 use super::checks::Checks;
-use super::keys::Key;
-use super::schema::Case;
+use super::domain::DomainSpec;
+use super::key::Key;
+use crate::bed::GrainSpec;
 use serde::Deserialize;
 
 /// The reference rows of `[statistics]`.
@@ -56,11 +57,20 @@ fn default_batch() -> f64 {
     0.05
 }
 
-pub(super) fn statistics_checks(c: &mut Checks, case: &Case) {
-    let Some(s) = &case.statistics else { return };
+/// The `[statistics]` table, with what hops need: contacts, a box periodic in x and y, a moving
+/// grain, and a start before the end.
+pub(super) fn statistics_checks(
+    c: &mut Checks,
+    s: Option<&StatisticsSpec>,
+    end: f64,
+    contacts: bool,
+    domain: &DomainSpec,
+    grains: &[GrainSpec],
+) {
+    let Some(s) = s else { return };
     c.non_negative("statistics.start", s.start, "[s]");
-    if s.start.is_finite() && s.start >= case.time.end {
-        c.fail("statistics.start", s.start, &format!("before time.end = {} s", case.time.end));
+    if s.start.is_finite() && s.start >= end {
+        c.fail("statistics.start", s.start, &format!("before time.end = {end} s"));
     }
     c.finite("statistics.rest_level", s.rest_level, "[m]");
     c.finite("statistics.bed_top", s.bed_top, "[m]");
@@ -70,17 +80,17 @@ pub(super) fn statistics_checks(c: &mut Checks, case: &Case) {
     if let Some(v) = s.moving_speed {
         c.positive("statistics.moving_speed", v, "[m/s] (a loose grain faster than this is moving)");
     }
-    if case.contacts.is_none() {
+    if !contacts {
         c.fail("statistics", "given without [contacts]", "hops are told from bed contacts: add a [contacts] table");
     }
-    if case.domain.periodic_x.is_none() || case.domain.periodic_y.is_none() {
+    if domain.periodic_x.is_none() || domain.periodic_y.is_none() {
         c.fail(
             "statistics",
             "given without domain.periodic_x and domain.periodic_y",
             "a box periodic in x and y (the transport rate is per unit width of that box)",
         );
     }
-    if !case.grains().iter().any(|g| !g.fixed) {
+    if !grains.iter().any(|g| !g.fixed) {
         c.fail("statistics", "given with no moving grain", "at least one grain that is not fixed");
     }
 }

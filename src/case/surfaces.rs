@@ -3,8 +3,9 @@
 //! the Hertz–Mindlin law (`systems/contacts/surfaces.rs`).
 
 use super::checks::Checks;
+use super::domain::DomainSpec;
 use super::error::Invalid;
-use super::keys::Key;
+use super::key::Key;
 use crate::surface::{Geometry, Surface, read_heightfield_csv, read_obj};
 use serde::Deserialize;
 use std::path::Path;
@@ -240,14 +241,14 @@ pub(super) fn load_surfaces(surfaces: &mut [SurfaceSpec], origin: &str) -> Vec<I
 
 /// Checks of the surfaces against the rest of the case: their material, the contacts they need,
 /// and the periodic box a heightfield must tile.
-pub(super) fn surface_checks(c: &mut Checks, case: &super::Case) {
-    if case.surfaces.is_empty() {
+pub(super) fn surface_checks(c: &mut Checks, surfaces: &[SurfaceSpec], contacts: bool, domain: &DomainSpec) {
+    if surfaces.is_empty() {
         return;
     }
-    if case.contacts.is_none() {
+    if !contacts {
         c.fail("surfaces", "given without [contacts]", "surfaces act only through contacts: add a [contacts] table");
     }
-    for (i, s) in case.surfaces.iter().enumerate() {
+    for (i, s) in surfaces.iter().enumerate() {
         if let Some(t) = s.translation {
             c.finite_vec(format!("surfaces[{i}].translation"), t, "[m]");
         }
@@ -257,9 +258,7 @@ pub(super) fn surface_checks(c: &mut Checks, case: &super::Case) {
         };
         let span = |k: usize, n: usize| spacing[k] * (n as f64 - 1.0);
         let spans = [span(0, heights[0].len()), span(1, heights.len())];
-        for (k, (axis, period)) in
-            [("x", case.domain.periodic_x), ("y", case.domain.periodic_y)].into_iter().enumerate()
-        {
+        for (k, (axis, period)) in [("x", domain.periodic_x), ("y", domain.periodic_y)].into_iter().enumerate() {
             let Some([lo, hi]) = period else { continue };
             let tol = 1e-9 * (hi - lo).abs();
             if (origin[k] - lo).abs() > tol || (origin[k] + spans[k] - hi).abs() > tol {

@@ -1,8 +1,7 @@
 //! The `[time]`, `[integrator]` and `[output]` tables: keys, reference rows and checks.
 
 use super::checks::Checks;
-use super::keys::Key;
-use super::schema::Case;
+use super::key::Key;
 use crate::integrate::crank_nicolson::ALPHA_STABLE_MIN;
 use serde::Deserialize;
 
@@ -12,7 +11,8 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`time.step`", unit: "s", default: "required", allowed: "> 0, <= `time.end`, at most 1e10 steps", meaning: "fluid (outer) time step" },
     Key { name: "`time.dem_substeps`", unit: "–", default: "`1`", allowed: ">= 1", meaning: "DEM steps per fluid step; the DEM step is `step / dem_substeps`, the fluid is sampled once per outer step" },
     Key { name: "`time.coupling_substeps`", unit: "DEM steps", default: "`1`", allowed: "1 to `dem_substeps`", meaning: "the coupling interval: each moving grain's fluid forces are evaluated at its first DEM step and held over it, the drag staying implicit in the grain's velocity with the held coefficient and the Basset force evaluated at every step; intervals start with each fluid step (Numerics, Multi-rate coupling)" },
-    Key { name: "`time.end`", unit: "s", default: "required", allowed: "> 0", meaning: "simulated duration" }, Key { name: "`time.output_interval`", unit: "s", default: "required", allowed: ">= `time.step`", meaning: "interval between frames" },
+    Key { name: "`time.end`", unit: "s", default: "required", allowed: "> 0", meaning: "simulated duration" },
+    Key { name: "`time.output_interval`", unit: "s", default: "required", allowed: ">= `time.step`", meaning: "interval between frames" },
     Key { name: "`integrator.crank_nicolson_alpha`", unit: "–", default: "`0.5`", allowed: "0.5 to 1", meaning: "implicitness of the drag update; below 0.5 it is only conditionally stable" },
     Key { name: "`output.path`", unit: "–", default: "`<name>.mcap`", allowed: "non-empty", meaning: "output file (`--out` overrides)" },
 ];
@@ -37,6 +37,13 @@ pub struct TimeSpec {
     pub end: f64,
     /// Interval between recorded frames [s].
     pub output_interval: f64,
+}
+
+impl TimeSpec {
+    /// The DEM (particle) step [s].
+    pub fn dem_step(&self) -> f64 {
+        self.step / self.dem_substeps.max(1) as f64
+    }
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -69,8 +76,7 @@ pub struct OutputSpec {
 }
 
 /// The `[time]` and `[integrator]` tables.
-pub(super) fn time_checks(c: &mut Checks, case: &Case) {
-    let t = &case.time;
+pub(super) fn time_checks(c: &mut Checks, t: &TimeSpec, integrator: &IntegratorSpec) {
     if t.dem_substeps == 0 {
         c.fail("time.dem_substeps", 0, "an integer >= 1");
     }
@@ -100,7 +106,7 @@ pub(super) fn time_checks(c: &mut Checks, case: &Case) {
 
     c.within(
         "integrator.crank_nicolson_alpha",
-        case.integrator.crank_nicolson_alpha,
+        integrator.crank_nicolson_alpha,
         ALPHA_STABLE_MIN,
         1.0,
         "(below 0.5 the drag update is only conditionally stable)",
@@ -108,8 +114,8 @@ pub(super) fn time_checks(c: &mut Checks, case: &Case) {
 }
 
 /// The `[output]` table.
-pub(super) fn output_checks(c: &mut Checks, case: &Case) {
-    if let Some(path) = &case.output.path {
+pub(super) fn output_checks(c: &mut Checks, output: &OutputSpec) {
+    if let Some(path) = &output.path {
         if path.is_empty() {
             c.fail("output.path", "\"\"", "a file path ending in .mcap");
         }

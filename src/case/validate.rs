@@ -74,20 +74,36 @@ pub(super) fn problems(case: &Case) -> Vec<Invalid> {
         c.fail("name", format!("{:?}", case.name), "a non-empty name without path separators");
     }
     c.finite_vec("gravity", case.gravity, "[m/s^2]");
-    super::fluid::fluid_checks(&mut c, case);
-    super::particles::particles_checks(&mut c, case);
+    super::fluid::fluid_checks(&mut c, &case.fluid, &case.forces);
+    super::particles::particles_checks(&mut c, &case.particles, case.fluid.kind);
     // The sources' grains are built only from valid keys.
     if c.is_empty() {
         super::validate_grains::grain_checks(&mut c, case);
     }
-    super::forces::forces_checks(&mut c, case);
-    super::contacts::contacts_checks(&mut c, case);
-    super::surfaces::surface_checks(&mut c, case);
-    super::statistics::statistics_checks(&mut c, case);
+    super::forces::forces_checks(&mut c, &case.forces);
+    let grains = case.grains();
+    super::contacts::contacts_checks(
+        &mut c,
+        case.contacts.as_ref(),
+        &case.walls,
+        &grains,
+        &case.domain,
+        case.fluid.kind,
+        &case.time,
+    );
+    super::surfaces::surface_checks(&mut c, &case.surfaces, case.contacts.is_some(), &case.domain);
+    super::statistics::statistics_checks(
+        &mut c,
+        case.statistics.as_ref(),
+        case.time.end,
+        case.contacts.is_some(),
+        &case.domain,
+        &grains,
+    );
     if let Some(les) = &case.fluid.les {
-        super::les::les_checks(&mut c, case, les);
+        super::les::les_checks(&mut c, les, &case.domain);
     }
-    super::time::time_checks(&mut c, case);
-    super::time::output_checks(&mut c, case);
+    super::time::time_checks(&mut c, &case.time, &case.integrator);
+    super::time::output_checks(&mut c, &case.output);
     c.into_problems()
 }

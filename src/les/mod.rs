@@ -4,7 +4,6 @@
 //! projection per substep with a direct FFT + tridiagonal Poisson solver.
 
 pub mod advection;
-pub mod build;
 pub mod channel;
 pub mod closures;
 pub mod gradient;

@@ -1,10 +1,11 @@
-//! The channel flow a case's `[fluid.les]` table describes: grid, walls, closure, driving and
+//! The channel flow a case's `[fluid.les]` table describes, built here in the ECS layer so
+//! that the LES kernels know nothing of the case schema: grid, walls, closure, driving and
 //! the start field (at rest, laminar, perturbed, or loaded from a saved run).
 
-use super::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
-use super::initial::{laminar_profile, perturbed, reichardt_u_plus};
-use super::{ChannelFlow, Closure, Driving, Grid, Wall, Walls};
 use crate::case::{ClosureKind, InitialKind, LesSpec, TopKind};
+use crate::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
+use crate::les::initial::{laminar_profile, perturbed, reichardt_u_plus};
+use crate::les::{ChannelFlow, Closure, Driving, Grid, Wall, Walls};
 
 /// Spanwise spacing of the perturbation's streaks in wall units, `100 nu / u*`: the spacing of
 /// the near-wall streaks of wall turbulence (Kline, Reynolds, Schraub & Runstadler 1967), so
@@ -49,8 +50,8 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
     flow.threads = crate::case::Case::thread_count(spec.threads);
     let h = grid.height();
     if let Some(path) = &spec.load {
-        let snap =
-            super::restart::load(std::path::Path::new(path)).map_err(|e| format!("`fluid.les.load` = {path}: {e}"))?;
+        let snap = crate::les::restart::load(std::path::Path::new(path))
+            .map_err(|e| format!("`fluid.les.load` = {path}: {e}"))?;
         if snap.grid.n != grid.n {
             return Err(format!(
                 "`fluid.les.load` = {path}: its grid {:?} is not the case's {:?}",
