@@ -171,7 +171,7 @@ fn smallest_rayleigh_time(case: &Case) -> Option<f64> {
 mod tests {
     use super::*;
 
-    const SETTLING: &str = include_str!("../../cases/settling_grain.toml");
+    const SETTLING: &str = include_str!("../../../cases/settling_grain.toml");
 
     #[test]
     fn values_are_toml_literals_and_bare_words_are_strings() {
@@ -209,7 +209,7 @@ mod tests {
 
     #[test]
     fn dem_substeps_keeps_the_dem_step_and_stretches_the_fluid_step() {
-        let hex = include_str!("../../cases/saltation_loglaw_hex_t2.toml");
+        let hex = include_str!("../../../cases/saltation_loglaw_hex_t2.toml");
         let base = Case::from_toml_str(hex, "hex").unwrap();
         for n in [1, 5, 50] {
             let c = apply(hex, "hex", "dem_substeps", &Value::Integer(n)).unwrap();
