@@ -1,17 +1,15 @@
 //! Basset quadratures: accuracy against the exact Maxey–Riley settling solution
 //! ([`saltus::forces::basset::exact`]) and cost per
 //! particle-step, for histories of 1e2 to 1e5 steps. Prints a table and writes
-//! `target/bench-results/basset.csv` and `basset.svg`.
+//! `target/bench-results/basset.csv`, `basset.svg` and `basset.png`.
 //!
 //! Run: `cargo bench --bench basset`
-
-#[path = "support/svg.rs"]
-mod svg;
 
 use saltus::case::{BassetSpec, Case};
 use saltus::derived::{added_mass_response_time, stokes_response_time};
 use saltus::forces::basset::{BassetHistory, BassetKernel, BassetMethod};
 use saltus::math::Vec3;
+use saltus::plot::{Axis, Chart, Figure, Series};
 use saltus::systems::run::Simulation;
 use std::hint::black_box;
 use std::time::Instant;
@@ -125,18 +123,22 @@ fn main() {
                 window_costs.push(ns);
             }
         }
-        err_series.push(svg::Series { label: format!("{m:?}"), points: e_pts });
-        cost_series.push(svg::Series { label: format!("{m:?}"), points: c_pts });
+        err_series.push(Series::measured(format!("{m:?}"), e_pts.into_iter().map(|(n, e)| (n, e, 0.0))).joined());
+        cost_series.push(Series::measured(format!("{m:?}"), c_pts.into_iter().map(|(n, c)| (n, c, 0.0))).joined());
     }
     let ratio = window_costs.last().unwrap() / window_costs.first().unwrap();
     println!("window_tail cost at 1e5 steps / at 1e2 steps: {ratio:.3} (goal <= 1.2)");
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-results");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("basset.csv"), csv).unwrap();
-    let plot = svg::loglog_panels(&[
-        ("Error vs exact settling", "history steps", "max |u - u_exact| / u_t", err_series),
-        ("Cost", "history steps", "ns per particle-step", cost_series),
-    ]);
-    std::fs::write(dir.join("basset.svg"), plot).unwrap();
-    println!("wrote {}/basset.csv and basset.svg", dir.display());
+    // One run per point: the error is exact (no sampling) and the cost a single timing.
+    let chart = |title: &str, y: &str, series: Vec<Series>| {
+        series.into_iter().fold(Chart::new(title, Axis::log("history steps"), Axis::log(y)), Chart::with)
+    };
+    let errors = chart("Error against exact settling", "max |u - u_exact| / u_t", err_series);
+    let costs = chart("Cost", "ns per particle-step", cost_series);
+    let figure = Figure::row(&[&errors, &costs]);
+    std::fs::write(dir.join("basset.svg"), figure.svg()).unwrap();
+    std::fs::write(dir.join("basset.png"), figure.png().expect("plot")).unwrap();
+    println!("wrote {}/basset.csv, basset.svg and basset.png", dir.display());
 }

@@ -203,9 +203,9 @@ fn main() {
     let mut runs = done.into_inner().unwrap();
     runs.sort_by(|a, b| a.scene.case.cmp(&b.scene.case));
     std::fs::write(out.join("report.md"), report::markdown(&runs)).expect("report.md");
-    for (stem, svg, png) in report::plots(&runs) {
-        std::fs::write(out.join(format!("{stem}.svg")), svg).expect("plot");
-        std::fs::write(out.join(format!("{stem}.png")), png).expect("plot");
+    for (stem, figure) in report::plots(&runs) {
+        std::fs::write(out.join(format!("{stem}.svg")), figure.svg()).expect("plot");
+        std::fs::write(out.join(format!("{stem}.png")), figure.png().expect("plot")).expect("plot");
     }
     println!("report: {}", out.join("report.md").display());
 }

@@ -8,7 +8,8 @@
 //!   reports, export.
 //! - [`systems`] (the `systems/` folder): the bevy_ecs layer — components, resources, one
 //!   system per job, the schedule built from a case, the MCAP recorder, the run loop.
-//! - `src/main.rs`: the `saltus` command line.
+//! - `src/plot.rs`: every figure (charts as SVG, rendered to PNG).
+//! - `src/main.rs`, `src/cli/`: the `saltus` command line.
 //!
 //! All quantities are f64 in SI units.
 
@@ -19,6 +20,7 @@ pub use saltus_kernels::{
 pub mod bed;
 pub mod case;
 pub mod export;
+pub mod plot;
 pub mod saltation;
 
 #[path = "../systems/mod.rs"]

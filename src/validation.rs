@@ -1,7 +1,5 @@
 //! Comparison of a channel run's mean profile with the direct simulation of Moser, Kim &
-//! Mansour (1999, Phys. Fluids 11:943) at Re_tau = 178 (anchors section 5), and a plot of both.
-
-use std::fmt::Write as _;
+//! Mansour (1999, Phys. Fluids 11:943) at Re_tau = 178 (anchors section 5).
 
 /// MKM mean velocity: (y+, U+).
 pub const MKM_U_PLUS: [(f64, f64); 11] = [
@@ -54,74 +52,6 @@ pub fn compare(profile: &[(f64, f64)]) -> Vec<Row> {
             Row { y_plus: y, reference: r, ours }
         })
         .collect()
-}
-
-/// An SVG of U+ against log y+: the run as a line, MKM as points.
-pub fn plot_svg(title: &str, profile: &[(f64, f64)]) -> String {
-    let (w, h, m) = (640.0, 440.0, 60.0);
-    let (x0, x1) = (0.5f64.ln(), 300.0f64.ln());
-    let (y0, y1) = (0.0, 22.0);
-    let px = |yp: f64| m + (yp.max(0.5).ln() - x0) / (x1 - x0) * (w - 1.5 * m);
-    let py = |u: f64| h - m - (u - y0) / (y1 - y0) * (h - 1.8 * m);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">"##
-    );
-    let _ = writeln!(
-        s,
-        r##"<rect width="100%" height="100%" fill="white"/><text x="{m}" y="24" font-size="14">{title}</text>"##
-    );
-    for d in [1.0, 10.0, 100.0] {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{0}" y1="{1}" x2="{0}" y2="{2}" stroke="#ddd"/><text x="{0}" y="{3}" text-anchor="middle">{d}</text>"##,
-            px(d),
-            py(y0),
-            py(y1),
-            py(y0) + 16.0
-        );
-    }
-    for u in [0.0, 5.0, 10.0, 15.0, 20.0] {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="#ddd"/><text x="{3}" y="{4}" text-anchor="end">{u}</text>"##,
-            px(0.5),
-            py(u),
-            px(300.0),
-            px(0.5) - 6.0,
-            py(u) + 4.0
-        );
-    }
-    let _ = writeln!(
-        s,
-        r##"<text x="{}" y="{}" text-anchor="middle">y+</text><text x="16" y="{}" transform="rotate(-90 16 {})">U+</text>"##,
-        w / 2.0,
-        h - 14.0,
-        h / 2.0,
-        h / 2.0
-    );
-    let points: Vec<String> =
-        profile.iter().filter(|p| p.0 <= 300.0).map(|(y, u)| format!("{:.1},{:.1}", px(*y), py(*u))).collect();
-    let _ = writeln!(s, r##"<polyline fill="none" stroke="#1f77b4" stroke-width="2" points="{}"/>"##, points.join(" "));
-    for (y, u) in MKM_U_PLUS {
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{:.1}" cy="{:.1}" r="4" fill="none" stroke="#d62728" stroke-width="1.5"/>"##,
-            px(y),
-            py(u)
-        );
-    }
-    let _ = writeln!(
-        s,
-        r##"<text x="{}" y="{}" fill="#1f77b4">saltus</text><text x="{}" y="{}" fill="#d62728">MKM 1999, Re_tau 178</text>"##,
-        w - 2.8 * m,
-        h - 2.2 * m,
-        w - 2.8 * m,
-        h - 2.2 * m + 16.0
-    );
-    s.push_str("</svg>\n");
-    s
 }
 
 /// Reads the wall-unit profile `(z+, U+)` and the header's C_f from a profile CSV written by

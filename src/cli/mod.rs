@@ -66,8 +66,9 @@ enum Command {
         case: PathBuf,
     },
     /// Compare saltation summaries (`<stem>.summary.json` of runs with `[statistics]`) with the
-    /// flume record: writes DIR/report.md and SVG plots of hop height, length and velocity
-    /// against the transport stage and of q* against the Shields number.
+    /// flume record: writes DIR/report.md and plots (SVG and PNG) of hop height, length and velocity
+    /// against the transport stage, of q* and of the moving grains' velocity against the
+    /// Shields number.
     Report {
         /// Summary files.
         #[arg(required = true)]

@@ -26,9 +26,15 @@ pub(super) fn report(summaries: &[PathBuf], out: &Path) -> ExitCode {
         return ExitCode::FAILURE;
     }
     let mut files = vec![(String::from("report.md"), saltus::saltation::report::markdown(&runs).into_bytes())];
-    for (stem, svg, png) in saltus::saltation::report::plots(&runs) {
-        files.push((format!("{stem}.svg"), svg.into_bytes()));
-        files.push((format!("{stem}.png"), png));
+    for (stem, figure) in saltus::saltation::report::plots(&runs) {
+        match figure.png() {
+            Ok(png) => files.push((format!("{stem}.png"), png)),
+            Err(e) => {
+                eprintln!("error: {stem}.png: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+        files.push((format!("{stem}.svg"), figure.svg().into_bytes()));
     }
     for (name, bytes) in files {
         let path = out.join(name);

@@ -3,6 +3,7 @@
 
 use super::run::{Continuity, run_then};
 use super::{EXIT_BAD_INPUT, load, refuse};
+use saltus::plot::{Axis, Chart, Corner, Figure, Series};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -89,9 +90,22 @@ pub(super) fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
         let stem = les.profiles.clone().unwrap_or_else(|| format!("{}_profiles.csv", case.name));
         let svg = std::path::Path::new(&stem).with_extension("svg");
         let title = format!("{} ({kind} channel, Re_tau {re_tau:.0}, C_f {cf:.3e})", case.name);
-        if let Err(e) = std::fs::write(&svg, saltus::validation::plot_svg(&title, &profile)) {
-            eprintln!("error: cannot write {}: {e}", svg.display());
-            return ExitCode::FAILURE;
+        let figure = profile_figure(&title, &profile);
+        let images =
+            figure.png().map(|png| [(svg.clone(), figure.svg().into_bytes()), (svg.with_extension("png"), png)]);
+        match images {
+            Ok(images) => {
+                for (path, bytes) in images {
+                    if let Err(e) = std::fs::write(&path, bytes) {
+                        eprintln!("error: cannot write {}: {e}", path.display());
+                        return ExitCode::FAILURE;
+                    }
+                }
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
         }
         if les.profiles.is_none() {
             if let Err(e) = std::fs::write(&stem, means.csv(nu, les.statistics.span, les.statistics.samples)) {
@@ -99,8 +113,21 @@ pub(super) fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
                 return ExitCode::FAILURE;
             }
         }
-        println!("profile CSV {stem}, plot {}", svg.display());
+        println!("profile CSV {stem}, plot {} (and .png)", svg.display());
         println!("run time    {wall:.1} s wall");
         ExitCode::SUCCESS
     })
+}
+
+/// U+ against y+ (log): the run's profile as a line, Moser, Kim & Mansour's as open circles.
+fn profile_figure(title: &str, profile: &[(f64, f64)]) -> Figure {
+    let chart = Chart::new(
+        title,
+        Axis::log("y+ = y u_tau / nu").range(0.5, 300.0),
+        Axis::linear("U+ = U / u_tau").range(0.0, 22.0),
+    )
+    .with(Series::line("saltus", profile.iter().copied().filter(|p| p.0 <= 300.0)))
+    .with(Series::reference("Moser, Kim & Mansour (1999), Re_tau 178", saltus::validation::MKM_U_PLUS))
+    .legend(Corner::BottomRight);
+    Figure::of(&chart)
 }

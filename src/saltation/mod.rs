@@ -8,8 +8,6 @@ pub mod hops;
 pub mod moments;
 pub mod moving;
 pub mod near_bed;
-pub mod plot;
-pub mod raster;
 pub mod report;
 pub mod summary;
 pub mod transport;

@@ -229,8 +229,9 @@ fn write_files(
                         req.knob, row.label, o.value, o.half_width, e.relative, e.half_width, m.cost
                     );
                 }
-                let worst = errs.iter().map(Error::upper).fold(0.0, f64::max);
-                let label = if worst == 0.0 { format!("{} (reference)", row.label) } else { row.label.clone() };
+                let worst = errs.iter().copied().max_by(|a, b| a.upper().total_cmp(&b.upper()));
+                let worst = worst.unwrap_or(Error { relative: 0.0, half_width: 0.0 });
+                let label = if worst.upper() == 0.0 { format!("{} (reference)", row.label) } else { row.label.clone() };
                 points.push((label, m.cost, worst));
             }
             Err(e) => {
@@ -240,8 +241,9 @@ fn write_files(
     }
     // Not `with_extension`: case names may hold dots (`..._t0.5`).
     let path = |ext: &str| dir.join(format!("{case}_{}.{ext}", req.knob.replace('.', "_")));
-    let (svg, png) = front::images(&front::plot(&format!("{case}: {}", req.knob), &points));
-    let files = [(path("csv"), csv.into_bytes()), (path("svg"), svg.into_bytes()), (path("png"), png)];
+    let figure = front::plot(&format!("{case}: {}", req.knob), &points);
+    let png = figure.png()?;
+    let files = [(path("csv"), csv.into_bytes()), (path("svg"), figure.svg().into_bytes()), (path("png"), png)];
     let mut written = Vec::new();
     for (path, bytes) in files {
         std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -1,5 +1,5 @@
-//! A plot as a list of shapes in image coordinates (pixels, y down), written as SVG here and
-//! rasterised to PNG by `raster.rs`: both images come from one drawing.
+//! A drawing as a list of shapes in image coordinates (pixels, y down) and its SVG text; the
+//! PNG is rendered from that same SVG (`png.rs`), so both images come from one drawing.
 
 /// Where a text's x coordinate lies along it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,6 +39,12 @@ pub enum Shape {
         centre: (f64, f64),
         r: f64,
         fill: &'static str,
+    },
+    /// A circle's outline, 1.5 px wide.
+    Ring {
+        centre: (f64, f64),
+        r: f64,
+        stroke: &'static str,
     },
     /// Text with its baseline at `y`; `rotate` turns it a quarter anticlockwise about (x, y).
     Text {
@@ -87,6 +93,10 @@ pub fn svg(width: f64, height: f64, shapes: &[Shape]) -> String {
             Shape::Circle { centre, r, fill } => {
                 format!("<circle cx='{:.1}' cy='{:.1}' r='{r}' fill='{fill}'/>\n", centre.0, centre.1)
             }
+            Shape::Ring { centre, r, stroke } => format!(
+                "<circle cx='{:.1}' cy='{:.1}' r='{r}' fill='none' stroke='{stroke}' stroke-width='1.5'/>\n",
+                centre.0, centre.1
+            ),
             Shape::Text { x, y, text, size, anchor, rotate, fill } => {
                 let anchor = match anchor {
                     Anchor::Start => "start",
