@@ -19,6 +19,7 @@ pub use saltus_kernels::{
 
 pub mod bed;
 pub mod case;
+pub mod decompose;
 pub mod export;
 pub mod plot;
 pub mod saltation;

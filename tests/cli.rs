@@ -167,6 +167,28 @@ fn every_case_in_the_cases_folder_passes_check() {
     assert!(n >= 5, "found {n} cases");
 }
 
+#[test]
+fn check_with_ranks_plans_bricks_that_share_the_bed_and_refuses_bricks_below_the_cut_off() {
+    // The LES mobile bed: a 16 x 6 mm box, 2080 grains of 0.5 mm, skin 0.2 D (cut-off 0.6 mm),
+    // 32 x 12 x 32 cells. Two ranks cut across x: every grain on one rank, each rank holding
+    // half the bed within a row of grains, the LES columns halved.
+    let dir = scratch_dir("check_ranks");
+    let case = repo_path("cases/saltation_les_mobile_t2.toml");
+    let (code, out, err) = saltus(&["check", case.to_str().unwrap(), "--ranks", "2"], &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("ranks           2: 2 x 1 bricks of 8.0000e-3 x 6.0000e-3 m"), "{out}");
+    let line = out.lines().find(|l| l.starts_with("grains per rank")).expect("grains per rank");
+    let n: Vec<usize> = line.split_whitespace().filter_map(|t| t.parse().ok()).collect();
+    assert_eq!(n.len(), 3, "{line}");
+    assert_eq!(n[2], 2080);
+    assert!(n[0] <= n[1] && n[0] + n[1] >= 2079 && n[1] - n[0] <= 16, "an even share: {line}");
+    assert!(out.contains("LES per rank    6144 to 6144 cells ([16, 12, 32] at most)"), "{out}");
+    // 29 ranks (a prime) can only be 29 bricks along x, 0.55 mm across: under the cut-off.
+    let (code, _, err) = saltus(&["check", case.to_str().unwrap(), "--ranks", "29"], &dir);
+    assert_eq!(code, 2);
+    assert!(err.contains("--ranks 29") && err.contains("at least 6.0000e-4 m across"), "{err}");
+}
+
 fn les_text() -> String {
     std::fs::read_to_string(repo_path("cases/saltation_les.toml")).unwrap()
 }

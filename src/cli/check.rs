@@ -328,3 +328,74 @@ fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesF
         case.time.step
     );
 }
+
+/// The decomposition a run of `case` over `ranks` ranks would use: the bricks of the periodic
+/// box, each one's grains and ghost grains (those within the contact cut-off of its faces) and
+/// LES columns, and the bytes a step would exchange; or why that rank count cannot be used.
+pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
+    use saltus::decompose::{GHOST_BYTES, bricks, flow_loads, loads};
+    let (Some(px), Some(py)) = (case.domain.periodic_x, case.domain.periodic_y) else {
+        if ranks == 1 {
+            return Ok("ranks           1: the whole domain on one rank, nothing exchanged\n".into());
+        }
+        return Err(format!(
+            "--ranks {ranks}: the case has no periodic box (domain.periodic_x and domain.periodic_y), which the decomposition cuts into bricks"
+        ));
+    };
+    let (origin, size) = ((px[0], py[0]), (px[1] - px[0], py[1] - py[0]));
+    let grains = case.grains();
+    let d_max = grains.iter().map(|g| g.diameter).fold(0.0, f64::max);
+    let d_min = grains.iter().map(|g| g.diameter).fold(f64::INFINITY, f64::min);
+    // A grain's contact partners lie within a largest diameter plus the skin of its centre.
+    let halo = case.contacts.as_ref().map_or(0.0, |k| d_max + k.skin * d_min);
+    let b = bricks(ranks, size.0, size.1, halo).map_err(|r| r.0)?;
+    let flow = match &case.fluid.les {
+        Some(les) => Some(flow_loads(les.cells, b).map_err(|r| format!("--ranks {ranks}: {}", r.0))?),
+        None => None,
+    };
+    let points: Vec<(f64, f64)> = grains.iter().map(|g| (g.position[0], g.position[1])).collect();
+    let load = loads(&points, origin, size, b, halo);
+    let mut s = String::new();
+    let w = &mut s;
+    let _ = writeln!(
+        w,
+        "ranks           {ranks}: {} x {} bricks of {:.4e} x {:.4e} m (x by y), each with full columns in z",
+        b.x,
+        b.y,
+        size.0 / b.x as f64,
+        size.1 / b.y as f64
+    );
+    let range = |v: &mut dyn Iterator<Item = usize>| {
+        let v: Vec<usize> = v.collect();
+        (v.iter().copied().min().unwrap_or(0), v.iter().copied().max().unwrap_or(0))
+    };
+    let (g0, g1) = range(&mut load.iter().map(|l| l.grains));
+    let (h0, h1) = range(&mut load.iter().map(|l| l.ghosts));
+    let _ = writeln!(w, "grains per rank {g0} to {g1} of {} (centres in the brick, fixed ones included)", grains.len());
+    if case.contacts.is_some() {
+        let _ = writeln!(
+            w,
+            "ghost grains    {h0} to {h1} per rank within {halo:.4e} m of its faces (largest diameter + skin); {} B per DEM step from each rank at most ({GHOST_BYTES} B a ghost)",
+            h1 * GHOST_BYTES
+        );
+    }
+    if let Some(flow) = flow {
+        let (c0, c1) = range(&mut flow.iter().map(|f| f.cells.iter().product()));
+        let worst = flow.iter().map(|f| f.bytes_per_step).fold(0.0, f64::max);
+        let halo_cells = flow.iter().map(|f| f.halo_cells).max().unwrap_or(0);
+        let _ = writeln!(
+            w,
+            "LES per rank    {c0} to {c1} cells ({:?} at most), halo {halo_cells} cells ({} layers of u, v, w, p at each of {} substages)",
+            flow.iter().map(|f| f.cells).max_by_key(|c| c.iter().product::<usize>()).unwrap_or_default(),
+            saltus::decompose::FLOW_HALO,
+            saltus::decompose::SUBSTAGES
+        );
+        let _ = writeln!(
+            w,
+            "LES exchange    {:.3e} B per fluid step from each rank at most: halos and {} global transposes per Poisson solve (FFT in x and y, the wall-normal solves in the columns); estimated",
+            worst,
+            saltus::decompose::TRANSPOSES_PER_SOLVE
+        );
+    }
+    Ok(s)
+}

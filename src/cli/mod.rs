@@ -64,6 +64,10 @@ enum Command {
     Check {
         /// Case file (TOML).
         case: PathBuf,
+        /// Also print the decomposition a run over this many ranks would use (bricks, grains,
+        /// ghosts and LES cells per rank, halo sizes, bytes exchanged per step).
+        #[arg(long)]
+        ranks: Option<usize>,
     },
     /// Compare saltation summaries (`<stem>.summary.json` of runs with `[statistics]`) with the
     /// flume record: writes DIR/report.md and plots (SVG and PNG) of hop height, length and velocity
@@ -174,10 +178,20 @@ pub fn dispatch(cli: Cli) -> ExitCode {
             print!("{}", schema::schema(*markdown));
             ExitCode::SUCCESS
         }
-        Command::Check { case } => match load(Some(case)) {
+        Command::Check { case, ranks } => match load(Some(case)) {
             Ok((case, _)) => {
                 print!("{}", check::report(&case));
-                ExitCode::SUCCESS
+                match ranks.map(|n| check::decomposition(&case, n)) {
+                    Some(Err(e)) => {
+                        eprintln!("error: {e}");
+                        ExitCode::from(EXIT_BAD_INPUT)
+                    }
+                    Some(Ok(plan)) => {
+                        print!("{plan}");
+                        ExitCode::SUCCESS
+                    }
+                    None => ExitCode::SUCCESS,
+                }
             }
             Err(e) => refuse(&e),
         },

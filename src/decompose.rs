@@ -1,0 +1,245 @@
+//! The decomposition a run over several ranks would use, planned before any work: the periodic
+//! box cut into bricks in x and y (so that a bed is shared evenly and each grain's fluid cells lie
+//! on its own rank), the grains and ghost grains of each brick, the LES columns of each brick with
+//! their halos, and the bytes a step exchanges. Pure functions of the case's numbers.
+
+/// Bytes of one ghost grain sent per step: position, velocity and spin (3 f64 each) and the
+/// radius.
+pub const GHOST_BYTES: usize = 10 * 8;
+/// Halo layers of the flow: the advection and stress stencils reach one cell, the eddy
+/// viscosity they use is itself computed from its neighbours' velocities, so two.
+pub const FLOW_HALO: usize = 2;
+/// Fields exchanged in the halo at each Runge–Kutta substage: u, v, w and the pressure.
+pub const FLOW_HALO_FIELDS: usize = 4;
+/// Substages of the LES step (low-storage RK3), each with a halo exchange and a Poisson solve.
+pub const SUBSTAGES: usize = 3;
+/// Global transposes of one Poisson solve from and back to the columns (z pencils): to y pencils
+/// (FFT in y), to x pencils (FFT in x), back through y to z for the wall-normal solves, then the
+/// same four again for the inverse transforms.
+pub const TRANSPOSES_PER_SOLVE: usize = 8;
+
+/// The bricks: `x` along x times `y` along y.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Bricks {
+    pub x: usize,
+    pub y: usize,
+}
+
+/// Why a rank count cannot be used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refusal(pub String);
+
+/// The factorisation `ranks = x * y` whose bricks cut the box least (the total length of the
+/// faces between bricks, which sets the ghost grains and the flow halo), with every brick at
+/// least `min_width` [m] across, in a box `lx` x `ly` [m]. Ties go to more bricks along x.
+pub fn bricks(ranks: usize, lx: f64, ly: f64, min_width: f64) -> Result<Bricks, Refusal> {
+    if ranks == 0 {
+        return Err(Refusal("--ranks 0: at least 1".into()));
+    }
+    let cut = |b: &Bricks| {
+        let along = |n: usize, across: f64| if n > 1 { n as f64 * across } else { 0.0 };
+        along(b.x, ly) + along(b.y, lx)
+    };
+    let fits = |b: &Bricks| lx / b.x as f64 >= min_width && ly / b.y as f64 >= min_width;
+    let best = (1..=ranks)
+        .filter(|x| ranks % x == 0)
+        .map(|x| Bricks { x, y: ranks / x })
+        .filter(fits)
+        .min_by(|a, b| cut(a).total_cmp(&cut(b)).then(b.x.cmp(&a.x)));
+    best.ok_or_else(|| {
+        let (mx, my) = ((lx / min_width).floor() as usize, (ly / min_width).floor() as usize);
+        Refusal(format!(
+            "--ranks {ranks}: no split of the {lx:.4e} x {ly:.4e} m box into {ranks} bricks each at least {min_width:.4e} m across (the contact cut-off, or the flow's halo); at most {mx} along x and {my} along y, {} ranks in all",
+            mx.max(1) * my.max(1)
+        ))
+    })
+}
+
+/// The brick index `(i, j)` holding the point `(x, y)` of the box `[x0, x0 + lx) x [y0, y0 + ly)`,
+/// the point wrapped into it first.
+pub fn brick_of(p: (f64, f64), origin: (f64, f64), size: (f64, f64), b: Bricks) -> (usize, usize) {
+    let cell = |v: f64, o: f64, l: f64, n: usize| {
+        let t = (v - o).rem_euclid(l) / l;
+        ((t * n as f64).floor() as usize).min(n - 1)
+    };
+    (cell(p.0, origin.0, size.0, b.x), cell(p.1, origin.1, size.1, b.y))
+}
+
+/// Grains and ghost grains of one brick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BrickLoad {
+    /// Grains whose centre lies in the brick (fixed ones included).
+    pub grains: usize,
+    /// Grains of other bricks within `halo` of the brick's faces, which its contacts need.
+    pub ghosts: usize,
+}
+
+/// Distance [m] from `v` to the interval `[a, b)` along a periodic axis of length `l`.
+fn periodic_gap(v: f64, a: f64, b: f64, l: f64) -> f64 {
+    let d = |v: f64| {
+        if v < a {
+            a - v
+        } else if v >= b {
+            v - b
+        } else {
+            0.0
+        }
+    };
+    [v - l, v, v + l].into_iter().map(d).fold(f64::INFINITY, f64::min)
+}
+
+/// Each brick's grains and ghosts for centres `points` (x, y) [m] in the periodic box, ghosts
+/// being grains outside the brick within `halo` [m] of it (in x and y), row-major by (j, i).
+pub fn loads(points: &[(f64, f64)], origin: (f64, f64), size: (f64, f64), b: Bricks, halo: f64) -> Vec<BrickLoad> {
+    let mut out = vec![BrickLoad::default(); b.x * b.y];
+    let (wx, wy) = (size.0 / b.x as f64, size.1 / b.y as f64);
+    for &p in points {
+        let (px, py) = ((p.0 - origin.0).rem_euclid(size.0), (p.1 - origin.1).rem_euclid(size.1));
+        let home = brick_of(p, origin, size, b);
+        for j in 0..b.y {
+            for i in 0..b.x {
+                let load = &mut out[j * b.x + i];
+                if (i, j) == home {
+                    load.grains += 1;
+                    continue;
+                }
+                let gx = periodic_gap(px, i as f64 * wx, (i + 1) as f64 * wx, size.0);
+                let gy = periodic_gap(py, j as f64 * wy, (j + 1) as f64 * wy, size.1);
+                if gx <= halo && gy <= halo {
+                    load.ghosts += 1;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The cells `n` split into `parts` contiguous runs as even as can be: their lengths.
+pub fn split(n: usize, parts: usize) -> Vec<usize> {
+    (0..parts).map(|k| n / parts + usize::from(k < n % parts)).collect()
+}
+
+/// The LES columns of one brick and what a step exchanges.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlowLoad {
+    /// Cells of the brick's columns: along x, along y, all of z.
+    pub cells: [usize; 3],
+    /// Halo cells the brick receives at each substage.
+    pub halo_cells: usize,
+    /// Bytes one step sends from this brick: halos and the Poisson solves' transposes.
+    pub bytes_per_step: f64,
+}
+
+/// The flow's load of every brick for a grid of `cells`, or a refusal where a brick would be
+/// narrower than its halo or a pencil would have no cells.
+pub fn flow_loads(cells: [usize; 3], b: Bricks) -> Result<Vec<FlowLoad>, Refusal> {
+    let [nx, ny, nz] = cells;
+    for (n, parts, axis) in [(nx, b.x, "x"), (ny, b.y, "y")] {
+        if parts > 1 && n / parts < FLOW_HALO {
+            return Err(Refusal(format!(
+                "the LES's {n} cells along {axis} over {parts} bricks: each brick needs at least {FLOW_HALO} cells (its halo); at most {} bricks along {axis}",
+                n / FLOW_HALO
+            )));
+        }
+    }
+    // The transposes also cut z (y and x pencils split it over the bricks along y) and y.
+    if nz < b.y || ny < b.x {
+        return Err(Refusal(format!(
+            "the LES's pencils: {nz} cells along z over {} and {ny} along y over {} ranks leave a pencil empty",
+            b.y, b.x
+        )));
+    }
+    let total = (nx * ny * nz) as f64;
+    let mut out = Vec::new();
+    for cy in split(ny, b.y) {
+        for cx in split(nx, b.x) {
+            let halo_x = if b.x > 1 { 2 * FLOW_HALO * cy } else { 0 };
+            let halo_y = if b.y > 1 { 2 * FLOW_HALO * cx } else { 0 };
+            let corners = if b.x > 1 && b.y > 1 { 4 * FLOW_HALO * FLOW_HALO } else { 0 };
+            let halo_cells = (halo_x + halo_y + corners) * nz;
+            let halo_bytes = (halo_cells * FLOW_HALO_FIELDS * 8) as f64;
+            // A transpose within a group of p ranks sends (p - 1) / p of the local spectrum
+            // (complex, 16 B, about half the modes along x: real-to-complex).
+            let local = total / (b.x * b.y) as f64 * 0.5 * 16.0;
+            let share = |p: usize| (p as f64 - 1.0) / p as f64;
+            let transposes = TRANSPOSES_PER_SOLVE as f64 / 2.0 * local * (share(b.x) + share(b.y));
+            out.push(FlowLoad {
+                cells: [cx, cy, nz],
+                halo_cells,
+                bytes_per_step: SUBSTAGES as f64 * (halo_bytes + transposes),
+            });
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bricks_cut_the_box_along_its_long_side_first() {
+        // A flume 4 times as long as wide: 2 and 4 ranks cut only across x; 32 ranks 16 x 2
+        // (cut 0.24 m, as 8 x 4, against 0.32 m for 32 x 1).
+        assert_eq!(bricks(2, 0.04, 0.01, 1e-3).unwrap(), Bricks { x: 2, y: 1 });
+        assert_eq!(bricks(4, 0.04, 0.01, 1e-3).unwrap(), Bricks { x: 4, y: 1 });
+        assert_eq!(bricks(32, 0.04, 0.01, 1e-3).unwrap(), Bricks { x: 16, y: 2 });
+        // A square box: 4 ranks 2 x 2 (cut length 4 L against 4 L for 4 x 1: the tie goes to x).
+        assert_eq!(bricks(4, 0.01, 0.01, 1e-3).unwrap(), Bricks { x: 4, y: 1 });
+        assert_eq!(bricks(9, 0.01, 0.01, 1e-3).unwrap(), Bricks { x: 3, y: 3 });
+    }
+
+    #[test]
+    fn bricks_narrower_than_the_cut_off_are_refused_with_the_limit() {
+        // 4 x 2 bricks of exactly 1 mm fit a 1 mm cut-off; a hair more and only 3 x 1 do.
+        assert_eq!(bricks(8, 0.004, 0.002, 1e-3).unwrap(), Bricks { x: 4, y: 2 });
+        let e = bricks(8, 0.004, 0.002, 1.001e-3).unwrap_err();
+        assert!(e.0.contains("at most 3 along x and 1 along y, 3 ranks"), "{}", e.0);
+        assert_eq!(bricks(3, 0.004, 0.002, 1.001e-3).unwrap(), Bricks { x: 3, y: 1 });
+    }
+
+    #[test]
+    fn every_grain_has_one_home_and_ghosts_fill_the_halo_strips() {
+        // A lattice of 20 x 10 centres 1 mm apart in a periodic 20 x 10 mm box, 2 x 1 bricks, a
+        // halo of 1.7 mm: each brick's ghosts are the columns within 1.7 mm outside its two x
+        // faces (one across the middle, one across the periodic seam): 0.5 and 1.5 mm past each,
+        // 2 columns per face of 10 grains, 40 ghosts.
+        let points: Vec<(f64, f64)> =
+            (0..20).flat_map(|i| (0..10).map(move |j| ((i as f64 + 0.5) * 1e-3, (j as f64 + 0.5) * 1e-3))).collect();
+        let l = loads(&points, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 1 }, 1.7e-3);
+        assert_eq!(l, vec![BrickLoad { grains: 100, ghosts: 40 }; 2]);
+        // Shifted by a whole box they are the same grains.
+        let moved: Vec<(f64, f64)> = points.iter().map(|p| (p.0 + 0.02, p.1 - 0.01)).collect();
+        assert_eq!(loads(&moved, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 1 }, 1.7e-3), l);
+        // 2 x 2 bricks: a corner's ghosts include the diagonal neighbours' corner grains.
+        let l = loads(&points, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 2 }, 1.7e-3);
+        assert!(l.iter().all(|b| b.grains == 50), "{l:?}");
+        // Brick 10 x 5 mm, strips 2 columns / rows wide on each side: (14 x 9) - (10 x 5) = 76.
+        assert!(l.iter().all(|b| b.ghosts == 14 * 9 - 10 * 5), "{l:?}");
+    }
+
+    #[test]
+    fn uneven_cells_split_into_runs_differing_by_one() {
+        assert_eq!(split(10, 3), vec![4, 3, 3]);
+        assert_eq!(split(64, 2), vec![32, 32]);
+        assert_eq!(split(10, 3).iter().sum::<usize>(), 10);
+    }
+
+    #[test]
+    fn the_flow_halo_and_transposes_scale_with_the_cut() {
+        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }).unwrap();
+        assert_eq!(one[0].halo_cells, 0);
+        assert_eq!(one[0].bytes_per_step, 0.0, "a single rank exchanges nothing");
+        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }).unwrap();
+        assert_eq!(two.len(), 2);
+        assert_eq!(two[0].cells, [32, 64, 64]);
+        // Two faces of 2 layers x 64 x 64 cells.
+        assert_eq!(two[0].halo_cells, 2 * 2 * 64 * 64);
+        let halo = 3.0 * (2 * 2 * 64 * 64 * 4 * 8) as f64;
+        // 8 transposes of half the local spectrum (32 x 64 x 64 complex, halved) in a pair.
+        let transposes = 3.0 * 4.0 * (32.0 * 64.0 * 64.0 * 0.5 * 16.0) * 0.5;
+        assert!((two[0].bytes_per_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
+        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }).unwrap_err();
+        assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);
+    }
+}
