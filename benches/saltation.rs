@@ -228,13 +228,13 @@ fn on_threads(threads: usize, jobs: Vec<Case>, work: impl Fn(Case) + Sync) {
 }
 
 /// Each family's stages and the stages ablated, as the full sweep runs them: every stage of the
-/// log-law flavour on both beds with the ablations at T* = 2; the LES flavour at two stages, on
-/// the hex bed with the ablations at both.
+/// log-law flavour on both beds with the ablations at T* = 2; the LES flavour on the hex bed at
+/// two stages with the ablations at both, over the mobile bed at three.
 const FAMILIES: [(&str, &str, &str); 4] = [
     ("loglaw_hex", "0.5,1,2,3,4", "2"),
     ("loglaw_mobile", "0.5,1,2,3,4", "2"),
     ("les_hex", "2,4", "2,4"),
-    ("les_mobile", "2,4", ""),
+    ("les_mobile", "1,2,4", ""),
 ];
 
 /// Each ablation: its tag and what it switches off.
