@@ -31,28 +31,35 @@ pub struct Refusal(pub String);
 
 /// The factorisation `ranks = x * y` whose bricks cut the box least (the total length of the
 /// faces between bricks, which sets the ghost grains and the flow halo), with every brick at
-/// least `min_width` [m] across, in a box `lx` x `ly` [m]. Ties go to more bricks along x.
-pub fn bricks(ranks: usize, lx: f64, ly: f64, min_width: f64) -> Result<Bricks, Refusal> {
+/// least `min_width` [m] across, in a box `lx` x `ly` [m], and accepted by `accept` (the flow's
+/// limits). Ties go to more bricks along x. Where bricks of that width exist but `accept`
+/// refuses them all, its refusal of the least-cutting one is returned.
+pub fn bricks(
+    ranks: usize,
+    lx: f64,
+    ly: f64,
+    min_width: f64,
+    accept: impl Fn(Bricks) -> Result<(), Refusal>,
+) -> Result<Bricks, Refusal> {
     if ranks == 0 {
-        return Err(Refusal("--ranks 0: at least 1".into()));
+        return Err(Refusal("at least 1 rank".into()));
     }
     let cut = |b: &Bricks| {
         let along = |n: usize, across: f64| if n > 1 { n as f64 * across } else { 0.0 };
         along(b.x, ly) + along(b.y, lx)
     };
     let fits = |b: &Bricks| lx / b.x as f64 >= min_width && ly / b.y as f64 >= min_width;
-    let best = (1..=ranks)
-        .filter(|x| ranks % x == 0)
-        .map(|x| Bricks { x, y: ranks / x })
-        .filter(fits)
-        .min_by(|a, b| cut(a).total_cmp(&cut(b)).then(b.x.cmp(&a.x)));
-    best.ok_or_else(|| {
+    let mut candidates: Vec<Bricks> =
+        (1..=ranks).filter(|x| ranks % x == 0).map(|x| Bricks { x, y: ranks / x }).filter(fits).collect();
+    candidates.sort_by(|a, b| cut(a).total_cmp(&cut(b)).then(b.x.cmp(&a.x)));
+    let Some(&least) = candidates.first() else {
         let (mx, my) = ((lx / min_width).floor() as usize, (ly / min_width).floor() as usize);
-        Refusal(format!(
-            "--ranks {ranks}: no split of the {lx:.4e} x {ly:.4e} m box into {ranks} bricks each at least {min_width:.4e} m across (the contact cut-off, or the flow's halo); at most {mx} along x and {my} along y, {} ranks in all",
+        return Err(Refusal(format!(
+            "no split of the {lx:.4e} x {ly:.4e} m box into {ranks} bricks each at least {min_width:.4e} m across (the contact cut-off); at most {mx} along x and {my} along y, {} ranks in all",
             mx.max(1) * my.max(1)
-        ))
-    })
+        )));
+    };
+    candidates.iter().copied().find(|b| accept(*b).is_ok()).ok_or_else(|| accept(least).unwrap_err())
 }
 
 /// The brick index `(i, j)` holding the point `(x, y)` of the box `[x0, x0 + lx) x [y0, y0 + ly)`,
@@ -177,25 +184,47 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks) -> Result<Vec<FlowLoad>, Refusal
 mod tests {
     use super::*;
 
+    fn any(_: Bricks) -> Result<(), Refusal> {
+        Ok(())
+    }
+
+    #[test]
+    fn bricks_that_the_flow_refuses_give_way_to_the_next_least_cutting_split() {
+        // 64 ranks over a 16 x 6 mm box of 32 x 12 x 32 cells with a 0.6 mm cut-off: bricks 16 x
+        // 4 and 8 x 8 are wide enough; 16 x 4 cuts least, but its pencils would split y's 12
+        // cells over 16 ranks; 8 x 8 leaves bricks of 1.5 cells along y. None fits: the refusal
+        // is the flow's, of the least-cutting split.
+        let flow = |b: Bricks| flow_loads([32, 12, 32], b).map(|_| ());
+        let e = bricks(64, 0.016, 0.006, 6e-4, flow).unwrap_err();
+        assert!(e.0.contains("pencil") || e.0.contains("cells along"), "{}", e.0);
+        // 8 ranks: 8 x 1 (4 cells along x) fits both.
+        assert_eq!(bricks(8, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 1 });
+        // A 6 x 16 mm box of 4 x 64 x 2 cells on 4 ranks: 1 x 4 cuts least (4 x 6 mm) but would
+        // split z's 2 cells over 4 ranks; 2 x 2 (cut 44 mm) fits.
+        let shallow = |b: Bricks| flow_loads([4, 64, 2], b).map(|_| ());
+        assert_eq!(bricks(4, 0.006, 0.016, 6e-4, any).unwrap(), Bricks { x: 1, y: 4 });
+        assert_eq!(bricks(4, 0.006, 0.016, 6e-4, shallow).unwrap(), Bricks { x: 2, y: 2 });
+    }
+
     #[test]
     fn bricks_cut_the_box_along_its_long_side_first() {
         // A flume 4 times as long as wide: 2 and 4 ranks cut only across x; 32 ranks 16 x 2
         // (cut 0.24 m, as 8 x 4, against 0.32 m for 32 x 1).
-        assert_eq!(bricks(2, 0.04, 0.01, 1e-3).unwrap(), Bricks { x: 2, y: 1 });
-        assert_eq!(bricks(4, 0.04, 0.01, 1e-3).unwrap(), Bricks { x: 4, y: 1 });
-        assert_eq!(bricks(32, 0.04, 0.01, 1e-3).unwrap(), Bricks { x: 16, y: 2 });
+        assert_eq!(bricks(2, 0.04, 0.01, 1e-3, any).unwrap(), Bricks { x: 2, y: 1 });
+        assert_eq!(bricks(4, 0.04, 0.01, 1e-3, any).unwrap(), Bricks { x: 4, y: 1 });
+        assert_eq!(bricks(32, 0.04, 0.01, 1e-3, any).unwrap(), Bricks { x: 16, y: 2 });
         // A square box: 4 ranks 2 x 2 (cut length 4 L against 4 L for 4 x 1: the tie goes to x).
-        assert_eq!(bricks(4, 0.01, 0.01, 1e-3).unwrap(), Bricks { x: 4, y: 1 });
-        assert_eq!(bricks(9, 0.01, 0.01, 1e-3).unwrap(), Bricks { x: 3, y: 3 });
+        assert_eq!(bricks(4, 0.01, 0.01, 1e-3, any).unwrap(), Bricks { x: 4, y: 1 });
+        assert_eq!(bricks(9, 0.01, 0.01, 1e-3, any).unwrap(), Bricks { x: 3, y: 3 });
     }
 
     #[test]
     fn bricks_narrower_than_the_cut_off_are_refused_with_the_limit() {
         // 4 x 2 bricks of exactly 1 mm fit a 1 mm cut-off; a hair more and only 3 x 1 do.
-        assert_eq!(bricks(8, 0.004, 0.002, 1e-3).unwrap(), Bricks { x: 4, y: 2 });
-        let e = bricks(8, 0.004, 0.002, 1.001e-3).unwrap_err();
+        assert_eq!(bricks(8, 0.004, 0.002, 1e-3, any).unwrap(), Bricks { x: 4, y: 2 });
+        let e = bricks(8, 0.004, 0.002, 1.001e-3, any).unwrap_err();
         assert!(e.0.contains("at most 3 along x and 1 along y, 3 ranks"), "{}", e.0);
-        assert_eq!(bricks(3, 0.004, 0.002, 1.001e-3).unwrap(), Bricks { x: 3, y: 1 });
+        assert_eq!(bricks(3, 0.004, 0.002, 1.001e-3, any).unwrap(), Bricks { x: 3, y: 1 });
     }
 
     #[test]

@@ -348,11 +348,10 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     let d_min = grains.iter().map(|g| g.diameter).fold(f64::INFINITY, f64::min);
     // A grain's contact partners lie within a largest diameter plus the skin of its centre.
     let halo = case.contacts.as_ref().map_or(0.0, |k| d_max + k.skin * d_min);
-    let b = bricks(ranks, size.0, size.1, halo).map_err(|r| r.0)?;
-    let flow = match &case.fluid.les {
-        Some(les) => Some(flow_loads(les.cells, b).map_err(|r| format!("--ranks {ranks}: {}", r.0))?),
-        None => None,
-    };
+    let cells = case.fluid.les.as_ref().map(|les| les.cells);
+    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b).map(|_| ()));
+    let b = bricks(ranks, size.0, size.1, halo, accept).map_err(|r| format!("--ranks {ranks}: {}", r.0))?;
+    let flow = cells.map(|c| flow_loads(c, b)).transpose().map_err(|r| r.0)?;
     let points: Vec<(f64, f64)> = grains.iter().map(|g| (g.position[0], g.position[1])).collect();
     let load = loads(&points, origin, size, b, halo);
     let mut s = String::new();
