@@ -79,6 +79,13 @@ const MISTAKES: &[Mistake] = &[
     // The fluid.
     m("fluid_density_negative", SETTLING, "density = 998.2", "density = -998.2", "fluid.density"),
     m(
+        "drag_in_vacuum",
+        SETTLING,
+        "[fluid]\nkind = \"quiescent\"\ndensity = 998.2",
+        "[fluid]\nkind = \"vacuum\"\ndensity = 0.0",
+        "forces.drag",
+    ),
+    m(
         "viscosity_zero",
         SETTLING,
         "dynamic_viscosity = 1.0016e-3",

@@ -140,8 +140,10 @@ pub(super) fn fluid_checks(c: &mut Checks, fluid: &FluidSpec, forces: &ForcesSpe
         if fluid.kinematic_viscosity.is_some() || fluid.dynamic_viscosity.is_some() {
             c.fail("fluid.kinematic_viscosity", "given", "absent for kind = \"vacuum\"");
         }
-        for m in crate::systems::forces::registry::enabled(forces).filter(|m| m.samples_fluid) {
-            c.fail(format!("forces.{}", m.key), "on", "off in vacuum: it needs a fluid (give a [fluid] table)");
+        // Every force but buoyancy and gravity acts through the fluid at the grain (the force
+        // registry's tests hold each force's `samples_fluid` to this).
+        for key in forces.on().into_iter().filter(|k| *k != "buoyancy_gravity") {
+            c.fail(format!("forces.{key}"), "on", "off in vacuum: it needs a fluid (give a [fluid] table)");
         }
     } else {
         c.positive("fluid.density", fluid.density, "[kg/m^3]");

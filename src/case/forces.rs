@@ -38,6 +38,24 @@ pub struct ForcesSpec {
     pub rotational_drag: Option<NoKeys>,
 }
 
+impl ForcesSpec {
+    /// The keys of the tables present, in the table's order. The force registry's test ties
+    /// this list to each force's own `on` rule.
+    pub fn on(&self) -> Vec<&'static str> {
+        let present = [
+            ("drag", self.drag.is_some()),
+            ("pressure_gradient", self.pressure_gradient.is_some()),
+            ("viscous_stress", self.viscous_stress.is_some()),
+            ("buoyancy_gravity", self.buoyancy_gravity.is_some()),
+            ("lift", self.lift.is_some()),
+            ("added_mass", self.added_mass.is_some()),
+            ("basset", self.basset.is_some()),
+            ("rotational_drag", self.rotational_drag.is_some()),
+        ];
+        present.into_iter().filter(|p| p.1).map(|p| p.0).collect()
+    }
+}
+
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DragSpec {

@@ -1,5 +1,6 @@
 //! The one description of each fluid force, from which the schedule, the grains' components,
-//! the forces' resources, the case validator's fluid check and `saltus check` are all derived.
+//! the forces' resources and `saltus check` are all derived (the case validator's fluid check
+//! uses `ForcesSpec::on`, held to this list by the tests below).
 //! Each force's [`ForceModel`] lives in its system's file; this list orders them. Adding a
 //! force: its kernel in `src/forces/`, its system and model in `systems/forces/`, its table in
 //! `ForcesSpec` (its parameters, typed), and one line here (the case-file reference's key table, docs/guide/case-files.md, is checked
@@ -116,6 +117,8 @@ mod tests {
             let spec = forces_with(m.key);
             let on: Vec<_> = enabled(&spec).map(|m| m.key).collect();
             assert_eq!(on, vec![m.key], "[forces.{}] switches on {on:?}", m.key);
+            // The case layer's own list of the tables present (its vacuum check uses it).
+            assert_eq!(spec.on(), vec![m.key], "ForcesSpec::on for [forces.{}]", m.key);
         }
     }
 
