@@ -184,10 +184,21 @@ impl Map {
     }
 }
 
-/// 1, 2 or 5 times a power of ten, at or above `v` (> 0).
-pub fn nice_ceiling(v: f64) -> f64 {
+/// The smallest of `steps` times a power of ten at or above `v` (> 0).
+fn ceiling_in(v: f64, steps: &[f64]) -> f64 {
     let p = 10f64.powf(v.log10().floor());
-    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|c| *c >= v * (1.0 - 1e-12)).unwrap_or(10.0 * p)
+    steps.iter().map(|m| m * p).find(|c| *c >= v * (1.0 - 1e-12)).unwrap_or(10.0 * p)
+}
+
+/// 1, 2 or 5 times a power of ten, at or above `v` (> 0): a tick step.
+pub fn nice_ceiling(v: f64) -> f64 {
+    ceiling_in(v, &[1.0, 2.0, 5.0, 10.0])
+}
+
+/// The top of a linear axis above `v` (> 0): finer than the tick steps so that the data fill
+/// most of the height, and always a whole number of the step `ticks` takes for it.
+pub fn axis_top(v: f64) -> f64 {
+    ceiling_in(v, &[1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0])
 }
 
 /// A tick value without trailing zeros.
@@ -208,8 +219,8 @@ fn span(axis: &Axis, values: &[f64]) -> (f64, f64) {
         (Scale::Log, Some((lo, hi))) => (lo.log10(), hi.log10()),
         (Scale::Linear, None) if shown.is_empty() => (0.0, 1.0),
         (Scale::Linear, None) => {
-            let lo = if min >= 0.0 { 0.0 } else { -nice_ceiling(-min) };
-            let hi = if max > 0.0 { nice_ceiling(max) } else { 0.0 };
+            let lo = if min >= 0.0 { 0.0 } else { -axis_top(-min) };
+            let hi = if max > 0.0 { axis_top(max) } else { 0.0 };
             if hi > lo { (lo, hi) } else { (lo, lo + 1.0) }
         }
         (Scale::Log, None) if shown.is_empty() => (0.0, 1.0),
@@ -467,10 +478,16 @@ mod tests {
     }
 
     #[test]
-    fn axis_tops_are_round_numbers_at_or_above_the_data() {
+    fn axis_tops_are_round_numbers_at_or_above_the_data_and_whole_steps() {
         assert_eq!(nice_ceiling(3.2), 5.0);
         assert_eq!(nice_ceiling(10.0), 10.0);
         assert_eq!(nice_ceiling(0.011), 0.02);
+        assert_eq!(axis_top(66.0), 80.0);
+        assert_eq!(axis_top(3.2), 4.0);
+        for top in [1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0] {
+            let last = ticks(Scale::Linear, 0.0, top).last().unwrap().0;
+            assert!((last - top).abs() < 1e-12, "the top {top} is a tick (last {last})");
+        }
     }
 
     #[test]
