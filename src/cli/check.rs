@@ -364,10 +364,7 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
         size.0 / b.x as f64,
         size.1 / b.y as f64
     );
-    let range = |v: &mut dyn Iterator<Item = usize>| {
-        let v: Vec<usize> = v.collect();
-        (v.iter().copied().min().unwrap_or(0), v.iter().copied().max().unwrap_or(0))
-    };
+    let range = |v: &mut dyn Iterator<Item = usize>| v.fold((usize::MAX, 0), |(a, b), n| (a.min(n), b.max(n)));
     let (g0, g1) = range(&mut load.iter().map(|l| l.grains));
     let (h0, h1) = range(&mut load.iter().map(|l| l.ghosts));
     let _ = writeln!(w, "grains per rank {g0} to {g1} of {} (centres in the brick, fixed ones included)", grains.len());

@@ -91,19 +91,16 @@ pub(super) fn validate(case_path: &Path, out: Option<&Path>) -> ExitCode {
         let svg = std::path::Path::new(&stem).with_extension("svg");
         let title = format!("{} ({kind} channel, Re_tau {re_tau:.0}, C_f {cf:.3e})", case.name);
         let figure = profile_figure(&title, &profile);
-        let images =
-            figure.png().map(|png| [(svg.clone(), figure.svg().into_bytes()), (svg.with_extension("png"), png)]);
-        match images {
-            Ok(images) => {
-                for (path, bytes) in images {
-                    if let Err(e) = std::fs::write(&path, bytes) {
-                        eprintln!("error: cannot write {}: {e}", path.display());
-                        return ExitCode::FAILURE;
-                    }
-                }
-            }
+        let png = match figure.png() {
+            Ok(png) => png,
             Err(e) => {
                 eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        for (path, bytes) in [(svg.clone(), figure.svg().into_bytes()), (svg.with_extension("png"), png)] {
+            if let Err(e) = std::fs::write(&path, bytes) {
+                eprintln!("error: cannot write {}: {e}", path.display());
                 return ExitCode::FAILURE;
             }
         }

@@ -349,12 +349,7 @@ impl<'a> Chart<'a> {
                 s.push(Shape::Polygon { points, fill: "#e0e0e0" });
             }
             let points = samples.iter().map(|(a, b)| (x.px(*a), y.px(*b))).collect();
-            s.push(Shape::Polyline {
-                points,
-                stroke: CURVE_COLOURS[i.min(CURVE_COLOURS.len() - 1)],
-                width: 2.0,
-                dashed: i > 0,
-            });
+            s.push(Shape::Polyline { points, stroke: curve_colour(i), width: 2.0, dashed: i > 0 });
         }
         for (i, series) in self.series.iter().enumerate() {
             let c = self.colour(i);
@@ -373,11 +368,7 @@ impl<'a> Chart<'a> {
                         s.push(Shape::Line { a: (px - 3.0, end), b: (px + 3.0, end), stroke: c });
                     }
                 }
-                match series.marker {
-                    Marker::Disc => s.push(Shape::Circle { centre: (px, py), r: 4.0, fill: c }),
-                    Marker::Ring => s.push(Shape::Ring { centre: (px, py), r: 5.0, stroke: c }),
-                    Marker::Nothing => {}
-                }
+                s.extend(mark(series.marker, (px, py), c));
                 if let Some(note) = &p.note {
                     s.push(text(px + 8.0, py - 8.0, note.clone(), 11.0, Anchor::Start, "#333333"));
                 }
@@ -411,36 +402,29 @@ impl<'a> Chart<'a> {
         s
     }
 
-    /// The legend: one row per curve (its line, and its band's factor) and per series (its mark).
+    /// The legend: one row per curve (its line, and its band's factor) and per series (its mark,
+    /// or its line where it has none).
     fn legend_shapes(&self, left: f64, right: f64, top: f64, bottom: f64) -> Vec<Shape> {
-        let mut rows: Vec<(String, Shape)> = Vec::new();
+        let mut rows: Vec<(String, Key)> = Vec::new();
         for (i, c) in self.curves.iter().enumerate() {
             let label = match c.band {
                 Some(b) => format!("{} (shaded: factor {})", c.label, trim(b)),
                 None => c.label.clone(),
             };
-            let stroke = CURVE_COLOURS[i.min(CURVE_COLOURS.len() - 1)];
-            rows.push((
-                label,
-                Shape::Polyline { points: vec![(0.0, 0.0), (18.0, 0.0)], stroke, width: 2.0, dashed: i > 0 },
-            ));
+            rows.push((label, Key::Line(curve_colour(i), i > 0)));
         }
         for (i, series) in self.series.iter().enumerate() {
-            let c = self.colour(i);
-            let mark = match series.marker {
-                Marker::Disc => Shape::Circle { centre: (9.0, 0.0), r: 4.0, fill: c },
-                Marker::Ring => Shape::Ring { centre: (9.0, 0.0), r: 5.0, stroke: c },
-                Marker::Nothing => {
-                    Shape::Polyline { points: vec![(0.0, 0.0), (18.0, 0.0)], stroke: c, width: 2.0, dashed: false }
-                }
+            let key = match series.marker {
+                Marker::Nothing => Key::Line(self.colour(i), false),
+                m => Key::Mark(m, self.colour(i)),
             };
-            rows.push((series.label.clone(), mark));
+            rows.push((series.label.clone(), key));
         }
         if rows.is_empty() {
             return Vec::new();
         }
-        let (row, pad, size) = (16.0, 6.0, 12.0);
-        let w = 18.0 + 3.0 * pad + rows.iter().map(|(l, _)| text_width(l, size)).fold(0.0, f64::max);
+        let (row, pad, size, sample) = (16.0, 6.0, 12.0, 18.0);
+        let w = sample + 3.0 * pad + rows.iter().map(|(l, _)| text_width(l, size)).fold(0.0, f64::max);
         let h = row * rows.len() as f64 + pad;
         let (x0, y0) = match self.legend {
             Corner::TopLeft => (left + 8.0, top + 8.0),
@@ -448,23 +432,39 @@ impl<'a> Chart<'a> {
             Corner::BottomRight => (right - 8.0 - w, bottom - 8.0 - h),
         };
         let mut s = vec![Shape::Rect { x: x0, y: y0, w, h, fill: Some("#ffffff"), stroke: Some("#bbbbbb") }];
-        for (k, (label, mark)) in rows.into_iter().enumerate() {
+        for (k, (label, key)) in rows.into_iter().enumerate() {
             let (mx, my) = (x0 + pad, y0 + pad + row * k as f64 + 6.0);
-            s.push(match mark {
-                Shape::Circle { centre, r, fill } => Shape::Circle { centre: (mx + centre.0, my), r, fill },
-                Shape::Ring { centre, r, stroke } => Shape::Ring { centre: (mx + centre.0, my), r, stroke },
-                Shape::Polyline { points, stroke, width, dashed } => Shape::Polyline {
-                    points: points.iter().map(|(a, _)| (mx + a, my)).collect(),
-                    stroke,
-                    width,
-                    dashed,
-                },
-                other => other,
+            s.extend(match key {
+                Key::Line(stroke, dashed) => {
+                    Some(Shape::Polyline { points: vec![(mx, my), (mx + sample, my)], stroke, width: 2.0, dashed })
+                }
+                Key::Mark(m, c) => mark(m, (mx + sample / 2.0, my), c),
             });
-            s.push(text(mx + 18.0 + pad, my + 4.0, label, size, Anchor::Start, "#000000"));
+            s.push(text(mx + sample + pad, my + 4.0, label, size, Anchor::Start, "#000000"));
         }
         s
     }
+}
+
+/// What a legend row shows before its label.
+enum Key {
+    /// A line sample: its colour and whether it is dashed.
+    Line(&'static str, bool),
+    Mark(Marker, &'static str),
+}
+
+/// A series' mark at `centre` [px], where it has one.
+fn mark(marker: Marker, centre: (f64, f64), colour: &'static str) -> Option<Shape> {
+    match marker {
+        Marker::Disc => Some(Shape::Circle { centre, r: 4.0, fill: colour }),
+        Marker::Ring => Some(Shape::Ring { centre, r: 5.0, stroke: colour }),
+        Marker::Nothing => None,
+    }
+}
+
+/// The `i`-th reference curve's colour.
+fn curve_colour(i: usize) -> &'static str {
+    CURVE_COLOURS[i.min(CURVE_COLOURS.len() - 1)]
 }
 
 #[cfg(test)]
