@@ -43,9 +43,11 @@ struct Candidate {
     wall: bool,
     /// The subgrid closure (the cases': WALE).
     closure: ClosureKind,
+    /// The bed's drag work feeds subgrid wakes of one diameter (`wake_length = D`).
+    wakes: bool,
 }
 
-const CANDIDATES: [Candidate; 12] = [
+const CANDIDATES: [Candidate; 13] = [
     Candidate {
         name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)",
         kernel: Some(1.5e-3),
@@ -55,6 +57,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: false,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "trilinear, 6 mm span",
@@ -65,6 +68,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: false,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "trilinear, 12 mm span",
@@ -75,6 +79,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: false,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "trilinear, 18 mm span",
@@ -85,6 +90,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: false,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "3 D cosine, 18 mm span",
@@ -95,6 +101,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: false,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "trilinear, 18 mm span, 64 z (uniform)",
@@ -105,6 +112,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: false,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "wall model, 6 mm span, 32 z (stretch 1.2)",
@@ -115,6 +123,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: true,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "wall model, 6 mm span, 32 z (uniform)",
@@ -125,6 +134,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: true,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "wall model, 18 mm span, 32 z (stretch 1.2)",
@@ -135,6 +145,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: true,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "wall model, 12 mm span, 32 z (uniform)",
@@ -145,6 +156,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: true,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     Candidate {
         name: "trilinear, 12 mm span, 0.25 mm cells, 64 z (uniform)",
@@ -155,6 +167,7 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 2,
         wall: false,
         closure: ClosureKind::Wale,
+        wakes: false,
     },
     // WALE vanishes where the resolved flow is pure shear, as at a wall; Smagorinsky (damped
     // from the floor under the bed, 66 wall units below its top) keeps mixing in the layer
@@ -168,6 +181,20 @@ const CANDIDATES: [Candidate; 12] = [
         refine: 1,
         wall: false,
         closure: ClosureKind::Smagorinsky,
+        wakes: false,
+    },
+    // The drag's work on the resolved flow feeds the wakes' subgrid mixing (Shaw & Schumann
+    // 1992), which the point-particle bed otherwise lacks.
+    Candidate {
+        name: "trilinear, 18 mm span, 64 z (uniform), wakes",
+        kernel: None,
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        refine: 1,
+        wall: false,
+        closure: ClosureKind::Wale,
+        wakes: true,
     },
 ];
 
@@ -272,6 +299,7 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     les.stretch = c.stretch;
     les.kernel_width = c.kernel;
     les.closure = c.closure;
+    les.wake_length = c.wakes.then_some(D);
     les.initial = InitialKind::RoughWall;
     les.zero_plane = Some(ZERO_PLANE);
     les.roughness = Some(KS);

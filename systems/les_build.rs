@@ -48,6 +48,7 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
     };
     let mut flow = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
     flow.threads = saltus_scene::case::Case::thread_count(spec.threads);
+    flow.wake_length = spec.wake_length;
     let h = grid.height();
     if let Some(path) = &spec.load {
         let snap = saltus_kernels::les::restart::load(std::path::Path::new(path))

@@ -227,6 +227,20 @@ const MISTAKES: &[Mistake] = &[
         "initial = \"perturbed\"\nzero_plane = 0.5",
         "fluid.les.zero_plane",
     ),
+    m(
+        "les_wakes_without_two_way_coupling",
+        LES,
+        "coupling = \"two_way\"",
+        "coupling = \"one_way\"\nwake_length = 5.0e-4",
+        "fluid.les.wake_length",
+    ),
+    m(
+        "les_wakes_longer_than_half_the_height",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"perturbed\"\nwake_length = 1.0",
+        "fluid.les.wake_length",
+    ),
     m("les_unknown_coupling", LES, "coupling = \"two_way\"", "coupling = \"three_way\"", "coupling"),
     m("les_unknown_closure", LES, "closure = \"wale\"", "closure = \"dynamic\"", "closure"),
     m(

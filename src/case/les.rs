@@ -22,6 +22,7 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`fluid.les.roughness`", unit: "m", default: "absent", allowed: "0 to half the height", meaning: r#"the bed's equivalent sand roughness ks, for `initial = "rough_wall"` and `bottom = "rough_wall"` (> 0 there)"# },
     Key { name: "`fluid.les.closure`", unit: "–", default: r#"`"wale"`"#, allowed: r#"`"wale"`, `"smagorinsky"`, `"none"`"#, meaning: "subgrid model (`none`: DNS)" },
     Key { name: "`fluid.les.closure_constant`", unit: "–", default: "`0.325` (WALE), `0.1` (Smagorinsky)", allowed: "1e-6 to 1", meaning: "C_w or C_s" },
+    Key { name: "`fluid.les.wake_length`", unit: "m", default: "absent (off)", allowed: "> 0 to half the height; two-way coupling", meaning: "the grains' drag work feeds subgrid wakes of this size (the grain diameter): eddy viscosity C_k l (P l / C_eps)^(1/3), Deardorff's constants (Shaw & Schumann 1992); see docs/validation/near-bed-flow.md" },
     Key { name: "`fluid.les.cfl`", unit: "–", default: "`0.9`", allowed: "0 < cfl <= 1", meaning: "Courant number relative to the RK3 limits (advective sqrt 3, diffusive 1.65); the flow takes as many steps per fluid step as it needs" },
     Key { name: "`fluid.les.coupling`", unit: "–", default: r#"`"one_way"`"#, allowed: r#"`"one_way"`, `"two_way"`"#, meaning: "whether the grains' drag, lift, added mass and Basset forces return to the flow" },
     Key { name: "`fluid.les.kernel_width`", unit: "m", default: "absent = trilinear", allowed: "2 largest cells to half the box", meaning: "smoothing kernel at the grains (about 3 D)" },
@@ -134,6 +135,9 @@ pub struct LesSpec {
     pub closure: ClosureKind,
     /// C_s (Smagorinsky) or C_w (WALE); default 0.1 or 0.325.
     pub closure_constant: Option<f64>,
+    /// Size of the grains' wakes [m] (their diameter): the work of the grains' drag on the
+    /// flow feeds subgrid mixing of that size (Shaw & Schumann 1992); absent: it does not.
+    pub wake_length: Option<f64>,
     /// Courant number relative to the RK3 stability limits, in (0, 1].
     #[serde(default = "default_cfl")]
     pub cfl: f64,
@@ -271,6 +275,23 @@ pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
             c.fail(key("closure_constant"), k, "absent with closure = \"none\"");
         } else {
             c.within(key("closure_constant"), k, 1e-6, 1.0, "(C_s or C_w, dimensionless)");
+        }
+    }
+    if let Some(l) = les.wake_length {
+        if les.coupling != CouplingKind::TwoWay {
+            c.fail(
+                key("wake_length"),
+                l,
+                "absent unless fluid.les.coupling = \"two_way\" (the wakes are fed by the grains' reaction)",
+            );
+        } else {
+            c.within(
+                key("wake_length"),
+                l,
+                f64::MIN_POSITIVE,
+                0.5 * les.size[2],
+                "[m] (the grain diameter; at most half the height)",
+            );
         }
     }
     if !(les.cfl > 0.0 && les.cfl <= 1.0) {

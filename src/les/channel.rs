@@ -8,7 +8,7 @@
 //! The eddy viscosity is evaluated once per step, from the field at its start.
 
 use super::advection::advection;
-use super::closures::{Closure, effective_viscosity};
+use super::closures::{Closure, add_wake_viscosity, effective_viscosity};
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
 use super::parallel::by_levels;
@@ -71,6 +71,9 @@ pub struct ChannelFlow {
     pub grid: Grid,
     pub walls: Walls,
     pub closure: Closure,
+    /// Size [m] of the grains' wakes whose drag work feeds subgrid mixing
+    /// ([`super::closures::wake_viscosity`]); None: the grains' drag only slows the resolved flow.
+    pub wake_length: Option<f64>,
     pub driving: Driving,
     /// Kinematic viscosity [m^2/s].
     pub nu: f64,
@@ -132,6 +135,7 @@ impl ChannelFlow {
             grid,
             walls,
             closure,
+            wake_length: None,
             driving,
             nu,
         }
@@ -245,6 +249,9 @@ impl ChannelFlow {
             &mut self.centred,
             self.threads,
         );
+        if let Some(l) = self.wake_length {
+            add_wake_viscosity(&self.grid, &self.nb, &self.vel, &self.source, l, &mut self.nu_e);
+        }
     }
 
     /// One RK3 substep's explicit update, `u += gamma dt R + zeta dt R_prev`, with

@@ -2,9 +2,11 @@
 //! velocity-gradient tensor there. A case chooses one; `none` is a direct simulation.
 
 mod smagorinsky;
+mod wakes;
 mod wale;
 
 pub use smagorinsky::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, smagorinsky_van_driest};
+pub use wakes::{WAKE_C_EPS, WAKE_C_K, wake_viscosity};
 pub use wale::{WALE_CONSTANT, wale};
 
 use super::gradient::{Centred, GhostRows};
@@ -84,6 +86,33 @@ pub fn effective_viscosity(
     });
 }
 
+/// Adds the wakes' eddy viscosity [`wake_viscosity`] of size `length` [m] to `nu_e` [m^2/s],
+/// each cell's from the work the momentum source `source` [m/s^2] does against the velocity,
+/// `-q . u` [W/kg] averaged over the cell's faces. A flow without a source is left as it is.
+pub fn add_wake_viscosity(g: &Grid, nb: &Neighbours, vel: &Velocity, source: &Velocity, length: f64, nu_e: &mut [f64]) {
+    if source.u.is_empty() {
+        return;
+    }
+    let [nx, ny, nz] = g.n;
+    let plane = g.plane();
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let c = i + nx * (j + ny * k);
+                let (e, n, t) = (nb.xp[i] + nx * (j + ny * k), i + nx * (nb.yp[j] + ny * k), c + plane);
+                let work = -0.5
+                    * (source.u[c] * vel.u[c]
+                        + source.u[e] * vel.u[e]
+                        + source.v[c] * vel.v[c]
+                        + source.v[n] * vel.v[n]
+                        + source.w[c] * vel.w[c]
+                        + source.w[t] * vel.w[t]);
+                nu_e[c] += wake_viscosity(work, length);
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +160,27 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn wake_viscosity_of_a_uniform_drag_against_a_uniform_stream_is_the_kernels_in_every_cell() {
+        // u = U everywhere, a source -a along x: the drag work a U per unit mass in each cell.
+        let g = Grid::channel([4, 3, 5], [1.0, 0.7, 0.4], 1.1);
+        let (speed, a, l, nu) = (0.3, 2.0, 5e-4, 1e-6);
+        let mut vel = Velocity::zeros(&g);
+        vel.u.iter_mut().for_each(|x| *x = speed);
+        let mut source = Velocity::zeros(&g);
+        source.u.iter_mut().for_each(|x| *x = -a);
+        let mut nu_e = vec![nu; g.cells()];
+        add_wake_viscosity(&g, &g.neighbours(), &vel, &source, l, &mut nu_e);
+        let want = nu + wake_viscosity(a * speed, l);
+        for (c, &got) in nu_e.iter().enumerate() {
+            assert!((got - want).abs() < 1e-15 * want.max(1.0), "cell {c}: {got} vs {want}");
+        }
+        // Without a source (no grains in the flow) nothing is added.
+        let mut untouched = vec![nu; g.cells()];
+        add_wake_viscosity(&g, &g.neighbours(), &vel, &Velocity { u: vec![], v: vec![], w: vec![] }, l, &mut untouched);
+        assert!(untouched.iter().all(|&x| x == nu));
     }
 
     #[test]
