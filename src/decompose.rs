@@ -3,6 +3,8 @@
 //! on its own rank), the grains and ghost grains of each brick, the LES columns of each brick with
 //! their halos, and the bytes a step exchanges. Pure functions of the case's numbers.
 
+use saltus_kernels::les::pencils::{self, Pencils};
+
 /// Bytes of one ghost grain sent per step: position, velocity and spin (3 f64 each) and the
 /// radius.
 pub const GHOST_BYTES: usize = 10 * 8;
@@ -13,10 +15,10 @@ pub const FLOW_HALO: usize = 2;
 pub const FLOW_HALO_FIELDS: usize = 4;
 /// Substages of the LES step (low-storage RK3), each with a halo exchange and a Poisson solve.
 pub const SUBSTAGES: usize = 3;
-/// Global transposes of one Poisson solve from and back to the columns (z pencils): to y pencils
-/// (FFT in y), to x pencils (FFT in x), back through y to z for the wall-normal solves, then the
-/// same four again for the inverse transforms.
-pub const TRANSPOSES_PER_SOLVE: usize = 8;
+/// Redistributions of one Poisson solve (`saltus_kernels::les::pencils`): the columns to x
+/// pencils (FFT in x), to y pencils (FFT in y), to z pencils (the wall-normal solves), and the
+/// same three back; four move level pairs, the two at the z pencils single levels.
+pub const REDISTRIBUTIONS_PER_SOLVE: usize = 6;
 
 /// The bricks: `x` along x times `y` along y.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -123,7 +125,7 @@ pub fn loads(points: &[(f64, f64)], origin: (f64, f64), size: (f64, f64), b: Bri
 
 /// The cells `n` split into `parts` contiguous runs as even as can be: their lengths.
 pub fn split(n: usize, parts: usize) -> Vec<usize> {
-    (0..parts).map(|k| n / parts + usize::from(k < n % parts)).collect()
+    (0..parts).map(|k| pencils::split(n, parts, k).len()).collect()
 }
 
 /// The LES columns of one brick and what a step exchanges.
@@ -149,14 +151,9 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks) -> Result<Vec<FlowLoad>, Refusal
             )));
         }
     }
-    // The transposes also cut z (y and x pencils split it over the bricks along y) and y.
-    if nz < b.y || ny < b.x {
-        return Err(Refusal(format!(
-            "the LES's pencils: {nz} cells along z over {} and {ny} along y over {} ranks leave a pencil empty",
-            b.y, b.x
-        )));
-    }
-    let total = (nx * ny * nz) as f64;
+    // Every rank must own something at every stage of the distributed Poisson solve, whose
+    // layout counts the bytes each rank sends.
+    let pencils = Pencils::new(cells, b.x, b.y).map_err(|e| Refusal(format!("the LES's pencils: {e}")))?;
     let mut out = Vec::new();
     for cy in split(ny, b.y) {
         for cx in split(nx, b.x) {
@@ -165,11 +162,7 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks) -> Result<Vec<FlowLoad>, Refusal
             let corners = if b.x > 1 && b.y > 1 { 4 * FLOW_HALO * FLOW_HALO } else { 0 };
             let halo_cells = (halo_x + halo_y + corners) * nz;
             let halo_bytes = (halo_cells * FLOW_HALO_FIELDS * 8) as f64;
-            // A transpose within a group of p ranks sends (p - 1) / p of the local spectrum
-            // (complex, 16 B, about half the modes along x: real-to-complex).
-            let local = total / (b.x * b.y) as f64 * 0.5 * 16.0;
-            let share = |p: usize| (p as f64 - 1.0) / p as f64;
-            let transposes = TRANSPOSES_PER_SOLVE as f64 / 2.0 * local * (share(b.x) + share(b.y));
+            let transposes = pencils.bytes_per_solve(out.len()) as f64;
             out.push(FlowLoad {
                 cells: [cx, cy, nz],
                 halo_cells,
@@ -199,9 +192,9 @@ mod tests {
         assert!(e.0.contains("pencil") || e.0.contains("cells along"), "{}", e.0);
         // 8 ranks: 8 x 1 (4 cells along x) fits both.
         assert_eq!(bricks(8, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 1 });
-        // A 6 x 16 mm box of 4 x 64 x 2 cells on 4 ranks: 1 x 4 cuts least (4 x 6 mm) but would
-        // split z's 2 cells over 4 ranks; 2 x 2 (cut 44 mm) fits.
-        let shallow = |b: Bricks| flow_loads([4, 64, 2], b).map(|_| ());
+        // A 6 x 16 mm box of 4 x 64 x 4 cells on 4 ranks: 1 x 4 cuts least (4 x 6 mm) but would
+        // split z's 2 level pairs over 4 ranks; 2 x 2 (cut 44 mm) fits.
+        let shallow = |b: Bricks| flow_loads([4, 64, 4], b).map(|_| ());
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, any).unwrap(), Bricks { x: 1, y: 4 });
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, shallow).unwrap(), Bricks { x: 2, y: 2 });
     }
@@ -249,7 +242,7 @@ mod tests {
 
     #[test]
     fn uneven_cells_split_into_runs_differing_by_one() {
-        assert_eq!(split(10, 3), vec![4, 3, 3]);
+        assert_eq!(split(10, 3), vec![3, 3, 4]);
         assert_eq!(split(64, 2), vec![32, 32]);
         assert_eq!(split(10, 3).iter().sum::<usize>(), 10);
     }
@@ -265,8 +258,8 @@ mod tests {
         // Two faces of 2 layers x 64 x 64 cells.
         assert_eq!(two[0].halo_cells, 2 * 2 * 64 * 64);
         let halo = 3.0 * (2 * 2 * 64 * 64 * 4 * 8) as f64;
-        // 8 transposes of half the local spectrum (32 x 64 x 64 complex, halved) in a pair.
-        let transposes = 3.0 * 4.0 * (32.0 * 64.0 * 64.0 * 0.5 * 16.0) * 0.5;
+        // Per substage one Poisson solve: half of each of its redistributions leaves the rank.
+        let transposes = 3.0 * Pencils::new([64, 64, 64], 2, 1).unwrap().bytes_per_solve(0) as f64;
         assert!((two[0].bytes_per_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
         let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }).unwrap_err();
         assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);

@@ -97,6 +97,23 @@ fn unstable_crank_nicolson_alpha_is_refused_naming_the_stable_limit() {
 }
 
 #[test]
+fn a_run_started_as_one_of_several_mpi_ranks_is_refused_with_exit_code_2() {
+    let dir = scratch_dir("several_ranks");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_saltus"))
+        .args(["check", &repo_path("cases/settling_grain.toml").display().to_string()])
+        .env("OMPI_COMM_WORLD_SIZE", "2")
+        .current_dir(&dir)
+        .output()
+        .expect("saltus runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("OMPI_COMM_WORLD_SIZE = 2") && stderr.contains("--ranks 2"), "{stderr}");
+    // One rank is an ordinary run.
+    let (code, _, stderr) = saltus(&["check", &repo_path("cases/settling_grain.toml").display().to_string()], &dir);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+#[test]
 fn missing_case_file_is_refused_with_exit_code_2() {
     let dir = scratch_dir("missing_file");
     let (code, _, stderr) = saltus(&["check", "no_such_case.toml"], &dir);

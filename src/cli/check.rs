@@ -387,9 +387,9 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
         );
         let _ = writeln!(
             w,
-            "LES exchange    {:.3e} B per fluid step from each rank at most: halos and {} global transposes per Poisson solve (FFT in x and y, the wall-normal solves in the columns); estimated",
+            "LES exchange    {:.3e} B per fluid step from each rank at most: halos and {} redistributions per Poisson solve (to x, y and z pencils and back); estimated",
             worst,
-            saltus::decompose::TRANSPOSES_PER_SOLVE
+            saltus::decompose::REDISTRIBUTIONS_PER_SOLVE
         );
     }
     Ok(s)

@@ -151,6 +151,10 @@ pub(super) fn refuse(e: &CaseError) -> ExitCode {
 
 /// Runs the subcommand the command line names.
 pub fn dispatch(cli: Cli) -> ExitCode {
+    if let Some(refusal) = started_as_one_of_several_ranks(|k| std::env::var(k).ok()) {
+        eprintln!("error: {refusal}");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
     match &cli.command {
         Command::Run { case, out, end, checkpoint_every, resume } => run::run(
             case.as_deref(),
@@ -196,4 +200,21 @@ pub fn dispatch(cli: Cli) -> ExitCode {
             Err(e) => refuse(&e),
         },
     }
+}
+
+/// The launchers' variables that give a process its rank count (OpenMPI, MPICH and Slurm's PMI).
+const RANK_COUNT_VARIABLES: [&str; 3] = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"];
+
+/// A refusal where this process was started as one of several MPI ranks: the run would repeat
+/// on every rank, each writing the same files, since only the pressure solve is distributed so
+/// far. `var` reads the environment.
+pub fn started_as_one_of_several_ranks(var: impl Fn(&str) -> Option<String>) -> Option<String> {
+    RANK_COUNT_VARIABLES.iter().find_map(|&name| {
+        let ranks: usize = var(name)?.trim().parse().ok()?;
+        (ranks > 1).then(|| {
+            format!(
+                "saltus was started as one of {name} = {ranks} MPI ranks; a run over several ranks is not built yet (only its pressure solve is, docs/methods/decomposition.md), so every rank would repeat the whole run into the same files. Run it on one process; `saltus check CASE --ranks {ranks}` plans its decomposition"
+            )
+        })
+    })
 }

@@ -6,11 +6,14 @@
 pub mod advection;
 pub mod channel;
 pub mod closures;
+#[cfg(feature = "mpi")]
+pub mod distributed_poisson;
 pub mod gradient;
 pub mod grid;
 pub mod initial;
 pub mod interpolation;
 pub mod parallel;
+pub mod pencils;
 pub mod poisson;
 pub mod projection;
 pub mod restart;

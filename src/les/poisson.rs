@@ -30,6 +30,42 @@ pub fn laplacian(g: &Grid, p: &[f64]) -> Vec<f64> {
     out
 }
 
+/// The Thomas factors of the wall-normal solves, fixed by the grid: the sub-diagonal per level,
+/// and per level and wavenumber pair (transposed layout `j + n_y i`, then level) the inverse
+/// pivots and the forward-sweep ratios. The mean mode's first row is pinned.
+pub(super) fn thomas_factors(grid: &Grid) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let [nx, ny, nz] = grid.n;
+    let modified =
+        |n: usize, h: f64| (0..n).map(|i| -2.0 / (h * h) * (1.0 - (2.0 * PI * i as f64 / n as f64).cos())).collect();
+    let lower = (0..nz).map(|k| if k > 0 { 1.0 / (grid.dz(k) * grid.dz_centres(k)) } else { 0.0 }).collect::<Vec<_>>();
+    let upper =
+        (0..nz).map(|k| if k + 1 < nz { 1.0 / (grid.dz(k) * grid.dz_centres(k + 1)) } else { 0.0 }).collect::<Vec<_>>();
+    let diag: Vec<f64> = lower.iter().zip(&upper).map(|(a, c)| -(a + c)).collect();
+    let (lambda_x, lambda_y): (Vec<f64>, Vec<f64>) = (modified(nx, grid.dx), modified(ny, grid.dy));
+    let plane = nx * ny;
+    let mut inv_pivot = vec![0.0; grid.cells()];
+    let mut sweep = vec![0.0; grid.cells()];
+    for i in 0..nx {
+        for j in 0..ny {
+            let q = j + ny * i;
+            let shift = lambda_x[i] + lambda_y[j];
+            for k in 0..nz {
+                let (mut b, mut c) = (diag[k] + shift, upper[k]);
+                if q == 0 && k == 0 {
+                    // The mean mode of a Neumann problem is fixed by pinning its first value;
+                    // its other rows then hold by solvability.
+                    (b, c) = (1.0, 0.0);
+                }
+                let previous = if k > 0 { sweep[q + plane * (k - 1)] } else { 0.0 };
+                let m = 1.0 / (b - lower[k] * previous);
+                inv_pivot[q + plane * k] = m;
+                sweep[q + plane * k] = c * m;
+            }
+        }
+    }
+    (lower, inv_pivot, sweep)
+}
+
 /// Plans and coefficients for one grid, reused every solve.
 pub struct PoissonSolver {
     grid: Grid,
@@ -46,39 +82,9 @@ pub struct PoissonSolver {
 
 impl PoissonSolver {
     pub fn new(grid: &Grid) -> Self {
-        let [nx, ny, nz] = grid.n;
+        let [nx, ny, _] = grid.n;
         let mut planner = FftPlanner::new();
-        let modified = |n: usize, h: f64| {
-            (0..n).map(|i| -2.0 / (h * h) * (1.0 - (2.0 * PI * i as f64 / n as f64).cos())).collect()
-        };
-        let lower =
-            (0..nz).map(|k| if k > 0 { 1.0 / (grid.dz(k) * grid.dz_centres(k)) } else { 0.0 }).collect::<Vec<_>>();
-        let upper = (0..nz)
-            .map(|k| if k + 1 < nz { 1.0 / (grid.dz(k) * grid.dz_centres(k + 1)) } else { 0.0 })
-            .collect::<Vec<_>>();
-        let diag: Vec<f64> = lower.iter().zip(&upper).map(|(a, c)| -(a + c)).collect();
-        let (lambda_x, lambda_y): (Vec<f64>, Vec<f64>) = (modified(nx, grid.dx), modified(ny, grid.dy));
-        let plane = nx * ny;
-        let mut inv_pivot = vec![0.0; grid.cells()];
-        let mut sweep = vec![0.0; grid.cells()];
-        for i in 0..nx {
-            for j in 0..ny {
-                let q = j + ny * i;
-                let shift = lambda_x[i] + lambda_y[j];
-                for k in 0..nz {
-                    let (mut b, mut c) = (diag[k] + shift, upper[k]);
-                    if q == 0 && k == 0 {
-                        // The mean mode of a Neumann problem is fixed by pinning its first value;
-                        // its other rows then hold by solvability.
-                        (b, c) = (1.0, 0.0);
-                    }
-                    let previous = if k > 0 { sweep[q + plane * (k - 1)] } else { 0.0 };
-                    let m = 1.0 / (b - lower[k] * previous);
-                    inv_pivot[q + plane * k] = m;
-                    sweep[q + plane * k] = c * m;
-                }
-            }
-        }
+        let (lower, inv_pivot, sweep) = thomas_factors(grid);
         let (fx, fy) = (
             (planner.plan_fft_forward(nx), planner.plan_fft_inverse(nx)),
             (planner.plan_fft_forward(ny), planner.plan_fft_inverse(ny)),
@@ -199,12 +205,13 @@ impl PoissonSolver {
         });
         // Zero volume mean.
         let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * plane as f64;
-        // Level by level, in cell order.
+        // Each x row summed, then the rows level by level: the same sum wherever the rows lie
+        // (the distributed solve sums them on the ranks that hold them whole).
         let mut weighted = 0.0;
         for (k, level) in p.chunks_exact(plane).enumerate() {
             let dz = g.dz(k);
-            for x in level {
-                weighted += x * dz;
+            for row in level.chunks_exact(nx) {
+                weighted += row_sum(row) * dz;
             }
         }
         let mean = weighted / volume;
@@ -226,6 +233,11 @@ impl PlaneWork {
         let scratch = ffts.iter().map(|f| f.get_inplace_scratch_len()).max().unwrap_or(0);
         PlaneWork { rows: vec![zero; plane], columns: vec![zero; plane], scratch: vec![zero; scratch] }
     }
+}
+
+/// The sum of an x row, first to last.
+pub(super) fn row_sum(row: &[f64]) -> f64 {
+    row.iter().fold(0.0, |a, x| a + x)
 }
 
 /// Transposes a plane of `a x b` values (a fastest) into `b x a` (b fastest).
