@@ -391,6 +391,15 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
             worst,
             saltus::decompose::REDISTRIBUTIONS_PER_SOLVE
         );
+        if let Some(p) = cells.and_then(|c| saltus_kernels::les::pencils::Pencils::new(c, b.x, b.y).ok()) {
+            let _ = writeln!(
+                w,
+                "Poisson solve   {} B in {} messages from rank 0 per solve, counted from its layout ({} solves per LES step)",
+                p.bytes_per_solve(0),
+                p.messages_per_solve(0),
+                saltus::decompose::SUBSTAGES
+            );
+        }
     }
     Ok(s)
 }

@@ -32,6 +32,20 @@ pub struct DistributedPoisson {
     lower: Vec<f64>,
     inv_pivot: Vec<f64>,
     sweep: Vec<f64>,
+    /// Bytes of values this rank sent to other ranks in its last solve (the redistributions'
+    /// payload and its part of the mean's reduction).
+    sent: std::cell::Cell<usize>,
+    /// Storage reused between solves (fresh buffers would fault in their pages every time).
+    work: std::cell::RefCell<Work>,
+}
+
+/// A solve's buffers: two complex fields that the stages alternate between, and the messages.
+#[derive(Default)]
+struct Work {
+    a: Vec<Complex<f64>>,
+    b: Vec<Complex<f64>>,
+    send: Vec<f64>,
+    recv: Vec<f64>,
 }
 
 impl DistributedPoisson {
@@ -45,7 +59,24 @@ impl DistributedPoisson {
         let fx = (planner.plan_fft_forward(nx), planner.plan_fft_inverse(nx));
         let fy = (planner.plan_fft_forward(ny), planner.plan_fft_inverse(ny));
         let (lower, inv_pivot, sweep) = thomas_factors(grid);
-        Ok(DistributedPoisson { grid: grid.clone(), rank, layout, fx, fy, lower, inv_pivot, sweep })
+        Ok(DistributedPoisson {
+            grid: grid.clone(),
+            rank,
+            layout,
+            fx,
+            fy,
+            lower,
+            inv_pivot,
+            sweep,
+            sent: 0.into(),
+            work: Default::default(),
+        })
+    }
+
+    /// Bytes this rank sent to the others in its last solve, as the messages carried them: the
+    /// redistributions' values and the row sums it gave the mean's reduction.
+    pub fn bytes_sent(&self) -> usize {
+        self.sent.get()
     }
 
     /// Where the data lie at each stage.
@@ -65,9 +96,16 @@ impl DistributedPoisson {
         let me = self.rank;
         let (lv, pr) = (&self.layout.levels.0[me], &self.layout.pairs.0[me]);
         assert_eq!(f.len(), lv.len(), "rank {me}: the right-hand side is not its brick");
+        self.sent.set(0);
         let zero = Complex::new(0.0, 0.0);
+        let mut work = self.work.borrow_mut();
+        let Work { a, b, send, recv } = &mut *work;
+        let mut moved = |from: &Stage, to: &Stage, data: &[Complex<f64>], out: &mut Vec<Complex<f64>>| {
+            redistribute(world, me, &self.sent, from, to, data, out, send, recv)
+        };
+        let z = a;
         // Two levels as one complex plane: 2m + i (2m + 1).
-        let mut z = vec![zero; pr.len()];
+        sized(z, pr.len());
         for &m in &pr.axes[2] {
             for &j in &pr.axes[1] {
                 for &i in &pr.axes[0] {
@@ -76,13 +114,15 @@ impl DistributedPoisson {
                 }
             }
         }
-        let mut z = redistribute(world, me, &self.layout.pairs, &self.layout.x_pencils, &z);
-        transform(&*self.fx.0, &mut z);
-        let mut z = redistribute(world, me, &self.layout.x_pencils, &self.layout.y_pairs, &z);
-        transform(&*self.fy.0, &mut z);
+        let l = &self.layout;
+        moved(&l.pairs, &l.x_pencils, z, b);
+        transform(&*self.fx.0, b);
+        moved(&l.x_pencils, &l.y_pairs, b, z);
+        transform(&*self.fy.0, z);
         // Unpack: F_a(q) = (Z(q) + conj Z(-q)) / 2, F_b(q) = (Z(q) - conj Z(-q)) / 2i.
         let (yp, yl) = (&self.layout.y_pairs.0[me], &self.layout.y_levels.0[me]);
-        let mut spectra = vec![zero; yl.len()];
+        let spectra = b;
+        sized(spectra, yl.len());
         for &m in &yp.axes[2] {
             for &i in &yp.axes[0] {
                 for j in 0..ny {
@@ -94,10 +134,12 @@ impl DistributedPoisson {
                 }
             }
         }
-        let mut columns = redistribute(world, me, &self.layout.y_levels, &self.layout.z_pencils, &spectra);
-        self.sweep_columns(&mut columns);
-        let spectra = redistribute(world, me, &self.layout.z_pencils, &self.layout.y_levels, &columns);
-        let mut z = vec![zero; yp.len()];
+        let columns = z;
+        moved(&l.y_levels, &l.z_pencils, spectra, columns);
+        self.sweep_columns(columns);
+        moved(&l.z_pencils, &l.y_levels, columns, spectra);
+        let z = columns;
+        sized(z, yp.len());
         for &m in &yp.axes[2] {
             for &i in &yp.axes[0] {
                 for j in 0..ny {
@@ -107,20 +149,22 @@ impl DistributedPoisson {
                 }
             }
         }
-        transform(&*self.fy.1, &mut z);
-        let mut z = redistribute(world, me, &self.layout.y_pairs, &self.layout.x_pencils, &z);
-        transform(&*self.fx.1, &mut z);
+        transform(&*self.fy.1, z);
+        let rows = spectra;
+        moved(&l.y_pairs, &l.x_pencils, z, rows);
+        transform(&*self.fx.1, rows);
         // Scaled, and each whole x row summed here, where the rows lie whole.
         let norm = 1.0 / (nx * ny) as f64;
         let xp = &self.layout.x_pencils.0[me];
         let mut sums = vec![0.0; ny * nz];
+        let (mut a, mut b) = (vec![0.0; nx], vec![0.0; nx]);
         for &m in &xp.axes[2] {
             for &j in &xp.axes[1] {
-                let row = xp.at(0, j, m)..xp.at(0, j, m) + nx;
-                let (a, b): (Vec<f64>, Vec<f64>) = z[row.clone()].iter().map(|c| (c.re * norm, c.im * norm)).unzip();
-                for (n, c) in z[row].iter_mut().enumerate() {
-                    *c = Complex::new(a[n], b[n]);
+                let row = &mut rows[xp.at(0, j, m)..xp.at(0, j, m) + nx];
+                for c in row.iter_mut() {
+                    *c = Complex::new(c.re * norm, c.im * norm);
                 }
+                a.iter_mut().zip(b.iter_mut()).zip(row.iter()).for_each(|((a, b), c)| (*a, *b) = (c.re, c.im));
                 sums[j + ny * 2 * m] = row_sum(&a);
                 if 2 * m + 1 < nz {
                     sums[j + ny * (2 * m + 1)] = row_sum(&b);
@@ -129,7 +173,10 @@ impl DistributedPoisson {
         }
         let mut all = vec![0.0; ny * nz];
         world.all_reduce_into(&sums[..], &mut all[..], mpi::collective::SystemOperation::sum());
-        let z = redistribute(world, me, &self.layout.x_pencils, &self.layout.pairs, &z);
+        if world.size() > 1 {
+            self.sent.set(self.sent.get() + std::mem::size_of_val(&sums[..]));
+        }
+        moved(&l.x_pencils, &l.pairs, rows, z);
         let g = &self.grid;
         let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * (nx * ny) as f64;
         let mut weighted = 0.0;
@@ -162,22 +209,33 @@ impl DistributedPoisson {
         let plane = nx * ny;
         let zp = &self.layout.z_pencils.0[self.rank];
         let (lower, inv_pivot, sweep) = (&self.lower, &self.inv_pivot, &self.sweep);
-        for &i in &zp.axes[0] {
-            for &j in &zp.axes[1] {
-                let q = j + ny * i;
-                let c0 = zp.at(i, j, 0);
-                let v = &mut columns[c0..c0 + nz];
-                if q == 0 {
-                    v[0] = Complex::new(0.0, 0.0);
+        // Stored a level at a time, y fastest: each x wavenumber's run of y is contiguous here
+        // and in the factors (`q = j + n_y i`).
+        let (xs, y0, run) = (&zp.axes[0], zp.axes[1][0], zp.axes[1].len());
+        let level = xs.len() * run;
+        if xs[0] == 0 && y0 == 0 {
+            columns[zp.at(0, 0, 0)] = Complex::new(0.0, 0.0);
+        }
+        for k in 0..nz {
+            for (n, &i) in xs.iter().enumerate() {
+                let (d0, q0) = (k * level + n * run, y0 + ny * i + plane * k);
+                for t in 0..run {
+                    let m = inv_pivot[q0 + t];
+                    if k == 0 {
+                        columns[d0 + t] *= m;
+                    } else {
+                        let b = columns[d0 + t - level];
+                        columns[d0 + t] = (columns[d0 + t] - b * lower[k]) * m;
+                    }
                 }
-                v[0] *= inv_pivot[q];
-                for k in 1..nz {
-                    let b = v[k - 1];
-                    v[k] = (v[k] - b * lower[k]) * inv_pivot[q + plane * k];
-                }
-                for k in (0..nz - 1).rev() {
-                    let up = v[k + 1];
-                    v[k] -= up * sweep[q + plane * k];
+            }
+        }
+        for k in (0..nz - 1).rev() {
+            for (n, &i) in xs.iter().enumerate() {
+                let (d0, q0) = (k * level + n * run, y0 + ny * i + plane * k);
+                for t in 0..run {
+                    let up = columns[d0 + t + level];
+                    columns[d0 + t] -= up * sweep[q0 + t];
                 }
             }
         }
@@ -191,63 +249,80 @@ fn transform(fft: &dyn Fft<f64>, data: &mut [Complex<f64>]) {
 }
 
 /// Moves `data` (this rank's share of `from`) to this rank's share of `to`: one all-to-all in
-/// which each pair of ranks sends the values both own, in increasing z, then y, then x.
+/// which each pair of ranks sends the values both own, walked in the order `from` stores them
+/// (so that the sender reads its storage in sequence); what stays on the rank is copied
+/// directly.
+#[allow(clippy::too_many_arguments)]
 fn redistribute(
     world: &SimpleCommunicator,
     me: usize,
+    sent: &std::cell::Cell<usize>,
     from: &Stage,
     to: &Stage,
     data: &[Complex<f64>],
-) -> Vec<Complex<f64>> {
+    out: &mut Vec<Complex<f64>>,
+    send: &mut Vec<f64>,
+    recv: &mut Vec<f64>,
+) {
     let ranks = from.0.len();
     let (mine, wanted) = (&from.0[me], &to.0[me]);
-    let walk = |a: &Share, b: &Share, mut visit: Box<dyn FnMut(usize, usize, usize) + '_>| {
-        let [xs, ys, zs] = a.common(b);
-        for &k in &zs {
-            for &j in &ys {
-                for &i in &xs {
-                    visit(i, j, k);
-                }
-            }
-        }
-    };
-    let (mut send, mut send_counts) = (Vec::with_capacity(2 * data.len()), Vec::with_capacity(ranks));
+    // Every value of `out` is written below: each lies in exactly one rank's share of `from`.
+    sized(out, wanted.len());
+    for_common(mine, wanted, |a, b| out[b] = data[a]);
+    if ranks == 1 {
+        return;
+    }
+    send.clear();
+    let mut send_counts = Vec::with_capacity(ranks);
     for s in 0..ranks {
         let before = send.len();
-        walk(
-            mine,
-            &to.0[s],
-            Box::new(|i, j, k| {
-                let c = data[mine.at(i, j, k)];
-                send.extend([c.re, c.im]);
-            }),
-        );
+        if s != me {
+            for_common(mine, &to.0[s], |a, _| send.extend([data[a].re, data[a].im]));
+        }
         send_counts.push((send.len() - before) as mpi::Count);
     }
-    let recv_counts: Vec<mpi::Count> = (0..ranks)
-        .map(|s| 2 * from.0[s].common(wanted).iter().map(Vec::len).product::<usize>() as mpi::Count)
-        .collect();
+    let recv_counts: Vec<mpi::Count> =
+        (0..ranks).map(|s| if s == me { 0 } else { 2 * from.0[s].overlap(wanted) as mpi::Count }).collect();
     let displacements = |counts: &[mpi::Count]| {
         counts.iter().scan(0, |at, &c| Some(std::mem::replace(at, *at + c))).collect::<Vec<mpi::Count>>()
     };
+    sent.set(sent.get() + send.len() * std::mem::size_of::<f64>());
     let (send_displs, recv_displs) = (displacements(&send_counts), displacements(&recv_counts));
-    let mut recv = vec![0.0; recv_counts.iter().sum::<mpi::Count>() as usize];
+    recv.resize(recv_counts.iter().sum::<mpi::Count>() as usize, 0.0);
     {
         let sent = Partition::new(&send[..], &send_counts[..], &send_displs[..]);
         let mut got = PartitionMut::new(&mut recv[..], &recv_counts[..], &recv_displs[..]);
         world.all_to_all_varcount_into(&sent, &mut got);
     }
-    let mut out = vec![Complex::new(0.0, 0.0); wanted.len()];
     let mut at = 0;
-    for s in 0..ranks {
-        walk(
-            &from.0[s],
-            wanted,
-            Box::new(|i, j, k| {
-                out[wanted.at(i, j, k)] = Complex::new(recv[at], recv[at + 1]);
-                at += 2;
-            }),
-        );
+    for s in (0..ranks).filter(|&s| s != me) {
+        for_common(&from.0[s], wanted, |_, b| {
+            out[b] = Complex::new(recv[at], recv[at + 1]);
+            at += 2;
+        });
     }
-    out
+}
+
+/// `v` with `n` values, its storage kept (what it holds is to be overwritten).
+fn sized(v: &mut Vec<Complex<f64>>, n: usize) {
+    v.resize(n, Complex::new(0.0, 0.0));
+}
+
+/// Visits the indices both shares own with their storage positions in `a` and in `b`, in the
+/// order `a` stores them (its fastest axis innermost), each axis increasing.
+fn for_common(a: &Share, b: &Share, mut visit: impl FnMut(usize, usize)) {
+    let common = a.common(b);
+    let offsets = |s: &Share, d: usize| common[d].iter().map(|&i| s.offsets()[d][i]).collect::<Vec<_>>();
+    let [inner, middle, outer] = a.order;
+    let (a0, b0) = (offsets(a, inner), offsets(b, inner));
+    let (a1, b1) = (offsets(a, middle), offsets(b, middle));
+    let (a2, b2) = (offsets(a, outer), offsets(b, outer));
+    for (&ao, &bo) in a2.iter().zip(&b2) {
+        for (&am, &bm) in a1.iter().zip(&b1) {
+            let (am, bm) = (ao + am, bo + bm);
+            for (&ai, &bi) in a0.iter().zip(&b0) {
+                visit(am + ai, bm + bi);
+            }
+        }
+    }
 }

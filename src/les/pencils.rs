@@ -25,29 +25,31 @@ pub fn split(n: usize, parts: usize, p: usize) -> Range<usize> {
 #[derive(Clone, Debug)]
 pub struct Share {
     pub axes: [Vec<usize>; 3],
-    /// Local position of each global index along each axis (`usize::MAX`: not owned).
-    position: [Vec<usize>; 3],
-    stride: [usize; 3],
+    /// Storage offset of each global index along each axis (its position there times the
+    /// axis's stride; `usize::MAX`: not owned): an index's place is the sum of its three.
+    offset: [Vec<usize>; 3],
+    /// The axes from the fastest stored to the slowest.
+    pub order: [usize; 3],
 }
 
 impl Share {
     /// The share owning `axes` of an index space of `extent`, stored with the axes in `order`
     /// (fastest first).
     pub fn new(axes: [Vec<usize>; 3], extent: [usize; 3], order: [usize; 3]) -> Self {
-        let position = std::array::from_fn(|d| {
-            let mut p = vec![usize::MAX; extent[d]];
-            for (n, &i) in axes[d].iter().enumerate() {
-                p[i] = n;
-            }
-            p
-        });
         let mut stride = [0; 3];
         let mut s = 1;
         for &d in &order {
             stride[d] = s;
             s *= axes[d].len();
         }
-        Share { axes, position, stride }
+        let offset = std::array::from_fn(|d| {
+            let mut p = vec![usize::MAX; extent[d]];
+            for (n, &i) in axes[d].iter().enumerate() {
+                p[i] = n * stride[d];
+            }
+            p
+        });
+        Share { axes, offset, order }
     }
 
     /// Values held.
@@ -61,14 +63,17 @@ impl Share {
 
     /// Storage position of the owned index `(i, j, k)`.
     pub fn at(&self, i: usize, j: usize, k: usize) -> usize {
-        self.position[0][i] * self.stride[0]
-            + self.position[1][j] * self.stride[1]
-            + self.position[2][k] * self.stride[2]
+        self.offset[0][i] + self.offset[1][j] + self.offset[2][k]
+    }
+
+    /// The storage offsets along each axis ([`Self::at`] is their sum).
+    pub fn offsets(&self) -> &[Vec<usize>; 3] {
+        &self.offset
     }
 
     /// The indices both shares own along each axis, in increasing order.
     pub fn common(&self, other: &Share) -> [Vec<usize>; 3] {
-        std::array::from_fn(|d| self.axes[d].iter().copied().filter(|&i| other.position[d][i] != usize::MAX).collect())
+        std::array::from_fn(|d| self.axes[d].iter().copied().filter(|&i| other.offset[d][i] != usize::MAX).collect())
     }
 
     /// How many values both shares own.
@@ -104,7 +109,7 @@ pub struct Pencils {
     /// wavenumbers unpacked into their levels.
     pub y_pairs: Stage,
     pub y_levels: Stage,
-    /// Whole z columns of some wavenumber pairs, z fastest.
+    /// Whole z columns of some wavenumber pairs, stored a level at a time, y fastest.
     pub z_pencils: Stage,
 }
 
@@ -167,13 +172,26 @@ impl Pencils {
             y_levels: stage(&|rx, ry| {
                 Share::new([mirrored(rx), all(ny), levels_of(split(pairs, py, ry))], cells, [1, 0, 2])
             }),
-            z_pencils: stage(&|rx, ry| Share::new([mirrored(rx), range(split(ny, py, ry)), all(nz)], cells, [2, 1, 0])),
+            z_pencils: stage(&|rx, ry| Share::new([mirrored(rx), range(split(ny, py, ry)), all(nz)], cells, [1, 0, 2])),
         })
     }
 
     /// The x and y cell ranges of `rank`'s columns.
     pub fn brick(&self, rank: usize) -> [Range<usize>; 2] {
         [split(self.n[0], self.px, rank % self.px), split(self.n[1], self.py, rank / self.px)]
+    }
+
+    /// Messages `rank` sends in one solve: one to each other rank it shares values with, at each
+    /// redistribution, and one for the volume mean's reduction.
+    pub fn messages_per_solve(&self, rank: usize) -> usize {
+        if self.px * self.py < 2 {
+            return 0;
+        }
+        let ranks = self.px * self.py;
+        let to_others = |(from, to): &(&Stage, &Stage)| {
+            (0..ranks).filter(|&s| s != rank && from.0[rank].overlap(&to.0[s]) > 0).count()
+        };
+        self.moves().iter().map(to_others).sum::<usize>() + 1
     }
 
     /// The solve's six redistributions in order, each from one stage to the next.
@@ -280,6 +298,14 @@ mod tests {
         // and the mean's 64 x 64 row sums.
         let p = Pencils::new([64, 64, 64], 2, 1).unwrap();
         assert_eq!(p.bytes_per_solve(0), 131072 * COMPLEX_BYTES + 64 * 64 * 8);
+        // Four of the six moves cross between the two ranks (the z pencils split x as the y
+        // pencils do), and the reduction.
+        assert_eq!(p.messages_per_solve(0), 5);
+        // 8 x 4: rank 0 holds y 0..16; the x pencils of rx = 0 and 1 (y 0..8, 8..16, each over
+        // the 4 pair ranges) meet it, so its first move reaches 7 ranks, not all 31.
+        let p = Pencils::new([64, 64, 64], 8, 4).unwrap();
+        let first = (1..32).filter(|&s| p.pairs.0[0].overlap(&p.x_pencils.0[s]) > 0).count();
+        assert_eq!(first, 7);
         for (px, py) in [(2, 1), (1, 2), (2, 2), (4, 1)] {
             let p = Pencils::new(n, px, py).unwrap();
             for r in 0..px * py {

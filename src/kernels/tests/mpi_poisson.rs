@@ -1,7 +1,7 @@
 //! Under `mpirun -n N`: the Poisson solve distributed over every process grid `px x py = N`
 //! gives the one-process solver's answer to the bit, on grids with odd and even cell counts and
-//! stretched levels. Exits non-zero, naming the grid, the process grid and the first differing
-//! cell, where it does not.
+//! stretched levels, and each rank sends the bytes its layout counts. Exits non-zero, naming the
+//! grid, the process grid and the first differing cell or count, where it does not.
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
@@ -80,6 +80,15 @@ fn main() {
                         at += 1;
                     }
                 }
+            }
+            // What went over the wire is what the layout counts (the planner's figure).
+            if solver.bytes_sent() != solver.layout().bytes_per_solve(rank) {
+                eprintln!(
+                    "{n:?} over {px} x {py}, rank {rank}: sent {} B, the layout counts {} B",
+                    solver.bytes_sent(),
+                    solver.layout().bytes_per_solve(rank)
+                );
+                differ += 1;
             }
             let mut total = 0u64;
             world.all_reduce_into(&differ, &mut total, SystemOperation::sum());
