@@ -5,7 +5,7 @@
 //!
 //! `cargo bench --bench saltation -- [--family all|loglaw_hex|loglaw_mobile|les_hex|les_mobile]
 //!  [--stages 0.5,1,2,3,4] [--ablate 2] [--ablations lift,basset,...] [--end S] [--start S]
-//!  [--spin-up S] [--threads N] [--seed N] [--checkpoint-every S] [--resume]`
+//!  [--spin-up S] [--threads N] [--seed N] [--checkpoint-every S] [--resume] [--flows-only]`
 //!
 //! Without options, the full sweep: every family at its stages with its ablations (`FAMILIES`);
 //! `--stages` and `--ablate` replace a family's own lists (an empty `--ablate ""`: none);
@@ -25,10 +25,13 @@
 //! velocity and its bed stress (the fixed grains' drag and the floor's shear per unit bed area)
 //! are stationary (each one's trend over the last h U_b / u*^2, the time the flow's momentum
 //! adjusts over, and at least 5 h/u*, within twice its error, checked every 0.25 s;
-//! `saltus::les::stationary`) and the bed stress is within 3 % of rho u*^2 (the momentum
-//! balance of a developed flow: the bed carries the whole driving) or `--spin-up-max S` (default 30 s) has passed, whichever is first; it is saved to `target/saltation/<case>.flow.les`, and starts every
-//! run of that stage from it (the grains released into developed turbulence); the mean
-//! profiles for the near-bed check are averaged from `statistics.start` on.
+//! `saltus::les::stationary`) and the bed stress is within 3 % of rho u*^2 and within two
+//! standard errors of its mean from it (the momentum balance of a developed flow: the bed
+//! carries the whole driving) or `--spin-up-max S` (default 30 s) has passed, whichever is
+//! first; it is saved to `target/saltation/<case>.flow.les`, and starts every run of that stage
+//! from it (the grains released into developed turbulence); the mean profiles for the
+//! near-bed check are averaged from `statistics.start` on. `--flows-only` stops once the flows
+//! are developed.
 
 use saltus::case::Case;
 use saltus::contact::RestitutionModel;
@@ -48,12 +51,16 @@ fn main() {
     let (mut family, mut stages, mut ablate, mut ablations) = ("all".to_string(), None, None, None::<Vec<String>>);
     let (mut end, mut start, mut threads, mut spin_up, mut spin_up_max) =
         (None::<f64>, None::<f64>, 2usize, 3.0_f64, 30.0_f64);
-    let (mut seed, mut checkpoint_every, mut resume) = (None::<u64>, None::<f64>, false);
+    let (mut seed, mut checkpoint_every, mut resume, mut flows_only) = (None::<u64>, None::<f64>, false, false);
     let mut it = args.iter();
-    // Every option takes one value but `--resume`.
+    // Every option takes one value but `--resume` and `--flows-only`.
     while let Some(a) = it.next() {
         if a == "--resume" {
             resume = true;
+            continue;
+        }
+        if a == "--flows-only" {
+            flows_only = true;
             continue;
         }
         let v = it.next().cloned().unwrap_or_default();
@@ -152,7 +159,12 @@ fn main() {
         let correlation = h / u_star;
         // Developed, the bed carries the whole driving: its stress is rho u*^2.
         let stress_scale = case.fluid.density * u_star * u_star;
-        let balanced = |ts: &saltus::les::stationary::Trend| (ts.mean / stress_scale - 1.0).abs() <= BALANCE;
+        // Within BALANCE of the whole driving, and within two standard errors of it: a flow whose
+        // bed stress is resolved more finely than BALANCE must meet it that finely.
+        let balanced = |ts: &saltus::les::stationary::Trend| {
+            let off = (ts.mean - stress_scale).abs();
+            off <= BALANCE * stress_scale && off <= 2.0 * ts.mean_error
+        };
         let mut window = 5.0 * correlation;
         let (mut bulk, mut stress, mut next_check) = (Vec::new(), Vec::new(), spin_up);
         let area = les.size[0] * les.size[1];
@@ -179,8 +191,9 @@ fn main() {
         sim.world().resource::<LesFlow>().write_outputs().unwrap_or_else(|e| panic!("{}: {e}", case.name));
         let stress_verdict = stress_trend.map_or("bed stress: no trend".into(), |ts| {
             format!(
-                "bed stress {:.4} Pa ({:.3} rho u*^2), {:+.1e} ± {:.1e} ({})",
+                "bed stress {:.4} ± {:.4} Pa ({:.3} rho u*^2), {:+.1e} ± {:.1e} ({})",
                 ts.mean,
+                ts.mean_error,
                 ts.mean / stress_scale,
                 ts.change,
                 ts.change_error,
@@ -204,6 +217,9 @@ fn main() {
             began.elapsed().as_secs_f64()
         );
     });
+    if flows_only {
+        return;
+    }
     println!("{} runs on {threads} threads -> {}", jobs.len(), out.display());
     let done = Mutex::new(Vec::new());
     on_threads(threads, jobs, |case| {
@@ -274,7 +290,8 @@ const FAMILIES: [(&str, &str, &str); 4] = [
 ];
 
 /// How far the developed flow's bed stress may lie from rho u*^2, the whole driving per unit
-/// bed area, which a flow in equilibrium carries to its bed (a fraction).
+/// bed area, which a flow in equilibrium carries to its bed (a fraction); it must also lie
+/// within two standard errors of its mean from it.
 const BALANCE: f64 = 0.03;
 
 /// Each ablation: its tag and what it switches off.

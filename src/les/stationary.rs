@@ -11,6 +11,8 @@ pub struct Trend {
     pub change: f64,
     /// Standard error of that change, counting one independent sample per `correlation` time.
     pub change_error: f64,
+    /// Standard error of the mean, from the scatter about the line, counted the same way.
+    pub mean_error: f64,
 }
 
 impl Trend {
@@ -40,7 +42,12 @@ pub fn trend(points: &[(f64, f64)], correlation: f64) -> Option<Trend> {
     let span = points[points.len() - 1].0 - points[0].0;
     let independent = (span / correlation).max(3.0).min(n);
     let slope_error = (residual / stt * n / independent).sqrt();
-    Some(Trend { mean: mv, change: slope * span, change_error: slope_error * span })
+    Some(Trend {
+        mean: mv,
+        change: slope * span,
+        change_error: slope_error * span,
+        mean_error: (residual / independent).sqrt(),
+    })
 }
 
 #[cfg(test)]
@@ -58,6 +65,10 @@ mod tests {
         let t = trend(&level, 0.1).unwrap();
         assert!(t.stationary(), "{t:?}");
         assert!((t.mean - 0.3).abs() < 2e-3);
+        // Uniform noise of half-width 0.01 has the standard deviation 0.01 / sqrt 3; the 2.99 s
+        // window holds 29.9 independent samples of 0.1 s.
+        let want = 0.01 / 3f64.sqrt() / (2.99f64 / 0.1).sqrt();
+        assert!((t.mean_error / want - 1.0).abs() < 0.15, "{} against {want}", t.mean_error);
         // The same noise on a drift of 0.02 across the window (twice the noise's amplitude).
         let ramp: Vec<(f64, f64)> = level.iter().map(|&(t, v)| (t, v + 0.02 * t / 2.99)).collect();
         let r = trend(&ramp, 0.1).unwrap();
