@@ -106,11 +106,21 @@ impl DistributedPoisson {
         let z = a;
         // Two levels as one complex plane: 2m + i (2m + 1).
         sized(z, pr.len());
+        // Both stored x fastest: whole x runs of the brick.
+        let (x0, run) = (pr.axes[0][0], pr.axes[0].len());
         for &m in &pr.axes[2] {
             for &j in &pr.axes[1] {
-                for &i in &pr.axes[0] {
-                    let im = if 2 * m + 1 < nz { f[lv.at(i, j, 2 * m + 1)] } else { 0.0 };
-                    z[pr.at(i, j, m)] = Complex::new(f[lv.at(i, j, 2 * m)], im);
+                let (out, a) = (pr.at(x0, j, m), lv.at(x0, j, 2 * m));
+                let (row, fa) = (&mut z[out..out + run], &f[a..a + run]);
+                if 2 * m + 1 < nz {
+                    let b = lv.at(x0, j, 2 * m + 1);
+                    for ((z, a), b) in row.iter_mut().zip(fa).zip(&f[b..b + run]) {
+                        *z = Complex::new(*a, *b);
+                    }
+                } else {
+                    for (z, a) in row.iter_mut().zip(fa) {
+                        *z = Complex::new(*a, 0.0);
+                    }
                 }
             }
         }
@@ -123,13 +133,17 @@ impl DistributedPoisson {
         let (yp, yl) = (&self.layout.y_pairs.0[me], &self.layout.y_levels.0[me]);
         let spectra = b;
         sized(spectra, yl.len());
+        // Both stored y fastest with every y: whole y rows.
         for &m in &yp.axes[2] {
             for &i in &yp.axes[0] {
+                let (here, mirror) = (yp.at(i, 0, m), yp.at((nx - i) % nx, 0, m));
+                let a = yl.at(i, 0, 2 * m);
+                let b = (2 * m + 1 < nz).then(|| yl.at(i, 0, 2 * m + 1));
                 for j in 0..ny {
-                    let (zq, zm) = (z[yp.at(i, j, m)], z[yp.at((nx - i) % nx, (ny - j) % ny, m)].conj());
-                    spectra[yl.at(i, j, 2 * m)] = (zq + zm) * 0.5;
-                    if 2 * m + 1 < nz {
-                        spectra[yl.at(i, j, 2 * m + 1)] = (zq - zm) * Complex::new(0.0, -0.5);
+                    let (zq, zm) = (z[here + j], z[mirror + (ny - j) % ny].conj());
+                    spectra[a + j] = (zq + zm) * 0.5;
+                    if let Some(b) = b {
+                        spectra[b + j] = (zq - zm) * Complex::new(0.0, -0.5);
                     }
                 }
             }
@@ -142,10 +156,11 @@ impl DistributedPoisson {
         sized(z, yp.len());
         for &m in &yp.axes[2] {
             for &i in &yp.axes[0] {
+                let (here, a) = (yp.at(i, 0, m), yl.at(i, 0, 2 * m));
+                let b = (2 * m + 1 < nz).then(|| yl.at(i, 0, 2 * m + 1));
                 for j in 0..ny {
-                    let a = spectra[yl.at(i, j, 2 * m)];
-                    let b = if 2 * m + 1 < nz { spectra[yl.at(i, j, 2 * m + 1)] } else { zero };
-                    z[yp.at(i, j, m)] = a + b * Complex::new(0.0, 1.0);
+                    let b = b.map_or(zero, |b| spectra[b + j]);
+                    z[here + j] = spectra[a + j] + b * Complex::new(0.0, 1.0);
                 }
             }
         }
@@ -190,11 +205,14 @@ impl DistributedPoisson {
         let mut p = vec![0.0; lv.len()];
         for &m in &pr.axes[2] {
             for &j in &pr.axes[1] {
-                for &i in &pr.axes[0] {
-                    let c = z[pr.at(i, j, m)];
-                    p[lv.at(i, j, 2 * m)] = c.re - mean;
-                    if 2 * m + 1 < nz {
-                        p[lv.at(i, j, 2 * m + 1)] = c.im - mean;
+                let (from, a) = (pr.at(x0, j, m), lv.at(x0, j, 2 * m));
+                for (p, c) in p[a..a + run].iter_mut().zip(&z[from..from + run]) {
+                    *p = c.re - mean;
+                }
+                if 2 * m + 1 < nz {
+                    let b = lv.at(x0, j, 2 * m + 1);
+                    for (p, c) in p[b..b + run].iter_mut().zip(&z[from..from + run]) {
+                        *p = c.im - mean;
                     }
                 }
             }
@@ -268,7 +286,7 @@ fn redistribute(
     let (mine, wanted) = (&from.0[me], &to.0[me]);
     // Every value of `out` is written below: each lies in exactly one rank's share of `from`.
     sized(out, wanted.len());
-    for_common(mine, wanted, |a, b| out[b] = data[a]);
+    for_common(mine, wanted, |a, b, n| out[b..b + n].copy_from_slice(&data[a..a + n]));
     if ranks == 1 {
         return;
     }
@@ -277,7 +295,7 @@ fn redistribute(
     for s in 0..ranks {
         let before = send.len();
         if s != me {
-            for_common(mine, &to.0[s], |a, _| send.extend([data[a].re, data[a].im]));
+            for_common(mine, &to.0[s], |a, _, n| data[a..a + n].iter().for_each(|c| send.extend([c.re, c.im])));
         }
         send_counts.push((send.len() - before) as mpi::Count);
     }
@@ -296,9 +314,11 @@ fn redistribute(
     }
     let mut at = 0;
     for s in (0..ranks).filter(|&s| s != me) {
-        for_common(&from.0[s], wanted, |_, b| {
-            out[b] = Complex::new(recv[at], recv[at + 1]);
-            at += 2;
+        for_common(&from.0[s], wanted, |_, b, n| {
+            for (c, v) in out[b..b + n].iter_mut().zip(recv[at..at + 2 * n].chunks_exact(2)) {
+                *c = Complex::new(v[0], v[1]);
+            }
+            at += 2 * n;
         });
     }
 }
@@ -308,20 +328,27 @@ fn sized(v: &mut Vec<Complex<f64>>, n: usize) {
     v.resize(n, Complex::new(0.0, 0.0));
 }
 
-/// Visits the indices both shares own with their storage positions in `a` and in `b`, in the
-/// order `a` stores them (its fastest axis innermost), each axis increasing.
-fn for_common(a: &Share, b: &Share, mut visit: impl FnMut(usize, usize)) {
+/// Visits the indices both shares own, in the order `a` stores them (its fastest axis
+/// innermost), each axis increasing, as runs `(position in a, position in b, length)`: whole
+/// runs along the innermost axis where both store it contiguously, single values elsewhere.
+fn for_common(a: &Share, b: &Share, mut visit: impl FnMut(usize, usize, usize)) {
     let common = a.common(b);
     let offsets = |s: &Share, d: usize| common[d].iter().map(|&i| s.offsets()[d][i]).collect::<Vec<_>>();
     let [inner, middle, outer] = a.order;
     let (a0, b0) = (offsets(a, inner), offsets(b, inner));
     let (a1, b1) = (offsets(a, middle), offsets(b, middle));
     let (a2, b2) = (offsets(a, outer), offsets(b, outer));
+    let consecutive = |v: &[usize]| v.windows(2).all(|w| w[1] == w[0] + 1);
+    let whole = !a0.is_empty() && consecutive(&a0) && consecutive(&b0);
     for (&ao, &bo) in a2.iter().zip(&b2) {
         for (&am, &bm) in a1.iter().zip(&b1) {
             let (am, bm) = (ao + am, bo + bm);
-            for (&ai, &bi) in a0.iter().zip(&b0) {
-                visit(am + ai, bm + bi);
+            if whole {
+                visit(am + a0[0], bm + b0[0], a0.len());
+            } else {
+                for (&ai, &bi) in a0.iter().zip(&b0) {
+                    visit(am + ai, bm + bi, 1);
+                }
             }
         }
     }
