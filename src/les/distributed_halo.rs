@@ -1,0 +1,107 @@
+//! The halo exchange of the LES's fields over MPI ranks: each rank holds a brick of a field
+//! (the planner's bricks, [`super::pencils::Pencils::brick`]) with `halo` layers of its
+//! neighbours' cells around it in x and y, periodic, every level. The stencils of advection,
+//! stress and the closure read those layers. Two phases, x then y, the second sending whole
+//! rows with their x halos, so that the corners come from the diagonal neighbours without a
+//! message of their own. Values are copied, never combined: the halos equal the neighbours'
+//! cells to the bit.
+
+use super::pencils::split;
+use mpi::point_to_point::send_receive_into_with_tags;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use std::ops::Range;
+
+/// One rank's brick of an `n_x x n_y` grid of `levels` levels, with its halo.
+#[derive(Clone, Debug)]
+pub struct HaloBrick {
+    pub px: usize,
+    pub py: usize,
+    pub rank: usize,
+    /// Cells of the brick along x and y (global indices).
+    pub x: Range<usize>,
+    pub y: Range<usize>,
+    pub halo: usize,
+    pub levels: usize,
+}
+
+impl HaloBrick {
+    /// The brick of `rank` over `px x py` ranks; refused where a brick along a cut direction
+    /// would be narrower than its halo (its neighbour's layers would reach past it).
+    pub fn new(n: [usize; 2], px: usize, py: usize, rank: usize, halo: usize, levels: usize) -> Result<Self, String> {
+        for (cells, parts, axis) in [(n[0], px, "x"), (n[1], py, "y")] {
+            if parts == 0 || cells / parts < halo {
+                return Err(format!(
+                    "{cells} cells along {axis} over {parts} ranks: each brick needs at least {halo} (its halo)"
+                ));
+            }
+        }
+        let (rx, ry) = (rank % px, rank / px);
+        Ok(HaloBrick { px, py, rank, x: split(n[0], px, rx), y: split(n[1], py, ry), halo, levels })
+    }
+
+    /// Stored values along x, y and z: the brick and its halo on both sides in x and y.
+    pub fn dims(&self) -> [usize; 3] {
+        [self.x.len() + 2 * self.halo, self.y.len() + 2 * self.halo, self.levels]
+    }
+
+    /// Storage place of the brick's cell `(i, j)` of level `k`, `i` and `j` counted from the
+    /// brick's first cell (`-halo` to `len + halo - 1`), x fastest.
+    pub fn at(&self, i: isize, j: isize, k: usize) -> usize {
+        let [sx, sy, _] = self.dims();
+        let h = self.halo as isize;
+        (i + h) as usize + sx * ((j + h) as usize + sy * k)
+    }
+
+    /// The rank `(dx, dy)` bricks away, periodic.
+    fn neighbour(&self, dx: isize, dy: isize) -> usize {
+        let (px, py) = (self.px as isize, self.py as isize);
+        let (rx, ry) = ((self.rank % self.px) as isize, (self.rank / self.px) as isize);
+        ((rx + dx).rem_euclid(px) + px * (ry + dy).rem_euclid(py)) as usize
+    }
+
+    /// Fills the halo of `field` (this rank's [`Self::dims`] values) from the neighbours' bricks.
+    /// Collective: every rank of `world` calls it.
+    pub fn exchange(&self, world: &SimpleCommunicator, field: &mut [f64]) {
+        let (h, nx, ny) = (self.halo as isize, self.x.len() as isize, self.y.len() as isize);
+        // Along x: the brick's rows; along y: whole rows with their x halos.
+        let layers = |from: isize| (from..from + h).collect::<Vec<_>>();
+        let all_x: Vec<isize> = (-h..nx + h).collect();
+        let rows: Vec<isize> = (0..ny).collect();
+        let phases = [
+            // (to, from, columns sent, columns received, rows), toward +x then -x.
+            (self.neighbour(1, 0), self.neighbour(-1, 0), layers(nx - h), layers(-h), rows.clone(), true),
+            (self.neighbour(-1, 0), self.neighbour(1, 0), layers(0), layers(nx), rows, true),
+            (self.neighbour(0, 1), self.neighbour(0, -1), layers(ny - h), layers(-h), all_x.clone(), false),
+            (self.neighbour(0, -1), self.neighbour(0, 1), layers(0), layers(ny), all_x, false),
+        ];
+        for (tag, (to, from, sent, got, across, along_x)) in phases.into_iter().enumerate() {
+            let place = |a: isize, b: isize, k: usize| if along_x { self.at(a, b, k) } else { self.at(b, a, k) };
+            let mut send = Vec::with_capacity(sent.len() * across.len() * self.levels);
+            for k in 0..self.levels {
+                for &b in &across {
+                    for &a in &sent {
+                        send.push(field[place(a, b, k)]);
+                    }
+                }
+            }
+            let mut recv = vec![0.0; send.len()];
+            send_receive_into_with_tags(
+                &send[..],
+                &world.process_at_rank(to as i32),
+                tag as i32,
+                &mut recv[..],
+                &world.process_at_rank(from as i32),
+                tag as i32,
+            );
+            let mut values = recv.into_iter();
+            for k in 0..self.levels {
+                for &b in &across {
+                    for &a in &got {
+                        field[place(a, b, k)] = values.next().expect("as many values as were sent");
+                    }
+                }
+            }
+        }
+    }
+}
