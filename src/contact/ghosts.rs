@@ -1,0 +1,127 @@
+//! Ghost grains over MPI ranks: each rank owns the grains whose centres lie in its brick of the
+//! periodic box (bricks `px x py` in x and y, every height) and receives, as ghosts, every grain
+//! (or periodic image) whose centre lies within the contact cut-off outside its brick, so that
+//! each contact of an owned grain finds its partner. Two phases, x then y, the second passing on
+//! the first's ghosts, so that the corners come from the diagonal bricks without messages of
+//! their own; an image crossing the box's seam is shifted by the box length once, where it
+//! crosses. Positions are copied and shifted, never recomputed: a ghost is its grain to the bit.
+
+use mpi::point_to_point::send_receive_into_with_tags;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+
+/// What a contact needs of a grain: its id, centre [m], velocity [m/s], spin [rad/s] and radius [m].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GrainState {
+    pub id: u64,
+    pub position: [f64; 3],
+    pub velocity: [f64; 3],
+    pub spin: [f64; 3],
+    pub radius: f64,
+}
+
+/// Values of one grain on the wire (the id as an f64, exact below 2^53).
+const WIRE: usize = 11;
+
+impl GrainState {
+    fn write(&self, out: &mut Vec<f64>) {
+        out.push(self.id as f64);
+        out.extend(self.position.iter().chain(&self.velocity).chain(&self.spin));
+        out.push(self.radius);
+    }
+
+    fn read(v: &[f64]) -> Self {
+        let three = |o: usize| [v[o], v[o + 1], v[o + 2]];
+        GrainState { id: v[0] as u64, position: three(1), velocity: three(4), spin: three(7), radius: v[10] }
+    }
+}
+
+/// The bricks of a periodic box from `origin` [m] of `length` [m] along x and y.
+#[derive(Clone, Copy, Debug)]
+pub struct Bricks {
+    pub origin: [f64; 2],
+    pub length: [f64; 2],
+    pub px: usize,
+    pub py: usize,
+}
+
+impl Bricks {
+    /// Faces of brick `n` of `parts` along axis `d` [m].
+    pub fn faces(&self, d: usize, n: usize) -> [f64; 2] {
+        let parts = [self.px, self.py][d] as f64;
+        let at = |n: usize| self.origin[d] + self.length[d] * n as f64 / parts;
+        [at(n), at(n + 1)]
+    }
+
+    /// The rank owning a centre at `x`, `y` (inside the box).
+    pub fn owner(&self, p: [f64; 3]) -> usize {
+        let along = |d: usize, parts: usize| (0..parts).find(|&n| p[d] < self.faces(d, n)[1]).unwrap_or(parts - 1);
+        along(0, self.px) + self.px * along(1, self.py)
+    }
+
+    /// The ghosts of `rank` from its owned grains `owned` and the other ranks', within `cutoff`
+    /// [m] of its brick's faces (at most a brick's width). Collective: every rank calls it.
+    pub fn ghosts(
+        &self,
+        world: &SimpleCommunicator,
+        rank: usize,
+        owned: &[GrainState],
+        cutoff: f64,
+    ) -> Vec<GrainState> {
+        let (rx, ry) = (rank % self.px, rank / self.px);
+        let neighbour = |dx: isize, dy: isize| {
+            let (px, py) = (self.px as isize, self.py as isize);
+            ((rx as isize + dx).rem_euclid(px) + px * (ry as isize + dy).rem_euclid(py)) as usize
+        };
+        let mut ghosts = Vec::new();
+        for d in 0..2 {
+            let [lo, hi] = self.faces(d, [rx, ry][d]);
+            let last = [rx, ry][d] + 1 == [self.px, self.py][d];
+            let first = [rx, ry][d] == 0;
+            // Along x the owned grains go; along y also the x phase's ghosts.
+            let sources: Vec<GrainState> =
+                owned.iter().chain(if d == 1 { &ghosts[..] } else { &[] }).copied().collect();
+            let step = |s: isize| if d == 0 { neighbour(s, 0) } else { neighbour(0, s) };
+            // Toward +d the grains within the cut-off of the high face, shifted back across the
+            // seam by the brick that holds it; toward -d those of the low face.
+            let moves = [
+                (step(1), step(-1), if last { -self.length[d] } else { 0.0 }, true),
+                (step(-1), step(1), if first { self.length[d] } else { 0.0 }, false),
+            ];
+            let mut received = Vec::new();
+            for (tag, (to, from, shift, high)) in moves.into_iter().enumerate() {
+                let mut send = Vec::new();
+                for g in sources
+                    .iter()
+                    .filter(|g| if high { g.position[d] >= hi - cutoff } else { g.position[d] < lo + cutoff })
+                {
+                    let mut g = *g;
+                    g.position[d] += shift;
+                    g.write(&mut send);
+                }
+                // The counts first: how many values the partner sends.
+                let mut count = [0u64];
+                send_receive_into_with_tags(
+                    &[send.len() as u64][..],
+                    &world.process_at_rank(to as i32),
+                    (4 * d + 2 * tag) as i32,
+                    &mut count[..],
+                    &world.process_at_rank(from as i32),
+                    (4 * d + 2 * tag) as i32,
+                );
+                let mut recv = vec![0.0; count[0] as usize];
+                send_receive_into_with_tags(
+                    &send[..],
+                    &world.process_at_rank(to as i32),
+                    (4 * d + 2 * tag + 1) as i32,
+                    &mut recv[..],
+                    &world.process_at_rank(from as i32),
+                    (4 * d + 2 * tag + 1) as i32,
+                );
+                received.extend(recv.chunks_exact(WIRE).map(GrainState::read));
+            }
+            ghosts.extend(received);
+        }
+        ghosts
+    }
+}

@@ -1,0 +1,92 @@
+//! Under `mpirun -n N`: each rank's ghost grains are exactly the grains and periodic images
+//! whose centres lie within the cut-off outside its brick (found by brute force over every
+//! grain and image), their states equal to the bit, on every process grid `px x py = N` whose
+//! bricks are at least the cut-off wide. Exits non-zero, naming the rank and the difference,
+//! where they are not.
+
+use mpi::collective::SystemOperation;
+use mpi::traits::*;
+use saltus_kernels::contact::ghosts::{Bricks, GrainState};
+
+/// A deterministic number in [0, 1).
+fn unit(k: u64) -> f64 {
+    ((k as f64 * 12.9898 + 78.233).sin() * 43758.5453).rem_euclid(1.0)
+}
+
+fn key(g: &GrainState) -> (u64, u64, u64) {
+    (g.id, g.position[0].to_bits(), g.position[1].to_bits())
+}
+
+fn main() {
+    let universe = mpi::initialize().expect("MPI initialises");
+    let world = universe.world();
+    let (rank, size) = (world.rank() as usize, world.size() as usize);
+    let (length, cutoff, radius) = ([1.6e-2, 0.6e-2], 6.0e-4, 2.5e-4);
+    let grains: Vec<GrainState> = (0..400u64)
+        .map(|id| GrainState {
+            id,
+            position: [length[0] * unit(3 * id), length[1] * unit(3 * id + 1), 3e-3 * unit(3 * id + 2)],
+            velocity: [unit(id + 1000), unit(id + 2000), unit(id + 3000)],
+            spin: [unit(id + 4000), unit(id + 5000), unit(id + 6000)],
+            radius,
+        })
+        .collect();
+    let (mut wrong, mut checked) = (0u64, 0u64);
+    for px in (1..=size).filter(|p| size % p == 0) {
+        let py = size / px;
+        let bricks = Bricks { origin: [0.0, 0.0], length, px, py };
+        if length[0] / (px as f64) < cutoff || length[1] / (py as f64) < cutoff {
+            continue;
+        }
+        let owned: Vec<GrainState> = grains.iter().filter(|g| bricks.owner(g.position) == rank).copied().collect();
+        let mut got = bricks.ghosts(&world, rank, &owned, cutoff);
+        // Brute force: every grain's nine images whose centre lies in the brick grown by the
+        // cut-off but not in the brick itself.
+        let ([xlo, xhi], [ylo, yhi]) = (bricks.faces(0, rank % px), bricks.faces(1, rank / px));
+        let mut want = Vec::new();
+        for g in &grains {
+            for sx in [-length[0], 0.0, length[0]] {
+                for sy in [-length[1], 0.0, length[1]] {
+                    let mut image = *g;
+                    if sx != 0.0 {
+                        image.position[0] += sx;
+                    }
+                    if sy != 0.0 {
+                        image.position[1] += sy;
+                    }
+                    let [x, y, _] = image.position;
+                    let near = x >= xlo - cutoff && x < xhi + cutoff && y >= ylo - cutoff && y < yhi + cutoff;
+                    let inside = x >= xlo && x < xhi && y >= ylo && y < yhi;
+                    if near && !inside {
+                        want.push(image);
+                    }
+                }
+            }
+        }
+        got.sort_by_key(key);
+        want.sort_by_key(key);
+        let here = u64::from(got != want);
+        if here > 0 {
+            let missing = want.iter().filter(|w| !got.contains(w)).count();
+            let extra = got.iter().filter(|g| !want.contains(g)).count();
+            eprintln!(
+                "{px} x {py}, rank {rank}: {} ghosts against {} expected ({missing} missing, {extra} extra)",
+                got.len(),
+                want.len()
+            );
+        }
+        let mut total = 0u64;
+        world.all_reduce_into(&here, &mut total, SystemOperation::sum());
+        wrong += total;
+        checked += 1;
+        if rank == 0 {
+            println!("{px} x {py}: {} ghosts on rank 0, {total} ranks wrong", got.len());
+        }
+    }
+    if rank == 0 {
+        println!("{size} ranks: {checked} process grids, {wrong} ranks with wrong ghosts");
+    }
+    if wrong > 0 || checked == 0 {
+        std::process::exit(1);
+    }
+}
