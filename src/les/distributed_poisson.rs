@@ -13,7 +13,7 @@
 
 use super::grid::Grid;
 use super::pencils::{Pencils, Share, Stage};
-use super::poisson::{row_sum, thomas_factors};
+use super::poisson::{row_sum, thomas_factors, volume_mean};
 use mpi::datatype::{Partition, PartitionMut};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -46,6 +46,8 @@ struct Work {
     b: Vec<Complex<f64>>,
     send: Vec<f64>,
     recv: Vec<f64>,
+    /// The transforms' scratch.
+    scratch: Vec<Complex<f64>>,
 }
 
 impl DistributedPoisson {
@@ -99,7 +101,7 @@ impl DistributedPoisson {
         self.sent.set(0);
         let zero = Complex::new(0.0, 0.0);
         let mut work = self.work.borrow_mut();
-        let Work { a, b, send, recv } = &mut *work;
+        let Work { a, b, send, recv, scratch } = &mut *work;
         let mut moved = |from: &Stage, to: &Stage, data: &[Complex<f64>], out: &mut Vec<Complex<f64>>| {
             redistribute(world, me, &self.sent, from, to, data, out, send, recv)
         };
@@ -126,9 +128,9 @@ impl DistributedPoisson {
         }
         let l = &self.layout;
         moved(&l.pairs, &l.x_pencils, z, b);
-        transform(&*self.fx.0, b);
+        transform(&*self.fx.0, b, scratch);
         moved(&l.x_pencils, &l.y_pairs, b, z);
-        transform(&*self.fy.0, z);
+        transform(&*self.fy.0, z, scratch);
         // Unpack: F_a(q) = (Z(q) + conj Z(-q)) / 2, F_b(q) = (Z(q) - conj Z(-q)) / 2i.
         let (yp, yl) = (&self.layout.y_pairs.0[me], &self.layout.y_levels.0[me]);
         let spectra = b;
@@ -164,25 +166,23 @@ impl DistributedPoisson {
                 }
             }
         }
-        transform(&*self.fy.1, z);
+        transform(&*self.fy.1, z, scratch);
         let rows = spectra;
         moved(&l.y_pairs, &l.x_pencils, z, rows);
-        transform(&*self.fx.1, rows);
+        transform(&*self.fx.1, rows, scratch);
         // Scaled, and each whole x row summed here, where the rows lie whole.
         let norm = 1.0 / (nx * ny) as f64;
         let xp = &self.layout.x_pencils.0[me];
         let mut sums = vec![0.0; ny * nz];
-        let (mut a, mut b) = (vec![0.0; nx], vec![0.0; nx]);
         for &m in &xp.axes[2] {
             for &j in &xp.axes[1] {
                 let row = &mut rows[xp.at(0, j, m)..xp.at(0, j, m) + nx];
                 for c in row.iter_mut() {
                     *c = Complex::new(c.re * norm, c.im * norm);
                 }
-                a.iter_mut().zip(b.iter_mut()).zip(row.iter()).for_each(|((a, b), c)| (*a, *b) = (c.re, c.im));
-                sums[j + ny * 2 * m] = row_sum(&a);
+                sums[j + ny * 2 * m] = row_sum(row.iter().map(|c| c.re));
                 if 2 * m + 1 < nz {
-                    sums[j + ny * (2 * m + 1)] = row_sum(&b);
+                    sums[j + ny * (2 * m + 1)] = row_sum(row.iter().map(|c| c.im));
                 }
             }
         }
@@ -192,16 +192,7 @@ impl DistributedPoisson {
             self.sent.set(self.sent.get() + std::mem::size_of_val(&sums[..]));
         }
         moved(&l.x_pencils, &l.pairs, rows, z);
-        let g = &self.grid;
-        let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * (nx * ny) as f64;
-        let mut weighted = 0.0;
-        for k in 0..nz {
-            let dz = g.dz(k);
-            for j in 0..ny {
-                weighted += all[j + ny * k] * dz;
-            }
-        }
-        let mean = weighted / volume;
+        let mean = volume_mean(&self.grid, |j, k| all[j + ny * k]);
         let mut p = vec![0.0; lv.len()];
         for &m in &pr.axes[2] {
             for &j in &pr.axes[1] {
@@ -260,10 +251,14 @@ impl DistributedPoisson {
     }
 }
 
-/// Transforms every contiguous line of `data` (the plan's length each) in place.
-fn transform(fft: &dyn Fft<f64>, data: &mut [Complex<f64>]) {
-    let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-    fft.process_with_scratch(data, &mut scratch);
+/// Transforms every contiguous line of `data` (the plan's length each) in place, with
+/// `scratch` grown to what the plan needs.
+fn transform(fft: &dyn Fft<f64>, data: &mut [Complex<f64>], scratch: &mut Vec<Complex<f64>>) {
+    let need = fft.get_inplace_scratch_len();
+    if scratch.len() < need {
+        scratch.resize(need, Complex::new(0.0, 0.0));
+    }
+    fft.process_with_scratch(data, &mut scratch[..need]);
 }
 
 /// Moves `data` (this rank's share of `from`) to this rank's share of `to`: one all-to-all in

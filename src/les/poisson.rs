@@ -204,17 +204,7 @@ impl PoissonSolver {
             }
         });
         // Zero volume mean.
-        let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * plane as f64;
-        // Each x row summed, then the rows level by level: the same sum wherever the rows lie
-        // (the distributed solve sums them on the ranks that hold them whole).
-        let mut weighted = 0.0;
-        for (k, level) in p.chunks_exact(plane).enumerate() {
-            let dz = g.dz(k);
-            for row in level.chunks_exact(nx) {
-                weighted += row_sum(row) * dz;
-            }
-        }
-        let mean = weighted / volume;
+        let mean = volume_mean(g, |j, k| row_sum(p[plane * k + nx * j..plane * k + nx * (j + 1)].iter().copied()));
         p.iter_mut().for_each(|v| *v -= mean);
     }
 }
@@ -235,9 +225,26 @@ impl PlaneWork {
     }
 }
 
-/// The sum of an x row, first to last.
-pub(super) fn row_sum(row: &[f64]) -> f64 {
-    row.iter().fold(0.0, |a, x| a + x)
+/// The sum of an x row's values, first to last.
+pub(super) fn row_sum(row: impl IntoIterator<Item = f64>) -> f64 {
+    row.into_iter().fold(0.0, |a, x| a + x)
+}
+
+/// The volume mean of a field from the sums of its x rows, `row(j, k)`: each row's sum
+/// weighted by its level's height, added level by level in y order, over the grid's volume.
+/// One order wherever the rows lie (the distributed solve sums them on the ranks that hold them
+/// whole), so every process grid gets the same mean to the bit.
+pub(super) fn volume_mean(g: &Grid, row: impl Fn(usize, usize) -> f64) -> f64 {
+    let [nx, ny, nz] = g.n;
+    let volume: f64 = (0..nz).map(|k| g.dz(k)).sum::<f64>() * (nx * ny) as f64;
+    let mut weighted = 0.0;
+    for k in 0..nz {
+        let dz = g.dz(k);
+        for j in 0..ny {
+            weighted += row(j, k) * dz;
+        }
+    }
+    weighted / volume
 }
 
 /// Transposes a plane of `a x b` values (a fastest) into `b x a` (b fastest).
