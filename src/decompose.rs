@@ -5,9 +5,8 @@
 
 use saltus_kernels::les::pencils::{self, Pencils};
 
-/// Bytes of one ghost grain sent per step: position, velocity and spin (3 f64 each) and the
-/// radius.
-pub const GHOST_BYTES: usize = 10 * 8;
+/// Bytes of one ghost grain sent per step, as the ghost exchange sends it.
+pub use saltus_kernels::contact::ghosts::GHOST_BYTES;
 /// Halo layers of the flow: the advection and stress stencils reach one cell, the eddy
 /// viscosity they use is itself computed from its neighbours' velocities, so two.
 pub const FLOW_HALO: usize = 2;

@@ -5,10 +5,11 @@
 //! the first's ghosts, so that the corners come from the diagonal bricks without messages of
 //! their own; an image crossing the box's seam is shifted by the box length once, where it
 //! crosses. Positions are copied and shifted, never recomputed: a ghost is its grain to the bit.
+//! The exchange needs the feature `mpi`; the grain's state and the bricks do not (the planner
+//! counts a ghost's bytes from here).
 
-use mpi::point_to_point::send_receive_into_with_tags;
-use mpi::topology::SimpleCommunicator;
-use mpi::traits::*;
+#[cfg(feature = "mpi")]
+use mpi::{point_to_point::send_receive_into_with_tags, topology::SimpleCommunicator, traits::*};
 
 /// What a contact needs of a grain: its id, centre [m], velocity [m/s], spin [rad/s] and radius [m].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,14 +23,18 @@ pub struct GrainState {
 
 /// Values of one grain on the wire (the id as an f64, exact below 2^53).
 const WIRE: usize = 11;
+/// Bytes of one ghost grain sent: id, position, velocity, spin and radius.
+pub const GHOST_BYTES: usize = WIRE * std::mem::size_of::<f64>();
 
 impl GrainState {
+    #[cfg(feature = "mpi")]
     fn write(&self, out: &mut Vec<f64>) {
         out.push(self.id as f64);
         out.extend(self.position.iter().chain(&self.velocity).chain(&self.spin));
         out.push(self.radius);
     }
 
+    #[cfg(feature = "mpi")]
     fn read(v: &[f64]) -> Self {
         let three = |o: usize| [v[o], v[o + 1], v[o + 2]];
         GrainState { id: v[0] as u64, position: three(1), velocity: three(4), spin: three(7), radius: v[10] }
@@ -59,6 +64,7 @@ impl Bricks {
         along(0, self.px) + self.px * along(1, self.py)
     }
 
+    #[cfg(feature = "mpi")]
     /// The ghosts of `rank` from its owned grains `owned` and the other ranks', within `cutoff`
     /// [m] of its brick's faces (at most a brick's width). Collective: every rank calls it.
     pub fn ghosts(

@@ -6,7 +6,6 @@
 //! ([`ContactLaw::pair_force`]).
 
 pub mod geometry;
-#[cfg(feature = "mpi")]
 pub mod ghosts;
 pub mod lanes;
 mod law;
