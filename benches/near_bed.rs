@@ -13,7 +13,7 @@
 //! bulk velocity over the last quarter against the rough-wall law's, and whether it is
 //! stationary (its trend over the last quarter within twice the trend's standard error).
 
-use saltus::case::{BottomKind, Case, ClosureKind, InitialKind, LesSpec};
+use saltus::case::{BottomKind, Case, ClosureKind, FluidFractionKind, InitialKind, LesSpec};
 use saltus::fluid::LogLaw;
 use saltus::les::stationary::trend;
 use saltus::saltation::near_bed::compare_with_log_law;
@@ -45,9 +45,12 @@ struct Candidate {
     closure: ClosureKind,
     /// The bed's drag work feeds subgrid wakes of one diameter (`wake_length = D`).
     wakes: bool,
+    /// The volume-filtered equations with the bed's plane-averaged fluid fraction
+    /// (`fluid_fraction = "plane_averaged"`).
+    fraction: bool,
 }
 
-const CANDIDATES: [Candidate; 13] = [
+const CANDIDATES: [Candidate; 15] = [
     Candidate {
         name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)",
         kernel: Some(1.5e-3),
@@ -58,6 +61,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "trilinear, 6 mm span",
@@ -69,6 +73,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "trilinear, 12 mm span",
@@ -80,6 +85,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "trilinear, 18 mm span",
@@ -91,6 +97,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "3 D cosine, 18 mm span",
@@ -102,6 +109,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "trilinear, 18 mm span, 64 z (uniform)",
@@ -113,6 +121,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "wall model, 6 mm span, 32 z (stretch 1.2)",
@@ -124,6 +133,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: true,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "wall model, 6 mm span, 32 z (uniform)",
@@ -135,6 +145,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: true,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "wall model, 18 mm span, 32 z (stretch 1.2)",
@@ -146,6 +157,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: true,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "wall model, 12 mm span, 32 z (uniform)",
@@ -157,6 +169,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: true,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     Candidate {
         name: "trilinear, 12 mm span, 0.25 mm cells, 64 z (uniform)",
@@ -168,6 +181,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
+        fraction: false,
     },
     // WALE vanishes where the resolved flow is pure shear, as at a wall; Smagorinsky (damped
     // from the floor under the bed, 66 wall units below its top) keeps mixing in the layer
@@ -182,6 +196,7 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Smagorinsky,
         wakes: false,
+        fraction: false,
     },
     // The drag's work on the resolved flow feeds the wakes' subgrid mixing (Shaw & Schumann
     // 1992), which the point-particle bed otherwise lacks.
@@ -195,6 +210,34 @@ const CANDIDATES: [Candidate; 13] = [
         wall: false,
         closure: ClosureKind::Wale,
         wakes: true,
+        fraction: false,
+    },
+    // Sheltering through the fluid fraction: the pores hold less fluid, its continuity and
+    // vertical fluxes weighted by the plane-averaged eps (Anderson & Jackson 1967).
+    Candidate {
+        name: "trilinear, 18 mm span, 64 z (uniform), fluid fraction",
+        kernel: None,
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        refine: 1,
+        wall: false,
+        closure: ClosureKind::Wale,
+        wakes: false,
+        fraction: true,
+    },
+    // The same with the wall layer over the bed's crests resolved to 3.4 wall units.
+    Candidate {
+        name: "trilinear, 18 mm span, 128 z (uniform), fluid fraction",
+        kernel: None,
+        tiles: 3,
+        z_cells: 128,
+        stretch: 0.0,
+        refine: 1,
+        wall: false,
+        closure: ClosureKind::Wale,
+        wakes: false,
+        fraction: true,
     },
 ];
 
@@ -232,6 +275,20 @@ fn main() {
         }
         let wall = began.elapsed().as_secs_f64();
         let lf = sim.world().resource::<LesFlow>();
+        if let Some(e) = lf.flow.fluid_fraction() {
+            let g = &lf.flow.grid;
+            let levels: Vec<String> = (0..g.n[2])
+                .filter(|&k| e.centres[k] < 1.0)
+                .map(|k| format!("{:.2} mm {:.3}", g.z_centre(k) * 1e3, e.centres[k]))
+                .collect();
+            eprintln!("{}: fluid fraction at the levels {}", c.name, levels.join(", "));
+        }
+        let history: Vec<String> = bulk
+            .iter()
+            .filter(|(t, _)| ((t + 1e-9) % 1.0) < 2.0e-3 + 1e-9)
+            .map(|(t, u)| format!("{t:.0} s {u:.3}"))
+            .collect();
+        eprintln!("{}: bulk velocity [m/s] {}", c.name, history.join(", "));
         let m = lf.statistics.means(&lf.flow).expect("profiles sampled");
         let u_star = les.friction_velocity.expect("driven by u*");
         let h = les.size[2];
@@ -242,7 +299,12 @@ fn main() {
         let drag_plane = if c.wall {
             ZERO_PLANE
         } else {
-            drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE))
+            let n = lf.flow.grid.n[2];
+            let eps = lf
+                .flow
+                .fluid_fraction()
+                .map_or((vec![1.0; n], vec![1.0; n + 1]), |e| (e.centres.clone(), e.faces.clone()));
+            drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE), &eps)
         };
         let floor = lf.flow.grid.floor();
         // The same fit about the zero plane where the drag acts (Jackson 1981).
@@ -300,6 +362,9 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     les.kernel_width = c.kernel;
     les.closure = c.closure;
     les.wake_length = c.wakes.then_some(D);
+    if c.fraction {
+        les.fluid_fraction = FluidFractionKind::PlaneAveraged;
+    }
     les.initial = InitialKind::RoughWall;
     les.zero_plane = Some(ZERO_PLANE);
     les.roughness = Some(KS);
@@ -313,14 +378,18 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
 }
 
 /// Height [m] at which the grains' drag acts: the centroid of the drag density that the mean
-/// momentum balance gives, `f = G + d tau / dz` with `tau = -<u'w'> + (nu + nu_t) dU/dz` and
-/// `G` the driving [m/s^2], over the levels below 1.5 D above the bed top (where the stress has
-/// reached its outer value).
-fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64) -> f64 {
+/// momentum balance gives, `f = eps G + d (eps tau) / dz` with `tau = -<u'w'> + (nu + nu_t)
+/// dU/dz`, `G` the driving [m/s^2] and `eps` the fluid fraction at the levels and faces (`eps.0`,
+/// `eps.1`; ones without one), over the levels below 1.5 D above the bed top (where the stress
+/// has reached its outer value).
+fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64, eps: &(Vec<f64>, Vec<f64>)) -> f64 {
     let n = z.len();
     let face = |k: usize| 0.5 * (z[k] + z[k + 1]);
+    // Between levels k and k + 1 lies the grid's face k + 1.
     let tau = |k: usize| {
-        -0.5 * (uw[k] + uw[k + 1]) + (nu + 0.5 * (nu_t[k] + nu_t[k + 1])) * (u[k + 1] - u[k]) / (z[k + 1] - z[k])
+        eps.1[k + 1]
+            * (-0.5 * (uw[k] + uw[k + 1])
+                + (nu + 0.5 * (nu_t[k] + nu_t[k + 1])) * (u[k + 1] - u[k]) / (z[k + 1] - z[k]))
     };
     let (mut moment, mut total) = (0.0, 0.0);
     for k in 1..n - 1 {
@@ -328,7 +397,7 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
             break;
         }
         let dz = face(k) - face(k - 1);
-        let f = (g + (tau(k) - tau(k - 1)) / dz) * dz;
+        let f = (eps.0[k] * g + (tau(k) - tau(k - 1)) / dz) * dz;
         moment += z[k] * f;
         total += f;
     }

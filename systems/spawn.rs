@@ -100,7 +100,21 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
     world.insert_resource(Fault::default());
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == FluidKind::Les);
     match les {
-        Some(spec) => world.insert_resource(super::les_flow::les_flow(spec, rho_f, case.fluid.nu())?),
+        Some(spec) => {
+            let mut les = super::les_flow::les_flow(spec, rho_f, case.fluid.nu())?;
+            if spec.fluid_fraction == saltus_scene::case::FluidFractionKind::PlaneAveraged {
+                let bed = case.grains().into_iter().filter(|g| g.fixed).map(|g| (g.position[2], 0.5 * g.diameter));
+                let eps = saltus_kernels::les::fluid_fraction::FluidFraction::of_spheres(&les.flow.grid, bed)
+                    .map_err(|e| format!("`fluid.les.fluid_fraction` = \"plane_averaged\": {e}"))?;
+                les.flow.set_fluid_fraction(Some(eps));
+                // The start field must satisfy the filtered continuity equation.
+                if spec.load.is_none() {
+                    les.flow.make_solenoidal();
+                }
+                les.derived = saltus_kernels::les::sample::Derived::of(&les.flow);
+            }
+            world.insert_resource(les)
+        }
         None => world.insert_resource(Fluid(case.fluid.field())),
     }
     let two_way = les.is_some_and(|s| s.coupling == saltus_scene::case::CouplingKind::TwoWay);

@@ -75,12 +75,14 @@ fn grain_in_a_laminar_channel_sees_the_analytic_velocity_gradient_and_vorticity(
     }
 }
 
-/// Fluid x and y momentum over density, `sum u V` [m^4/s].
+/// Fluid x and y momentum over density, `sum eps u V` [m^4/s] (eps the fluid fraction, one
+/// where the flow has none).
 fn fluid_momentum(les: &LesFlow) -> [f64; 2] {
     let g = &les.flow.grid;
     let mut m = [0.0; 2];
     for c in 0..g.cells() {
-        let v = g.volume(c / g.plane());
+        let k = c / g.plane();
+        let v = g.volume(k) * les.flow.fluid_fraction().map_or(1.0, |e| e.centres[k]);
         m[0] += les.flow.vel.u[c] * v;
         m[1] += les.flow.vel.v[c] * v;
     }
@@ -112,8 +114,12 @@ fn thrown_grains(name: &str, les: &str, z: [f64; 3], coupling: usize) -> Case {
 fn two_way_coupling_returns_minus_the_grains_fluid_forces_exactly() {
     // Free-slip walls and no driving (set on the built world): the flow's horizontal momentum
     // changes only by the grains' reactions. Heavy grains thrown sideways through still fluid,
-    // their fluid forces evaluated every DEM step or held over the fluid step.
-    for (kernel, coupling) in [("", 1), ("kernel_width = 0.01", 1), ("kernel_width = 0.01", 5)] {
+    // their fluid forces evaluated every DEM step or held over the fluid step; and the
+    // volume-filtered equations with the fixed grain's fluid fraction, whose momentum is the
+    // fluid's alone.
+    for (kernel, coupling) in
+        [("", 1), ("kernel_width = 0.01", 1), ("kernel_width = 0.01", 5), ("fluid_fraction = \"plane_averaged\"", 1)]
+    {
         let case = thrown_grains(
             "two_way",
             &format!("cells = [8, 8, 8]\nsize = [0.02, 0.02, 0.01]\n{kernel}"),
@@ -162,7 +168,11 @@ fn two_way_coupling_returns_minus_the_grains_fluid_forces_exactly() {
             "kernel {:?}, forces held over {coupling} DEM steps: grains' reaction impulse / rho [{:.6e}, {:.6e}] m^4/s, fluid gained [{:.6e}, {:.6e}]: rel. error {err:.2e} (spread {spread_err:.1e})",
             les.kernel, given[0], given[1], gained[0], gained[1]
         );
-        assert!(matches!((kernel.is_empty(), les.kernel), (true, Kernel::Trilinear) | (false, Kernel::Cosine { .. })));
+        assert!(matches!(
+            (kernel.contains("kernel_width"), les.kernel),
+            (false, Kernel::Trilinear) | (true, Kernel::Cosine { .. })
+        ));
+        assert_eq!(les.flow.fluid_fraction().is_some(), kernel.contains("fluid_fraction"));
         assert!(scale > 1e-12, "the grains must exchange momentum: {given:?}");
         assert!(spread_err < 1e-13, "{spread_err}");
         assert!(err < 1e-12, "{err}");

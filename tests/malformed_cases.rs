@@ -241,6 +241,20 @@ const MISTAKES: &[Mistake] = &[
         "initial = \"perturbed\"\nwake_length = 1.0",
         "fluid.les.wake_length",
     ),
+    m(
+        "les_fluid_fraction_over_a_rough_wall_floor",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"perturbed\"\nbottom = \"rough_wall\"\nzero_plane = 2.0e-3\nroughness = 1.25e-3\nfluid_fraction = \"plane_averaged\"",
+        "fluid.les.fluid_fraction",
+    ),
+    m(
+        "les_unknown_fluid_fraction",
+        LES,
+        "coupling = \"two_way\"",
+        "coupling = \"two_way\"\nfluid_fraction = \"full\"",
+        "fluid_fraction",
+    ),
     m("les_unknown_coupling", LES, "coupling = \"two_way\"", "coupling = \"three_way\"", "coupling"),
     m("les_unknown_closure", LES, "closure = \"wale\"", "closure = \"dynamic\"", "closure"),
     m(

@@ -23,6 +23,7 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`fluid.les.closure`", unit: "–", default: r#"`"wale"`"#, allowed: r#"`"wale"`, `"smagorinsky"`, `"none"`"#, meaning: "subgrid model (`none`: DNS)" },
     Key { name: "`fluid.les.closure_constant`", unit: "–", default: "`0.325` (WALE), `0.1` (Smagorinsky)", allowed: "1e-6 to 1", meaning: "C_w or C_s" },
     Key { name: "`fluid.les.wake_length`", unit: "m", default: "absent (off)", allowed: "> 0 to half the height; two-way coupling", meaning: "the grains' drag work feeds subgrid wakes of this size (the grain diameter): eddy viscosity C_k l (P l / C_eps)^(1/3), Deardorff's constants (Shaw & Schumann 1992); see docs/validation/near-bed-flow.md" },
+    Key { name: "`fluid.les.fluid_fraction`", unit: "–", default: r#"`"none"`"#, allowed: r#"`"none"`, `"plane_averaged"`; not with `bottom = "rough_wall"`"#, meaning: "`plane_averaged`: the volume-filtered equations (continuity div(eps u) = 0, the momentum's vertical fluxes weighted by eps, the grains' reaction per unit fluid mass) with the fixed grains' fluid fraction averaged over each plane; see docs/validation/near-bed-flow.md" },
     Key { name: "`fluid.les.cfl`", unit: "–", default: "`0.9`", allowed: "0 < cfl <= 1", meaning: "Courant number relative to the RK3 limits (advective sqrt 3, diffusive 1.65); the flow takes as many steps per fluid step as it needs" },
     Key { name: "`fluid.les.coupling`", unit: "–", default: r#"`"one_way"`"#, allowed: r#"`"one_way"`, `"two_way"`"#, meaning: "whether the grains' drag, lift, added mass and Basset forces return to the flow" },
     Key { name: "`fluid.les.kernel_width`", unit: "m", default: "absent = trilinear", allowed: "2 largest cells to half the box", meaning: "smoothing kernel at the grains (about 3 D)" },
@@ -45,6 +46,18 @@ pub enum TopKind {
     FreeSlip,
     /// Closed channel: a second resting wall (validation against MKM).
     NoSlip,
+}
+
+/// Whether the fluid equations carry the bed's fluid fraction.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum FluidFractionKind {
+    /// The fluid fills every cell; the grains are points in it.
+    #[default]
+    None,
+    /// The fixed grains' fluid fraction, averaged over each horizontal plane, in the
+    /// volume-filtered equations (`saltus_kernels::les::fluid_fraction`).
+    PlaneAveraged,
 }
 
 /// Condition at the bottom of the channel.
@@ -138,6 +151,9 @@ pub struct LesSpec {
     /// Size of the grains' wakes [m] (their diameter): the work of the grains' drag on the
     /// flow feeds subgrid mixing of that size (Shaw & Schumann 1992); absent: it does not.
     pub wake_length: Option<f64>,
+    /// Whether the fluid equations carry the fixed grains' fluid fraction.
+    #[serde(default)]
+    pub fluid_fraction: FluidFractionKind,
     /// Courant number relative to the RK3 stability limits, in (0, 1].
     #[serde(default = "default_cfl")]
     pub cfl: f64,
@@ -293,6 +309,13 @@ pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
                 "[m] (the grain diameter; at most half the height)",
             );
         }
+    }
+    if les.fluid_fraction == FluidFractionKind::PlaneAveraged && les.bed_is_wall() {
+        c.fail(
+            key("fluid_fraction"),
+            "\"plane_averaged\"",
+            "\"none\" with bottom = \"rough_wall\" (the fixed grains are the floor there, not in the flow)",
+        );
     }
     if !(les.cfl > 0.0 && les.cfl <= 1.0) {
         c.fail(

@@ -9,6 +9,7 @@
 
 use super::advection::advection;
 use super::closures::{Closure, add_wake_viscosity, effective_viscosity};
+use super::fluid_fraction::FluidFraction;
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
 use super::parallel::by_levels;
@@ -75,6 +76,9 @@ pub struct ChannelFlow {
     /// ([`super::closures::wake_viscosity`]); None: the grains' drag only slows the resolved flow.
     pub wake_length: Option<f64>,
     pub driving: Driving,
+    /// The plane-averaged fluid fraction of a fixed bed in the flow ([`super::fluid_fraction`]);
+    /// None: the fluid fills every cell. Set with [`Self::set_fluid_fraction`].
+    fluid_fraction: Option<FluidFraction>,
     /// Kinematic viscosity [m^2/s].
     pub nu: f64,
     pub vel: Velocity,
@@ -136,9 +140,22 @@ impl ChannelFlow {
             walls,
             closure,
             wake_length: None,
+            fluid_fraction: None,
             driving,
             nu,
         }
+    }
+
+    /// Makes the flow that of the volume-filtered equations with the fluid fraction `eps` (of
+    /// this grid), or of the unfiltered ones (None): the pressure solve's factors follow it.
+    pub fn set_fluid_fraction(&mut self, eps: Option<FluidFraction>) {
+        assert!(eps.as_ref().is_none_or(|e| e.centres.len() == self.grid.n[2]), "a fraction per level");
+        self.solver = PoissonSolver::weighted(&self.grid, eps.as_ref());
+        self.fluid_fraction = eps;
+    }
+
+    pub fn fluid_fraction(&self) -> Option<&FluidFraction> {
+        self.fluid_fraction.as_ref()
     }
 
     pub fn neighbours(&self) -> &Neighbours {
@@ -221,6 +238,18 @@ impl ChannelFlow {
                 &mut self.rhs,
                 self.threads,
             );
+            if let Some(eps) = &self.fluid_fraction {
+                eps.add_vertical_weights(
+                    &self.grid,
+                    &self.nb,
+                    &self.vel,
+                    &self.nu_e,
+                    &self.work,
+                    &self.source,
+                    &mut self.rhs,
+                );
+                // The weights' advective part came in with the stress: R = rhs - adv stays.
+            }
             lap.add_to(&mut self.timings.stress);
             self.advance_substep(GAMMA[s] * dt, ZETA[s] * dt);
             lap.add_to(&mut self.timings.update);
@@ -324,6 +353,9 @@ impl ChannelFlow {
         let mut d = std::mem::take(&mut self.divergence);
         d.resize(g.cells(), 0.0);
         divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut d, self.threads);
+        if let Some(eps) = &self.fluid_fraction {
+            eps.weight_divergence(g, &self.vel, 1.0 / alpha_dt, &mut d);
+        }
         let t1 = std::time::Instant::now();
         self.solver.solve_into(&d, self.threads, &mut self.pressure);
         self.divergence = d;

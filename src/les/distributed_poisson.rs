@@ -60,7 +60,7 @@ impl DistributedPoisson {
         let mut planner = FftPlanner::new();
         let fx = (planner.plan_fft_forward(nx), planner.plan_fft_inverse(nx));
         let fy = (planner.plan_fft_forward(ny), planner.plan_fft_inverse(ny));
-        let (lower, inv_pivot, sweep) = thomas_factors(grid);
+        let (lower, inv_pivot, sweep) = thomas_factors(grid, None);
         Ok(DistributedPoisson {
             grid: grid.clone(),
             rank,

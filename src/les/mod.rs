@@ -10,6 +10,7 @@ pub mod closures;
 pub mod distributed_halo;
 #[cfg(feature = "mpi")]
 pub mod distributed_poisson;
+pub mod fluid_fraction;
 pub mod gradient;
 pub mod grid;
 pub mod initial;

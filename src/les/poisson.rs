@@ -3,6 +3,7 @@
 //! `-(2/dx^2)(1 - cos(2 pi i/n))`) and one tridiagonal solve in z per wavenumber pair, with
 //! homogeneous Neumann conditions at both walls (CaNS, Costa 2018). No iteration.
 
+use super::fluid_fraction::FluidFraction;
 use super::grid::Grid;
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
@@ -12,7 +13,16 @@ use std::sync::Arc;
 /// The discrete Laplacian of a cell-centred field `p` (x fastest), with zero normal gradient at
 /// the walls: the operator the solver inverts.
 pub fn laplacian(g: &Grid, p: &[f64]) -> Vec<f64> {
+    weighted_laplacian(g, None, p)
+}
+
+/// The fluid fraction's weighted Laplacian `(1/eps_c) div(eps grad p)` of a cell-centred `p`
+/// with zero normal gradient at the walls (None: the plain one), the operator
+/// [`PoissonSolver::weighted`] inverts.
+pub fn weighted_laplacian(g: &Grid, eps: Option<&FluidFraction>, p: &[f64]) -> Vec<f64> {
     let [nx, ny, nz] = g.n;
+    let centre = |k: usize| eps.map_or(1.0, |e| e.centres[k]);
+    let face = |k: usize| eps.map_or(1.0, |e| e.faces[k]);
     let mut out = vec![0.0; g.cells()];
     for k in 0..nz {
         let dz = g.dz(k);
@@ -21,25 +31,30 @@ pub fn laplacian(g: &Grid, p: &[f64]) -> Vec<f64> {
                 let c = p[g.idx(i, j, k)];
                 let xx = (p[g.idx((i + 1) % nx, j, k)] - 2.0 * c + p[g.idx((i + nx - 1) % nx, j, k)]) / (g.dx * g.dx);
                 let yy = (p[g.idx(i, (j + 1) % ny, k)] - 2.0 * c + p[g.idx(i, (j + ny - 1) % ny, k)]) / (g.dy * g.dy);
-                let up = if k + 1 < nz { (p[g.idx(i, j, k + 1)] - c) / g.dz_centres(k + 1) } else { 0.0 };
-                let down = if k > 0 { (c - p[g.idx(i, j, k - 1)]) / g.dz_centres(k) } else { 0.0 };
-                out[g.idx(i, j, k)] = xx + yy + (up - down) / dz;
+                let up = if k + 1 < nz { face(k + 1) * (p[g.idx(i, j, k + 1)] - c) / g.dz_centres(k + 1) } else { 0.0 };
+                let down = if k > 0 { face(k) * (c - p[g.idx(i, j, k - 1)]) / g.dz_centres(k) } else { 0.0 };
+                out[g.idx(i, j, k)] = xx + yy + (up - down) / (centre(k) * dz);
             }
         }
     }
     out
 }
 
-/// The Thomas factors of the wall-normal solves, fixed by the grid: the sub-diagonal per level,
-/// and per level and wavenumber pair (transposed layout `j + n_y i`, then level) the inverse
-/// pivots and the forward-sweep ratios. The mean mode's first row is pinned.
-pub(super) fn thomas_factors(grid: &Grid) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+/// The Thomas factors of the wall-normal solves, fixed by the grid and the fluid fraction (None:
+/// one everywhere; else the z operator is `(1/eps_c) d/dz (eps_f d/dz)`): the sub-diagonal per
+/// level, and per level and wavenumber pair (transposed layout `j + n_y i`, then level) the
+/// inverse pivots and the forward-sweep ratios. The mean mode's first row is pinned.
+pub(super) fn thomas_factors(grid: &Grid, eps: Option<&FluidFraction>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let [nx, ny, nz] = grid.n;
     let modified =
         |n: usize, h: f64| (0..n).map(|i| -2.0 / (h * h) * (1.0 - (2.0 * PI * i as f64 / n as f64).cos())).collect();
-    let lower = (0..nz).map(|k| if k > 0 { 1.0 / (grid.dz(k) * grid.dz_centres(k)) } else { 0.0 }).collect::<Vec<_>>();
-    let upper =
-        (0..nz).map(|k| if k + 1 < nz { 1.0 / (grid.dz(k) * grid.dz_centres(k + 1)) } else { 0.0 }).collect::<Vec<_>>();
+    // Unweighted, the factors are those of the plain Laplacian to the bit.
+    let weight = |k: usize, f: usize| eps.map_or(1.0, |e| e.faces[f] / e.centres[k]);
+    let lower =
+        (0..nz).map(|k| if k > 0 { weight(k, k) / (grid.dz(k) * grid.dz_centres(k)) } else { 0.0 }).collect::<Vec<_>>();
+    let upper = (0..nz)
+        .map(|k| if k + 1 < nz { weight(k, k + 1) / (grid.dz(k) * grid.dz_centres(k + 1)) } else { 0.0 })
+        .collect::<Vec<_>>();
     let diag: Vec<f64> = lower.iter().zip(&upper).map(|(a, c)| -(a + c)).collect();
     let (lambda_x, lambda_y): (Vec<f64>, Vec<f64>) = (modified(nx, grid.dx), modified(ny, grid.dy));
     let plane = nx * ny;
@@ -82,9 +97,15 @@ pub struct PoissonSolver {
 
 impl PoissonSolver {
     pub fn new(grid: &Grid) -> Self {
+        PoissonSolver::weighted(grid, None)
+    }
+
+    /// The solver of `(1/eps_c) div(eps grad p) = f` for the plane-averaged fluid fraction
+    /// `eps` (None: the plain Laplacian); its FFTs are the same, only the z solves change.
+    pub fn weighted(grid: &Grid, eps: Option<&FluidFraction>) -> Self {
         let [nx, ny, _] = grid.n;
         let mut planner = FftPlanner::new();
-        let (lower, inv_pivot, sweep) = thomas_factors(grid);
+        let (lower, inv_pivot, sweep) = thomas_factors(grid, eps);
         let (fx, fy) = (
             (planner.plan_fft_forward(nx), planner.plan_fft_inverse(nx)),
             (planner.plan_fft_forward(ny), planner.plan_fft_inverse(ny)),

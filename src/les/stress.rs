@@ -21,6 +21,14 @@ pub struct StressWork {
     yz: Vec<f64>,
 }
 
+impl StressWork {
+    /// The shear stresses xz and yz [m^2/s^2] on every z face of the last evaluation (walls
+    /// included, n_z + 1 levels, x fastest).
+    pub fn shear_on_z_faces(&self) -> (&[f64], &[f64]) {
+        (&self.xz, &self.yz)
+    }
+}
+
 /// Writes `div(nu_e (grad u + grad u^T))` [m/s^2] into `out` (zero on the wall faces of w).
 pub fn stress_divergence(
     g: &Grid,
