@@ -1,7 +1,7 @@
 //! The LES's mean flow over a frozen bed of grains against the rough-wall log law: the docs'
 //! near-bed table, one row per candidate of grid, box and kernel.
 //!
-//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;NAME]`
+//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;NAME] [--perturbation 0.15]`
 //!
 //! Each candidate is `cases/saltation_les_mobile_t2.toml` with every grain fixed (the bed
 //! tiled across the span when the box is wider), started from the rough-wall log law over the
@@ -243,7 +243,7 @@ const CANDIDATES: [Candidate; 15] = [
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
-    let (mut end, mut from, mut only) = (12.0, 6.0, None::<Vec<String>>);
+    let (mut end, mut from, mut only, mut perturbation) = (12.0, 6.0, None::<Vec<String>>, None::<f64>);
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let v = it.next().unwrap_or_else(|| panic!("{a} takes a value"));
@@ -251,6 +251,7 @@ fn main() {
             "--end" => end = v.parse().expect("--end takes seconds"),
             "--from" => from = v.parse().expect("--from takes seconds"),
             "--only" => only = Some(v.split(';').map(str::to_string).collect()),
+            "--perturbation" => perturbation = Some(v.parse().expect("--perturbation takes a fraction of U_b")),
             other => panic!("unknown argument {other}"),
         }
     }
@@ -262,7 +263,10 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| c.name.contains(n.as_str())))) {
-        let case = frozen(&base, c, end, from);
+        let mut case = frozen(&base, c, end, from);
+        if let (Some(p), Some(les)) = (perturbation, case.fluid.les.as_mut()) {
+            les.perturbation = p;
+        }
         let les = case.fluid.les.clone().expect("a resolved flow");
         let began = std::time::Instant::now();
         let mut sim = Simulation::new(&case, None).unwrap_or_else(|e| panic!("{}: {e}", c.name));

@@ -19,8 +19,8 @@ use super::stress::{StressWork, stress_divergence};
 use super::walls::{Wall, Walls};
 
 /// Wray's coefficients.
-const GAMMA: [f64; 3] = [8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0];
-const ZETA: [f64; 3] = [0.0, -17.0 / 60.0, -5.0 / 12.0];
+pub(super) const GAMMA: [f64; 3] = [8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0];
+pub(super) const ZETA: [f64; 3] = [0.0, -17.0 / 60.0, -5.0 / 12.0];
 
 /// Stability bounds of the scheme: the imaginary-axis limit `sqrt(3)` for central advection
 /// and the conservative real-axis limit 1.65 that CaNS uses for explicit diffusion.

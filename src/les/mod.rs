@@ -7,6 +7,8 @@ pub mod advection;
 pub mod channel;
 pub mod closures;
 #[cfg(feature = "mpi")]
+pub mod distributed_channel;
+#[cfg(feature = "mpi")]
 pub mod distributed_halo;
 #[cfg(feature = "mpi")]
 pub mod distributed_poisson;

@@ -5,43 +5,26 @@
 //!
 //! `mpirun -n 2 target/release/deps/mpi_poisson-* [--cells 64] [--repeat 20]`
 
+mod common;
+
 use mpi::traits::*;
 use saltus_kernels::les::distributed_poisson::DistributedPoisson;
 use saltus_kernels::les::grid::Grid;
 use saltus_kernels::les::poisson::PoissonSolver;
-use std::time::Instant;
 
 fn main() {
     let universe = mpi::initialize().expect("MPI initialises");
     let world = universe.world();
     let (rank, size) = (world.rank() as usize, world.size() as usize);
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
-    let (mut cells, mut repeat) = (64usize, 20usize);
-    for pair in args.chunks(2) {
-        match (pair[0].as_str(), pair.get(1).and_then(|v| v.parse().ok())) {
-            ("--cells", Some(v)) => cells = v,
-            ("--repeat", Some(v)) => repeat = v,
-            _ => panic!("usage: [--cells N] [--repeat N]"),
-        }
-    }
+    let (cells, repeat) = common::cells_and_repeat(64, 20);
     let n = [cells; 3];
     let grid = Grid::channel(n, [1.0, 1.0, 1.0], 1.2);
     let f: Vec<f64> = (0..grid.cells()).map(|c| ((c * 7919) % 1000) as f64 / 1000.0 - 0.4995).collect();
-    let fastest = |mut solve: Box<dyn FnMut() + '_>| {
-        (0..repeat + 2)
-            .map(|_| {
-                let t = Instant::now();
-                solve();
-                t.elapsed().as_secs_f64()
-            })
-            .skip(2)
-            .fold(f64::INFINITY, f64::min)
-    };
     let mut serial_s = 0.0;
     if rank == 0 {
         let mut s = PoissonSolver::new(&grid);
         let mut p = Vec::new();
-        serial_s = fastest(Box::new(|| s.solve_into(&f, 1, &mut p)));
+        serial_s = common::fastest(repeat, || s.solve_into(&f, 1, &mut p));
     }
     world.barrier();
     let (px, py) = if size % 2 == 0 && size > 2 { (size / 2, 2) } else { (size, 1) };
@@ -55,10 +38,10 @@ fn main() {
             }
         }
     }
-    let distributed_s = fastest(Box::new(|| {
+    let distributed_s = common::fastest(repeat, || {
         world.barrier();
         std::hint::black_box(solver.solve(&world, &local));
-    }));
+    });
     let mut slowest = 0.0;
     world.all_reduce_into(&distributed_s, &mut slowest, mpi::collective::SystemOperation::max());
     if rank == 0 {

@@ -1,0 +1,92 @@
+//! Under `mpirun -n N`: the channel flow advanced over the ranks, each its brick, is the
+//! one-process flow to the bit (velocity and pressure, every cell of every brick) after a few
+//! steps from a perturbed turbulent start, on every process grid `px x py = N`, over a resting
+//! wall and over the rough-wall law's floor. Exits non-zero, naming the first differing cell.
+
+use mpi::collective::SystemOperation;
+use mpi::traits::*;
+use saltus_kernels::les::distributed_channel::DistributedChannel;
+use saltus_kernels::les::initial::perturbed;
+use saltus_kernels::les::{ChannelFlow, Closure, Driving, Grid, Wall, Walls};
+
+fn main() {
+    let universe = mpi::initialize().expect("MPI initialises");
+    let world = universe.world();
+    let (rank, size) = (world.rank() as usize, world.size() as usize);
+    let nu = 1.0e-6;
+    let closure = Closure::Wale { constant: 0.325 };
+    let scenes = [
+        ("resting wall", [12usize, 10, 9], Walls::OPEN),
+        ("rough-wall floor", [9, 8, 12], Walls { bottom: Wall::Rough { roughness: 5.0e-4, nu }, top: Wall::FreeSlip }),
+    ];
+    let (mut differing, mut checked) = (0u64, 0u64);
+    for (name, n, walls) in scenes {
+        let grid = Grid::channel(n, [0.02, 0.012, 0.01], 1.3);
+        let u_star: f64 = 0.02;
+        let driving = Driving::PressureGradient(u_star * u_star / 0.01);
+        let mut serial = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
+        let mean = |z: f64| 0.3 * (z / 0.01).powf(1.0 / 7.0);
+        serial.vel = perturbed(&grid, &walls, &mean, 0.25, 0.3, 4.0e-3, 7);
+        serial.make_solenoidal();
+        let start = serial.vel.clone();
+        let dt = serial.stable_dt(0.6);
+        let steps = 4;
+        for _ in 0..steps {
+            serial.step(dt);
+        }
+        for px in (1..=size).filter(|p| size % p == 0) {
+            let py = size / px;
+            let mut flow = match DistributedChannel::new(&grid, walls, closure, driving, nu, px, py, rank) {
+                Ok(f) => f,
+                Err(e) => {
+                    if rank == 0 {
+                        println!("{name} {n:?} over {px} x {py}: refused ({e})");
+                    }
+                    continue;
+                }
+            };
+            flow.set_velocity(&start);
+            for _ in 0..steps {
+                flow.step(&world, dt);
+            }
+            let [bx, by] = flow.brick();
+            let mut here = 0u64;
+            for k in 0..=n[2] {
+                for (j, gj) in by.clone().enumerate() {
+                    for (i, gi) in bx.clone().enumerate() {
+                        let (l, g) = (flow.at(i as isize, j as isize, k), gi + n[0] * (gj + n[1] * k));
+                        let mut pairs = vec![("w", flow.vel.w[l], serial.vel.w[g])];
+                        if k < n[2] {
+                            pairs.push(("u", flow.vel.u[l], serial.vel.u[g]));
+                            pairs.push(("v", flow.vel.v[l], serial.vel.v[g]));
+                            pairs.push(("p", flow.pressure[l], serial.pressure[g]));
+                        }
+                        for (what, got, want) in pairs {
+                            if got.to_bits() != want.to_bits() {
+                                if here == 0 {
+                                    eprintln!(
+                                        "{name} over {px} x {py}, rank {rank}: {what} at ({gi}, {gj}, {k}) {got:e} against {want:e}"
+                                    );
+                                }
+                                here += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            let mut total = 0u64;
+            world.all_reduce_into(&here, &mut total, SystemOperation::sum());
+            differing += total;
+            checked += 1;
+            if rank == 0 {
+                println!("{name} {n:?}, {steps} steps of {dt:.3e} s over {px} x {py}: {total} values differ");
+            }
+        }
+    }
+    if rank == 0 {
+        println!("{size} ranks: {checked} process grids, {differing} differing values");
+    }
+    if differing > 0 || checked == 0 {
+        std::process::exit(1);
+    }
+}

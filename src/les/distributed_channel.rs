@@ -1,0 +1,247 @@
+//! The channel flow over MPI ranks: each rank advances its brick of columns (the planner's
+//! bricks in x and y, every level) with one layer of its neighbours' cells around it, by the
+//! same step as [`ChannelFlow`](super::ChannelFlow) (Wray's RK3, a projection per substep).
+//!
+//! The operators are the one-process ones, run on the brick and its halo as a grid of their own:
+//! their stencils reach one cell in x and y (diagonals included), so every cell of the brick
+//! reads only itself, its halo and its brick, and the halo's own results (computed with the
+//! small grid's wrap-around) are never used. The halos are refreshed ([`HaloBrick::exchange`])
+//! before each stencil reads them: the velocity before the closure, each substep's right-hand
+//! side and its divergence, the eddy viscosity before the stress, the pressure before its
+//! gradient. The pressure is solved by [`DistributedPoisson`] through global transposes. Each
+//! cell's arithmetic is the one-process flow's, so the field is the same to the bit on any
+//! process grid.
+//!
+//! Not yet: the bulk-velocity driving and the Smagorinsky closure's wall units (each needs a
+//! plane reduction over the ranks), grains' sources, the fluid fraction.
+
+use super::advection::advection;
+use super::closures::{Closure, effective_viscosity};
+use super::distributed_halo::HaloBrick;
+use super::distributed_poisson::DistributedPoisson;
+use super::gradient::Centred;
+use super::grid::{Grid, Neighbours};
+use super::projection::{Velocity, divergence_into, subtract_gradient};
+use super::stress::{StressWork, stress_divergence};
+use super::walls::Walls;
+use super::{Driving, channel};
+use mpi::topology::SimpleCommunicator;
+
+/// One rank's part of a channel flow.
+pub struct DistributedChannel {
+    /// The whole channel's grid.
+    pub grid: Grid,
+    /// The brick with its halo, as a grid of its own (x and y wrap within it).
+    local: Grid,
+    nb: Neighbours,
+    /// The brick's cells (n_z levels) and w faces (n_z + 1).
+    cells: HaloBrick,
+    faces: HaloBrick,
+    pub walls: Walls,
+    pub closure: Closure,
+    pub driving: Driving,
+    /// Kinematic viscosity [m^2/s].
+    pub nu: f64,
+    /// The brick's velocity with its halo [m/s], laid out as on [`Self::local_grid`].
+    pub vel: Velocity,
+    /// Kinematic pressure [m^2/s^2] of the last projection, the brick with its halo.
+    pub pressure: Vec<f64>,
+    nu_e: Vec<f64>,
+    rhs: Velocity,
+    rhs_prev: Velocity,
+    adv: Velocity,
+    work: StressWork,
+    centred: Centred,
+    divergence: Vec<f64>,
+    columns: Vec<f64>,
+    solver: DistributedPoisson,
+    /// Simulated time [s].
+    pub time: f64,
+    pub steps: u64,
+}
+
+impl DistributedChannel {
+    /// The flow at rest on `grid` over `px x py` ranks, this process `rank`. An error names what
+    /// the decomposition or this path cannot take.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        grid: &Grid,
+        walls: Walls,
+        closure: Closure,
+        driving: Driving,
+        nu: f64,
+        px: usize,
+        py: usize,
+        rank: usize,
+    ) -> Result<Self, String> {
+        if matches!(closure, Closure::Smagorinsky { .. }) {
+            return Err("the Smagorinsky closure over ranks (its wall units need a reduction): not yet".into());
+        }
+        if matches!(driving, Driving::BulkVelocity(_)) {
+            return Err("a bulk-velocity driving over ranks (its mean needs a reduction): not yet".into());
+        }
+        let [nx, ny, nz] = grid.n;
+        let solver = DistributedPoisson::new(grid, px, py, rank)?;
+        let cells = HaloBrick::new([nx, ny], px, py, rank, 1, nz)?;
+        let faces = HaloBrick::new([nx, ny], px, py, rank, 1, nz + 1)?;
+        debug_assert_eq!([cells.x.clone(), cells.y.clone()], solver.brick(), "the halo's brick is the solver's");
+        let [sx, sy, _] = cells.dims();
+        let local = Grid { n: [sx, sy, nz], dx: grid.dx, dy: grid.dy, z_faces: grid.z_faces.clone() };
+        let zeros = Velocity::zeros(&local);
+        Ok(DistributedChannel {
+            nb: local.neighbours(),
+            pressure: vec![0.0; local.cells()],
+            nu_e: vec![nu; local.cells()],
+            rhs: zeros.clone(),
+            rhs_prev: zeros.clone(),
+            adv: zeros.clone(),
+            vel: zeros,
+            work: StressWork::default(),
+            centred: Centred::default(),
+            divergence: vec![0.0; local.cells()],
+            columns: Vec::new(),
+            solver,
+            time: 0.0,
+            steps: 0,
+            grid: grid.clone(),
+            local,
+            cells,
+            faces,
+            walls,
+            closure,
+            driving,
+            nu,
+        })
+    }
+
+    /// The brick with its halo as a grid (the layout of [`Self::vel`] and [`Self::pressure`]).
+    pub fn local_grid(&self) -> &Grid {
+        &self.local
+    }
+
+    /// The brick's global x and y cell ranges.
+    pub fn brick(&self) -> [std::ops::Range<usize>; 2] {
+        [self.cells.x.clone(), self.cells.y.clone()]
+    }
+
+    /// Storage place in the brick's arrays of the brick's column `(i, j)` at level `k`, `i` and
+    /// `j` counted from its first cell (-1 and the brick's length: the halo).
+    pub fn at(&self, i: isize, j: isize, k: usize) -> usize {
+        self.cells.at(i, j, k)
+    }
+
+    /// Sets the brick and its halo from a whole field known on every rank (a start field).
+    pub fn set_velocity(&mut self, global: &Velocity) {
+        let [nx, ny, nz] = self.grid.n;
+        let (h, bx, by) = (1isize, self.cells.x.len() as isize, self.cells.y.len() as isize);
+        for k in 0..=nz {
+            for j in -h..by + h {
+                for i in -h..bx + h {
+                    let gi = (self.cells.x.start as isize + i).rem_euclid(nx as isize) as usize;
+                    let gj = (self.cells.y.start as isize + j).rem_euclid(ny as isize) as usize;
+                    let (l, g) = (self.cells.at(i, j, k), gi + nx * (gj + ny * k));
+                    if k < nz {
+                        self.vel.u[l] = global.u[g];
+                        self.vel.v[l] = global.v[g];
+                    }
+                    self.vel.w[l] = global.w[g];
+                }
+            }
+        }
+    }
+
+    fn exchange_velocity(&mut self, world: &SimpleCommunicator) {
+        self.cells.exchange(world, &mut self.vel.u);
+        self.cells.exchange(world, &mut self.vel.v);
+        self.faces.exchange(world, &mut self.vel.w);
+    }
+
+    /// Advances by `dt` [s] (one Runge–Kutta step). Collective: every rank calls it.
+    pub fn step(&mut self, world: &SimpleCommunicator, dt: f64) {
+        self.exchange_velocity(world);
+        // Wall units only enter the Smagorinsky closure's damping, refused for now.
+        effective_viscosity(
+            &self.local,
+            &self.nb,
+            &self.walls,
+            &self.vel,
+            &self.closure,
+            self.nu,
+            [0.0; 2],
+            &mut self.nu_e,
+            &mut self.centred,
+            1,
+        );
+        self.cells.exchange(world, &mut self.nu_e);
+        for s in 0..3 {
+            if s > 0 {
+                self.exchange_velocity(world);
+            }
+            let g = &self.local;
+            advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv, 1);
+            stress_divergence(g, &self.nb, &self.walls, &self.vel, &self.nu_e, &mut self.work, &mut self.rhs, 1);
+            self.advance_substep(channel::GAMMA[s] * dt, channel::ZETA[s] * dt);
+            // The one-process flow's product, not the sum of the two above: the same bits.
+            self.project(world, (channel::GAMMA[s] + channel::ZETA[s]) * dt);
+            std::mem::swap(&mut self.rhs, &mut self.rhs_prev);
+        }
+        self.time += dt;
+        self.steps += 1;
+    }
+
+    /// The substep's update `u += gamma dt R + zeta dt R_prev`, `R = -div(u u) + div(tau) +
+    /// driving`, in the one-process flow's arithmetic (over the halo too, whose values the next
+    /// exchange replaces).
+    fn advance_substep(&mut self, gamma_dt: f64, zeta_dt: f64) {
+        let body = match self.driving {
+            Driving::PressureGradient(a) => a,
+            _ => 0.0,
+        };
+        let plane = self.local.plane();
+        let nz = self.local.n[2];
+        let update = |x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], body: f64| {
+            for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                *r += body - a[n];
+                *x += gamma_dt * *r + zeta_dt * rp[n];
+            }
+        };
+        update(&mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, body);
+        update(&mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, 0.0);
+        let w = plane..plane * nz;
+        update(
+            &mut self.vel.w[w.clone()],
+            &mut self.rhs.w[w.clone()],
+            &self.rhs_prev.w[w.clone()],
+            &self.adv.w[w],
+            0.0,
+        );
+    }
+
+    /// Removes the divergence: the brick's divergence from the refreshed halo, the pressure
+    /// solved over the ranks, its halo refreshed, its gradient subtracted.
+    fn project(&mut self, world: &SimpleCommunicator, alpha_dt: f64) {
+        self.exchange_velocity(world);
+        let g = &self.local;
+        divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut self.divergence, 1);
+        let (bx, by, nz) = (self.cells.x.len(), self.cells.y.len(), g.n[2]);
+        self.columns.clear();
+        for k in 0..nz {
+            for j in 0..by {
+                let start = self.cells.at(0, j as isize, k);
+                self.columns.extend_from_slice(&self.divergence[start..start + bx]);
+            }
+        }
+        let p = self.solver.solve(world, &self.columns);
+        let mut values = p.iter();
+        for k in 0..nz {
+            for j in 0..by {
+                let start = self.cells.at(0, j as isize, k);
+                for x in &mut self.pressure[start..start + bx] {
+                    *x = *values.next().expect("the solve returns the brick");
+                }
+            }
+        }
+        self.cells.exchange(world, &mut self.pressure);
+        subtract_gradient(&self.local, &self.nb, &self.pressure, alpha_dt, &mut self.vel, 1);
+    }
+}
