@@ -50,7 +50,7 @@ struct Candidate {
     fraction: bool,
 }
 
-const CANDIDATES: [Candidate; 15] = [
+const CANDIDATES: [Candidate; 16] = [
     Candidate {
         name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)",
         kernel: Some(1.5e-3),
@@ -221,6 +221,19 @@ const CANDIDATES: [Candidate; 15] = [
         z_cells: 64,
         stretch: 0.0,
         refine: 1,
+        wall: false,
+        closure: ClosureKind::Wale,
+        wakes: false,
+        fraction: true,
+    },
+    // The same with the cells across halved (0.25 mm, 6.9 wall units).
+    Candidate {
+        name: "trilinear, 12 mm span, 0.25 mm cells, 64 z (uniform), fluid fraction",
+        kernel: None,
+        tiles: 2,
+        z_cells: 64,
+        stretch: 0.0,
+        refine: 2,
         wall: false,
         closure: ClosureKind::Wale,
         wakes: false,
