@@ -13,7 +13,8 @@
 //! process grid.
 //!
 //! Not yet: the bulk-velocity driving and the Smagorinsky closure's wall units (each needs a
-//! plane reduction over the ranks), grains' sources, the fluid fraction.
+//! plane reduction over the ranks), the fluid fraction. A momentum source (the grains'
+//! reaction) is each brick's own, set by whoever spreads it.
 
 use super::advection::advection;
 use super::closures::{Closure, effective_viscosity};
@@ -46,6 +47,9 @@ pub struct DistributedChannel {
     pub vel: Velocity,
     /// Kinematic pressure [m^2/s^2] of the last projection, the brick with its halo.
     pub pressure: Vec<f64>,
+    /// Momentum source per unit mass on the brick's velocity faces [m/s^2], laid out as
+    /// [`Self::vel`]; empty: none (as [`ChannelFlow::source`](super::ChannelFlow)).
+    pub source: Velocity,
     nu_e: Vec<f64>,
     rhs: Velocity,
     rhs_prev: Velocity,
@@ -91,6 +95,7 @@ impl DistributedChannel {
         Ok(DistributedChannel {
             nb: local.neighbours(),
             pressure: vec![0.0; local.cells()],
+            source: Velocity { u: Vec::new(), v: Vec::new(), w: Vec::new() },
             nu_e: vec![nu; local.cells()],
             rhs: zeros.clone(),
             rhs_prev: zeros.clone(),
@@ -190,8 +195,8 @@ impl DistributedChannel {
     }
 
     /// The substep's update `u += gamma dt R + zeta dt R_prev`, `R = -div(u u) + div(tau) +
-    /// driving`, in the one-process flow's arithmetic (over the halo too, whose values the next
-    /// exchange replaces).
+    /// driving + source`, in the one-process flow's arithmetic (over the halo too, whose values
+    /// the next exchange replaces).
     fn advance_substep(&mut self, gamma_dt: f64, zeta_dt: f64) {
         let body = match self.driving {
             Driving::PressureGradient(a) => a,
@@ -199,20 +204,29 @@ impl DistributedChannel {
         };
         let plane = self.local.plane();
         let nz = self.local.n[2];
-        let update = |x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], body: f64| {
-            for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
-                *r += body - a[n];
-                *x += gamma_dt * *r + zeta_dt * rp[n];
+        let update = |x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
+            if q.is_empty() {
+                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                    *r += body - a[n];
+                    *x += gamma_dt * *r + zeta_dt * rp[n];
+                }
+            } else {
+                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                    *r += body - a[n] + q[n];
+                    *x += gamma_dt * *r + zeta_dt * rp[n];
+                }
             }
         };
-        update(&mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, body);
-        update(&mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, 0.0);
+        let q = &self.source;
+        update(&mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &q.u, body);
+        update(&mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &q.v, 0.0);
         let w = plane..plane * nz;
         update(
             &mut self.vel.w[w.clone()],
             &mut self.rhs.w[w.clone()],
             &self.rhs_prev.w[w.clone()],
-            &self.adv.w[w],
+            &self.adv.w[w.clone()],
+            if q.w.is_empty() { &[] } else { &q.w[w] },
             0.0,
         );
     }

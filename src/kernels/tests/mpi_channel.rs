@@ -1,13 +1,15 @@
 //! Under `mpirun -n N`: the channel flow advanced over the ranks, each its brick, is the
 //! one-process flow to the bit (velocity and pressure, every cell of every brick) after a few
 //! steps from a perturbed turbulent start, on every process grid `px x py = N`, over a resting
-//! wall and over the rough-wall law's floor. Exits non-zero, naming the first differing cell.
+//! wall and over the rough-wall law's floor, the latter with a momentum source (a grains'
+//! reaction stand-in, each brick given its part). Exits non-zero, naming the first differing
+//! cell.
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
 use saltus_kernels::les::distributed_channel::DistributedChannel;
 use saltus_kernels::les::initial::perturbed;
-use saltus_kernels::les::{ChannelFlow, Closure, Driving, Grid, Wall, Walls};
+use saltus_kernels::les::{ChannelFlow, Closure, Driving, Grid, Velocity, Wall, Walls};
 
 fn main() {
     let universe = mpi::initialize().expect("MPI initialises");
@@ -16,11 +18,18 @@ fn main() {
     let nu = 1.0e-6;
     let closure = Closure::Wale { constant: 0.325 };
     let scenes = [
-        ("resting wall", [12usize, 10, 9], Walls::OPEN),
-        ("rough-wall floor", [9, 8, 12], Walls { bottom: Wall::Rough { roughness: 5.0e-4, nu }, top: Wall::FreeSlip }),
+        ("resting wall", [12usize, 10, 9], Walls::OPEN, false),
+        (
+            "rough-wall floor, with a source",
+            [9, 8, 12],
+            Walls { bottom: Wall::Rough { roughness: 5.0e-4, nu }, top: Wall::FreeSlip },
+            true,
+        ),
     ];
+    // A source on every face of a component, different everywhere [m/s^2].
+    let source_at = |c: usize, component: usize| -0.05 * ((c * 31 + component * 7) % 17) as f64 / 17.0;
     let (mut differing, mut checked) = (0u64, 0u64);
-    for (name, n, walls) in scenes {
+    for (name, n, walls, with_source) in scenes {
         let grid = Grid::channel(n, [0.02, 0.012, 0.01], 1.3);
         let u_star: f64 = 0.02;
         let driving = Driving::PressureGradient(u_star * u_star / 0.01);
@@ -29,6 +38,14 @@ fn main() {
         serial.vel = perturbed(&grid, &walls, &mean, 0.25, 0.3, 4.0e-3, 7);
         serial.make_solenoidal();
         let start = serial.vel.clone();
+        if with_source {
+            let q = serial.source_mut();
+            for (component, field) in [&mut q.u, &mut q.v, &mut q.w].into_iter().enumerate() {
+                for (c, x) in field.iter_mut().enumerate() {
+                    *x = source_at(c, component);
+                }
+            }
+        }
         let dt = serial.stable_dt(0.6);
         let steps = 4;
         for _ in 0..steps {
@@ -46,6 +63,22 @@ fn main() {
                 }
             };
             flow.set_velocity(&start);
+            if with_source {
+                flow.source = Velocity::zeros(flow.local_grid());
+                let [bx, by] = flow.brick();
+                for k in 0..=n[2] {
+                    for (j, gj) in by.clone().enumerate() {
+                        for (i, gi) in bx.clone().enumerate() {
+                            let (l, g) = (flow.at(i as isize, j as isize, k), gi + n[0] * (gj + n[1] * k));
+                            if k < n[2] {
+                                flow.source.u[l] = serial.source.u[g];
+                                flow.source.v[l] = serial.source.v[g];
+                            }
+                            flow.source.w[l] = serial.source.w[g];
+                        }
+                    }
+                }
+            }
             for _ in 0..steps {
                 flow.step(&world, dt);
             }
