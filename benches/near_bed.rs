@@ -366,7 +366,11 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
         }
     }
     case.domain.periodic_y = Some([0.0, span * c.tiles as f64]);
-    case.time.step = 2.0e-3;
+    // The bed's drag is explicit over a fluid step: a cell's fluid relaxes toward rest at about
+    // beta / (rho eps V_cell) per second (beta the drag per unit slip, eps the fluid fraction),
+    // 1.5e3 /s in 0.25 mm cells of a sheltered bed, which 2 ms steps overshoot (a relaxation
+    // number above 2): those take 1 ms.
+    case.time.step = if c.refine > 1 && c.fraction { 1.0e-3 } else { 2.0e-3 };
     case.time.dem_substeps = 1;
     case.time.coupling_substeps = 1;
     case.time.end = end;

@@ -7,12 +7,9 @@ use saltus_kernels::les::pencils::{self, Pencils};
 
 /// Bytes of one ghost grain sent per step, as the ghost exchange sends it.
 pub use saltus_kernels::contact::ghosts::GHOST_BYTES;
-/// Halo layers of the flow: the advection and stress stencils reach one cell, the eddy
-/// viscosity they use is itself computed from its neighbours' velocities, so two.
-pub const FLOW_HALO: usize = 2;
-/// Fields exchanged in the halo at each Runge–Kutta substage: u, v, w and the pressure.
-pub const FLOW_HALO_FIELDS: usize = 4;
-/// Substages of the LES step (low-storage RK3), each with a halo exchange and a Poisson solve.
+/// Halo layers and exchanges per step of the distributed LES step, as it does them.
+pub use saltus_kernels::les::pencils::{FLOW_HALO, HALO_EXCHANGES_PER_STEP};
+/// Substages of the LES step (low-storage RK3), each with a Poisson solve.
 pub const SUBSTAGES: usize = 3;
 /// Redistributions of one Poisson solve (`saltus_kernels::les::pencils`): the columns to x
 /// pencils (FFT in x), to y pencils (FFT in y), to z pencils (the wall-normal solves), and the
@@ -132,7 +129,7 @@ pub fn split(n: usize, parts: usize) -> Vec<usize> {
 pub struct FlowLoad {
     /// Cells of the brick's columns: along x, along y, all of z.
     pub cells: [usize; 3],
-    /// Halo cells the brick receives at each substage.
+    /// Halo cells of one field the brick receives at each exchange.
     pub halo_cells: usize,
     /// Bytes one step sends from this brick: halos and the Poisson solves' transposes.
     pub bytes_per_step: f64,
@@ -160,12 +157,15 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks) -> Result<Vec<FlowLoad>, Refusal
             let halo_y = if b.y > 1 { 2 * FLOW_HALO * cx } else { 0 };
             let corners = if b.x > 1 && b.y > 1 { 4 * FLOW_HALO * FLOW_HALO } else { 0 };
             let halo_cells = (halo_x + halo_y + corners) * nz;
-            let halo_bytes = (halo_cells * FLOW_HALO_FIELDS * 8) as f64;
+            // Each exchange fills the halo of one field: n_z levels, or n_z + 1 for w.
+            let [at_levels, at_faces] = HALO_EXCHANGES_PER_STEP;
+            let per_level = halo_x + halo_y + corners;
+            let halo_bytes = (per_level * (at_levels * nz + at_faces * (nz + 1)) * 8) as f64;
             let transposes = pencils.bytes_per_solve(out.len()) as f64;
             out.push(FlowLoad {
                 cells: [cx, cy, nz],
                 halo_cells,
-                bytes_per_step: SUBSTAGES as f64 * (halo_bytes + transposes),
+                bytes_per_step: halo_bytes + SUBSTAGES as f64 * transposes,
             });
         }
     }
@@ -183,11 +183,14 @@ mod tests {
     #[test]
     fn bricks_that_the_flow_refuses_give_way_to_the_next_least_cutting_split() {
         // 64 ranks over a 16 x 6 mm box of 32 x 12 x 32 cells with a 0.6 mm cut-off: bricks 16 x
-        // 4 and 8 x 8 are wide enough; 16 x 4 cuts least, but its pencils would split y's 12
-        // cells over 16 ranks; 8 x 8 leaves bricks of 1.5 cells along y. None fits: the refusal
-        // is the flow's, of the least-cutting split.
+        // 4 and 8 x 8 are wide enough for the grains; 16 x 4 cuts least, but its pencils would
+        // split y's 12 cells over 16 ranks; 8 x 8 leaves bricks of 1 or 2 cells along y, enough
+        // for the flow's one-layer halo.
         let flow = |b: Bricks| flow_loads([32, 12, 32], b).map(|_| ());
-        let e = bricks(64, 0.016, 0.006, 6e-4, flow).unwrap_err();
+        assert_eq!(bricks(64, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 8 });
+        // 128 ranks: only 16 x 8 is wide enough for the grains, and its pencils split y's 12
+        // cells over 16 ranks. None fits: the refusal is the flow's, of the least-cutting split.
+        let e = bricks(128, 0.016, 0.006, 6e-4, flow).unwrap_err();
         assert!(e.0.contains("pencil") || e.0.contains("cells along"), "{}", e.0);
         // 8 ranks: 8 x 1 (4 cells along x) fits both.
         assert_eq!(bricks(8, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 1 });
@@ -254,13 +257,13 @@ mod tests {
         let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }).unwrap();
         assert_eq!(two.len(), 2);
         assert_eq!(two[0].cells, [32, 64, 64]);
-        // Two faces of 2 layers x 64 x 64 cells.
-        assert_eq!(two[0].halo_cells, 2 * 2 * 64 * 64);
-        let halo = 3.0 * (2 * 2 * 64 * 64 * 4 * 8) as f64;
+        // Two faces of 1 layer x 64 x 64 cells, 16 fields of 64 levels and 6 of 65 a step.
+        assert_eq!(two[0].halo_cells, 2 * 64 * 64);
+        let halo = (2 * 64 * (16 * 64 + 6 * 65) * 8) as f64;
         // Per substage one Poisson solve: half of each of its redistributions leaves the rank.
         let transposes = 3.0 * Pencils::new([64, 64, 64], 2, 1).unwrap().bytes_per_solve(0) as f64;
         assert!((two[0].bytes_per_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }).unwrap_err();
-        assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);
+        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }).unwrap_err();
+        assert!(e.0.contains("at most 8 bricks along x"), "{}", e.0);
     }
 }

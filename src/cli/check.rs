@@ -380,14 +380,14 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
         let halo_cells = flow.iter().map(|f| f.halo_cells).max().unwrap_or(0);
         let _ = writeln!(
             w,
-            "LES per rank    {c0} to {c1} cells ({:?} at most), halo {halo_cells} cells ({} layers of u, v, w, p at each of {} substages)",
+            "LES per rank    {c0} to {c1} cells ({:?} at most), halo {halo_cells} cells ({} layer; {} exchanges of it a step: u, v, w, the eddy viscosity, the pressure)",
             flow.iter().map(|f| f.cells).max_by_key(|c| c.iter().product::<usize>()).unwrap_or_default(),
             saltus::decompose::FLOW_HALO,
-            saltus::decompose::SUBSTAGES
+            saltus::decompose::HALO_EXCHANGES_PER_STEP.iter().sum::<usize>()
         );
         let _ = writeln!(
             w,
-            "LES exchange    {:.3e} B per fluid step from each rank at most: halos and {} redistributions per Poisson solve (to x, y and z pencils and back); estimated",
+            "LES exchange    {:.3e} B per fluid step from each rank at most: halos and {} redistributions per Poisson solve (to x, y and z pencils and back), counted from the distributed step's exchanges and the solve's layout",
             worst,
             saltus::decompose::REDISTRIBUTIONS_PER_SOLVE
         );

@@ -22,6 +22,7 @@ use super::distributed_halo::HaloBrick;
 use super::distributed_poisson::DistributedPoisson;
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
+use super::pencils::FLOW_HALO;
 use super::projection::{Velocity, divergence_into, subtract_gradient};
 use super::stress::{StressWork, stress_divergence};
 use super::walls::Walls;
@@ -62,6 +63,8 @@ pub struct DistributedChannel {
     /// Simulated time [s].
     pub time: f64,
     pub steps: u64,
+    /// Halo exchanges of cell-level and face fields so far (each one field's whole halo).
+    pub exchanges: [u64; 2],
 }
 
 impl DistributedChannel {
@@ -86,8 +89,8 @@ impl DistributedChannel {
         }
         let [nx, ny, nz] = grid.n;
         let solver = DistributedPoisson::new(grid, px, py, rank)?;
-        let cells = HaloBrick::new([nx, ny], px, py, rank, 1, nz)?;
-        let faces = HaloBrick::new([nx, ny], px, py, rank, 1, nz + 1)?;
+        let cells = HaloBrick::new([nx, ny], px, py, rank, FLOW_HALO, nz)?;
+        let faces = HaloBrick::new([nx, ny], px, py, rank, FLOW_HALO, nz + 1)?;
         debug_assert_eq!([cells.x.clone(), cells.y.clone()], solver.brick(), "the halo's brick is the solver's");
         let [sx, sy, _] = cells.dims();
         let local = Grid { n: [sx, sy, nz], dx: grid.dx, dy: grid.dy, z_faces: grid.z_faces.clone() };
@@ -108,6 +111,7 @@ impl DistributedChannel {
             solver,
             time: 0.0,
             steps: 0,
+            exchanges: [0; 2],
             grid: grid.clone(),
             local,
             cells,
@@ -159,6 +163,8 @@ impl DistributedChannel {
         self.cells.exchange(world, &mut self.vel.u);
         self.cells.exchange(world, &mut self.vel.v);
         self.faces.exchange(world, &mut self.vel.w);
+        self.exchanges[0] += 2;
+        self.exchanges[1] += 1;
     }
 
     /// Advances by `dt` [s] (one Runge–Kutta step). Collective: every rank calls it.
@@ -178,6 +184,7 @@ impl DistributedChannel {
             1,
         );
         self.cells.exchange(world, &mut self.nu_e);
+        self.exchanges[0] += 1;
         for s in 0..3 {
             if s > 0 {
                 self.exchange_velocity(world);
@@ -256,6 +263,7 @@ impl DistributedChannel {
             }
         }
         self.cells.exchange(world, &mut self.pressure);
+        self.exchanges[0] += 1;
         subtract_gradient(&self.local, &self.nb, &self.pressure, alpha_dt, &mut self.vel, 1);
     }
 }

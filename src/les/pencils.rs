@@ -15,6 +15,15 @@ use std::ops::Range;
 /// Bytes of one complex value.
 pub const COMPLEX_BYTES: usize = 16;
 
+/// Halo layers of the distributed LES step (`distributed_channel`): its stencils reach one cell.
+pub const FLOW_HALO: usize = 1;
+
+/// Halo exchanges of one distributed LES step, of fields at the cell levels (u, v before the
+/// closure, before the second and third substages and before each projection: 12; the eddy
+/// viscosity once; the pressure after each solve: 3) and of w on the z faces (6). The distributed
+/// step counts its own and its test holds it to these.
+pub const HALO_EXCHANGES_PER_STEP: [usize; 2] = [16, 6];
+
 /// The share `p` of `n` items split as evenly as possible into `parts` contiguous ranges.
 pub fn split(n: usize, parts: usize, p: usize) -> Range<usize> {
     n * p / parts..n * (p + 1) / parts

@@ -82,6 +82,8 @@ fn main() {
             for _ in 0..steps {
                 flow.step(&world, dt);
             }
+            let per_step = saltus_kernels::les::pencils::HALO_EXCHANGES_PER_STEP.map(|e| (e * steps) as u64);
+            assert_eq!(flow.exchanges, per_step, "the exchanges the planner counts");
             let [bx, by] = flow.brick();
             let mut here = 0u64;
             for k in 0..=n[2] {
