@@ -22,20 +22,22 @@ pub struct GrainState {
 }
 
 /// Values of one grain on the wire (the id as an f64, exact below 2^53).
-const WIRE: usize = 11;
+pub(crate) const WIRE: usize = 11;
 /// Bytes of one ghost grain sent: id, position, velocity, spin and radius.
 pub const GHOST_BYTES: usize = WIRE * std::mem::size_of::<f64>();
 
 impl GrainState {
+    /// Appends the grain's wire values to `out`.
     #[cfg(feature = "mpi")]
-    fn write(&self, out: &mut Vec<f64>) {
+    pub(crate) fn write(&self, out: &mut Vec<f64>) {
         out.push(self.id as f64);
         out.extend(self.position.iter().chain(&self.velocity).chain(&self.spin));
         out.push(self.radius);
     }
 
+    /// The grain of its wire values.
     #[cfg(feature = "mpi")]
-    fn read(v: &[f64]) -> Self {
+    pub(crate) fn read(v: &[f64]) -> Self {
         let three = |o: usize| [v[o], v[o + 1], v[o + 2]];
         GrainState { id: v[0] as u64, position: three(1), velocity: three(4), spin: three(7), radius: v[10] }
     }

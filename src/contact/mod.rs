@@ -10,6 +10,7 @@ pub mod ghosts;
 pub mod lanes;
 mod law;
 mod material;
+pub mod migration;
 mod stable_damping;
 mod timestep;
 mod wet;

@@ -4,14 +4,11 @@
 //! bricks are at least the cut-off wide. Exits non-zero, naming the rank and the difference,
 //! where they are not.
 
+mod common;
+
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
 use saltus_kernels::contact::ghosts::{Bricks, GrainState};
-
-/// A deterministic number in [0, 1).
-fn unit(k: u64) -> f64 {
-    ((k as f64 * 12.9898 + 78.233).sin() * 43758.5453).rem_euclid(1.0)
-}
 
 fn key(g: &GrainState) -> (u64, u64, u64) {
     (g.id, g.position[0].to_bits(), g.position[1].to_bits())
@@ -22,15 +19,7 @@ fn main() {
     let world = universe.world();
     let (rank, size) = (world.rank() as usize, world.size() as usize);
     let (length, cutoff, radius) = ([1.6e-2, 0.6e-2], 6.0e-4, 2.5e-4);
-    let grains: Vec<GrainState> = (0..400u64)
-        .map(|id| GrainState {
-            id,
-            position: [length[0] * unit(3 * id), length[1] * unit(3 * id + 1), 3e-3 * unit(3 * id + 2)],
-            velocity: [unit(id + 1000), unit(id + 2000), unit(id + 3000)],
-            spin: [unit(id + 4000), unit(id + 5000), unit(id + 6000)],
-            radius,
-        })
-        .collect();
+    let grains: Vec<GrainState> = common::scattered(400, length, radius);
     let (mut wrong, mut checked) = (0u64, 0u64);
     for px in (1..=size).filter(|p| size % p == 0) {
         let py = size / px;

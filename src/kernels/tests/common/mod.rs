@@ -1,0 +1,22 @@
+//! What the multi-rank tests of the grains share: a deterministic scatter of grains.
+
+use saltus_kernels::contact::ghosts::GrainState;
+
+/// A deterministic number in [0, 1).
+pub fn unit(k: u64) -> f64 {
+    ((k as f64 * 12.9898 + 78.233).sin() * 43758.5453).rem_euclid(1.0)
+}
+
+/// `count` grains of radius `radius` [m] scattered over a box of `length` [m] in x and y and
+/// 3 mm high, with velocities and spins in [0, 1) (m/s, rad/s).
+pub fn scattered(count: u64, length: [f64; 2], radius: f64) -> Vec<GrainState> {
+    (0..count)
+        .map(|id| GrainState {
+            id,
+            position: [length[0] * unit(3 * id), length[1] * unit(3 * id + 1), 3e-3 * unit(3 * id + 2)],
+            velocity: [unit(id + 1000), unit(id + 2000), unit(id + 3000)],
+            spin: [unit(id + 4000), unit(id + 5000), unit(id + 6000)],
+            radius,
+        })
+        .collect()
+}
