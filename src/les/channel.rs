@@ -199,11 +199,13 @@ impl ChannelFlow {
     pub fn bulk_velocity(&self) -> f64 {
         let g = &self.grid;
         let plane = g.plane();
-        let mut sum = 0.0;
+        // In an order-free sum, so that a flow split over ranks gets the same bits.
+        let mut sum = super::exact_sum::ExactSum::default();
         for k in 0..g.n[2] {
-            sum += self.vel.u[plane * k..plane * (k + 1)].iter().sum::<f64>() * g.dz(k);
+            let dz = g.dz(k);
+            self.vel.u[plane * k..plane * (k + 1)].iter().for_each(|u| sum.add(u * dz));
         }
-        sum / (plane as f64 * g.height())
+        sum.value() / (plane as f64 * g.height())
     }
 
     /// The largest stable step [s] for this field at Courant number `cfl` (1 = the scheme's

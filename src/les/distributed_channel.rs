@@ -12,14 +12,16 @@
 //! cell's arithmetic is the one-process flow's, so the field is the same to the bit on any
 //! process grid.
 //!
-//! Not yet: the bulk-velocity driving and the Smagorinsky closure's wall units (each needs a
-//! plane reduction over the ranks), the fluid fraction. A momentum source (the grains'
+//! The bulk velocity is reduced over the ranks in an order-free sum
+//! ([`super::exact_sum::ExactSum`]), as the one-process flow sums it. Not yet: the Smagorinsky
+//! closure's wall units (a plane reduction), the fluid fraction. A momentum source (the grains'
 //! reaction) is each brick's own, set by whoever spreads it.
 
 use super::advection::advection;
 use super::closures::{Closure, effective_viscosity};
 use super::distributed_halo::HaloBrick;
 use super::distributed_poisson::DistributedPoisson;
+use super::exact_sum::ExactSum;
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
 use super::pencils::FLOW_HALO;
@@ -28,6 +30,7 @@ use super::stress::{StressWork, stress_divergence};
 use super::walls::Walls;
 use super::{Driving, channel};
 use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
 
 /// One rank's part of a channel flow.
 pub struct DistributedChannel {
@@ -83,9 +86,6 @@ impl DistributedChannel {
     ) -> Result<Self, String> {
         if matches!(closure, Closure::Smagorinsky { .. }) {
             return Err("the Smagorinsky closure over ranks (its wall units need a reduction): not yet".into());
-        }
-        if matches!(driving, Driving::BulkVelocity(_)) {
-            return Err("a bulk-velocity driving over ranks (its mean needs a reduction): not yet".into());
         }
         let [nx, ny, nz] = grid.n;
         let solver = DistributedPoisson::new(grid, px, py, rank)?;
@@ -192,7 +192,7 @@ impl DistributedChannel {
             let g = &self.local;
             advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv, 1);
             stress_divergence(g, &self.nb, &self.walls, &self.vel, &self.nu_e, &mut self.work, &mut self.rhs, 1);
-            self.advance_substep(channel::GAMMA[s] * dt, channel::ZETA[s] * dt);
+            self.advance_substep(world, channel::GAMMA[s] * dt, channel::ZETA[s] * dt);
             // The one-process flow's product, not the sum of the two above: the same bits.
             self.project(world, (channel::GAMMA[s] + channel::ZETA[s]) * dt);
             std::mem::swap(&mut self.rhs, &mut self.rhs_prev);
@@ -204,7 +204,7 @@ impl DistributedChannel {
     /// The substep's update `u += gamma dt R + zeta dt R_prev`, `R = -div(u u) + div(tau) +
     /// driving + source`, in the one-process flow's arithmetic (over the halo too, whose values
     /// the next exchange replaces).
-    fn advance_substep(&mut self, gamma_dt: f64, zeta_dt: f64) {
+    fn advance_substep(&mut self, world: &SimpleCommunicator, gamma_dt: f64, zeta_dt: f64) {
         let body = match self.driving {
             Driving::PressureGradient(a) => a,
             _ => 0.0,
@@ -236,6 +236,33 @@ impl DistributedChannel {
             if q.w.is_empty() { &[] } else { &q.w[w] },
             0.0,
         );
+        if let Driving::BulkVelocity(target) = self.driving {
+            // A uniform shift keeps the field solenoidal, as in the one-process flow.
+            let shift = target - self.bulk_velocity(world);
+            self.vel.u.iter_mut().for_each(|x| *x += shift);
+        }
+    }
+
+    /// Volume-mean streamwise velocity of the whole channel [m/s], the same bits as
+    /// [`ChannelFlow::bulk_velocity`](super::ChannelFlow::bulk_velocity). Collective.
+    pub fn bulk_velocity(&self, world: &SimpleCommunicator) -> f64 {
+        let g = &self.grid;
+        let (bx, by) = (self.cells.x.len(), self.cells.y.len());
+        let mut sum = ExactSum::default();
+        for k in 0..g.n[2] {
+            let dz = g.dz(k);
+            for j in 0..by {
+                let start = self.cells.at(0, j as isize, k);
+                self.vel.u[start..start + bx].iter().for_each(|u| sum.add(u * dz));
+            }
+        }
+        let mut all = vec![0u64; 3 * world.size() as usize];
+        world.all_gather_into(&sum.to_words()[..], &mut all[..]);
+        let mut total = ExactSum::default();
+        for w in all.chunks_exact(3) {
+            total.merge(ExactSum::from_words([w[0], w[1], w[2]]));
+        }
+        total.value() / (g.plane() as f64 * g.height())
     }
 
     /// Removes the divergence: the brick's divergence from the refreshed halo, the pressure

@@ -12,6 +12,7 @@ pub mod distributed_channel;
 pub mod distributed_halo;
 #[cfg(feature = "mpi")]
 pub mod distributed_poisson;
+pub mod exact_sum;
 pub mod fluid_fraction;
 pub mod gradient;
 pub mod grid;
