@@ -9,6 +9,7 @@
 
 use super::advection::advection;
 use super::closures::{Closure, add_wake_viscosity, effective_viscosity};
+use super::exact_sum::ExactSum;
 use super::fluid_fraction::FluidFraction;
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
@@ -165,34 +166,10 @@ impl ChannelFlow {
     /// Friction velocities `sqrt(nu |d U/dz|)` [m/s] of the bottom and top walls from the
     /// plane-averaged wall shear (zero for a free-slip wall; a rough wall's from its law's stress).
     pub fn friction_velocities(&self) -> [f64; 2] {
-        let g = &self.grid;
-        let [nx, ny, nz] = g.n;
-        let plane = g.plane() as f64;
-        let mut out = [0.0; 2];
-        for (side, wall, k) in [(0, &self.walls.bottom, 0), (1, &self.walls.top, nz - 1)] {
-            if !wall.is_no_slip() {
-                continue;
-            }
-            if let Wall::Rough { roughness, nu } = *wall {
-                let (mut tx, mut ty) = (0.0, 0.0);
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let (x, y) = super::stress::rough_wall_face(g, &self.nb, &self.vel, k, j, i, roughness, nu);
-                        (tx, ty) = (tx + x, ty + y);
-                    }
-                }
-                out[side] = ((tx / plane).hypot(ty / plane)).sqrt();
-                continue;
-            }
-            let (mut su, mut sv) = (0.0, 0.0);
-            for c in nx * ny * k..nx * ny * (k + 1) {
-                su += (self.vel.u[c] - wall.ghost(0, self.vel.u[c])) / g.dz(k);
-                sv += (self.vel.v[c] - wall.ghost(1, self.vel.v[c])) / g.dz(k);
-            }
-            let shear = ((su / plane).powi(2) + (sv / plane).powi(2)).sqrt();
-            out[side] = (self.nu * shear).sqrt();
-        }
-        out
+        let [nx, ny, _] = self.grid.n;
+        let columns = (0..ny).flat_map(|j| (0..nx).map(move |i| (i, j)));
+        let sums = wall_shear_sums(&self.grid, &self.nb, &self.walls, &self.vel, columns);
+        friction_from_sums(&self.walls, self.nu, sums, (nx * ny) as f64)
     }
 
     /// Volume-mean streamwise velocity [m/s].
@@ -200,7 +177,7 @@ impl ChannelFlow {
         let g = &self.grid;
         let plane = g.plane();
         // In an order-free sum, so that a flow split over ranks gets the same bits.
-        let mut sum = super::exact_sum::ExactSum::default();
+        let mut sum = ExactSum::default();
         for k in 0..g.n[2] {
             let dz = g.dz(k);
             self.vel.u[plane * k..plane * (k + 1)].iter().for_each(|u| sum.add(u * dz));
@@ -420,6 +397,54 @@ impl ChannelFlow {
         }
         (worst, cell(at))
     }
+}
+
+/// Sums over the columns `(i, j)` of `g` of each wall's shear (bottom, top; x and y): the
+/// rough-wall law's kinematic stress [m^2/s^2] under a rough wall, the velocity gradient at a
+/// no-slip one [1/s], nothing at a free-slip one. Order-free sums, so that columns split over
+/// ranks add up to the same bits.
+pub(super) fn wall_shear_sums(
+    g: &Grid,
+    nb: &Neighbours,
+    walls: &Walls,
+    vel: &Velocity,
+    columns: impl Iterator<Item = (usize, usize)> + Clone,
+) -> [[ExactSum; 2]; 2] {
+    let [nx, ny, nz] = g.n;
+    let mut out = [[ExactSum::default(); 2]; 2];
+    for (side, wall, k) in [(0, &walls.bottom, 0), (1, &walls.top, nz - 1)] {
+        if !wall.is_no_slip() {
+            continue;
+        }
+        for (i, j) in columns.clone() {
+            let (x, y) = if let Wall::Rough { roughness, nu } = *wall {
+                super::stress::rough_wall_face(g, nb, vel, k, j, i, roughness, nu)
+            } else {
+                let c = i + nx * (j + ny * k);
+                ((vel.u[c] - wall.ghost(0, vel.u[c])) / g.dz(k), (vel.v[c] - wall.ghost(1, vel.v[c])) / g.dz(k))
+            };
+            out[side][0].add(x);
+            out[side][1].add(y);
+        }
+    }
+    out
+}
+
+/// The friction velocities [m/s] of the wall shear sums [`wall_shear_sums`] over `columns`
+/// columns, in a fluid of kinematic viscosity `nu` [m^2/s].
+pub(super) fn friction_from_sums(walls: &Walls, nu: f64, sums: [[ExactSum; 2]; 2], columns: f64) -> [f64; 2] {
+    let mut out = [0.0; 2];
+    for (side, wall) in [(0, &walls.bottom), (1, &walls.top)] {
+        if !wall.is_no_slip() {
+            continue;
+        }
+        let (x, y) = (sums[side][0].value() / columns, sums[side][1].value() / columns);
+        out[side] = match wall {
+            Wall::Rough { .. } => x.hypot(y).sqrt(),
+            _ => (nu * x.hypot(y)).sqrt(),
+        };
+    }
+    out
 }
 
 /// Wall-clock laps of the stages of a step, each added into its timing slot [s].

@@ -12,9 +12,9 @@
 //! cell's arithmetic is the one-process flow's, so the field is the same to the bit on any
 //! process grid.
 //!
-//! The bulk velocity is reduced over the ranks in an order-free sum
-//! ([`super::exact_sum::ExactSum`]), as the one-process flow sums it. Not yet: the Smagorinsky
-//! closure's wall units (a plane reduction), the fluid fraction. A momentum source (the grains'
+//! The bulk velocity and the walls' shear (the Smagorinsky closure's wall units) are reduced
+//! over the ranks in order-free sums ([`super::exact_sum::ExactSum`]), as the one-process flow
+//! sums them. Not yet: the fluid fraction. A momentum source (the grains'
 //! reaction) is each brick's own, set by whoever spreads it.
 
 use super::advection::advection;
@@ -84,9 +84,6 @@ impl DistributedChannel {
         py: usize,
         rank: usize,
     ) -> Result<Self, String> {
-        if matches!(closure, Closure::Smagorinsky { .. }) {
-            return Err("the Smagorinsky closure over ranks (its wall units need a reduction): not yet".into());
-        }
         let [nx, ny, nz] = grid.n;
         let solver = DistributedPoisson::new(grid, px, py, rank)?;
         let cells = HaloBrick::new([nx, ny], px, py, rank, FLOW_HALO, nz)?;
@@ -170,7 +167,7 @@ impl DistributedChannel {
     /// Advances by `dt` [s] (one Runge–Kutta step). Collective: every rank calls it.
     pub fn step(&mut self, world: &SimpleCommunicator, dt: f64) {
         self.exchange_velocity(world);
-        // Wall units only enter the Smagorinsky closure's damping, refused for now.
+        let u_tau = self.friction_velocities(world);
         effective_viscosity(
             &self.local,
             &self.nb,
@@ -178,7 +175,7 @@ impl DistributedChannel {
             &self.vel,
             &self.closure,
             self.nu,
-            [0.0; 2],
+            u_tau,
             &mut self.nu_e,
             &mut self.centred,
             1,
@@ -241,6 +238,25 @@ impl DistributedChannel {
             let shift = target - self.bulk_velocity(world);
             self.vel.u.iter_mut().for_each(|x| *x += shift);
         }
+    }
+
+    /// Friction velocities of the bottom and top walls [m/s], the same bits as
+    /// [`ChannelFlow::friction_velocities`](super::ChannelFlow::friction_velocities): the brick's
+    /// columns (its halo read by a rough wall's stencil) summed, then the ranks' sums. Collective.
+    pub fn friction_velocities(&self, world: &SimpleCommunicator) -> [f64; 2] {
+        let (bx, by) = (self.cells.x.len(), self.cells.y.len());
+        let columns = (1..=by).flat_map(|j| (1..=bx).map(move |i| (i, j)));
+        let sums = channel::wall_shear_sums(&self.local, &self.nb, &self.walls, &self.vel, columns);
+        let words: Vec<u64> = sums.iter().flatten().flat_map(|s| s.to_words()).collect();
+        let mut all = vec![0u64; words.len() * world.size() as usize];
+        world.all_gather_into(&words[..], &mut all[..]);
+        let mut total = [[ExactSum::default(); 2]; 2];
+        for rank in all.chunks_exact(words.len()) {
+            for (n, w) in rank.chunks_exact(3).enumerate() {
+                total[n / 2][n % 2].merge(ExactSum::from_words([w[0], w[1], w[2]]));
+            }
+        }
+        channel::friction_from_sums(&self.walls, self.nu, total, self.grid.plane() as f64)
     }
 
     /// Volume-mean streamwise velocity of the whole channel [m/s], the same bits as

@@ -16,24 +16,33 @@ fn main() {
     let world = universe.world();
     let (rank, size) = (world.rank() as usize, world.size() as usize);
     let nu = 1.0e-6;
-    let closure = Closure::Wale { constant: 0.325 };
+    let wale = Closure::Wale { constant: 0.325 };
+    let smagorinsky = Closure::Smagorinsky { constant: 0.1, a_plus: 25.0 };
     let u_star: f64 = 0.02;
     let by_gradient = Driving::PressureGradient(u_star * u_star / 0.01);
     let scenes = [
-        ("resting wall", [12usize, 10, 9], Walls::OPEN, false, by_gradient),
-        ("closed channel at a held bulk velocity", [8, 12, 10], Walls::CLOSED, false, Driving::BulkVelocity(0.2)),
+        ("resting wall", [12usize, 10, 9], Walls::OPEN, false, by_gradient, wale),
+        (
+            "closed channel at a held bulk velocity, Smagorinsky",
+            [8, 12, 10],
+            Walls::CLOSED,
+            false,
+            Driving::BulkVelocity(0.2),
+            smagorinsky,
+        ),
         (
             "rough-wall floor, with a source",
             [9, 8, 12],
             Walls { bottom: Wall::Rough { roughness: 5.0e-4, nu }, top: Wall::FreeSlip },
             true,
             by_gradient,
+            smagorinsky,
         ),
     ];
     // A source on every face of a component, different everywhere [m/s^2].
     let source_at = |c: usize, component: usize| -0.05 * ((c * 31 + component * 7) % 17) as f64 / 17.0;
     let (mut differing, mut checked) = (0u64, 0u64);
-    for (name, n, walls, with_source, driving) in scenes {
+    for (name, n, walls, with_source, driving, closure) in scenes {
         let grid = Grid::channel(n, [0.02, 0.012, 0.01], 1.3);
         let mut serial = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
         let mean = |z: f64| 0.3 * (z / 0.01).powf(1.0 / 7.0);
