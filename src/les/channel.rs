@@ -151,7 +151,7 @@ impl ChannelFlow {
     /// this grid), or of the unfiltered ones (None): the pressure solve's factors follow it.
     pub fn set_fluid_fraction(&mut self, eps: Option<FluidFraction>) {
         assert!(eps.as_ref().is_none_or(|e| e.centres.len() == self.grid.n[2]), "a fraction per level");
-        self.solver = PoissonSolver::weighted(&self.grid, eps.as_ref());
+        self.solver = PoissonSolver::weighted(&self.grid, eps.as_ref().map(FluidFraction::weights));
         self.fluid_fraction = eps;
     }
 

@@ -104,6 +104,11 @@ impl FluidFraction {
         FluidFraction { centres, faces, level_band, face_band }
     }
 
+    /// The weights the pressure solve takes.
+    pub fn weights(&self) -> super::poisson::Weights<'_> {
+        super::poisson::Weights { centres: &self.centres, faces: &self.faces }
+    }
+
     /// The vertical weights' part of `R(u) = -(1/eps) div(eps u u) + (1/eps) div(eps tau) + q/eps`
     /// that the unweighted operators leave out, added into `rhs` [m/s^2]: `rhs` holds the
     /// unweighted stress divergence, `work` its shear stresses on the z faces and `source` the
@@ -281,10 +286,13 @@ mod tests {
         assert!(eps.centres.iter().cloned().fold(1.0, f64::min) < 0.6, "{:?}", eps.centres);
         let mut rng = crate::rng::SplitMix64::new(3);
         let p: Vec<f64> = (0..g.cells()).map(|_| rng.uniform(-1.0, 1.0)).collect();
-        let f = weighted_laplacian(&g, Some(&eps), &p);
-        let q = super::super::poisson::PoissonSolver::weighted(&g, Some(&eps)).solve(&f, 1);
-        let residual =
-            weighted_laplacian(&g, Some(&eps), &q).iter().zip(&f).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let f = weighted_laplacian(&g, Some(eps.weights()), &p);
+        let q = super::super::poisson::PoissonSolver::weighted(&g, Some(eps.weights())).solve(&f, 1);
+        let residual = weighted_laplacian(&g, Some(eps.weights()), &q)
+            .iter()
+            .zip(&f)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         let scale = f.iter().map(|v| v.abs()).fold(0.0, f64::max);
         assert!(residual < 1e-12 * scale, "residual {residual} of {scale}");
     }

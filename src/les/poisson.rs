@@ -3,12 +3,19 @@
 //! `-(2/dx^2)(1 - cos(2 pi i/n))`) and one tridiagonal solve in z per wavenumber pair, with
 //! homogeneous Neumann conditions at both walls (CaNS, Costa 2018). No iteration.
 
-use super::fluid_fraction::FluidFraction;
 use super::grid::Grid;
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::PI;
 use std::sync::Arc;
+
+/// A fluid fraction's weights of the pressure equation [-]: at the cell levels (n_z values) and
+/// at the z faces (n_z + 1), as [`super::fluid_fraction::FluidFraction`] holds them.
+#[derive(Clone, Copy, Debug)]
+pub struct Weights<'a> {
+    pub centres: &'a [f64],
+    pub faces: &'a [f64],
+}
 
 /// The discrete Laplacian of a cell-centred field `p` (x fastest), with zero normal gradient at
 /// the walls: the operator the solver inverts.
@@ -19,7 +26,7 @@ pub fn laplacian(g: &Grid, p: &[f64]) -> Vec<f64> {
 /// The fluid fraction's weighted Laplacian `(1/eps_c) div(eps grad p)` of a cell-centred `p`
 /// with zero normal gradient at the walls (None: the plain one), the operator
 /// [`PoissonSolver::weighted`] inverts.
-pub fn weighted_laplacian(g: &Grid, eps: Option<&FluidFraction>, p: &[f64]) -> Vec<f64> {
+pub fn weighted_laplacian(g: &Grid, eps: Option<Weights>, p: &[f64]) -> Vec<f64> {
     let [nx, ny, nz] = g.n;
     let centre = |k: usize| eps.map_or(1.0, |e| e.centres[k]);
     let face = |k: usize| eps.map_or(1.0, |e| e.faces[k]);
@@ -44,7 +51,7 @@ pub fn weighted_laplacian(g: &Grid, eps: Option<&FluidFraction>, p: &[f64]) -> V
 /// one everywhere; else the z operator is `(1/eps_c) d/dz (eps_f d/dz)`): the sub-diagonal per
 /// level, and per level and wavenumber pair (transposed layout `j + n_y i`, then level) the
 /// inverse pivots and the forward-sweep ratios. The mean mode's first row is pinned.
-pub(super) fn thomas_factors(grid: &Grid, eps: Option<&FluidFraction>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+pub(super) fn thomas_factors(grid: &Grid, eps: Option<Weights>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let [nx, ny, nz] = grid.n;
     let modified =
         |n: usize, h: f64| (0..n).map(|i| -2.0 / (h * h) * (1.0 - (2.0 * PI * i as f64 / n as f64).cos())).collect();
@@ -102,7 +109,7 @@ impl PoissonSolver {
 
     /// The solver of `(1/eps_c) div(eps grad p) = f` for the plane-averaged fluid fraction
     /// `eps` (None: the plain Laplacian); its FFTs are the same, only the z solves change.
-    pub fn weighted(grid: &Grid, eps: Option<&FluidFraction>) -> Self {
+    pub fn weighted(grid: &Grid, eps: Option<Weights>) -> Self {
         let [nx, ny, _] = grid.n;
         let mut planner = FftPlanner::new();
         let (lower, inv_pivot, sweep) = thomas_factors(grid, eps);
