@@ -98,12 +98,13 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         Periodic { x: case.domain.periodic_x.map(|[a, b]| (a, b)), y: case.domain.periodic_y.map(|[a, b]| (a, b)) };
     world.insert_resource(periodic);
     world.insert_resource(Fault::default());
+    let grains = case.grains();
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == FluidKind::Les);
     match les {
         Some(spec) => {
             let mut les = super::les_flow::les_flow(spec, rho_f, case.fluid.nu())?;
             if spec.fluid_fraction == saltus_scene::case::FluidFractionKind::PlaneAveraged {
-                let bed = case.grains().into_iter().filter(|g| g.fixed).map(|g| (g.position[2], 0.5 * g.diameter));
+                let bed = grains.iter().filter(|g| g.fixed).map(|g| (g.position[2], 0.5 * g.diameter));
                 let eps = saltus_kernels::les::fluid_fraction::FluidFraction::of_spheres(&les.flow.grid, bed)
                     .map_err(|e| format!("`fluid.les.fluid_fraction` = \"plane_averaged\": {e}"))?;
                 les.flow.set_fluid_fraction(Some(eps));
@@ -125,7 +126,6 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
 
     let forces = &case.forces;
     let needs_fluid = registry::needs_fluid_sample(forces);
-    let grains = case.grains();
     if let Some(k) = &case.contacts {
         let model = contact_model(case, k);
         let bodies: Vec<_> = grains

@@ -14,6 +14,7 @@ use super::ghosts::GrainState;
 use super::ghosts::{Bricks, WIRE};
 #[cfg(feature = "mpi")]
 use mpi::{point_to_point::send_receive_into_with_tags, topology::SimpleCommunicator, traits::*};
+use std::collections::HashSet;
 
 /// The other side of a contact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -39,9 +40,9 @@ impl PairHistory {
         (self.a, self.b)
     }
 
-    /// Whether grain `id` is one of the pair.
-    pub fn involves(&self, id: u64) -> bool {
-        self.a == id || self.b == Partner::Grain(id)
+    /// Whether one of the pair's grains is in `ids`.
+    pub fn involves_any(&self, ids: &HashSet<u64>) -> bool {
+        ids.contains(&self.a) || matches!(self.b, Partner::Grain(b) if ids.contains(&b))
     }
 }
 
@@ -68,8 +69,8 @@ fn read_history(v: &[f64]) -> PairHistory {
 /// Keeps the histories with a grain of `owned` in them, each key once (the first met), in key
 /// order: a rank's histories after a migration.
 pub fn keep_owned(owned: &[GrainState], histories: &mut Vec<PairHistory>) {
-    let ids: std::collections::HashSet<u64> = owned.iter().map(|g| g.id).collect();
-    histories.retain(|h| ids.contains(&h.a) || matches!(h.b, Partner::Grain(b) if ids.contains(&b)));
+    let ids: HashSet<u64> = owned.iter().map(|g| g.id).collect();
+    histories.retain(|h| h.involves_any(&ids));
     // A stable sort keeps the first of equal keys first; the copies are equal anyway.
     histories.sort_by(|x, y| x.key().cmp(&y.key()));
     histories.dedup_by(|later, first| later.key() == first.key());
@@ -127,7 +128,8 @@ impl Bricks {
                 for g in &leaving {
                     g.write(&mut send);
                 }
-                for h in histories.iter().filter(|h| leaving.iter().any(|g| h.involves(g.id))) {
+                let ids: HashSet<u64> = leaving.iter().map(|g| g.id).collect();
+                for h in histories.iter().filter(|h| h.involves_any(&ids)) {
                     write_history(h, &mut send);
                 }
                 let (to, from) = (neighbour(s), neighbour(-s));

@@ -51,6 +51,17 @@ pub enum Driving {
     None,
 }
 
+impl Driving {
+    /// The uniform body acceleration it adds to u at each substep [m/s^2] (a held bulk
+    /// velocity adds none: it shifts the field after).
+    pub fn body_acceleration(&self) -> f64 {
+        match *self {
+            Driving::PressureGradient(g) => g,
+            _ => 0.0,
+        }
+    }
+}
+
 /// Wall-clock time spent in each part of the step [s], summed over the steps taken.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepTimings {
@@ -129,10 +140,7 @@ impl ChannelFlow {
             vel: zeros,
             work: StressWork::default(),
             centred: Centred::default(),
-            forcing: match driving {
-                Driving::PressureGradient(g) => g,
-                _ => 0.0,
-            },
+            forcing: driving.body_acceleration(),
             time: 0.0,
             steps: 0,
             timings: StepTimings::default(),
@@ -267,40 +275,16 @@ impl ChannelFlow {
     /// holds div(tau) on entry); then the bulk-velocity driving's uniform shift. `gamma_dt` and
     /// `zeta_dt` [s] are the substep's weights times the step.
     fn advance_substep(&mut self, gamma_dt: f64, zeta_dt: f64) {
-        let (plane, nz, threads) = (self.grid.plane(), self.grid.n[2], self.threads);
-        let body = match self.driving {
-            Driving::PressureGradient(a) => a,
-            _ => 0.0,
+        let body = self.driving.body_acceleration();
+        let (plane, nz) = (self.grid.plane(), self.grid.n[2]);
+        let fields = SubstepFields {
+            vel: &mut self.vel,
+            rhs: &mut self.rhs,
+            rhs_prev: &self.rhs_prev,
+            adv: &self.adv,
+            source: &self.source,
         };
-        let update = |levels: usize, x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
-            by_levels(levels, plane, threads, [x, r], |k0, _, [x, r]| {
-                let o = k0 * plane;
-                if q.is_empty() {
-                    for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
-                        *r += body - a[o + n];
-                        *x += gamma_dt * *r + zeta_dt * rp[o + n];
-                    }
-                } else {
-                    for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
-                        *r += body - a[o + n] + q[o + n];
-                        *x += gamma_dt * *r + zeta_dt * rp[o + n];
-                    }
-                }
-            });
-        };
-        let q = &self.source;
-        update(nz, &mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &q.u, body);
-        update(nz, &mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &q.v, 0.0);
-        let w = plane..plane * nz;
-        update(
-            nz - 1,
-            &mut self.vel.w[w.clone()],
-            &mut self.rhs.w[w.clone()],
-            &self.rhs_prev.w[w.clone()],
-            &self.adv.w[w.clone()],
-            if q.w.is_empty() { &[] } else { &q.w[w] },
-            0.0,
-        );
+        explicit_update(plane, nz, self.threads, fields, body, gamma_dt, zeta_dt);
         self.forcing = body;
         if let Driving::BulkVelocity(target) = self.driving {
             // A uniform shift keeps the field solenoidal; it is the mean pressure gradient.
@@ -397,6 +381,61 @@ impl ChannelFlow {
         }
         (worst, cell(at))
     }
+}
+
+/// The fields one substep's explicit update reads and writes.
+pub(super) struct SubstepFields<'a> {
+    pub vel: &'a mut Velocity,
+    /// div(tau) on entry, the whole right-hand side R on return.
+    pub rhs: &'a mut Velocity,
+    pub rhs_prev: &'a Velocity,
+    pub adv: &'a Velocity,
+    /// Empty: no source.
+    pub source: &'a Velocity,
+}
+
+/// `u += gamma dt R + zeta dt R_prev` with `R = -div(u u) + div(tau) + body + source` completed
+/// in the same pass, over fields of `nz` levels of `plane` cells (w's interior faces only), on
+/// `threads` threads; `body` [m/s^2] drives u, `gamma_dt`, `zeta_dt` [s] are the substep's
+/// weights times the step. One arithmetic for the one-process flow and a rank's brick.
+pub(super) fn explicit_update(
+    plane: usize,
+    nz: usize,
+    threads: usize,
+    f: SubstepFields,
+    body: f64,
+    gamma_dt: f64,
+    zeta_dt: f64,
+) {
+    let update = |levels: usize, x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
+        by_levels(levels, plane, threads, [x, r], |k0, _, [x, r]| {
+            let o = k0 * plane;
+            if q.is_empty() {
+                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                    *r += body - a[o + n];
+                    *x += gamma_dt * *r + zeta_dt * rp[o + n];
+                }
+            } else {
+                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
+                    *r += body - a[o + n] + q[o + n];
+                    *x += gamma_dt * *r + zeta_dt * rp[o + n];
+                }
+            }
+        });
+    };
+    let SubstepFields { vel, rhs, rhs_prev, adv, source: q } = f;
+    update(nz, &mut vel.u, &mut rhs.u, &rhs_prev.u, &adv.u, &q.u, body);
+    update(nz, &mut vel.v, &mut rhs.v, &rhs_prev.v, &adv.v, &q.v, 0.0);
+    let w = plane..plane * nz;
+    update(
+        nz - 1,
+        &mut vel.w[w.clone()],
+        &mut rhs.w[w.clone()],
+        &rhs_prev.w[w.clone()],
+        &adv.w[w.clone()],
+        if q.w.is_empty() { &[] } else { &q.w[w] },
+        0.0,
+    );
 }
 
 /// Sums over the columns `(i, j)` of `g` of each wall's shear (bottom, top; x and y): the

@@ -202,37 +202,15 @@ impl DistributedChannel {
     /// driving + source`, in the one-process flow's arithmetic (over the halo too, whose values
     /// the next exchange replaces).
     fn advance_substep(&mut self, world: &SimpleCommunicator, gamma_dt: f64, zeta_dt: f64) {
-        let body = match self.driving {
-            Driving::PressureGradient(a) => a,
-            _ => 0.0,
+        let body = self.driving.body_acceleration();
+        let fields = channel::SubstepFields {
+            vel: &mut self.vel,
+            rhs: &mut self.rhs,
+            rhs_prev: &self.rhs_prev,
+            adv: &self.adv,
+            source: &self.source,
         };
-        let plane = self.local.plane();
-        let nz = self.local.n[2];
-        let update = |x: &mut [f64], r: &mut [f64], rp: &[f64], a: &[f64], q: &[f64], body: f64| {
-            if q.is_empty() {
-                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
-                    *r += body - a[n];
-                    *x += gamma_dt * *r + zeta_dt * rp[n];
-                }
-            } else {
-                for (n, (x, r)) in x.iter_mut().zip(r.iter_mut()).enumerate() {
-                    *r += body - a[n] + q[n];
-                    *x += gamma_dt * *r + zeta_dt * rp[n];
-                }
-            }
-        };
-        let q = &self.source;
-        update(&mut self.vel.u, &mut self.rhs.u, &self.rhs_prev.u, &self.adv.u, &q.u, body);
-        update(&mut self.vel.v, &mut self.rhs.v, &self.rhs_prev.v, &self.adv.v, &q.v, 0.0);
-        let w = plane..plane * nz;
-        update(
-            &mut self.vel.w[w.clone()],
-            &mut self.rhs.w[w.clone()],
-            &self.rhs_prev.w[w.clone()],
-            &self.adv.w[w.clone()],
-            if q.w.is_empty() { &[] } else { &q.w[w] },
-            0.0,
-        );
+        channel::explicit_update(self.local.plane(), self.local.n[2], 1, fields, body, gamma_dt, zeta_dt);
         if let Driving::BulkVelocity(target) = self.driving {
             // A uniform shift keeps the field solenoidal, as in the one-process flow.
             let shift = target - self.bulk_velocity(world);

@@ -5,8 +5,9 @@
 //! sums below 2^47, far beyond the velocities times heights [m^2/s] summed here; a term's bits
 //! below 2^-80 (8e-25) are dropped.
 
-/// Bits after the binary point.
-const FRACTION_BITS: i32 = 80;
+/// The fixed point's unit, 2^80, and the largest term taken, 2^46.
+const SCALE: f64 = (1u128 << 80) as f64;
+const LARGEST: f64 = (1u64 << 46) as f64;
 
 /// A running sum in fixed point; NaN once a term was not finite.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -19,11 +20,11 @@ impl ExactSum {
     /// Adds one term.
     #[inline]
     pub fn add(&mut self, x: f64) {
-        if !x.is_finite() || x.abs() >= 2f64.powi(46) {
+        if !x.is_finite() || x.abs() >= LARGEST {
             self.non_finite = true;
             return;
         }
-        self.acc = self.acc.wrapping_add((x * 2f64.powi(FRACTION_BITS)).round() as i128);
+        self.acc = self.acc.wrapping_add((x * SCALE).round() as i128);
     }
 
     /// Adds another partial sum.
@@ -34,7 +35,7 @@ impl ExactSum {
 
     /// The sum (NaN if a term was not finite or out of range).
     pub fn value(&self) -> f64 {
-        if self.non_finite { f64::NAN } else { self.acc as f64 / 2f64.powi(FRACTION_BITS) }
+        if self.non_finite { f64::NAN } else { self.acc as f64 / SCALE }
     }
 
     /// The sum as two words and a flag, for a message.

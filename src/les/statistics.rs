@@ -125,8 +125,9 @@ impl Profiles {
         // Average the wall shear (u_tau^2), not u_tau.
         self.u_tau[0] += ut[0] * ut[0];
         self.u_tau[1] += ut[1] * ut[1];
-        self.bulk += flow.bulk_velocity();
-        self.series.push([ut[0] * ut[0], ut[1] * ut[1], flow.bulk_velocity()]);
+        let bulk = flow.bulk_velocity();
+        self.bulk += bulk;
+        self.series.push([ut[0] * ut[0], ut[1] * ut[1], bulk]);
         self.samples += 1;
         self.span.1 = flow.time;
     }
