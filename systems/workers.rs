@@ -81,11 +81,43 @@ impl Workers {
         threads: usize,
         walk: impl Fn(&mut [&mut [T]], &mut S) + Sync,
     ) {
+        let mut b = 0;
+        self.deal_stretches(
+            items,
+            |rest| {
+                b += 1;
+                (block.max(1).min(rest.len()), b - 1)
+            },
+            sums,
+            threads,
+            walk,
+        );
+    }
+
+    /// Deals `items` into `sums.len()` lanes by stretches, as [`Self::deal`] does its blocks:
+    /// `cut(rest)` gives the length (at least one) of the stretch that begins `rest` and a
+    /// number that sends it to lane `number % sums.len()`. When the number follows from the
+    /// stretch's own items (the contact list's grain groups), each item's lane does too, not
+    /// where it stands in the list: a list holding more or fewer other items (a rank's, beside
+    /// the whole scene's) sums each item in the same lane, in the same order.
+    #[allow(clippy::type_complexity)]
+    pub fn deal_stretches<T: Send, S: Send>(
+        &mut self,
+        mut items: &mut [T],
+        mut cut: impl FnMut(&[T]) -> (usize, usize),
+        sums: &mut [S],
+        threads: usize,
+        walk: impl Fn(&mut [&mut [T]], &mut S) + Sync,
+    ) {
         let lanes = sums.len().max(1);
         let threads = threads.clamp(1, lanes);
         let mut shares: Vec<Vec<&mut [T]>> = (0..lanes).map(|_| Vec::new()).collect();
-        for (b, chunk) in items.chunks_mut(block.max(1)).enumerate() {
-            shares[b % lanes].push(chunk);
+        while !items.is_empty() {
+            let (len, number) = cut(items);
+            let len = len.clamp(1, items.len());
+            let (stretch, rest) = std::mem::take(&mut items).split_at_mut(len);
+            shares[number % lanes].push(stretch);
+            items = rest;
         }
         self.ensure(threads);
         let mut groups: Vec<Vec<(&mut Vec<&mut [T]>, &mut S)>> = (0..threads).map(|_| Vec::new()).collect();
@@ -193,6 +225,31 @@ mod tests {
         }
         // Every item was visited once per dealing.
         assert!(items.iter().enumerate().all(|(k, &x)| x == k as u64 + 4));
+    }
+
+    #[test]
+    fn stretches_go_to_the_lane_their_own_number_names_whatever_else_the_list_holds() {
+        // Items are numbered by tens; a stretch is a run of one number. The same items summed
+        // from a list with others removed land in the same lanes, in the same order.
+        let mut workers = Workers::default();
+        let cut =
+            |rest: &[u64]| (rest.iter().take_while(|&&x| x / 10 == rest[0] / 10).count(), (rest[0] / 10) as usize);
+        let lanes_of = |workers: &mut Workers, items: &mut Vec<u64>, threads: usize| {
+            let mut sums = vec![Vec::new(); 3];
+            workers.deal_stretches(items, cut, &mut sums, threads, |share, seen: &mut Vec<u64>| {
+                seen.extend(share.iter().flat_map(|s| s.iter().copied()));
+            });
+            sums
+        };
+        let mut all: Vec<u64> = (0..200).collect();
+        let mut some: Vec<u64> = all.iter().copied().filter(|x| x % 7 != 3).collect();
+        let whole = lanes_of(&mut workers, &mut all, 2);
+        let part = lanes_of(&mut workers, &mut some, 1);
+        for (w, p) in whole.iter().zip(&part) {
+            assert_eq!(w.iter().copied().filter(|x| x % 7 != 3).collect::<Vec<_>>(), *p);
+            assert!(w.iter().all(|x| (x / 10) as usize % 3 == (w[0] / 10) as usize % 3));
+        }
+        assert_eq!(whole.iter().map(Vec::len).sum::<usize>(), 200);
     }
 
     #[test]

@@ -10,4 +10,9 @@ pub trait Candidates {
     fn candidates_mut(&mut self) -> &mut [Candidate];
     /// Whether `key` is a candidate.
     fn is_candidate(&self, key: PairKey) -> bool;
+    /// Whether the candidates are always in key order ([`PairKey::packed`]), so that the force
+    /// loop can sum each grain's contacts in an order fixed by the keys alone.
+    fn in_key_order(&self) -> bool {
+        false
+    }
 }

@@ -123,6 +123,10 @@ impl Candidates for CellList {
     fn is_candidate(&self, key: PairKey) -> bool {
         self.pairs.binary_search_by_key(&key.packed(), |c| c.key.packed()).is_ok()
     }
+
+    fn in_key_order(&self) -> bool {
+        true
+    }
 }
 
 /// Takes the grains' new centres and rebuilds the list once one has moved half the skin, the

@@ -51,6 +51,29 @@ const BLOCK: usize = 512;
 /// Lanes the candidate list is summed in, at the least (see the system).
 const MIN_LANES: usize = 2;
 
+/// Grains per group when a list in key order is dealt by grain (see [`grain_group`]): about as
+/// many candidates as a [`BLOCK`] at a few candidates a grain.
+const GRAIN_GROUP: u64 = 128;
+
+/// The stretch of a list in key order that begins `rest`: its length and its grain group, the
+/// candidates whose first grain (the grain of a wall pair) is in the same group of
+/// [`GRAIN_GROUP`] ids (of the same wall). Found by bisection, so cutting costs a few reads a
+/// stretch, not a pass over the list.
+fn grain_group(rest: &[Candidate]) -> (usize, usize) {
+    let (group, end) = match rest[0].key {
+        PairKey::Grains(i, _) => {
+            let g = i as u64 / GRAIN_GROUP;
+            (g, PairKey::Grains(0, 0).packed() + (((g + 1) * GRAIN_GROUP) << 32))
+        }
+        PairKey::Wall { grain, wall } => {
+            let g = grain as u64 / GRAIN_GROUP;
+            let next = ((g + 1) * GRAIN_GROUP).min(1 << 32);
+            (g, PairKey::Wall { grain: 0, wall }.packed() + next)
+        }
+    };
+    (rest.partition_point(|c| c.key.packed() < end), group as usize)
+}
+
 /// What one touching pair gives this step.
 #[derive(Clone, Copy, Debug)]
 struct Contact {
@@ -180,6 +203,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         logging: log.is_some(),
         tally: tally.is_some(),
     };
+    let in_key_order = detector.in_key_order();
     let pairs = detector.as_mut().candidates_mut();
     let threads = model.threads.min(pairs.len() / MIN_PAIRS_PER_THREAD).max(1);
     // The list's blocks are dealt into lanes, each summed on its own (each pair owns its
@@ -190,7 +214,15 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     s.sums.resize_with(lanes, Sums::default);
     let grains = Grains { centres: &s.centres, motion: &s.motion, bodies: &s.bodies, sink: &s.sink };
     let set = &set;
-    workers.deal(pairs, BLOCK, &mut s.sums, threads, |lane, sums| sums.walk(lane, grains, set, step));
+    let walk = |lane: &mut [&mut [Candidate]], sums: &mut Sums| sums.walk(lane, grains, set, step);
+    // A list in key order is dealt by grain group, so that each grain's contacts are summed in
+    // an order fixed by the pairs' keys: the same to the bit in a list that also holds other
+    // grains' pairs, or lacks them (a rank's list beside the whole scene's). Otherwise by block.
+    if in_key_order {
+        workers.deal_stretches(pairs, grain_group, &mut s.sums, threads, walk);
+    } else {
+        workers.deal(pairs, BLOCK, &mut s.sums, threads, walk);
+    }
     let total = &mut s.sums[0];
     if let Some(scene) = surfaces.as_deref_mut() {
         let SurfaceScene { contacts, models, .. } = scene;
@@ -247,4 +279,32 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     }
     Accumulated::take_summed(s.sums.iter_mut().map(|l| &mut l.acc[n]));
     stop(&mut times, begun, |t| &mut t.forces);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grain_groups_cut_a_sorted_list_where_the_first_grains_group_or_the_wall_changes() {
+        let g = GRAIN_GROUP as u32;
+        let keys = [
+            PairKey::Grains(0, 5),
+            PairKey::Grains(g - 1, g + 3),
+            PairKey::Grains(g, g + 1),
+            PairKey::Grains(3 * g + 2, 3 * g + 9),
+            PairKey::Wall { grain: 1, wall: 0 },
+            PairKey::Wall { grain: g + 1, wall: 0 },
+            PairKey::Wall { grain: 2, wall: 1 },
+        ];
+        let list: Vec<Candidate> = keys.iter().map(|&k| Candidate::new(k)).collect();
+        let mut rest = &list[..];
+        let mut cuts = Vec::new();
+        while !rest.is_empty() {
+            let (len, group) = grain_group(rest);
+            cuts.push((len, group));
+            rest = &rest[len..];
+        }
+        assert_eq!(cuts, [(2, 0), (1, 1), (1, 3), (1, 0), (1, 1), (1, 0)]);
+    }
 }
