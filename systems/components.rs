@@ -1,6 +1,6 @@
 //! Per-particle components. Units are SI; every vector is in the world frame.
 
-use bevy_ecs::prelude::Component;
+use bevy_ecs::prelude::{Component, Without};
 use saltus_kernels::fluid::FluidSample;
 use saltus_kernels::forces::drag::DragLaw;
 use saltus_kernels::math::Vec3;
@@ -98,6 +98,20 @@ pub struct RotationalDrag {
 /// A grain that takes part in contacts but never moves (bed grains).
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Fixed;
+
+/// A copy of a grain that another MPI rank owns, near this rank's brick: it takes part in the
+/// contacts of this rank's grains, and its motion is its owner's, copied after every step
+/// (`share.rs`); no system here moves it.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Ghost;
+
+/// A grain that this MPI rank neither owns nor holds as a ghost: its record here is stale, and
+/// neither the contacts nor the integrators read it.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Away;
+
+/// The grains a step moves: not fixed, and this rank's own (in one process, every moving grain).
+pub type Moving = (Without<Fixed>, Without<Ghost>, Without<Away>);
 
 /// A fixed grain's velocity stencils (u, v, w locations) in a two-way coupled LES, built on
 /// first use and kept: the grain never moves, so its sampling and spreading weights never change.

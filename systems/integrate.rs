@@ -1,5 +1,5 @@
 use super::components::{
-    AddedMass, Basset, Drag, Fixed, FluidAtParticle, FluidReaction, Force, Position, RotationalDrag, Sphere, Spin,
+    AddedMass, Basset, Drag, FluidAtParticle, FluidReaction, Force, Moving, Position, RotationalDrag, Sphere, Spin,
     Torque, Velocity,
 };
 use super::contacts::Periodic;
@@ -130,7 +130,7 @@ pub fn integrate_particles(
             Option<&mut Drag>,
             Option<&mut FluidReaction>,
         ),
-        Without<Fixed>,
+        Moving,
     >,
 ) {
     let begun = start(&mut times);
@@ -178,7 +178,7 @@ pub fn integrate_spin(
     clock: Res<Clock>,
     mut threads: StepThreads,
     mut watch: ResMut<Watch>,
-    mut q: Query<(&Sphere, &Torque, &mut Spin, Option<&RotationalDrag>), Without<Fixed>>,
+    mut q: Query<(&Sphere, &Torque, &mut Spin, Option<&RotationalDrag>), Moving>,
 ) {
     let over_dt = 0.1 / clock.dt;
     let (workers, threads) = threads.get();

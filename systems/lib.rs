@@ -10,12 +10,15 @@ pub mod forces;
 pub mod integrate;
 pub mod les_build;
 pub mod les_flow;
+#[cfg(feature = "mpi")]
+pub mod ranks;
 pub mod recorder;
 pub mod resources;
 pub mod rows;
 pub mod run;
 pub mod sample_fluid;
 pub mod schedule;
+pub mod share;
 pub mod spawn;
 pub mod stability;
 pub mod stage_times;

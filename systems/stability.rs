@@ -3,7 +3,7 @@
 //! likely cause. (Deep overlaps are caught where they are computed, in the contact law; the
 //! flow's Courant number and finiteness in the LES step.)
 
-use super::components::{Fixed, ParticleId, Position, Sphere, Spin, Velocity};
+use super::components::{Moving, ParticleId, Position, Sphere, Spin, Velocity};
 use super::contacts::ContactModel;
 use super::les_flow::LesFlow;
 use super::resources::{Clock, Fault, FaultKind};
@@ -136,7 +136,7 @@ pub fn check_finite(
     clock: Res<Clock>,
     mut fault: ResMut<Fault>,
     mut watch: ResMut<Watch>,
-    q: Query<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Without<Fixed>>,
+    q: Query<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Moving>,
 ) {
     if !std::mem::take(&mut watch.tripped) {
         return;

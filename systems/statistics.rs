@@ -2,7 +2,7 @@
 //! bed contacts and height, and the bedload transport rate, written at the end beside the MCAP
 //! file as `<stem>.hops.csv` and `<stem>.summary.json`.
 
-use super::components::{Fixed, ParticleId, Position, Sphere, Velocity};
+use super::components::{Moving, ParticleId, Position, Sphere, Velocity};
 use super::contacts::{ContactTally, Periodic};
 use super::resources::Clock;
 use bevy_ecs::prelude::*;
@@ -247,7 +247,7 @@ pub fn track_saltation(
     periodic: Res<Periodic>,
     tally: Res<ContactTally>,
     mut stats: ResMut<Saltation>,
-    q: Query<(&ParticleId, &Position, &Velocity, &Sphere), Without<Fixed>>,
+    q: Query<(&ParticleId, &Position, &Velocity, &Sphere), Moving>,
 ) {
     let stats = &mut *stats;
     let lengths = [periodic.x.map(|(a, b)| b - a), periodic.y.map(|(a, b)| b - a)];

@@ -11,7 +11,9 @@
 #[cfg(feature = "mpi")]
 use mpi::{point_to_point::send_receive_into_with_tags, topology::SimpleCommunicator, traits::*};
 
-/// What a contact needs of a grain: its id, centre [m], velocity [m/s], spin [rad/s] and radius [m].
+/// What a contact needs of a grain: its id, centre [m], velocity [m/s], spin [rad/s], radius [m]
+/// and its dashpot rate times the step at the last step [-] (which scales its contacts' dashpots
+/// this step; see `contact::stable_damping`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GrainState {
     pub id: u64,
@@ -19,11 +21,12 @@ pub struct GrainState {
     pub velocity: [f64; 3],
     pub spin: [f64; 3],
     pub radius: f64,
+    pub rate: f64,
 }
 
 /// Values of one grain on the wire (the id as an f64, exact below 2^53).
-pub(crate) const WIRE: usize = 11;
-/// Bytes of one ghost grain sent: id, position, velocity, spin and radius.
+pub(crate) const WIRE: usize = 12;
+/// Bytes of one ghost grain sent: id, position, velocity, spin, radius and dashpot rate.
 pub const GHOST_BYTES: usize = WIRE * std::mem::size_of::<f64>();
 
 impl GrainState {
@@ -33,14 +36,36 @@ impl GrainState {
         out.push(self.id as f64);
         out.extend(self.position.iter().chain(&self.velocity).chain(&self.spin));
         out.push(self.radius);
+        out.push(self.rate);
     }
 
     /// The grain of its wire values.
     #[cfg(feature = "mpi")]
     pub(crate) fn read(v: &[f64]) -> Self {
         let three = |o: usize| [v[o], v[o + 1], v[o + 2]];
-        GrainState { id: v[0] as u64, position: three(1), velocity: three(4), spin: three(7), radius: v[10] }
+        GrainState {
+            id: v[0] as u64,
+            position: three(1),
+            velocity: three(4),
+            spin: three(7),
+            radius: v[10],
+            rate: v[11],
+        }
     }
+}
+
+/// Where a ghost is placed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Images {
+    /// Each image shifted across the box's seam where it crosses it: a ghost lies beside the
+    /// brick it was sent to.
+    Shifted,
+    /// At the grain's own centre in the box, each grain once and none of the receiver's own:
+    /// for a caller whose contacts take the nearest periodic image (as the one-process contact
+    /// loop does, so that a ghost's separation from its partner is the same subtraction, to the
+    /// bit). An axis of one brick sends nothing: the nearest image already finds the partners
+    /// across its seam.
+    InBox,
 }
 
 /// The bricks of a periodic box from `origin` [m] of `length` [m] along x and y.
@@ -68,14 +93,36 @@ impl Bricks {
 
     #[cfg(feature = "mpi")]
     /// The ghosts of `rank` from its owned grains `owned` and the other ranks', within `cutoff`
-    /// [m] of its brick's faces (at most a brick's width). Collective: every rank calls it.
+    /// [m] of its brick's faces (at most a brick's width), placed as `images` says. Collective:
+    /// every rank calls it.
     pub fn ghosts(
         &self,
         world: &SimpleCommunicator,
         rank: usize,
         owned: &[GrainState],
         cutoff: f64,
+        images: Images,
     ) -> Vec<GrainState> {
+        let mut ghosts = self.exchange_ghosts(world, rank, owned, cutoff, images == Images::Shifted);
+        if images == Images::InBox {
+            let own: std::collections::HashSet<u64> = owned.iter().map(|g| g.id).collect();
+            ghosts.retain(|g| !own.contains(&g.id));
+            ghosts.sort_by_key(|g| g.id);
+            ghosts.dedup_by_key(|g| g.id);
+        }
+        ghosts
+    }
+
+    #[cfg(feature = "mpi")]
+    fn exchange_ghosts(
+        &self,
+        world: &SimpleCommunicator,
+        rank: usize,
+        owned: &[GrainState],
+        cutoff: f64,
+        shift: bool,
+    ) -> Vec<GrainState> {
+        let in_box = !shift;
         let (rx, ry) = (rank % self.px, rank / self.px);
         let neighbour = |dx: isize, dy: isize| {
             let (px, py) = (self.px as isize, self.py as isize);
@@ -83,6 +130,9 @@ impl Bricks {
         };
         let mut ghosts = Vec::new();
         for d in 0..2 {
+            if !shift && [self.px, self.py][d] == 1 {
+                continue;
+            }
             let [lo, hi] = self.faces(d, [rx, ry][d]);
             let last = [rx, ry][d] + 1 == [self.px, self.py][d];
             let first = [rx, ry][d] == 0;
@@ -92,17 +142,24 @@ impl Bricks {
             let step = |s: isize| if d == 0 { neighbour(s, 0) } else { neighbour(0, s) };
             // Toward +d the grains within the cut-off of the high face, shifted back across the
             // seam by the brick that holds it; toward -d those of the low face.
+            let seam = |crosses: bool, by: f64| if shift && crosses { by } else { 0.0 };
             let moves = [
-                (step(1), step(-1), if last { -self.length[d] } else { 0.0 }, true),
-                (step(-1), step(1), if first { self.length[d] } else { 0.0 }, false),
+                (step(1), step(-1), seam(last, -self.length[d]), true),
+                (step(-1), step(1), seam(first, self.length[d]), false),
             ];
             let mut received = Vec::new();
             for (tag, (to, from, shift, high)) in moves.into_iter().enumerate() {
                 let mut send = Vec::new();
-                for g in sources
-                    .iter()
-                    .filter(|g| if high { g.position[d] >= hi - cutoff } else { g.position[d] < lo + cutoff })
-                {
+                // In the box, a grain may have crossed the seam since it was last given a rank
+                // (ranks change at the contact list's rebuilds): it is measured from this
+                // brick's centre the short way round the box, so that it goes to the neighbour
+                // it is near.
+                let at = |g: &GrainState| {
+                    let (c, l) = (0.5 * (lo + hi), self.length[d]);
+                    let x = g.position[d] - c;
+                    if in_box { c + x - l * (x / l).round() } else { g.position[d] }
+                };
+                for g in sources.iter().filter(|g| if high { at(g) >= hi - cutoff } else { at(g) < lo + cutoff }) {
                     let mut g = *g;
                     g.position[d] += shift;
                     g.write(&mut send);

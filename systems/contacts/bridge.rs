@@ -215,6 +215,10 @@ impl Candidates for RapierScene {
     fn is_candidate(&self, key: PairKey) -> bool {
         self.pairs.contains(key)
     }
+
+    fn grain_count(&self) -> usize {
+        self.handles.len()
+    }
 }
 
 /// Rapier pairs only colliders whose body types may collide; ours have no bodies (Rapier takes

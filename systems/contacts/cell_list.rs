@@ -15,8 +15,9 @@ use super::cell_grid::CellGrid;
 use super::model::WallModel;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
-use crate::components::{Fixed, ParticleId, Position, Sphere};
+use crate::components::{Away, Fixed, ParticleId, Position, Sphere};
 use crate::rows::{TABLES, id_range, threads_for};
+use crate::share::Role;
 use crate::stage_times::{StageTimes, start, stop};
 use crate::workers::{StepThreads, Workers};
 use bevy_ecs::prelude::*;
@@ -34,6 +35,9 @@ pub struct CellList {
     /// Radius of each grain [m].
     radius: Vec<f64>,
     fixed: Vec<bool>,
+    /// What this rank holds of each grain, over MPI ranks (`crate::share`); empty in one
+    /// process, where every grain is its own. Not in snapshots.
+    roles: Vec<Role>,
     /// Reach beyond touching within which pairs are listed [m].
     skin: f64,
     /// The walls: a point [m] and the unit normal into the domain of each.
@@ -66,6 +70,7 @@ impl CellList {
             x,
             radius,
             fixed,
+            roles: Vec::new(),
             skin: skin * d_min,
             walls: walls.to_vec(),
             grid: CellGrid::default(),
@@ -80,15 +85,18 @@ impl CellList {
     /// Rebuilds the list from the latest centres, carrying each listed pair's spring over; the
     /// search for pairs is shared among `threads` of `workers`' threads.
     fn build(&mut self, periodic: &Periodic, workers: &Workers, threads: usize) {
-        let fixed = &self.fixed;
-        let refuse = |i: usize, j: usize| fixed[i] && fixed[j];
+        let (fixed, roles) = (&self.fixed, &self.roles);
+        // Over ranks, a pair is listed where one of its grains is owned and neither is away.
+        let shared = |i: usize, j: usize| roles.is_empty() || roles[i].pairs_with(roles[j]);
+        let own = |i: usize| roles.is_empty() || roles[i] == Role::Owned;
+        let refuse = |i: usize, j: usize| fixed[i] && fixed[j] || !shared(i, j);
         let threads = threads_for(self.x.len(), threads);
         self.grid.close_pairs(&self.x, &self.radius, self.skin, periodic, refuse, &mut self.found, workers, threads);
         self.next.clear();
         self.next.extend(self.found.iter().map(|&(i, j)| Candidate::new(PairKey::Grains(i, j))));
         for (w, wall) in self.walls.iter().enumerate() {
             for (i, x) in self.x.iter().enumerate() {
-                if !fixed[i] && (x - wall.point).dot(&wall.normal) - self.radius[i] < self.skin {
+                if !fixed[i] && own(i) && (x - wall.point).dot(&wall.normal) - self.radius[i] < self.skin {
                     self.next.push(Candidate::new(PairKey::Wall { grain: i as u32, wall: w as u32 }));
                 }
             }
@@ -111,6 +119,60 @@ impl CellList {
     }
 }
 
+impl CellList {
+    /// The largest squared distance [m^2] any of `grains` (id, centre [m]) has moved since the
+    /// last build: over ranks, each rank's share of the test of a rebuild.
+    pub fn farthest_moved(&self, grains: impl Iterator<Item = (u32, Vec3)>, periodic: &Periodic) -> f64 {
+        grains.map(|(i, x)| periodic.nearest(x - self.built_at[i as usize]).norm_squared()).fold(0.0, f64::max)
+    }
+
+    /// Reach beyond touching within which pairs are listed [m].
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Whether grains that moved `farthest_squared` [m^2] call for a rebuild.
+    pub fn due(&self, farthest_squared: f64) -> bool {
+        4.0 * farthest_squared >= self.skin * self.skin
+    }
+
+    /// Rebuilds the list over ranks: this rank's `roles` by grain, the centres [m] of the
+    /// grains held here (`grains`: id, centre) and the contact histories of this rank's own
+    /// grains that arrived from other ranks (`arrived`, carried into the new list by key,
+    /// replacing what this rank held of them).
+    pub fn rebuild_shared(
+        &mut self,
+        roles: Vec<Role>,
+        grains: impl Iterator<Item = (u32, Vec3)>,
+        arrived: &[Candidate],
+        periodic: &Periodic,
+        workers: &Workers,
+        threads: usize,
+    ) {
+        for (i, x) in grains {
+            self.x[i as usize] = x;
+        }
+        self.roles = roles;
+        if !arrived.is_empty() {
+            // Arrivals replace a key's old entry; the merged list stays in key order.
+            let mut merged: Vec<Candidate> = Vec::with_capacity(self.pairs.len() + arrived.len());
+            let mut old = self.pairs.iter().peekable();
+            for a in arrived {
+                while let Some(o) = old.next_if(|o| o.key.packed() < a.key.packed()) {
+                    merged.push(*o);
+                }
+                old.next_if(|o| o.key == a.key);
+                let mut a = *a;
+                a.held = a.spring != Vec3::zeros() || !a.damping.is_nan();
+                merged.push(a);
+            }
+            merged.extend(old.copied());
+            self.pairs = merged;
+        }
+        self.build(periodic, workers, threads);
+    }
+}
+
 impl Candidates for CellList {
     fn candidates(&self) -> &[Candidate] {
         &self.pairs
@@ -127,6 +189,10 @@ impl Candidates for CellList {
     fn in_key_order(&self) -> bool {
         true
     }
+
+    fn grain_count(&self) -> usize {
+        self.x.len()
+    }
 }
 
 /// Takes the grains' new centres and rebuilds the list once one has moved half the skin, the
@@ -136,7 +202,7 @@ pub fn refresh_cell_list(
     periodic: Res<Periodic>,
     mut threads: StepThreads,
     mut times: Option<ResMut<StageTimes>>,
-    q: Query<(&ParticleId, &Position), (With<Sphere>, Without<Fixed>)>,
+    q: Query<(&ParticleId, &Position), (With<Sphere>, Without<Fixed>, Without<Away>)>,
 ) {
     let begun = start(&mut times);
     let list = &mut *list;
@@ -169,7 +235,9 @@ pub fn refresh_cell_list(
     stop(&mut times, begun, |t| &mut t.sync);
     // Two grains that each moved less than half the skin have closed the gap between them by
     // less than the skin, so a pair that was not listed cannot touch yet.
-    if 4.0 * farthest >= list.skin * list.skin {
+    // Over ranks every rank rebuilds at the same steps, when the exchange says (see
+    // `CellList::rebuild_shared`).
+    if list.roles.is_empty() && 4.0 * farthest >= list.skin * list.skin {
         let begun = start(&mut times);
         list.build(&periodic, workers, threads);
         stop(&mut times, begun, |t| &mut t.detect);

@@ -27,7 +27,7 @@ impl PairKey {
     }
 
     /// The key as one number: the list's sort order (grain pairs by i then j, then walls).
-    pub(super) fn packed(self) -> u64 {
+    pub fn packed(self) -> u64 {
         match self {
             PairKey::Grains(i, j) => (i as u64) << 32 | j as u64,
             PairKey::Wall { grain, wall } => 1 << 63 | (wall as u64) << 32 | grain as u64,
@@ -67,6 +67,12 @@ impl Candidate {
         self.spring = Vec3::zeros();
         self.damping = f64::NAN;
         self.held = false;
+    }
+
+    /// A pair with the history `spring` [m] and `damping` [-] (NaN: none) another MPI rank
+    /// held for it.
+    pub fn with_history(key: PairKey, spring: Vec3, damping: f64) -> Self {
+        Candidate { spring, damping, held: spring != Vec3::zeros() || !damping.is_nan(), ..Candidate::new(key) }
     }
 
     /// A pair with no spring yet.

@@ -1,5 +1,5 @@
 use super::model::{ForceModel, never, no_components, no_resources};
-use crate::components::{Fixed, Force, Sphere};
+use crate::components::{Force, Moving, Sphere};
 use crate::resources::{FluidProperties, Gravity};
 use crate::rows::{TABLES, threads_for};
 use crate::workers::StepThreads;
@@ -11,7 +11,7 @@ pub fn buoyancy_gravity_system(
     g: Res<Gravity>,
     fluid: Res<FluidProperties>,
     mut threads: StepThreads,
-    mut q: Query<(&Sphere, &mut Force), Without<Fixed>>,
+    mut q: Query<(&Sphere, &mut Force), Moving>,
 ) {
     let (workers, threads) = threads.get();
     for (sphere, mut f) in q.contiguous_iter_mut().expect(TABLES) {

@@ -22,7 +22,7 @@ pub use pressure_gradient::pressure_gradient_system;
 pub use rotational_drag::rotational_drag_system;
 pub use viscous_stress::viscous_stress_system;
 
-use super::components::{Fixed, FluidReaction, Force, Torque};
+use super::components::{FluidReaction, Force, Moving, Torque};
 use bevy_ecs::prelude::*;
 use saltus_kernels::math::Vec3;
 
@@ -38,7 +38,7 @@ fn add_force(f: &mut Force, reaction: Option<&mut FluidReaction>, force: Vec3) {
 
 /// Clears the force and torque accumulators of the moving grains at the start of a step, in a
 /// scene with no contact law (a fixed grain's are never read).
-pub fn clear_accumulators(mut q: Query<(&mut Force, &mut Torque, Option<&mut FluidReaction>), Without<Fixed>>) {
+pub fn clear_accumulators(mut q: Query<(&mut Force, &mut Torque, Option<&mut FluidReaction>), Moving>) {
     // No system reads change ticks: writing them would only cost a store per component.
     for (mut f, mut t, r) in &mut q {
         f.bypass_change_detection().0 = Default::default();
@@ -51,7 +51,7 @@ pub fn clear_accumulators(mut q: Query<(&mut Force, &mut Torque, Option<&mut Flu
 
 /// Clears the moving grains' reactive force sums at the start of a step, where the contact law
 /// sets the force and torque accumulators (see [`clear_accumulators`]).
-pub fn clear_reactions(mut q: Query<&mut FluidReaction, Without<Fixed>>) {
+pub fn clear_reactions(mut q: Query<&mut FluidReaction, Moving>) {
     for mut r in &mut q {
         r.reactive = Default::default();
     }

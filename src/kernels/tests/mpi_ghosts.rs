@@ -8,7 +8,7 @@ mod common;
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
-use saltus_kernels::contact::ghosts::{Bricks, GrainState};
+use saltus_kernels::contact::ghosts::{Bricks, GrainState, Images};
 
 fn key(g: &GrainState) -> (u64, u64, u64) {
     (g.id, g.position[0].to_bits(), g.position[1].to_bits())
@@ -28,7 +28,7 @@ fn main() {
             continue;
         }
         let owned: Vec<GrainState> = grains.iter().filter(|g| bricks.owner(g.position) == rank).copied().collect();
-        let mut got = bricks.ghosts(&world, rank, &owned, cutoff);
+        let mut got = bricks.ghosts(&world, rank, &owned, cutoff, Images::Shifted);
         // Brute force: every grain's nine images whose centre lies in the brick grown by the
         // cut-off but not in the brick itself.
         let ([xlo, xhi], [ylo, yhi]) = (bricks.faces(0, rank % px), bricks.faces(1, rank / px));
@@ -54,7 +54,25 @@ fn main() {
         }
         got.sort_by_key(key);
         want.sort_by_key(key);
-        let here = u64::from(got != want);
+        // In the box: the same grains, each once at its own centre, none of this rank's own,
+        // where an axis has more than one brick (with one, the nearest image finds them).
+        let in_box = bricks.ghosts(&world, rank, &owned, cutoff, Images::InBox);
+        let mut want_in_box: Vec<GrainState> = want
+            .iter()
+            .filter_map(|w| grains.iter().find(|g| g.id == w.id).copied())
+            .filter(|g| bricks.owner(g.position) != rank)
+            .filter(|g| {
+                // Reached through an axis of more than one brick: not an image of this rank's own
+                // brick along an axis it spans alone.
+                let shifted = want.iter().filter(|w| w.id == g.id);
+                shifted
+                    .clone()
+                    .any(|w| (px > 1 || w.position[0] == g.position[0]) && (py > 1 || w.position[1] == g.position[1]))
+            })
+            .collect();
+        want_in_box.sort_by_key(|g| g.id);
+        want_in_box.dedup_by_key(|g| g.id);
+        let here = u64::from(got != want || in_box != want_in_box);
         if here > 0 {
             let missing = want.iter().filter(|w| !got.contains(w)).count();
             let extra = got.iter().filter(|g| !want.contains(g)).count();

@@ -9,7 +9,7 @@ use super::candidates::Candidates;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use super::surfaces::{SurfaceModel, SurfaceScene};
-use crate::components::{AddedMass, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
+use crate::components::{AddedMass, Away, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
 use crate::resources::{Clock, Fault, FaultKind};
 use crate::rows::{TABLES, id_range, threads_for};
 use crate::stage_times::{StageTimes, start, stop};
@@ -136,13 +136,15 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     mut surfaces: Option<ResMut<SurfaceScene>>,
     mut q: Query<
         (&ParticleId, &Position, &Velocity, &Spin, &Sphere, Option<&AddedMass>, &mut Force, &mut Torque),
-        Without<Fixed>,
+        (Without<Fixed>, Without<Away>),
     >,
-    bed: Query<(&ParticleId, &Position, &Sphere), With<Fixed>>,
+    // Every grain, away ones too, read only when the grains' constants are copied.
+    all: Query<(&ParticleId, &Position, &Sphere, Option<&AddedMass>, Has<Fixed>)>,
 ) {
     let begun = start(&mut times);
     let s = &mut *scratch;
-    let n = q.iter().len() + bed.iter().len();
+    // By id over the whole scene: on an MPI rank the queries hold only the grains held there.
+    let n = detector.grain_count();
     carried.0.resize(n, 0.0);
     // Fixed grains never move, and no grain changes its size or mass: those are copied once
     // (again if the step changes, which the dashpot rates depend on), and only the moving
@@ -154,20 +156,20 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         s.centres.resize(n, [0.0; 4]);
         s.dt = clock.dt;
         s.sink = (0..n as u32).collect();
-        for (id, x, sph) in &bed {
-            let r = 0.5 * sph.diameter;
-            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true };
-            s.sink[id.0 as usize] = n as u32;
-            s.rates[id.0 as usize] = RatePerDashpot::default();
-            s.motion[id.0 as usize] = Motion::default();
-            s.centres[id.0 as usize] = [x.0.x, x.0.y, x.0.z, r];
-        }
-        for (id, _, _, _, sph, added, _, _) in &q {
-            let m_wet = sph.mass + added.map_or(0.0, |a| a.mass);
-            let r = 0.5 * sph.diameter;
-            s.bodies[id.0 as usize] = Body { r, m: sph.mass, m_wet, fixed: false };
-            s.rates[id.0 as usize] = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
-            s.centres[id.0 as usize][3] = r;
+        for (id, x, sph, added, fixed) in &all {
+            let (i, r) = (id.0 as usize, 0.5 * sph.diameter);
+            if fixed {
+                s.bodies[i] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true };
+                s.sink[i] = n as u32;
+                s.rates[i] = RatePerDashpot::default();
+                s.motion[i] = Motion::default();
+                s.centres[i] = [x.0.x, x.0.y, x.0.z, r];
+            } else {
+                let m_wet = sph.mass + added.map_or(0.0, |a| a.mass);
+                s.bodies[i] = Body { r, m: sph.mass, m_wet, fixed: false };
+                s.rates[i] = rate_per_dashpot(m_wet, sph.mass, r, clock.dt);
+                s.centres[i][3] = r;
+            }
         }
     }
     let (workers, threads) = threads.get();

@@ -8,7 +8,7 @@ pub fn unit(k: u64) -> f64 {
 }
 
 /// `count` grains of radius `radius` [m] scattered over a box of `length` [m] in x and y and
-/// 3 mm high, with velocities and spins in [0, 1) (m/s, rad/s).
+/// 3 mm high, with velocities and spins in [0, 1) (m/s, rad/s) and dashpot rates of id / 1000.
 pub fn scattered(count: u64, length: [f64; 2], radius: f64) -> Vec<GrainState> {
     (0..count)
         .map(|id| GrainState {
@@ -17,6 +17,7 @@ pub fn scattered(count: u64, length: [f64; 2], radius: f64) -> Vec<GrainState> {
             velocity: [unit(id + 1000), unit(id + 2000), unit(id + 3000)],
             spin: [unit(id + 4000), unit(id + 5000), unit(id + 6000)],
             radius,
+            rate: 1e-3 * id as f64,
         })
         .collect()
 }

@@ -1,0 +1,74 @@
+//! The DEM workloads of `contacts` over MPI ranks (run under `mpirun -n R`; `tests/mpi --bench`
+//! runs R = 1 and 2): the peers' collapse (from their jittered lattice, `target/peers/data.N<N>`)
+//! and bed (the bed LAMMPS settled, `target/peers/bed.N<N>`), so that every rank count and every
+//! peer runs the same grains; one rank a brick of the box (bricks R x 1), one thread a rank.
+//! Prints particle-steps per wall-second of the R ranks together, the fastest of `--repeat`
+//! runs, each from the same start, timed from a barrier to the slowest rank's end.
+//!
+//! Run: `tests/mpi --bench [N ...] [--steps S] [--repeat R]` (defaults N = 10000 50000, S = 2000,
+//! R = 3); the peers' states first, by `python3 ../shared/peers/run.py --dem N ...`.
+
+use mpi::collective::SystemOperation;
+use mpi::traits::*;
+use saltus::systems::ranks::Ranks;
+use saltus::systems::run::Simulation;
+use std::path::Path;
+use std::time::Instant;
+
+#[path = "support/dem_scene.rs"]
+mod dem_scene;
+
+fn main() {
+    let universe = mpi::initialize().expect("MPI initialises");
+    let world = universe.world();
+    let (rank, size) = (world.rank() as usize, world.size() as usize);
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let (mut steps, mut repeat, mut sizes) = (2000u64, 3usize, Vec::new());
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--steps" => steps = it.next().and_then(|s| s.parse().ok()).expect("--steps S"),
+            "--repeat" => repeat = it.next().and_then(|s| s.parse().ok()).filter(|&r| r > 0).expect("--repeat R"),
+            _ => sizes.extend(a.parse::<usize>().ok()),
+        }
+    }
+    if sizes.is_empty() {
+        sizes = vec![10_000, 50_000];
+    }
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/peers");
+    for &n in &sizes {
+        for (workload, file) in [("collapse", format!("data.N{n}")), ("bed", format!("bed.N{n}"))] {
+            let Some(case) = dem_scene::case_from_state(&dir.join(&file), "cells", 0.2) else {
+                if rank == 0 {
+                    eprintln!(
+                        "no target/peers/{file}: run the peers' harness first (python3 ../shared/peers/run.py --dem {n})"
+                    );
+                }
+                std::process::exit(2);
+            };
+            let grains = case.grains().len();
+            let mut best = 0.0f64;
+            for _ in 0..repeat {
+                let mut sim = Simulation::new(&case, None).expect("the benchmark's case builds");
+                let mut ranks = Ranks::new(sim.world_mut(), world.duplicate(), size, 1).expect("the scene is shared");
+                world.barrier();
+                let began = Instant::now();
+                for _ in 0..steps {
+                    if let Some(f) = sim.step_once() {
+                        panic!("{workload} N = {n}, rank {rank}: {f}");
+                    }
+                    ranks.after_step(sim.world_mut());
+                }
+                let here = began.elapsed().as_secs_f64();
+                let mut slowest = 0.0;
+                world.all_reduce_into(&here, &mut slowest, SystemOperation::max());
+                best = best.max(grains as f64 * steps as f64 / slowest);
+            }
+            if rank == 0 {
+                println!(
+                    "{workload:<8} N = {grains:>6}, {size} rank(s) ({size} x 1): {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps)"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,304 @@
+//! The grains over MPI ranks (feature `mpi`): every rank builds the whole scene from the case,
+//! then owns the grains of its brick of the periodic box (`share.rs`). After each step a rank
+//! sends its grains near its faces to its neighbours as ghosts; once some grain anywhere has
+//! moved half the contact list's skin since the last build (one reduction, so every rank
+//! rebuilds at the same step), grains that left their brick go to the rank that now holds them,
+//! with their contacts' histories, and every rank rebuilds its list. Between rebuilds no grain
+//! moves far enough to touch a grain that was neither owned nor a ghost at the build, as in
+//! LAMMPS's neighbour lists, so each owned grain's contacts are all in its rank's list, summed
+//! in the order their keys fix (`contacts/hertz_mindlin`): the same forces, to the bit, as in
+//! one process.
+
+use crate::components::{Fixed, Moving, ParticleId, Position, Sphere, Spin, Velocity};
+use crate::contacts::{Candidate, Candidates, CellList, DashpotRates, PairKey, Periodic};
+use crate::share::{Role, mark};
+use crate::workers::Workers;
+use bevy_ecs::prelude::*;
+use mpi::collective::SystemOperation;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use saltus_kernels::contact::ghosts::{Bricks, GrainState, Images};
+use saltus_kernels::contact::migration::{PairHistory, Partner};
+use saltus_kernels::math::Vec3;
+
+/// One rank's share of the scene and the exchange that keeps it.
+pub struct Ranks {
+    comm: SimpleCommunicator,
+    rank: usize,
+    bricks: Bricks,
+    /// Distance from a brick's faces within which grains are sent as ghosts [m]: the largest
+    /// contact reach (a diameter) and the list's skin.
+    cutoff: f64,
+    /// Each grain's entity, by particle id.
+    entities: Vec<Entity>,
+    /// This rank's role of each grain, by particle id.
+    roles: Vec<Role>,
+    /// Rebuilds the exchange asked for, grains received on migration, and the springs (of
+    /// touching pairs) that came with them.
+    pub rebuilds: u64,
+    pub arrivals: u64,
+    pub springs_carried: u64,
+}
+
+fn vec3(a: [f64; 3]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
+fn array(v: Vec3) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+impl Ranks {
+    /// Shares `world` (the whole scene, as every rank built it) over the ranks of `comm` in
+    /// bricks `px x py`: marks each grain's role here and rebuilds the contact list for it.
+    /// Collective. Refuses a scene it cannot share, saying why.
+    pub fn new(world: &mut World, comm: SimpleCommunicator, px: usize, py: usize) -> Result<Ranks, String> {
+        let (rank, size) = (comm.rank() as usize, comm.size() as usize);
+        if px * py != size {
+            return Err(format!("{px} x {py} bricks for {size} ranks"));
+        }
+        let periodic = *world.resource::<Periodic>();
+        let (Some(x), Some(y)) = (periodic.x, periodic.y) else {
+            return Err(
+                "the grains are shared over ranks in a box periodic in x and y (domain.periodic_x, periodic_y)".into(),
+            );
+        };
+        let Some(list) = world.get_resource::<CellList>() else {
+            return Err("the grains are shared over ranks with contacts.detection = \"cells\"".into());
+        };
+        let skin = list.skin();
+        let bricks = Bricks { origin: [x.0, y.0], length: [x.1 - x.0, y.1 - y.0], px, py };
+        let mut q = world.query::<(Entity, &ParticleId, &Position, &Velocity, &Spin, &Sphere, Has<Fixed>)>();
+        let mut grains: Vec<(Entity, GrainState, bool)> = q
+            .iter(world)
+            .map(|(e, id, x, u, w, s, fixed)| {
+                let g = GrainState {
+                    id: id.0 as u64,
+                    position: array(x.0),
+                    velocity: array(u.0),
+                    spin: array(w.0),
+                    radius: 0.5 * s.diameter,
+                    rate: 0.0,
+                };
+                (e, g, fixed)
+            })
+            .collect();
+        grains.sort_by_key(|g| g.1.id);
+        let d_max = grains.iter().map(|g| 2.0 * g.1.radius).fold(0.0, f64::max);
+        let cutoff = d_max + skin;
+        for (d, parts) in [px, py].into_iter().enumerate() {
+            let width = bricks.length[d] / parts as f64;
+            if parts > 1 && width < cutoff {
+                return Err(format!(
+                    "{parts} bricks along {} are {width:.4e} m wide, less than the contact cut-off {cutoff:.4e} m (largest diameter + skin): use at most {} along it",
+                    ["x", "y"][d],
+                    (bricks.length[d] / cutoff).floor()
+                ));
+            }
+        }
+        let mut roles = vec![Role::Away; grains.len()];
+        // Fixed grains and moving ones apart: the fixed never change rank, so their ghosts are
+        // found once.
+        for fixed in [true, false] {
+            let owned: Vec<GrainState> =
+                grains.iter().filter(|g| g.2 == fixed && bricks.owner(g.1.position) == rank).map(|g| g.1).collect();
+            for g in &owned {
+                roles[g.id as usize] = Role::Owned;
+            }
+            for g in bricks.ghosts(&comm, rank, &owned, cutoff, Images::InBox) {
+                roles[g.id as usize] = Role::Ghost;
+            }
+        }
+        let entities = grains.iter().map(|g| g.0).collect();
+        let mut ranks =
+            Ranks { comm, rank, bricks, cutoff, entities, roles, rebuilds: 0, arrivals: 0, springs_carried: 0 };
+        mark(world, &ranks.roles);
+        ranks.rebuild(world, &[]);
+        Ok(ranks)
+    }
+
+    /// This rank's number.
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// This rank's own moving grains, as the exchange sends them.
+    fn owned(&self, world: &mut World) -> Vec<GrainState> {
+        let rates = world.get_resource::<DashpotRates>().map(|r| r.0.clone()).unwrap_or_default();
+        let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Moving>();
+        let mut owned: Vec<GrainState> = q
+            .iter(world)
+            .map(|(id, x, u, w, s)| GrainState {
+                id: id.0 as u64,
+                position: array(x.0),
+                velocity: array(u.0),
+                spin: array(w.0),
+                radius: 0.5 * s.diameter,
+                rate: rates.get(id.0 as usize).copied().unwrap_or(0.0),
+            })
+            .collect();
+        owned.sort_by_key(|g| g.id);
+        owned
+    }
+
+    /// Writes `grains`' motion and dashpot rates into their records here.
+    fn write(&self, world: &mut World, grains: &[GrainState]) {
+        for g in grains {
+            let mut e = world.entity_mut(self.entities[g.id as usize]);
+            e.get_mut::<Position>().expect("a grain has a position").0 = vec3(g.position);
+            e.get_mut::<Velocity>().expect("a moving grain has a velocity").0 = vec3(g.velocity);
+            e.get_mut::<Spin>().expect("a moving grain has a spin").0 = vec3(g.spin);
+        }
+        let mut rates = world.get_resource_or_insert_with(DashpotRates::default);
+        if rates.0.len() < self.entities.len() {
+            rates.0.resize(self.entities.len(), 0.0);
+        }
+        for g in grains {
+            rates.0[g.id as usize] = g.rate;
+        }
+    }
+
+    /// Rebuilds the contact list for this rank's roles, carrying `arrived` histories into it.
+    fn rebuild(&mut self, world: &mut World, arrived: &[Candidate]) {
+        let periodic = *world.resource::<Periodic>();
+        let mut q = world.query_filtered::<(&ParticleId, &Position), Without<Fixed>>();
+        let held: Vec<(u32, Vec3)> = q
+            .iter(world)
+            .filter(|(id, _)| self.roles[id.0 as usize] != Role::Away)
+            .map(|(id, x)| (id.0, x.0))
+            .collect();
+        let roles = self.roles.clone();
+        let mut list = world.resource_mut::<CellList>();
+        list.rebuild_shared(roles, held.into_iter(), arrived, &periodic, &Workers::default(), 1);
+        self.rebuilds += 1;
+    }
+
+    /// The exchange after a step: ghosts brought up to date, and at a rebuild grains moved to
+    /// the ranks that now hold them. Collective.
+    pub fn after_step(&mut self, world: &mut World) {
+        let mut owned = self.owned(world);
+        let periodic = *world.resource::<Periodic>();
+        let here = {
+            let list = world.resource::<CellList>();
+            list.farthest_moved(owned.iter().map(|g| (g.id as u32, vec3(g.position))), &periodic)
+        };
+        let mut farthest = 0.0;
+        self.comm.all_reduce_into(&here, &mut farthest, SystemOperation::max());
+        let rebuild = world.resource::<CellList>().due(farthest);
+        let mut histories = Vec::new();
+        if rebuild {
+            histories = self.histories(world);
+            self.bricks.migrate(&self.comm, self.rank, &mut owned, &mut histories);
+            let arrived: Vec<GrainState> =
+                owned.iter().filter(|g| self.roles[g.id as usize] != Role::Owned).copied().collect();
+            self.arrivals += arrived.len() as u64;
+            let came: std::collections::HashSet<u64> = arrived.iter().map(|g| g.id).collect();
+            self.springs_carried +=
+                histories.iter().filter(|h| h.involves_any(&came) && h.spring != [0.0; 3]).count() as u64;
+            self.write(world, &arrived);
+        }
+        let ghosts = self.bricks.ghosts(&self.comm, self.rank, &owned, self.cutoff, Images::InBox);
+        self.write(world, &ghosts);
+        // The moving grains' roles anew; the fixed keep theirs.
+        let fixed: Vec<bool> = {
+            let mut q = world.query::<(&ParticleId, Has<Fixed>)>();
+            let mut f = vec![false; self.entities.len()];
+            for (id, is) in q.iter(world) {
+                f[id.0 as usize] = is;
+            }
+            f
+        };
+        for (r, &is_fixed) in self.roles.iter_mut().zip(&fixed) {
+            if !is_fixed {
+                *r = Role::Away;
+            }
+        }
+        for g in &owned {
+            self.roles[g.id as usize] = Role::Owned;
+        }
+        for g in &ghosts {
+            self.roles[g.id as usize] = Role::Ghost;
+        }
+        mark(world, &self.roles);
+        if rebuild {
+            let mut arrived: Vec<Candidate> = histories.iter().map(candidate).collect();
+            arrived.sort_by_key(|c| c.key.packed());
+            self.rebuild(world, &arrived);
+        }
+    }
+
+    /// The histories this rank holds of its own moving grains' contacts.
+    fn histories(&self, world: &World) -> Vec<PairHistory> {
+        let own = |i: u32| self.roles[i as usize] == Role::Owned;
+        world
+            .resource::<CellList>()
+            .candidates()
+            .iter()
+            .filter(|c| c.spring != Vec3::zeros() || !c.damping.is_nan())
+            .filter_map(|c| {
+                let (a, b) = match c.key {
+                    PairKey::Grains(i, j) if own(i) || own(j) => (i as u64, Partner::Grain(j as u64)),
+                    PairKey::Wall { grain, wall } if own(grain) => (grain as u64, Partner::Wall(wall)),
+                    _ => return None,
+                };
+                Some(PairHistory { a, b, spring: array(c.spring), damping: c.damping })
+            })
+            .collect()
+    }
+
+    /// Gathers every rank's own moving grains on rank 0, sorted by id (empty elsewhere).
+    /// Collective.
+    pub fn gather(&self, world: &mut World) -> Vec<GrainState> {
+        let mut mine = Vec::new();
+        for g in self.owned(world) {
+            mine.push(g.id as f64);
+            mine.extend(g.position.iter().chain(&g.velocity).chain(&g.spin));
+            mine.push(g.radius);
+            mine.push(g.rate);
+        }
+        let root = self.comm.process_at_rank(0);
+        let count = mine.len() as i32;
+        if self.rank == 0 {
+            let mut counts = vec![0i32; self.comm.size() as usize];
+            root.gather_into_root(&count, &mut counts[..]);
+            let displs: Vec<i32> = counts
+                .iter()
+                .scan(0, |acc, &c| {
+                    let d = *acc;
+                    *acc += c;
+                    Some(d)
+                })
+                .collect();
+            let mut all = vec![0.0; counts.iter().sum::<i32>() as usize];
+            let mut partition = mpi::datatype::PartitionMut::new(&mut all[..], counts, displs);
+            root.gather_varcount_into_root(&mine[..], &mut partition);
+            let three = |v: &[f64], o: usize| [v[o], v[o + 1], v[o + 2]];
+            let mut grains: Vec<GrainState> = all
+                .chunks_exact(12)
+                .map(|v| GrainState {
+                    id: v[0] as u64,
+                    position: three(v, 1),
+                    velocity: three(v, 4),
+                    spin: three(v, 7),
+                    radius: v[10],
+                    rate: v[11],
+                })
+                .collect();
+            grains.sort_by_key(|g| g.id);
+            grains
+        } else {
+            root.gather_into(&count);
+            root.gather_varcount_into(&mine[..]);
+            Vec::new()
+        }
+    }
+}
+
+/// A migrated history as a candidate of the contact list.
+fn candidate(h: &PairHistory) -> Candidate {
+    let key = match h.b {
+        Partner::Grain(j) => PairKey::grains(h.a as u32, j as u32),
+        Partner::Wall(w) => PairKey::Wall { grain: h.a as u32, wall: w },
+    };
+    Candidate::with_history(key, vec3(h.spring), h.damping)
+}

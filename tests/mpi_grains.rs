@@ -1,0 +1,119 @@
+//! The grains over MPI ranks against one process (run under `mpirun -n N`, N = 1, 2, ...): a
+//! crowded fall (grains colliding in a periodic box with gravity tilted across its faces, so
+//! that they cross brick faces and the box's seam mid-contact) and a fall onto a bed of fixed
+//! grains, stepped on every process grid of N ranks, give every grain's position, velocity and
+//! spin the same to the bit as the whole scene in one process.
+
+mod common;
+use mpi::collective::SystemOperation;
+use mpi::traits::*;
+use saltus::systems::ranks::Ranks;
+use saltus::systems::run::Simulation;
+
+fn main() {
+    let universe = mpi::initialize().expect("MPI initialises");
+    let world = universe.world();
+    let mut wrong = 0u64;
+    for (scene, case) in
+        [("crowded fall", common::crowded_fall("detection = \"cells\"")), ("fall onto a fixed bed", onto_bed())]
+    {
+        wrong += compare(&world, scene, &case);
+    }
+    let mut total = 0u64;
+    world.all_reduce_into(&wrong, &mut total, SystemOperation::sum());
+    if total > 0 {
+        std::process::exit(1);
+    }
+}
+
+/// The crowded fall's grains, six layers of them, over a square layer of fixed grains of the
+/// same size on the floor.
+fn onto_bed() -> saltus::case::Case {
+    let (d, spacing, side) = (1.0e-3, 1.05e-3, 14);
+    let mut scene = common::scene::Scene::new("onto_bed", [30.0, 30.0, -300.0])
+        .forces(&["buoyancy_gravity"])
+        .contacts(&common::scene::Contacts {
+            youngs_modulus: 5.0e6,
+            poisson_ratio: 0.25,
+            restitution: 0.5,
+            friction: 0.5,
+            extra: "detection = \"cells\"",
+        })
+        .floor()
+        .periodic(side as f64 * spacing, side as f64 * spacing)
+        .lattice([side, side, 6], spacing, [0.525e-3, 0.525e-3, 1.6e-3], 0.02e-3, 5, d, 2650.0)
+        .time(1.0e-5, 4.0e-3, 4.0e-3, "");
+    for i in 0..side {
+        for j in 0..side {
+            let at = |k: usize| (k as f64 + 0.5) * spacing;
+            scene = scene.fixed_grain(d, 2650.0, [at(i), at(j), 0.5 * d]);
+        }
+    }
+    scene.case()
+}
+
+/// Steps `case` on every process grid of the world's ranks and on rank 0 alone; the number of
+/// process grids whose grains differ from the one-process run (on rank 0; zero elsewhere).
+fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus::case::Case) -> u64 {
+    let (rank, size) = (world.rank() as usize, world.size() as usize);
+    let steps = 400;
+    // The whole scene in one process, on rank 0.
+    let whole = (rank == 0).then(|| {
+        let mut sim = Simulation::new(case, None).expect("the case builds");
+        for _ in 0..steps {
+            assert!(sim.step_once().is_none(), "the one-process run faulted");
+        }
+        sim.particles()
+    });
+    let mut wrong = 0u64;
+    for px in (1..=size).filter(|p| size % p == 0) {
+        let py = size / px;
+        let mut sim = Simulation::new(case, None).expect("the case builds");
+        let mut ranks = Ranks::new(sim.world_mut(), world.duplicate(), px, py).expect("the scene is shared");
+        for step in 0..steps {
+            if let Some(fault) = sim.step_once() {
+                panic!("rank {rank}, {px} x {py}: step {step} faulted: {fault}");
+            }
+            ranks.after_step(sim.world_mut());
+        }
+        let mut moved = [ranks.arrivals, ranks.springs_carried];
+        let mut total = [0u64; 2];
+        world.all_reduce_into(&moved[..], &mut total[..], SystemOperation::sum());
+        moved = total;
+        let shared = ranks.gather(sim.world_mut());
+        if let Some(whole) = &whole {
+            let moving: Vec<_> = whole.iter().filter(|p| p.velocity.norm() > 0.0).collect();
+            let same = shared.len() == moving.len()
+                && shared.iter().zip(&moving).all(|(g, p)| {
+                    g.id == p.id as u64
+                        && g.position == [p.position.x, p.position.y, p.position.z]
+                        && g.velocity == [p.velocity.x, p.velocity.y, p.velocity.z]
+                        && g.spin == [p.spin.x, p.spin.y, p.spin.z]
+                });
+            let dx = shared
+                .iter()
+                .zip(&moving)
+                .map(|(g, p)| {
+                    let d = [g.position[0] - p.position.x, g.position[1] - p.position.y, g.position[2] - p.position.z];
+                    (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+                })
+                .fold(0.0, f64::max);
+            println!(
+                "{scene}, {px} x {py}: {} moving grains, {steps} steps, {} rebuilds, {} grains changed rank carrying {} springs; max |x - x_one| = {dx:.3e} m: {}",
+                shared.len(),
+                ranks.rebuilds,
+                moved[0],
+                moved[1],
+                if same { "the same to the bit" } else { "DIFFERENT" }
+            );
+            if !same {
+                wrong += 1;
+            }
+            if size > 1 && (moved[0] == 0 || moved[1] == 0) {
+                println!("{scene}, {px} x {py}: no grain changed rank mid-contact: the test proves nothing");
+                wrong += 1;
+            }
+        }
+    }
+    wrong
+}
