@@ -57,7 +57,7 @@ fn main() {
                     if let Some(f) = sim.step_once() {
                         panic!("{workload} N = {n}, rank {rank}: {f}");
                     }
-                    ranks.after_step(sim.world_mut());
+                    assert!(!ranks.after_step(sim.world_mut(), false), "a rank faulted");
                 }
                 let here = began.elapsed().as_secs_f64();
                 let mut slowest = 0.0;

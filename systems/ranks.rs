@@ -10,8 +10,8 @@
 //! one process.
 
 use crate::components::{Fixed, Moving, ParticleId, Position, Sphere, Spin, Velocity};
-use crate::contacts::{Candidate, Candidates, CellList, DashpotRates, PairKey, Periodic};
-use crate::share::{Role, mark};
+use crate::contacts::{Candidate, Candidates, CellList, ContactTally, DashpotRates, PairKey, Periodic};
+use crate::share::{Role, mark, set_roles};
 use crate::workers::Workers;
 use bevy_ecs::prelude::*;
 use mpi::collective::SystemOperation;
@@ -33,6 +33,8 @@ pub struct Ranks {
     entities: Vec<Entity>,
     /// This rank's role of each grain, by particle id.
     roles: Vec<Role>,
+    /// The moving grains held here (owned or ghosts), by id.
+    held: Vec<u32>,
     /// Rebuilds the exchange asked for, grains received on migration, and the springs (of
     /// touching pairs) that came with them.
     pub rebuilds: u64,
@@ -110,8 +112,10 @@ impl Ranks {
             }
         }
         let entities = grains.iter().map(|g| g.0).collect();
+        let held =
+            grains.iter().filter(|g| !g.2 && roles[g.1.id as usize] != Role::Away).map(|g| g.1.id as u32).collect();
         let mut ranks =
-            Ranks { comm, rank, bricks, cutoff, entities, roles, rebuilds: 0, arrivals: 0, springs_carried: 0 };
+            Ranks { comm, rank, bricks, cutoff, entities, roles, held, rebuilds: 0, arrivals: 0, springs_carried: 0 };
         mark(world, &ranks.roles);
         ranks.rebuild(world, &[]);
         Ok(ranks)
@@ -124,8 +128,8 @@ impl Ranks {
 
     /// This rank's own moving grains, as the exchange sends them.
     fn owned(&self, world: &mut World) -> Vec<GrainState> {
-        let rates = world.get_resource::<DashpotRates>().map(|r| r.0.clone()).unwrap_or_default();
         let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Moving>();
+        let rates = world.get_resource::<DashpotRates>().map_or(&[][..], |r| &r.0[..]);
         let mut owned: Vec<GrainState> = q
             .iter(world)
             .map(|(id, x, u, w, s)| GrainState {
@@ -174,17 +178,23 @@ impl Ranks {
     }
 
     /// The exchange after a step: ghosts brought up to date, and at a rebuild grains moved to
-    /// the ranks that now hold them. Collective.
-    pub fn after_step(&mut self, world: &mut World) {
+    /// the ranks that now hold them; `faulted` says whether this rank's step raised a fault.
+    /// Returns whether any rank's did, in which case nothing is exchanged (every rank stops).
+    /// Collective.
+    pub fn after_step(&mut self, world: &mut World, faulted: bool) -> bool {
         let mut owned = self.owned(world);
         let periodic = *world.resource::<Periodic>();
         let here = {
             let list = world.resource::<CellList>();
             list.farthest_moved(owned.iter().map(|g| (g.id as u32, vec3(g.position))), &periodic)
         };
-        let mut farthest = 0.0;
-        self.comm.all_reduce_into(&here, &mut farthest, SystemOperation::max());
-        let rebuild = world.resource::<CellList>().due(farthest);
+        // One reduction a step: the farthest move and whether some rank faulted.
+        let mut all = [0.0; 2];
+        self.comm.all_reduce_into(&[here, f64::from(u8::from(faulted))][..], &mut all[..], SystemOperation::max());
+        if all[1] > 0.0 {
+            return true;
+        }
+        let rebuild = world.resource::<CellList>().due(all[0]);
         let mut histories = Vec::new();
         if rebuild {
             histories = self.histories(world);
@@ -199,19 +209,11 @@ impl Ranks {
         }
         let ghosts = self.bricks.ghosts(&self.comm, self.rank, &owned, self.cutoff, Images::InBox);
         self.write(world, &ghosts);
-        // The moving grains' roles anew; the fixed keep theirs.
-        let fixed: Vec<bool> = {
-            let mut q = world.query::<(&ParticleId, Has<Fixed>)>();
-            let mut f = vec![false; self.entities.len()];
-            for (id, is) in q.iter(world) {
-                f[id.0 as usize] = is;
-            }
-            f
-        };
-        for (r, &is_fixed) in self.roles.iter_mut().zip(&fixed) {
-            if !is_fixed {
-                *r = Role::Away;
-            }
+        // The moving grains' roles anew (the fixed keep theirs): those held here before, away
+        // unless owned or a ghost now; only the grains whose role changed are marked again.
+        let before: Vec<(u32, Role)> = self.held.iter().map(|&i| (i, self.roles[i as usize])).collect();
+        for &(i, _) in &before {
+            self.roles[i as usize] = Role::Away;
         }
         for g in &owned {
             self.roles[g.id as usize] = Role::Owned;
@@ -219,11 +221,65 @@ impl Ranks {
         for g in &ghosts {
             self.roles[g.id as usize] = Role::Ghost;
         }
-        mark(world, &self.roles);
+        let mut changed: Vec<(Entity, Role)> = before
+            .iter()
+            .filter(|&&(i, was)| self.roles[i as usize] != was)
+            .map(|&(i, _)| (self.entities[i as usize], self.roles[i as usize]))
+            .collect();
+        let was_held: std::collections::HashSet<u32> = self.held.iter().copied().collect();
+        self.held = owned.iter().chain(&ghosts).map(|g| g.id as u32).collect();
+        changed.extend(
+            self.held
+                .iter()
+                .filter(|i| !was_held.contains(i))
+                .map(|&i| (self.entities[i as usize], self.roles[i as usize])),
+        );
+        set_roles(world, changed);
         if rebuild {
             let mut arrived: Vec<Candidate> = histories.iter().map(candidate).collect();
             arrived.sort_by_key(|c| c.key.packed());
             self.rebuild(world, &arrived);
+        }
+        false
+    }
+
+    /// Brings rank 0's records of every moving grain up to date for a frame: their motion, and
+    /// the contact tally's per-grain entries and totals (each contact counted once, by the
+    /// owner of its first grain; the deepest overlap the largest of any rank's). Collective.
+    pub fn gather_frame(&self, world: &mut World) {
+        let tally =
+            world.get_resource::<ContactTally>().map(|t| (t.lowest_partner.clone(), t.firsts.clone(), t.deepest));
+        let grains = self.gather(world);
+        let mut extra = Vec::new();
+        if let Some((lowest, firsts, _)) = &tally {
+            for g in self.owned(world) {
+                let i = g.id as usize;
+                extra.extend([
+                    g.id as f64,
+                    lowest.get(i).copied().unwrap_or(f64::INFINITY),
+                    firsts.get(i).copied().unwrap_or(0) as f64,
+                ]);
+            }
+        }
+        let extra = self.gather_values(&extra);
+        let deepest = tally.as_ref().map_or(0.0, |t| t.2);
+        let mut deepest_all = 0.0;
+        self.comm.all_reduce_into(&deepest, &mut deepest_all, SystemOperation::max());
+        if self.rank != 0 {
+            return;
+        }
+        self.write(world, &grains);
+        if let Some(mut t) = world.get_resource_mut::<ContactTally>() {
+            let n = self.entities.len();
+            t.lowest_partner.resize(n, f64::INFINITY);
+            t.firsts.resize(n, 0);
+            for v in extra.chunks_exact(3) {
+                let i = v[0] as usize;
+                (t.lowest_partner[i], t.firsts[i]) = (v[1], v[2] as u32);
+            }
+            // Each contact is counted on the rank that owns its first grain.
+            t.touching = extra.chunks_exact(3).map(|v| v[2] as u64).sum();
+            t.deepest = deepest_all;
         }
     }
 
@@ -256,41 +312,47 @@ impl Ranks {
             mine.push(g.radius);
             mine.push(g.rate);
         }
+        let all = self.gather_values(&mine);
+        let three = |v: &[f64], o: usize| [v[o], v[o + 1], v[o + 2]];
+        let mut grains: Vec<GrainState> = all
+            .chunks_exact(12)
+            .map(|v| GrainState {
+                id: v[0] as u64,
+                position: three(v, 1),
+                velocity: three(v, 4),
+                spin: three(v, 7),
+                radius: v[10],
+                rate: v[11],
+            })
+            .collect();
+        grains.sort_by_key(|g| g.id);
+        grains
+    }
+
+    /// Every rank's `mine` one after another on rank 0, in rank order (empty elsewhere).
+    /// Collective.
+    fn gather_values(&self, mine: &[f64]) -> Vec<f64> {
         let root = self.comm.process_at_rank(0);
         let count = mine.len() as i32;
-        if self.rank == 0 {
-            let mut counts = vec![0i32; self.comm.size() as usize];
-            root.gather_into_root(&count, &mut counts[..]);
-            let displs: Vec<i32> = counts
-                .iter()
-                .scan(0, |acc, &c| {
-                    let d = *acc;
-                    *acc += c;
-                    Some(d)
-                })
-                .collect();
-            let mut all = vec![0.0; counts.iter().sum::<i32>() as usize];
-            let mut partition = mpi::datatype::PartitionMut::new(&mut all[..], counts, displs);
-            root.gather_varcount_into_root(&mine[..], &mut partition);
-            let three = |v: &[f64], o: usize| [v[o], v[o + 1], v[o + 2]];
-            let mut grains: Vec<GrainState> = all
-                .chunks_exact(12)
-                .map(|v| GrainState {
-                    id: v[0] as u64,
-                    position: three(v, 1),
-                    velocity: three(v, 4),
-                    spin: three(v, 7),
-                    radius: v[10],
-                    rate: v[11],
-                })
-                .collect();
-            grains.sort_by_key(|g| g.id);
-            grains
-        } else {
+        if self.rank != 0 {
             root.gather_into(&count);
-            root.gather_varcount_into(&mine[..]);
-            Vec::new()
+            root.gather_varcount_into(mine);
+            return Vec::new();
         }
+        let mut counts = vec![0i32; self.comm.size() as usize];
+        root.gather_into_root(&count, &mut counts[..]);
+        let displs: Vec<i32> = counts
+            .iter()
+            .scan(0, |acc, &c| {
+                let d = *acc;
+                *acc += c;
+                Some(d)
+            })
+            .collect();
+        let mut all = vec![0.0; counts.iter().sum::<i32>() as usize];
+        let mut partition = mpi::datatype::PartitionMut::new(&mut all[..], counts, displs);
+        root.gather_varcount_into_root(mine, &mut partition);
+        all
     }
 }
 

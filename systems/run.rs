@@ -295,7 +295,17 @@ impl Simulation {
         out
     }
 
-    fn record_if_due(&mut self) {
+    /// Closes the output file, if any, and returns its path: the end of a run stepped from
+    /// outside [`Self::run`] (over MPI ranks, rank 0's).
+    pub fn finish_output(&mut self) -> Result<Option<PathBuf>, String> {
+        let Some(mut rec) = self.world.get_resource_mut::<Recorder>() else { return Ok(None) };
+        rec.finish()?;
+        Ok(Some(rec.path().to_path_buf()))
+    }
+
+    /// Records what the recorder has due at the clock's time, if anything: for a run stepped
+    /// from outside [`Self::run`].
+    pub fn record_if_due(&mut self) {
         if let Some(s) = &mut self.output {
             let clock = *self.world.resource::<Clock>();
             if self.world.resource::<Recorder>().due(clock.time, clock.dt) {

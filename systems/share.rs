@@ -46,6 +46,11 @@ pub fn mark(world: &mut World, roles: &[Role]) {
             (want != now).then_some((e, want))
         })
         .collect();
+    set_roles(world, changed);
+}
+
+/// Sets the markers of each grain of `changed` (its entity and new role).
+pub fn set_roles(world: &mut World, changed: impl IntoIterator<Item = (Entity, Role)>) {
     for (e, role) in changed {
         let mut grain = world.entity_mut(e);
         grain.remove::<(Ghost, Away)>();

@@ -74,7 +74,7 @@ fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus
             if let Some(fault) = sim.step_once() {
                 panic!("rank {rank}, {px} x {py}: step {step} faulted: {fault}");
             }
-            ranks.after_step(sim.world_mut());
+            assert!(!ranks.after_step(sim.world_mut(), false), "a rank faulted");
         }
         let mut moved = [ranks.arrivals, ranks.springs_carried];
         let mut total = [0u64; 2];

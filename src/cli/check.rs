@@ -331,6 +331,28 @@ fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesF
 /// The decomposition a run of `case` over `ranks` ranks would use: the bricks of the periodic
 /// box, each one's grains and ghost grains (those within the contact cut-off of its faces) and
 /// LES columns, and the bytes a step would exchange; or why that rank count cannot be used.
+/// The distance from a brick's faces within which grains are sent as ghosts [m]: a grain's
+/// contact partners lie within a largest diameter plus the skin of its centre.
+fn halo(case: &Case) -> f64 {
+    let grains = case.grains();
+    let d_max = grains.iter().map(|g| g.diameter).fold(0.0, f64::max);
+    let d_min = grains.iter().map(|g| g.diameter).fold(f64::INFINITY, f64::min);
+    case.contacts.as_ref().map_or(0.0, |k| d_max + k.skin * d_min)
+}
+
+/// The bricks `(x, y)` a run over `ranks` ranks cuts the case's periodic box into (those
+/// `--ranks` prints).
+pub fn brick_grid(case: &Case, ranks: usize) -> Result<(usize, usize), String> {
+    let (Some(px), Some(py)) = (case.domain.periodic_x, case.domain.periodic_y) else {
+        return Err(format!(
+            "{ranks} ranks: the case has no periodic box (domain.periodic_x and domain.periodic_y), which a run over ranks cuts into bricks"
+        ));
+    };
+    let b = saltus::decompose::bricks(ranks, px[1] - px[0], py[1] - py[0], halo(case), |_| Ok(()))
+        .map_err(|r| format!("{ranks} ranks: {}", r.0))?;
+    Ok((b.x, b.y))
+}
+
 pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     use saltus::decompose::{GHOST_BYTES, bricks, flow_loads, loads};
     let (Some(px), Some(py)) = (case.domain.periodic_x, case.domain.periodic_y) else {
@@ -343,10 +365,7 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     };
     let (origin, size) = ((px[0], py[0]), (px[1] - px[0], py[1] - py[0]));
     let grains = case.grains();
-    let d_max = grains.iter().map(|g| g.diameter).fold(0.0, f64::max);
-    let d_min = grains.iter().map(|g| g.diameter).fold(f64::INFINITY, f64::min);
-    // A grain's contact partners lie within a largest diameter plus the skin of its centre.
-    let halo = case.contacts.as_ref().map_or(0.0, |k| d_max + k.skin * d_min);
+    let halo = halo(case);
     let cells = case.fluid.les.as_ref().map(|les| les.cells);
     let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b).map(|_| ()));
     let b = bricks(ranks, size.0, size.1, halo, accept).map_err(|r| format!("--ranks {ranks}: {}", r.0))?;

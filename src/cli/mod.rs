@@ -11,6 +11,8 @@ mod check;
 mod export;
 mod report;
 mod run;
+#[cfg(feature = "mpi")]
+mod run_ranks;
 mod schema;
 mod tradeoff;
 mod validate;
@@ -152,6 +154,11 @@ pub(super) fn refuse(e: &CaseError) -> ExitCode {
 /// Runs the subcommand the command line names.
 pub fn dispatch(cli: Cli) -> ExitCode {
     if let Some(refusal) = started_as_one_of_several_ranks(|k| std::env::var(k).ok()) {
+        #[cfg(feature = "mpi")]
+        if let Command::Run { case, out, end, checkpoint_every, resume } = &cli.command {
+            let continuing = checkpoint_every.is_some() || resume.is_some();
+            return run_ranks::run(case.as_deref(), out.as_deref(), *end, continuing);
+        }
         eprintln!("error: {refusal}");
         return ExitCode::from(EXIT_BAD_INPUT);
     }
@@ -213,7 +220,7 @@ pub fn started_as_one_of_several_ranks(var: impl Fn(&str) -> Option<String>) -> 
         let ranks: usize = var(name)?.trim().parse().ok()?;
         (ranks > 1).then(|| {
             format!(
-                "saltus was started as one of {name} = {ranks} MPI ranks; a run over several ranks is not built yet (only its pressure solve is, docs/methods/decomposition.md), so every rank would repeat the whole run into the same files. Run it on one process; `saltus check CASE --ranks {ranks}` plans its decomposition"
+                "saltus was started as one of {name} = {ranks} MPI ranks: only `saltus run`, built with `--features mpi`, runs over ranks (scenes of grains, contacts and gravity; README, \"Over MPI ranks\"); anything else would repeat on every rank into the same files. Run it on one process; `saltus check CASE --ranks {ranks}` plans a decomposition"
             )
         })
     })

@@ -44,6 +44,7 @@ impl CellGrid {
         skin: f64,
         periodic: &Periodic,
         skip: impl Fn(usize, usize) -> bool + Sync,
+        search: impl Fn(usize) -> bool + Sync,
         out: &mut Vec<(u32, u32)>,
         workers: &Workers,
         threads: usize,
@@ -58,7 +59,7 @@ impl CellGrid {
         let n = x.len();
         let shares = workers.rows(0..n, n, threads, |grains, _| {
             let (mut partners, mut found) = (Vec::new(), Vec::new());
-            for i in grains {
+            for i in grains.filter(|&i| search(i)) {
                 grid.partners_of(i, x[i], radius[i] + skin, periodic, &mut partners);
                 found.extend(partners.iter().filter(|&&j| !skip(i, j as usize)).map(|&j| (i as u32, j)));
             }
@@ -293,7 +294,7 @@ mod tests {
             assert!(expected.len() > 200, "box {k}: only {} pairs to find", expected.len());
             // The shares of several threads join into the one list.
             for threads in [1, 3] {
-                grid.close_pairs(&x, &r, skin, periodic, |_, _| false, &mut found, &workers, threads);
+                grid.close_pairs(&x, &r, skin, periodic, |_, _| false, |_| true, &mut found, &workers, threads);
                 assert_eq!(found, expected, "box {k}, {threads} threads");
             }
         }
@@ -306,7 +307,7 @@ mod tests {
         let mut grid = CellGrid::default();
         let mut found = Vec::new();
         let periodic = Periodic::default();
-        grid.close_pairs(&x, &r, 1e-4, &periodic, |_, _| false, &mut found, &Workers::default(), 1);
+        grid.close_pairs(&x, &r, 1e-4, &periodic, |_, _| false, |_| true, &mut found, &Workers::default(), 1);
         assert!(grid.counts.iter().product::<usize>() <= CELLS_PER_GRAIN * x.len() + 27);
         assert_eq!(found, brute_force(&x, &r, 1e-4, &periodic));
     }
@@ -317,7 +318,17 @@ mod tests {
         let mut grid = CellGrid::default();
         let mut found = Vec::new();
         let periodic = Periodic::default();
-        grid.close_pairs(&x, &r, 1e-4, &periodic, |i, j| (i + j) % 2 == 0, &mut found, &Workers::default(), 1);
+        grid.close_pairs(
+            &x,
+            &r,
+            1e-4,
+            &periodic,
+            |i, j| (i + j) % 2 == 0,
+            |_| true,
+            &mut found,
+            &Workers::default(),
+            1,
+        );
         let expected: Vec<_> =
             brute_force(&x, &r, 1e-4, &periodic).into_iter().filter(|(i, j)| (i + j) % 2 == 1).collect();
         assert!(!expected.is_empty());

@@ -91,7 +91,10 @@ impl CellList {
         let own = |i: usize| roles.is_empty() || roles[i] == Role::Owned;
         let refuse = |i: usize, j: usize| fixed[i] && fixed[j] || !shared(i, j);
         let threads = threads_for(self.x.len(), threads);
-        self.grid.close_pairs(&self.x, &self.radius, self.skin, periodic, refuse, &mut self.found, workers, threads);
+        // An away grain's pairs are all refused: its search is skipped.
+        let search = |i: usize| roles.is_empty() || roles[i] != Role::Away;
+        let (x, radius, skin) = (&self.x, &self.radius, self.skin);
+        self.grid.close_pairs(x, radius, skin, periodic, refuse, search, &mut self.found, workers, threads);
         self.next.clear();
         self.next.extend(self.found.iter().map(|&(i, j)| Candidate::new(PairKey::Grains(i, j))));
         for (w, wall) in self.walls.iter().enumerate() {

@@ -208,7 +208,7 @@ impl Recorder {
 
     /// Whether a frame is due at simulated time `t` [s] (frame k is due at k * interval).
     pub fn frame_due(&self, t: f64, dt: f64) -> bool {
-        t + 0.5 * dt >= self.frames as f64 * self.interval
+        frame_due(self.frames, self.interval, t, dt)
     }
 
     /// Whether a frame of the whole field is due (frame k at k * field_interval).
@@ -254,6 +254,12 @@ impl Recorder {
         }
         Ok(())
     }
+}
+
+/// Whether frame number `frames` (frame k at k * `interval` [s]) is due at `t` [s] of a step
+/// `dt` [s]: for a recorder, and for ranks that gather a frame for rank 0's.
+pub fn frame_due(frames: u32, interval: f64, t: f64, dt: f64) -> bool {
+    t + 0.5 * dt >= frames as f64 * interval
 }
 
 type Grains<'a> = (&'a ParticleId, &'a Sphere, &'a Position, &'a Velocity, &'a Spin, Option<&'a Fixed>);

@@ -246,9 +246,14 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         tally.lowest_partner.resize(n, f64::INFINITY);
         tally.touching = s.sums.iter().map(|p| p.touching).sum();
         tally.deepest = s.sums.iter().map(|p| p.deepest).fold(0.0, f64::max);
+        tally.firsts.clear();
+        tally.firsts.resize(n, 0);
         for part in &s.sums {
             for (a, b) in tally.lowest_partner.iter_mut().zip(&part.lowest) {
                 *a = a.min(*b);
+            }
+            for (a, b) in tally.firsts.iter_mut().zip(&part.firsts) {
+                *a += b;
             }
         }
     }

@@ -29,6 +29,10 @@ pub struct ContactTally {
     pub lowest_partner: Vec<f64>,
     /// Touching contacts this step.
     pub touching: u64,
+    /// Touching contacts this step whose first grain (the lower id of two, a wall's grain) each
+    /// grain is, by grain: over MPI ranks, the owners' counts add up to `touching` once each
+    /// (a pair across a brick face is a contact on both ranks).
+    pub firsts: Vec<u32>,
     /// The deepest overlap this step over the smaller radius of its pair [-].
     pub deepest: f64,
 }

@@ -17,6 +17,8 @@ pub(super) struct Sums {
     pub(super) too_deep: Option<Contact>,
     /// Lowest partner by grain, when a [`ContactTally`] is kept.
     pub(super) lowest: Vec<f64>,
+    /// Contacts of which each grain is the first, when a [`ContactTally`] is kept.
+    pub(super) firsts: Vec<u32>,
     /// Touching contacts, and the deepest overlap over the smaller radius [-], when a
     /// [`ContactTally`] is kept.
     pub(super) touching: u64,
@@ -35,10 +37,12 @@ impl Sums {
         self.log.clear();
         self.too_deep = None;
         self.lowest.clear();
+        self.firsts.clear();
         self.touching = 0;
         self.deepest = 0.0;
         if set.tally {
             self.lowest.resize(grains.bodies.len(), f64::INFINITY);
+            self.firsts.resize(grains.bodies.len(), 0);
         }
         // First, with no branch on it (which way it goes is a coin toss in a bed), which grain
         // pairs touch, and which of the rest still hold a history to forget; then those go in
@@ -190,6 +194,7 @@ impl Sums {
                 _ => f64::NEG_INFINITY,
             };
             let i = c.i as usize;
+            self.firsts[i] += 1;
             self.lowest[i] = self.lowest[i].min(low(c.j));
             if let Some(j) = c.j {
                 self.lowest[j as usize] = self.lowest[j as usize].min(low(Some(c.i)));

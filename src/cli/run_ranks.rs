@@ -1,0 +1,192 @@
+//! `mpirun -n N saltus run CASE` (feature `mpi`): the case's grains shared over N ranks in
+//! bricks of the periodic box (`systems/ranks.rs`), each rank stepping its own. Rank 0 writes
+//! the one MCAP file, each frame's grains gathered from their owners first; the frames hold the
+//! same grains, to the bit, as a run on one process (tests/mpi). Scenes of grains, contacts and
+//! gravity only, for now: a fluid, a force with a history of its own, surfaces other than
+//! planes, saltation statistics and checkpoints are not shared yet, and are refused by name.
+
+use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, load};
+use mpi::traits::*;
+use saltus::case::{Case, FluidKind};
+use saltus::systems::contacts::ContactTally;
+use saltus::systems::ranks::Ranks;
+use saltus::systems::recorder::frame_due;
+use saltus::systems::resources::FaultKind;
+use saltus::systems::run::Simulation;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Why a case cannot run over ranks yet, naming its key; `None` where it can.
+pub fn unshareable(case: &Case) -> Option<String> {
+    let f = &case.forces;
+    let others = f.on().into_iter().filter(|&k| k != "buoyancy_gravity").collect::<Vec<_>>();
+    if case.fluid.kind != FluidKind::Vacuum {
+        // The case file's name of the kind (snake case, as the schema spells it).
+        let name = format!("{:?}", case.fluid.kind).chars().fold(String::new(), |mut s, c| {
+            if c.is_uppercase() && !s.is_empty() {
+                s.push('_');
+            }
+            s.push(c.to_ascii_lowercase());
+            s
+        });
+        return Some(format!("fluid.kind = \"{name}\": a run over ranks has no fluid yet (allowed: \"vacuum\")"));
+    }
+    if let Some(k) = others.first() {
+        return Some(format!("forces.{k}: a run over ranks has only forces.buoyancy_gravity yet"));
+    }
+    if case.contacts.is_none() {
+        return Some(
+            "no [contacts]: a run over ranks shares the grains' contacts; without them run on one process".into(),
+        );
+    }
+    if !case.surfaces.is_empty() {
+        return Some("[[surfaces]]: a run over ranks has plane walls only yet".into());
+    }
+    if case.statistics.is_some() {
+        return Some("[statistics]: a run over ranks does not gather saltation statistics yet".into());
+    }
+    None
+}
+
+/// Runs the case at `case_path` over the ranks this process was started with.
+pub fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, continuing: bool) -> ExitCode {
+    let Some(universe) = mpi::initialize() else {
+        eprintln!("error: MPI did not initialise");
+        return ExitCode::FAILURE;
+    };
+    let world = universe.world();
+    let (rank, size) = (world.rank() as usize, world.size() as usize);
+    // Every rank reads and checks the case; rank 0 says what is wrong.
+    let say = |line: &str| {
+        if rank == 0 {
+            eprintln!("{line}");
+        }
+    };
+    if continuing {
+        say("error: --checkpoint-every and --resume: a run over ranks does not write or read snapshots yet");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    let (mut case, text) = match load(case_path) {
+        Ok(c) => c,
+        Err(e) => {
+            say(&format!("error: {e}"));
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    if let Some(end) = end {
+        case.time.end = end;
+        if let Err(e) = case.validate() {
+            say(&format!("error: {e}"));
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    }
+    if let Some(why) = unshareable(&case) {
+        say(&format!("error: {why}"));
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    let plan = match super::check::brick_grid(&case, size) {
+        Ok(p) => p,
+        Err(e) => {
+            say(&format!("error: {e}"));
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    let out = out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from(case.output_path()));
+    let output = (rank == 0).then_some((out.as_path(), text.as_str()));
+    let mut sim = match Simulation::new(&case, output) {
+        Ok(s) => s,
+        Err(e) => {
+            say(&format!("error: {e}"));
+            return ExitCode::FAILURE;
+        }
+    };
+    // Rank 0's frames count contacts and airborne grains from every rank's contact tally.
+    if !sim.world().contains_resource::<ContactTally>() {
+        sim.world_mut().init_resource::<ContactTally>();
+    }
+    let mut ranks = match Ranks::new(sim.world_mut(), world.duplicate(), plan.0, plan.1) {
+        Ok(r) => r,
+        Err(e) => {
+            say(&format!("error: {e}"));
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
+    };
+    say(&format!(
+        "saltus: running {} over {size} ranks ({} x {} bricks; {} steps of {:e} s) -> {}",
+        case.name,
+        plan.0,
+        plan.1,
+        sim.total_steps(),
+        case.dem_step(),
+        out.display()
+    ));
+    let started = Instant::now();
+    let interval = case.time.output_interval;
+    // Every rank keeps the frame count, so that all gather at the frames rank 0 writes.
+    let mut frames = 0u32;
+    let record = |sim: &mut Simulation, ranks: &Ranks, frames: &mut u32| {
+        let clock = sim.clock();
+        if frame_due(*frames, interval, clock.time, clock.dt) {
+            ranks.gather_frame(sim.world_mut());
+            sim.record_if_due();
+            *frames += 1;
+        }
+    };
+    record(&mut sim, &ranks, &mut frames);
+    let mut fault: Option<FaultKind> = None;
+    let mut next_tenth = 1;
+    while sim.clock().step < sim.total_steps() {
+        let here = sim.step_once();
+        if ranks.after_step(sim.world_mut(), here.is_some()) {
+            fault = here;
+            break;
+        }
+        record(&mut sim, &ranks, &mut frames);
+        let clock = sim.clock();
+        if clock.step * 10 >= next_tenth * sim.total_steps() {
+            say(&format!(
+                "saltus: {next_tenth}0 % ({}/{} steps, t = {:.4} s, {:.0} s elapsed)",
+                clock.step,
+                sim.total_steps(),
+                clock.time,
+                started.elapsed().as_secs_f64()
+            ));
+            next_tenth += 1;
+        }
+    }
+    let closed = sim.finish_output();
+    let mut moved = 0u64;
+    world.all_reduce_into(&ranks.arrivals, &mut moved, mpi::collective::SystemOperation::sum());
+    let wall = started.elapsed().as_secs_f64();
+    let stopped = sim.clock().step < sim.total_steps();
+    if let Some(f) = &fault {
+        // The rank whose step faulted says why; the others stop with it.
+        eprintln!("error: rank {rank}: {f}; frames up to the previous output time are in {}", out.display());
+    }
+    if let Err(e) = closed {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    if stopped {
+        return match fault {
+            Some(FaultKind::Unstable { .. }) => ExitCode::from(EXIT_UNSTABLE),
+            _ => ExitCode::FAILURE,
+        };
+    }
+    if rank == 0 {
+        let grains = case.grains().len();
+        println!("case        {}", case.name);
+        println!("ranks       {size} ({} x {} bricks)", plan.0, plan.1);
+        println!("steps       {} (t = {:.6} s)", sim.clock().step, sim.clock().time);
+        println!("particles   {grains}");
+        println!("frames      {frames} -> {}", out.display());
+        println!(
+            "wall time   {wall:.3} s ({:.3e} particle-steps/s over the ranks; {} list rebuilds, {} grains changed rank)",
+            sim.clock().step as f64 * grains as f64 / wall,
+            ranks.rebuilds,
+            moved
+        );
+    }
+    ExitCode::SUCCESS
+}
