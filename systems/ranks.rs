@@ -302,6 +302,52 @@ impl Ranks {
             .collect()
     }
 
+    /// Makes rank 0's world the whole scene's for a snapshot: every moving grain's motion and
+    /// dashpot rate, and a contact list of every grain with every rank's contact histories
+    /// (the list a one process would hold, built now). Returns, on rank 0, rank 0's own list,
+    /// to put back once the snapshot is written ([`Self::after_snapshot`]), so that its rebuilds
+    /// stay in step with the other ranks'. Collective.
+    pub fn gather_snapshot(&self, world: &mut World) -> Option<CellList> {
+        let grains = self.gather(world);
+        let mut mine = Vec::new();
+        for h in self.histories(world) {
+            let b = match h.b {
+                Partner::Grain(j) => j as f64,
+                Partner::Wall(w) => -1.0 - w as f64,
+            };
+            mine.extend([h.a as f64, b, h.spring[0], h.spring[1], h.spring[2], h.damping]);
+        }
+        let all = self.gather_values(&mine);
+        if self.rank != 0 {
+            return None;
+        }
+        self.write(world, &grains);
+        let mut arrived: Vec<Candidate> = all
+            .chunks_exact(6)
+            .map(|v| {
+                let b = if v[1] < 0.0 { Partner::Wall((-1.0 - v[1]) as u32) } else { Partner::Grain(v[1] as u64) };
+                candidate(&PairHistory { a: v[0] as u64, b, spring: [v[2], v[3], v[4]], damping: v[5] })
+            })
+            .collect();
+        // A pair across a face is held by both its owners, to the bit the same.
+        arrived.sort_by_key(|c| c.key.packed());
+        arrived.dedup_by_key(|c| c.key.packed());
+        let periodic = *world.resource::<Periodic>();
+        let mut q = world.query_filtered::<(&ParticleId, &Position), Without<Fixed>>();
+        let moving: Vec<(u32, Vec3)> = q.iter(world).map(|(id, x)| (id.0, x.0)).collect();
+        let mut list = world.resource_mut::<CellList>();
+        let own = list.clone();
+        list.rebuild_shared(Vec::new(), moving.into_iter(), &arrived, &periodic, &Workers::default(), 1);
+        Some(own)
+    }
+
+    /// Puts back rank 0's own contact list after a snapshot ([`Self::gather_snapshot`]).
+    pub fn after_snapshot(&self, world: &mut World, own: Option<CellList>) {
+        if let Some(own) = own {
+            *world.resource_mut::<CellList>() = own;
+        }
+    }
+
     /// Gathers every rank's own moving grains on rank 0, sorted by id (empty elsewhere).
     /// Collective.
     pub fn gather(&self, world: &mut World) -> Vec<GrainState> {

@@ -156,8 +156,7 @@ pub fn dispatch(cli: Cli) -> ExitCode {
     if let Some(refusal) = started_as_one_of_several_ranks(|k| std::env::var(k).ok()) {
         #[cfg(feature = "mpi")]
         if let Command::Run { case, out, end, checkpoint_every, resume } = &cli.command {
-            let continuing = checkpoint_every.is_some() || resume.is_some();
-            return run_ranks::run(case.as_deref(), out.as_deref(), *end, continuing);
+            return run_ranks::run(case.as_deref(), out.as_deref(), *end, *checkpoint_every, resume.as_deref());
         }
         eprintln!("error: {refusal}");
         return ExitCode::from(EXIT_BAD_INPUT);

@@ -1,18 +1,22 @@
 //! `mpirun -n N saltus run CASE` (feature `mpi`): the case's grains shared over N ranks in
 //! bricks of the periodic box (`systems/ranks.rs`), each rank stepping its own. Rank 0 writes
 //! the one MCAP file, each frame's grains gathered from their owners first; the frames hold the
-//! same grains, to the bit, as a run on one process (tests/mpi). Scenes of grains, contacts and
-//! gravity only, for now: a fluid, a force with a history of its own, surfaces other than
-//! planes, saltation statistics and checkpoints are not shared yet, and are refused by name.
+//! same grains, to the bit, as a run on one process (tests/mpi). A snapshot (`--checkpoint-every`)
+//! is the whole scene's, written by rank 0 from what every rank holds, so that it resumes on any
+//! number of ranks, one process included, and `--resume` takes a snapshot of any rank count.
+//! Scenes of grains, contacts and gravity only, for now: a fluid, a force with a history of its
+//! own, surfaces other than planes and saltation statistics are not shared yet, and are refused
+//! by name.
 
-use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, load};
+use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside, load};
 use mpi::traits::*;
 use saltus::case::{Case, FluidKind};
 use saltus::systems::contacts::ContactTally;
 use saltus::systems::ranks::Ranks;
+use saltus::systems::recorder::Recorder;
 use saltus::systems::recorder::frame_due;
 use saltus::systems::resources::FaultKind;
-use saltus::systems::run::Simulation;
+use saltus::systems::run::{RunError, Simulation};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -50,7 +54,13 @@ pub fn unshareable(case: &Case) -> Option<String> {
 }
 
 /// Runs the case at `case_path` over the ranks this process was started with.
-pub fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, continuing: bool) -> ExitCode {
+pub fn run(
+    case_path: Option<&Path>,
+    out: Option<&Path>,
+    end: Option<f64>,
+    checkpoint_every: Option<f64>,
+    resume: Option<&Path>,
+) -> ExitCode {
     let Some(universe) = mpi::initialize() else {
         eprintln!("error: MPI did not initialise");
         return ExitCode::FAILURE;
@@ -63,8 +73,8 @@ pub fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, conti
             eprintln!("{line}");
         }
     };
-    if continuing {
-        say("error: --checkpoint-every and --resume: a run over ranks does not write or read snapshots yet");
+    if let Some(t) = checkpoint_every.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        say(&format!("error: --checkpoint-every: {t} s; allowed: a positive, finite number of simulated seconds"));
         return ExitCode::from(EXIT_BAD_INPUT);
     }
     let (mut case, text) = match load(case_path) {
@@ -92,9 +102,21 @@ pub fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, conti
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
-    let out = out.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from(case.output_path()));
+    let default_out = PathBuf::from(case.output_path());
+    let out = out.map(Path::to_path_buf).unwrap_or_else(|| match resume {
+        Some(_) => beside(&default_out, "resumed.mcap"),
+        None => default_out.clone(),
+    });
     let output = (rank == 0).then_some((out.as_path(), text.as_str()));
-    let mut sim = match Simulation::new(&case, output) {
+    let built = match resume {
+        Some(snapshot) => Simulation::resume(&case, snapshot, output),
+        None => Simulation::new(&case, output),
+    };
+    let mut sim = match built {
+        Err(e @ RunError::Input(_)) => {
+            say(&format!("error: {e}"));
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
         Ok(s) => s,
         Err(e) => {
             say(&format!("error: {e}"));
@@ -123,8 +145,15 @@ pub fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, conti
     ));
     let started = Instant::now();
     let interval = case.time.output_interval;
-    // Every rank keeps the frame count, so that all gather at the frames rank 0 writes.
-    let mut frames = 0u32;
+    // Every rank keeps the frame count, so that all gather at the frames rank 0 writes (a
+    // continuation's count is rank 0's recorder's).
+    let mut frames = sim.world().get_resource::<Recorder>().map_or(0, |r| r.frames);
+    world.process_at_rank(0).broadcast_into(&mut frames);
+    // Snapshots k = 1, 2, ... at k * every, counted from the start this run continues.
+    let snapshot_path = beside(&out, "snapshot");
+    let mut next_snapshot =
+        checkpoint_every.map(|every| ((sim.clock().time + 0.5 * sim.clock().dt) / every).floor() as u64 + 1);
+    let mut snapshot_written = None;
     let record = |sim: &mut Simulation, ranks: &Ranks, frames: &mut u32| {
         let clock = sim.clock();
         if frame_due(*frames, interval, clock.time, clock.dt) {
@@ -144,6 +173,23 @@ pub fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, conti
         }
         record(&mut sim, &ranks, &mut frames);
         let clock = sim.clock();
+        if let (Some(every), Some(next)) = (checkpoint_every, next_snapshot.as_mut())
+            && clock.step.is_multiple_of(clock.fluid_every)
+            && clock.time + 0.5 * clock.dt >= *next as f64 * every
+        {
+            let own = ranks.gather_snapshot(sim.world_mut());
+            if rank == 0 {
+                if let Err(e) = sim.save_snapshot(&snapshot_path) {
+                    eprintln!("error: {e}");
+                    return ExitCode::FAILURE;
+                }
+                snapshot_written = Some(snapshot_path.clone());
+            }
+            ranks.after_snapshot(sim.world_mut(), own);
+            while *next as f64 * every <= clock.time + 0.5 * clock.dt {
+                *next += 1;
+            }
+        }
         if clock.step * 10 >= next_tenth * sim.total_steps() {
             say(&format!(
                 "saltus: {next_tenth}0 % ({}/{} steps, t = {:.4} s, {:.0} s elapsed)",
@@ -187,6 +233,9 @@ pub fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>, conti
             ranks.rebuilds,
             moved
         );
+        if let Some(p) = snapshot_written {
+            println!("wrote       {}", p.display());
+        }
     }
     ExitCode::SUCCESS
 }

@@ -6,7 +6,7 @@ use crate::workers::Workers;
 use saltus_kernels::math::Vec3;
 
 /// Grains binned by cell, and the scratch of a search; kept between searches to reuse memory.
-#[derive(Default, Debug)]
+#[derive(Clone, Default, Debug)]
 pub struct CellGrid {
     /// Cells along x, y, z.
     counts: [usize; 3],

@@ -24,7 +24,7 @@ use bevy_ecs::prelude::*;
 use saltus_kernels::math::Vec3;
 
 /// The Verlet list and what its builds need.
-#[derive(Resource)]
+#[derive(Resource, Clone)]
 pub struct CellList {
     /// Grain pairs sorted by (i, j), then wall pairs sorted by (wall, grain).
     pairs: Vec<Candidate>,
