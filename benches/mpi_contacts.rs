@@ -3,7 +3,8 @@
 //! and bed (the bed LAMMPS settled, `target/peers/bed.N<N>`), so that every rank count and every
 //! peer runs the same grains; one rank a brick of the box (bricks R x 1), one thread a rank.
 //! Prints particle-steps per wall-second of the R ranks together, the fastest of `--repeat`
-//! runs, each from the same start, timed from a barrier to the slowest rank's end.
+//! runs, each from the same start, timed from a barrier to the slowest rank's end; on one rank
+//! also the one-process run without any exchange.
 //!
 //! Run: `tests/mpi --bench [N ...] [--steps S] [--repeat R]` (defaults N = 10000 50000, S = 2000,
 //! R = 3); the peers' states first, by `python3 ../shared/peers/run.py --dem N ...`.
@@ -47,6 +48,21 @@ fn main() {
                 std::process::exit(2);
             };
             let grains = case.grains().len();
+            // On one rank, the one-process run beside it (no exchange at all).
+            if size == 1 {
+                let mut best = 0.0f64;
+                for _ in 0..repeat {
+                    let mut sim = Simulation::new(&case, None).expect("the benchmark's case builds");
+                    let began = Instant::now();
+                    for _ in 0..steps {
+                        assert!(sim.step_once().is_none(), "{workload} N = {n}: a step faulted");
+                    }
+                    best = best.max(grains as f64 * steps as f64 / began.elapsed().as_secs_f64());
+                }
+                println!(
+                    "{workload:<8} N = {grains:>6}, one process:          {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps)"
+                );
+            }
             let mut best = 0.0f64;
             for _ in 0..repeat {
                 let mut sim = Simulation::new(&case, None).expect("the benchmark's case builds");

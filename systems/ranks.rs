@@ -35,6 +35,8 @@ pub struct Ranks {
     roles: Vec<Role>,
     /// The moving grains held here (owned or ghosts), by id.
     held: Vec<u32>,
+    /// The ghosts of the last exchange, in id order.
+    ghosts: Vec<u32>,
     /// Rebuilds the exchange asked for, grains received on migration, and the springs (of
     /// touching pairs) that came with them.
     pub rebuilds: u64,
@@ -114,8 +116,19 @@ impl Ranks {
         let entities = grains.iter().map(|g| g.0).collect();
         let held =
             grains.iter().filter(|g| !g.2 && roles[g.1.id as usize] != Role::Away).map(|g| g.1.id as u32).collect();
-        let mut ranks =
-            Ranks { comm, rank, bricks, cutoff, entities, roles, held, rebuilds: 0, arrivals: 0, springs_carried: 0 };
+        let mut ranks = Ranks {
+            comm,
+            rank,
+            bricks,
+            cutoff,
+            entities,
+            roles,
+            held,
+            ghosts: Vec::new(),
+            rebuilds: 0,
+            arrivals: 0,
+            springs_carried: 0,
+        };
         mark(world, &ranks.roles);
         ranks.rebuild(world, &[]);
         Ok(ranks)
@@ -182,31 +195,54 @@ impl Ranks {
     /// Returns whether any rank's did, in which case nothing is exchanged (every rank stops).
     /// Collective.
     pub fn after_step(&mut self, world: &mut World, faulted: bool) -> bool {
-        let mut owned = self.owned(world);
-        let periodic = *world.resource::<Periodic>();
-        let here = {
-            let list = world.resource::<CellList>();
-            list.farthest_moved(owned.iter().map(|g| (g.id as u32, vec3(g.position))), &periodic)
-        };
+        // One pass over the owned grains: the farthest move since the build, and the grains
+        // near a face, which are all a step between rebuilds sends.
+        let (here, near) = self.scan(world);
         // One reduction a step: the farthest move and whether some rank faulted.
         let mut all = [0.0; 2];
         self.comm.all_reduce_into(&[here, f64::from(u8::from(faulted))][..], &mut all[..], SystemOperation::max());
         if all[1] > 0.0 {
             return true;
         }
-        let rebuild = world.resource::<CellList>().due(all[0]);
-        let mut histories = Vec::new();
-        if rebuild {
-            histories = self.histories(world);
-            self.bricks.migrate(&self.comm, self.rank, &mut owned, &mut histories);
-            let arrived: Vec<GrainState> =
-                owned.iter().filter(|g| self.roles[g.id as usize] != Role::Owned).copied().collect();
-            self.arrivals += arrived.len() as u64;
-            let came: std::collections::HashSet<u64> = arrived.iter().map(|g| g.id).collect();
-            self.springs_carried +=
-                histories.iter().filter(|h| h.involves_any(&came) && h.spring != [0.0; 3]).count() as u64;
-            self.write(world, &arrived);
+        if !world.resource::<CellList>().due(all[0]) {
+            let ghosts = self.bricks.ghosts(&self.comm, self.rank, &near, self.cutoff, Images::InBox);
+            self.write(world, &ghosts);
+            // Only ghosts come and go between rebuilds; both lists are in id order.
+            let ids: Vec<u32> = ghosts.iter().map(|g| g.id as u32).collect();
+            let (mut changed, mut old) = (Vec::new(), self.ghosts.iter().peekable());
+            for &i in &ids {
+                while let Some(&&gone) = old.peek().filter(|&&&o| o < i) {
+                    changed.push(gone);
+                    old.next();
+                }
+                if old.next_if_eq(&&i).is_none() {
+                    changed.push(i);
+                }
+            }
+            changed.extend(old.copied());
+            let now: std::collections::HashSet<u32> = ids.iter().copied().collect();
+            let changed: Vec<(Entity, Role)> = changed
+                .into_iter()
+                .map(|i| {
+                    let role = if now.contains(&i) { Role::Ghost } else { Role::Away };
+                    self.roles[i as usize] = role;
+                    (self.entities[i as usize], role)
+                })
+                .collect();
+            set_roles(world, changed);
+            self.ghosts = ids;
+            return false;
         }
+        let mut owned = self.owned(world);
+        let mut histories = self.histories(world);
+        self.bricks.migrate(&self.comm, self.rank, &mut owned, &mut histories);
+        let arrived: Vec<GrainState> =
+            owned.iter().filter(|g| self.roles[g.id as usize] != Role::Owned).copied().collect();
+        self.arrivals += arrived.len() as u64;
+        let came: std::collections::HashSet<u64> = arrived.iter().map(|g| g.id).collect();
+        self.springs_carried +=
+            histories.iter().filter(|h| h.involves_any(&came) && h.spring != [0.0; 3]).count() as u64;
+        self.write(world, &arrived);
         let ghosts = self.bricks.ghosts(&self.comm, self.rank, &owned, self.cutoff, Images::InBox);
         self.write(world, &ghosts);
         // The moving grains' roles anew (the fixed keep theirs): those held here before, away
@@ -235,12 +271,36 @@ impl Ranks {
                 .map(|&i| (self.entities[i as usize], self.roles[i as usize])),
         );
         set_roles(world, changed);
-        if rebuild {
-            let mut arrived: Vec<Candidate> = histories.iter().map(candidate).collect();
-            arrived.sort_by_key(|c| c.key.packed());
-            self.rebuild(world, &arrived);
-        }
+        self.ghosts = ghosts.iter().map(|g| g.id as u32).collect();
+        let mut arrived: Vec<Candidate> = histories.iter().map(candidate).collect();
+        arrived.sort_by_key(|c| c.key.packed());
+        self.rebuild(world, &arrived);
         false
+    }
+
+    /// The farthest squared move [m^2] of this rank's own moving grains since the list's last
+    /// build, and those of them within the cut-off of a face of a brick that has neighbours.
+    fn scan(&self, world: &mut World) -> (f64, Vec<GrainState>) {
+        let periodic = *world.resource::<Periodic>();
+        let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Moving>();
+        let list = world.resource::<CellList>();
+        let rates = world.get_resource::<DashpotRates>().map_or(&[][..], |r| &r.0[..]);
+        let (mut farthest, mut near) = (0.0f64, Vec::new());
+        let shared = self.bricks.px * self.bricks.py > 1;
+        for (id, x, u, w, s) in q.iter(world) {
+            farthest = farthest.max(list.farthest_moved(std::iter::once((id.0, x.0)), &periodic));
+            if shared && self.bricks.near_a_face(self.rank, array(x.0), self.cutoff) {
+                near.push(GrainState {
+                    id: id.0 as u64,
+                    position: array(x.0),
+                    velocity: array(u.0),
+                    spin: array(w.0),
+                    radius: 0.5 * s.diameter,
+                    rate: rates.get(id.0 as usize).copied().unwrap_or(0.0),
+                });
+            }
+        }
+        (farthest, near)
     }
 
     /// Brings rank 0's records of every moving grain up to date for a frame: their motion, and

@@ -91,6 +91,28 @@ impl Bricks {
         along(0, self.px) + self.px * along(1, self.py)
     }
 
+    /// Whether a centre `p` [m] lies within `cutoff` [m] of a face of `rank`'s brick along an
+    /// axis of more than one brick (measured from the brick's centre the short way round the
+    /// box, as [`Images::InBox`] sends): the owned grains a ghost exchange may send.
+    pub fn near_a_face(&self, rank: usize, p: [f64; 3], cutoff: f64) -> bool {
+        let at = [rank % self.px, rank / self.px];
+        (0..2).any(|d| {
+            let [lo, hi] = self.faces(d, at[d]);
+            let x = self.folded(d, at[d], p[d]);
+            [self.px, self.py][d] > 1 && (x >= hi - cutoff || x < lo + cutoff)
+        })
+    }
+
+    /// Coordinate `x` [m] along axis `d` taken the short way round the box from the centre of
+    /// brick `n` along it: a grain that crossed the seam since it was last given a rank (ranks
+    /// change at the contact list's rebuilds) is measured on the side it is near.
+    fn folded(&self, d: usize, n: usize, x: f64) -> f64 {
+        let [lo, hi] = self.faces(d, n);
+        let (c, l) = (0.5 * (lo + hi), self.length[d]);
+        let x = x - c;
+        c + x - l * (x / l).round()
+    }
+
     #[cfg(feature = "mpi")]
     /// The ghosts of `rank` from its owned grains `owned` and the other ranks', within `cutoff`
     /// [m] of its brick's faces (at most a brick's width), placed as `images` says. Collective:
@@ -150,15 +172,10 @@ impl Bricks {
             let mut received = Vec::new();
             for (tag, (to, from, shift, high)) in moves.into_iter().enumerate() {
                 let mut send = Vec::new();
-                // In the box, a grain may have crossed the seam since it was last given a rank
-                // (ranks change at the contact list's rebuilds): it is measured from this
-                // brick's centre the short way round the box, so that it goes to the neighbour
-                // it is near.
-                let at = |g: &GrainState| {
-                    let (c, l) = (0.5 * (lo + hi), self.length[d]);
-                    let x = g.position[d] - c;
-                    if in_box { c + x - l * (x / l).round() } else { g.position[d] }
-                };
+                // In the box, measured the short way round (see `folded`), so that a grain
+                // goes to the neighbour it is near.
+                let at =
+                    |g: &GrainState| if in_box { self.folded(d, [rx, ry][d], g.position[d]) } else { g.position[d] };
                 for g in sources.iter().filter(|g| if high { at(g) >= hi - cutoff } else { at(g) < lo + cutoff }) {
                     let mut g = *g;
                     g.position[d] += shift;

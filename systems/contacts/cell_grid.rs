@@ -32,7 +32,8 @@ const CELLS_PER_GRAIN: usize = 4;
 
 impl CellGrid {
     /// Every pair `(i, j)`, `i < j`, whose nearest periodic copies are closer than
-    /// `radius[i] + radius[j] + skin` [m], except those `skip` refuses; into `out` (cleared
+    /// `radius[i] + radius[j] + skin` [m], except those `skip` refuses, among the grains
+    /// `search` keeps (the others are neither binned nor searched); into `out` (cleared
     /// first), sorted by `i` then `j`. `x` [m] are the centres, `radius` [m] the radii. The
     /// grains are searched in shares on `threads` of `workers`' threads, and the shares' pairs
     /// joined in order: the list is the same on any number of threads.
@@ -54,7 +55,7 @@ impl CellGrid {
             return;
         }
         let width = 2.0 * radius.iter().copied().fold(0.0, f64::max) + skin;
-        self.bin(x, radius, width, periodic);
+        self.bin(x, radius, width, periodic, &search);
         let grid = &*self;
         let n = x.len();
         let shares = workers.rows(0..n, n, threads, |grains, _| {
@@ -105,7 +106,7 @@ impl CellGrid {
 
     /// Sorts the grains into cells at least `width` [m] on a side (counting sort by cell), with
     /// their centres and radii in the same order.
-    fn bin(&mut self, x: &[Vec3], radius: &[f64], width: f64, periodic: &Periodic) {
+    fn bin(&mut self, x: &[Vec3], radius: &[f64], width: f64, periodic: &Periodic, keep: &impl Fn(usize) -> bool) {
         let bounds = [periodic.x, periodic.y, None];
         let budget = CELLS_PER_GRAIN * x.len() + 27;
         for axis in 0..3 {
@@ -140,20 +141,27 @@ impl CellGrid {
         self.start.clear();
         self.start.resize(cells + 1, 0);
         self.cell_of.clear();
-        for p in x {
+        // Grains not kept (an MPI rank's away grains, whose records are stale) are in no cell.
+        let mut kept = 0;
+        for (i, p) in x.iter().enumerate() {
+            if !keep(i) {
+                self.cell_of.push(u32::MAX);
+                continue;
+            }
             let c = self.cell(p);
             self.cell_of.push(c as u32);
             self.start[c + 1] += 1;
+            kept += 1;
         }
         for c in 0..cells {
             self.start[c + 1] += self.start[c];
         }
         self.members.clear();
-        self.members.resize(x.len(), 0);
+        self.members.resize(kept, 0);
         let mut next = self.start[..cells].to_vec();
         self.packed.clear();
-        self.packed.resize(x.len(), [0.0; 4]);
-        for (i, &c) in self.cell_of.iter().enumerate() {
+        self.packed.resize(kept, [0.0; 4]);
+        for (i, &c) in self.cell_of.iter().enumerate().filter(|(_, c)| **c != u32::MAX) {
             let k = next[c as usize] as usize;
             self.members[k] = i as u32;
             self.packed[k] = [x[i].x, x[i].y, x[i].z, radius[i]];
@@ -332,6 +340,23 @@ mod tests {
         let expected: Vec<_> =
             brute_force(&x, &r, 1e-4, &periodic).into_iter().filter(|(i, j)| (i + j) % 2 == 1).collect();
         assert!(!expected.is_empty());
+        assert_eq!(found, expected);
+    }
+
+    #[test]
+    fn grains_left_out_of_the_search_are_in_no_pair_and_the_rest_keep_theirs() {
+        let extent = [6e-3, 6e-3, 4e-3];
+        let (x, r) = scatter(300, extent, 9);
+        let periodic = Periodic { x: Some((0.0, extent[0])), y: Some((0.0, extent[1])) };
+        let mut grid = CellGrid::default();
+        let mut found = Vec::new();
+        let keep = |i: usize| i % 3 != 0;
+        grid.close_pairs(&x, &r, 2e-4, &periodic, |_, _| false, keep, &mut found, &Workers::default(), 1);
+        let expected: Vec<_> = brute_force(&x, &r, 2e-4, &periodic)
+            .into_iter()
+            .filter(|&(i, j)| keep(i as usize) && keep(j as usize))
+            .collect();
+        assert!(expected.len() > 100, "only {} pairs to find", expected.len());
         assert_eq!(found, expected);
     }
 }
