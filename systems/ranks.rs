@@ -143,17 +143,7 @@ impl Ranks {
     fn owned(&self, world: &mut World) -> Vec<GrainState> {
         let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Moving>();
         let rates = world.get_resource::<DashpotRates>().map_or(&[][..], |r| &r.0[..]);
-        let mut owned: Vec<GrainState> = q
-            .iter(world)
-            .map(|(id, x, u, w, s)| GrainState {
-                id: id.0 as u64,
-                position: array(x.0),
-                velocity: array(u.0),
-                spin: array(w.0),
-                radius: 0.5 * s.diameter,
-                rate: rates.get(id.0 as usize).copied().unwrap_or(0.0),
-            })
-            .collect();
+        let mut owned: Vec<GrainState> = q.iter(world).map(|(id, x, u, w, s)| state(id, x, u, w, s, rates)).collect();
         owned.sort_by_key(|g| g.id);
         owned
     }
@@ -290,14 +280,7 @@ impl Ranks {
         for (id, x, u, w, s) in q.iter(world) {
             farthest = farthest.max(list.farthest_moved(std::iter::once((id.0, x.0)), &periodic));
             if shared && self.bricks.near_a_face(self.rank, array(x.0), self.cutoff) {
-                near.push(GrainState {
-                    id: id.0 as u64,
-                    position: array(x.0),
-                    velocity: array(u.0),
-                    spin: array(w.0),
-                    radius: 0.5 * s.diameter,
-                    rate: rates.get(id.0 as usize).copied().unwrap_or(0.0),
-                });
+                near.push(state(id, x, u, w, s, rates));
             }
         }
         (farthest, near)
@@ -459,6 +442,18 @@ impl Ranks {
         let mut partition = mpi::datatype::PartitionMut::new(&mut all[..], counts, displs);
         root.gather_varcount_into_root(mine, &mut partition);
         all
+    }
+}
+
+/// A moving grain's record as the exchange sends it, its dashpot rate from `rates` (by id).
+fn state(id: &ParticleId, x: &Position, u: &Velocity, w: &Spin, s: &Sphere, rates: &[f64]) -> GrainState {
+    GrainState {
+        id: id.0 as u64,
+        position: array(x.0),
+        velocity: array(u.0),
+        spin: array(w.0),
+        radius: 0.5 * s.diameter,
+        rate: rates.get(id.0 as usize).copied().unwrap_or(0.0),
     }
 }
 
