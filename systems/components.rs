@@ -113,6 +113,9 @@ pub struct Away;
 /// The grains a step moves: not fixed, and this rank's own (in one process, every moving grain).
 pub type Moving = (Without<Fixed>, Without<Ghost>, Without<Away>);
 
+/// The moving grains whose records are current here: this rank's own and its ghosts.
+pub type Held = (Without<Fixed>, Without<Away>);
+
 /// A fixed grain's velocity stencils (u, v, w locations) in a two-way coupled LES, built on
 /// first use and kept: the grain never moves, so its sampling and spreading weights never change.
 #[derive(Component, Clone, Debug, Default, PartialEq)]

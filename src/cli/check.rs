@@ -342,6 +342,7 @@ fn halo(case: &Case) -> f64 {
 
 /// The bricks `(x, y)` a run over `ranks` ranks cuts the case's periodic box into (those
 /// `--ranks` prints).
+#[cfg(feature = "mpi")]
 pub fn brick_grid(case: &Case, ranks: usize) -> Result<(usize, usize), String> {
     let (Some(px), Some(py)) = (case.domain.periodic_x, case.domain.periodic_y) else {
         return Err(format!(

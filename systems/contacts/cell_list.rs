@@ -15,7 +15,7 @@ use super::cell_grid::CellGrid;
 use super::model::WallModel;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
-use crate::components::{Away, Fixed, ParticleId, Position, Sphere};
+use crate::components::{Held, ParticleId, Position, Sphere};
 use crate::rows::{TABLES, id_range, threads_for};
 use crate::share::Role;
 use crate::stage_times::{StageTimes, start, stop};
@@ -205,7 +205,7 @@ pub fn refresh_cell_list(
     periodic: Res<Periodic>,
     mut threads: StepThreads,
     mut times: Option<ResMut<StageTimes>>,
-    q: Query<(&ParticleId, &Position), (With<Sphere>, Without<Fixed>, Without<Away>)>,
+    q: Query<(&ParticleId, &Position), (With<Sphere>, Held)>,
 ) {
     let begun = start(&mut times);
     let list = &mut *list;

@@ -9,7 +9,7 @@ use super::candidates::Candidates;
 use super::pair_list::{Candidate, PairKey};
 use super::periodic::Periodic;
 use super::surfaces::{SurfaceModel, SurfaceScene};
-use crate::components::{AddedMass, Away, Fixed, Force, ParticleId, Position, Sphere, Spin, Torque, Velocity};
+use crate::components::{AddedMass, Fixed, Force, Held, ParticleId, Position, Sphere, Spin, Torque, Velocity};
 use crate::resources::{Clock, Fault, FaultKind};
 use crate::rows::{TABLES, id_range, threads_for};
 use crate::stage_times::{StageTimes, start, stop};
@@ -120,7 +120,7 @@ fn unscaled(dashpots: (f64, f64), scale: f64) -> (f64, f64) {
 
 /// Computes the Hertz–Mindlin force of every candidate pair (supplement eqs. 22–30) and adds it
 /// into the grains' force and torque accumulators; `D` is the case's detector.
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mutable>>(
     clock: Res<Clock>,
     model: Res<ContactModel>,
@@ -136,7 +136,7 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     mut surfaces: Option<ResMut<SurfaceScene>>,
     mut q: Query<
         (&ParticleId, &Position, &Velocity, &Spin, &Sphere, Option<&AddedMass>, &mut Force, &mut Torque),
-        (Without<Fixed>, Without<Away>),
+        Held,
     >,
     // Every grain, away ones too, read only when the grains' constants are copied.
     all: Query<(&ParticleId, &Position, &Sphere, Option<&AddedMass>, Has<Fixed>)>,

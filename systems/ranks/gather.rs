@@ -1,0 +1,145 @@
+//! What rank 0 gathers from every rank: each frame's grains and contact tally, and the whole
+//! scene for a snapshot.
+
+use super::*;
+
+impl Ranks {
+    /// Brings rank 0's records of every moving grain up to date for a frame: their motion, and
+    /// the contact tally's per-grain entries and totals (each contact counted once, by the
+    /// owner of its first grain; the deepest overlap the largest of any rank's). Collective.
+    pub fn gather_frame(&self, world: &mut World) {
+        let tally =
+            world.get_resource::<ContactTally>().map(|t| (t.lowest_partner.clone(), t.firsts.clone(), t.deepest));
+        let grains = self.gather(world);
+        let mut extra = Vec::new();
+        if let Some((lowest, firsts, _)) = &tally {
+            for g in self.owned(world) {
+                let i = g.id as usize;
+                extra.extend([
+                    g.id as f64,
+                    lowest.get(i).copied().unwrap_or(f64::INFINITY),
+                    firsts.get(i).copied().unwrap_or(0) as f64,
+                ]);
+            }
+        }
+        let extra = self.gather_values(&extra);
+        let deepest = tally.as_ref().map_or(0.0, |t| t.2);
+        let mut deepest_all = 0.0;
+        self.comm.all_reduce_into(&deepest, &mut deepest_all, SystemOperation::max());
+        if self.rank != 0 {
+            return;
+        }
+        self.write(world, &grains);
+        if let Some(mut t) = world.get_resource_mut::<ContactTally>() {
+            let n = self.entities.len();
+            t.lowest_partner.resize(n, f64::INFINITY);
+            t.firsts.resize(n, 0);
+            for v in extra.chunks_exact(3) {
+                let i = v[0] as usize;
+                (t.lowest_partner[i], t.firsts[i]) = (v[1], v[2] as u32);
+            }
+            // Each contact is counted on the rank that owns its first grain.
+            t.touching = extra.chunks_exact(3).map(|v| v[2] as u64).sum();
+            t.deepest = deepest_all;
+        }
+    }
+
+    /// Makes rank 0's world the whole scene's for a snapshot: every moving grain's motion and
+    /// dashpot rate, and a contact list of every grain with every rank's contact histories
+    /// (the list a one process would hold, built now). Returns, on rank 0, rank 0's own list,
+    /// to put back once the snapshot is written ([`Self::after_snapshot`]), so that its rebuilds
+    /// stay in step with the other ranks'. Collective.
+    pub fn gather_snapshot(&self, world: &mut World) -> Option<CellList> {
+        let grains = self.gather(world);
+        let mut mine = Vec::new();
+        for h in self.histories(world) {
+            let b = match h.b {
+                Partner::Grain(j) => j as f64,
+                Partner::Wall(w) => -1.0 - w as f64,
+            };
+            mine.extend([h.a as f64, b, h.spring[0], h.spring[1], h.spring[2], h.damping]);
+        }
+        let all = self.gather_values(&mine);
+        if self.rank != 0 {
+            return None;
+        }
+        self.write(world, &grains);
+        let mut arrived: Vec<Candidate> = all
+            .chunks_exact(6)
+            .map(|v| {
+                let b = if v[1] < 0.0 { Partner::Wall((-1.0 - v[1]) as u32) } else { Partner::Grain(v[1] as u64) };
+                candidate(&PairHistory { a: v[0] as u64, b, spring: [v[2], v[3], v[4]], damping: v[5] })
+            })
+            .collect();
+        // A pair across a face is held by both its owners, to the bit the same.
+        arrived.sort_by_key(|c| c.key.packed());
+        arrived.dedup_by_key(|c| c.key.packed());
+        let periodic = *world.resource::<Periodic>();
+        let mut q = world.query_filtered::<(&ParticleId, &Position), Without<Fixed>>();
+        let moving: Vec<(u32, Vec3)> = q.iter(world).map(|(id, x)| (id.0, x.0)).collect();
+        let mut list = world.resource_mut::<CellList>();
+        let own = list.clone();
+        list.rebuild_shared(Vec::new(), moving.into_iter(), &arrived, &periodic, &Workers::default(), 1);
+        Some(own)
+    }
+
+    /// Puts back rank 0's own contact list after a snapshot ([`Self::gather_snapshot`]).
+    pub fn after_snapshot(&self, world: &mut World, own: Option<CellList>) {
+        if let Some(own) = own {
+            *world.resource_mut::<CellList>() = own;
+        }
+    }
+
+    /// Gathers every rank's own moving grains on rank 0, sorted by id (empty elsewhere).
+    /// Collective.
+    pub fn gather(&self, world: &mut World) -> Vec<GrainState> {
+        let mut mine = Vec::new();
+        for g in self.owned(world) {
+            mine.push(g.id as f64);
+            mine.extend(g.position.iter().chain(&g.velocity).chain(&g.spin));
+            mine.push(g.radius);
+            mine.push(g.rate);
+        }
+        let all = self.gather_values(&mine);
+        let three = |v: &[f64], o: usize| [v[o], v[o + 1], v[o + 2]];
+        let mut grains: Vec<GrainState> = all
+            .chunks_exact(12)
+            .map(|v| GrainState {
+                id: v[0] as u64,
+                position: three(v, 1),
+                velocity: three(v, 4),
+                spin: three(v, 7),
+                radius: v[10],
+                rate: v[11],
+            })
+            .collect();
+        grains.sort_by_key(|g| g.id);
+        grains
+    }
+
+    /// Every rank's `mine` one after another on rank 0, in rank order (empty elsewhere).
+    /// Collective.
+    fn gather_values(&self, mine: &[f64]) -> Vec<f64> {
+        let root = self.comm.process_at_rank(0);
+        let count = mine.len() as i32;
+        if self.rank != 0 {
+            root.gather_into(&count);
+            root.gather_varcount_into(mine);
+            return Vec::new();
+        }
+        let mut counts = vec![0i32; self.comm.size() as usize];
+        root.gather_into_root(&count, &mut counts[..]);
+        let displs: Vec<i32> = counts
+            .iter()
+            .scan(0, |acc, &c| {
+                let d = *acc;
+                *acc += c;
+                Some(d)
+            })
+            .collect();
+        let mut all = vec![0.0; counts.iter().sum::<i32>() as usize];
+        let mut partition = mpi::datatype::PartitionMut::new(&mut all[..], counts, displs);
+        root.gather_varcount_into_root(mine, &mut partition);
+        all
+    }
+}
