@@ -63,26 +63,39 @@ fn main() {
                     "{workload:<8} N = {grains:>6}, one process:          {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps)"
                 );
             }
-            let mut best = 0.0f64;
+            let (mut best, mut split) = (0.0f64, [0.0f64; 2]);
             for _ in 0..repeat {
                 let mut sim = Simulation::new(&case, None).expect("the benchmark's case builds");
                 let mut ranks = Ranks::new(sim.world_mut(), world.duplicate(), size, 1).expect("the scene is shared");
                 world.barrier();
                 let began = Instant::now();
+                // Where a rank's time goes: its schedule's step, and the exchange after it
+                // (which includes waiting for the slower rank at the step's reduction).
+                let mut exchange = 0.0;
                 for _ in 0..steps {
                     if let Some(f) = sim.step_once() {
                         panic!("{workload} N = {n}, rank {rank}: {f}");
                     }
+                    let t = Instant::now();
                     assert!(!ranks.after_step(sim.world_mut(), false), "a rank faulted");
+                    exchange += t.elapsed().as_secs_f64();
                 }
                 let here = began.elapsed().as_secs_f64();
                 let mut slowest = 0.0;
                 world.all_reduce_into(&here, &mut slowest, SystemOperation::max());
-                best = best.max(grains as f64 * steps as f64 / slowest);
+                let rate = grains as f64 * steps as f64 / slowest;
+                if rate > best {
+                    (best, split) = (rate, [here - exchange, exchange]);
+                }
             }
+            let mut splits = vec![0.0f64; 2 * size];
+            world.all_gather_into(&split[..], &mut splits[..]);
             if rank == 0 {
+                let per_rank: Vec<String> =
+                    splits.chunks(2).map(|s| format!("step {:.2} s + exchange {:.2} s", s[0], s[1])).collect();
                 println!(
-                    "{workload:<8} N = {grains:>6}, {size} rank(s) ({size} x 1): {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps)"
+                    "{workload:<8} N = {grains:>6}, {size} rank(s) ({size} x 1): {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps; by rank: {})",
+                    per_rank.join(", ")
                 );
             }
         }
