@@ -9,7 +9,7 @@
 //! counts a ghost's bytes from here).
 
 #[cfg(feature = "mpi")]
-use mpi::{point_to_point::send_receive_into_with_tags, topology::SimpleCommunicator, traits::*};
+use mpi::{point_to_point::MatchedReceiveVec, topology::SimpleCommunicator, traits::*};
 
 /// What a contact needs of a grain: its id, centre [m], velocity [m/s], spin [rad/s], radius [m]
 /// and its dashpot rate times the step at the last step [-] (which scales its contacts' dashpots
@@ -98,8 +98,13 @@ impl Bricks {
         let at = [rank % self.px, rank / self.px];
         (0..2).any(|d| {
             let [lo, hi] = self.faces(d, at[d]);
+            // A centre inside the brick's interior is far from its faces (and from the seam,
+            // so the fold would leave it as it is): most grains stop here.
+            if [self.px, self.py][d] == 1 || (p[d] >= lo + cutoff && p[d] < hi - cutoff) {
+                return false;
+            }
             let x = self.folded(d, at[d], p[d]);
-            [self.px, self.py][d] > 1 && (x >= hi - cutoff || x < lo + cutoff)
+            x >= hi - cutoff || x < lo + cutoff
         })
     }
 
@@ -181,25 +186,15 @@ impl Bricks {
                     g.position[d] += shift;
                     g.write(&mut send);
                 }
-                // The counts first: how many values the partner sends.
-                let mut count = [0u64];
-                send_receive_into_with_tags(
-                    &[send.len() as u64][..],
-                    &world.process_at_rank(to as i32),
-                    (4 * d + 2 * tag) as i32,
-                    &mut count[..],
-                    &world.process_at_rank(from as i32),
-                    (4 * d + 2 * tag) as i32,
-                );
-                let mut recv = vec![0.0; count[0] as usize];
-                send_receive_into_with_tags(
-                    &send[..],
-                    &world.process_at_rank(to as i32),
-                    (4 * d + 2 * tag + 1) as i32,
-                    &mut recv[..],
-                    &world.process_at_rank(from as i32),
-                    (4 * d + 2 * tag + 1) as i32,
-                );
+                // One message each way: the receiver learns its length by probing for it.
+                let tag = (2 * d + tag) as i32;
+                let recv: Vec<f64> = mpi::request::scope(|scope| {
+                    let sent = world.process_at_rank(to as i32).immediate_send_with_tag(scope, &send[..], tag);
+                    let probed = world.process_at_rank(from as i32).matched_probe_with_tag(tag);
+                    let (recv, _) = probed.matched_receive_vec::<f64>();
+                    sent.wait();
+                    recv
+                });
                 received.extend(recv.chunks_exact(WIRE).map(GrainState::read));
             }
             ghosts.extend(received);
