@@ -7,6 +7,7 @@
 mod common;
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
+use saltus::systems::contacts::ContactTally;
 use saltus::systems::ranks::Ranks;
 use saltus::systems::run::Simulation;
 
@@ -58,17 +59,25 @@ fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus
     let (rank, size) = (world.rank() as usize, world.size() as usize);
     let steps = 400;
     // The whole scene in one process, on rank 0.
+    // The contact tally (contacts touching, each grain's lowest partner), as frames count it.
+    let tallied = |sim: &mut Simulation| sim.world_mut().init_resource::<ContactTally>();
+    let tally = |sim: &Simulation| {
+        let t = sim.world().resource::<ContactTally>();
+        (t.touching, t.lowest_partner.clone())
+    };
     let whole = (rank == 0).then(|| {
         let mut sim = Simulation::new(case, None).expect("the case builds");
+        tallied(&mut sim);
         for _ in 0..steps {
             assert!(sim.step_once().is_none(), "the one-process run faulted");
         }
-        sim.particles()
+        (sim.particles(), tally(&sim))
     });
     let mut wrong = 0u64;
     for px in (1..=size).filter(|p| size % p == 0) {
         let py = size / px;
         let mut sim = Simulation::new(case, None).expect("the case builds");
+        tallied(&mut sim);
         let mut ranks = Ranks::new(sim.world_mut(), world.duplicate(), px, py).expect("the scene is shared");
         for step in 0..steps {
             if let Some(fault) = sim.step_once() {
@@ -81,7 +90,17 @@ fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus
         world.all_reduce_into(&moved[..], &mut total[..], SystemOperation::sum());
         moved = total;
         let shared = ranks.gather(sim.world_mut());
-        if let Some(whole) = &whole {
+        ranks.gather_frame(sim.world_mut());
+        if let Some((whole, (touching, lowest))) = &whole {
+            // Only the moving grains' lowest partners are the tally's (a fixed grain's is none).
+            let moving_lowest = |l: &[f64]| shared.iter().map(|g| l[g.id as usize]).collect::<Vec<_>>();
+            let (t, l) = tally(&sim);
+            if t != *touching || moving_lowest(&l) != moving_lowest(lowest) {
+                println!(
+                    "{scene}, {px} x {py}: contact tally {t} touching against {touching} in one process, or the lowest partners differ"
+                );
+                wrong += 1;
+            }
             let moving: Vec<_> = whole.iter().filter(|p| p.velocity.norm() > 0.0).collect();
             let same = shared.len() == moving.len()
                 && shared.iter().zip(&moving).all(|(g, p)| {

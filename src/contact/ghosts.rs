@@ -25,14 +25,14 @@ pub struct GrainState {
 }
 
 /// Values of one grain on the wire (the id as an f64, exact below 2^53).
-pub(crate) const WIRE: usize = 12;
+pub const WIRE: usize = 12;
 /// Bytes of one ghost grain sent: id, position, velocity, spin, radius and dashpot rate.
 pub const GHOST_BYTES: usize = WIRE * std::mem::size_of::<f64>();
 
 impl GrainState {
     /// Appends the grain's wire values to `out`.
     #[cfg(feature = "mpi")]
-    pub(crate) fn write(&self, out: &mut Vec<f64>) {
+    pub fn write(&self, out: &mut Vec<f64>) {
         out.push(self.id as f64);
         out.extend(self.position.iter().chain(&self.velocity).chain(&self.spin));
         out.push(self.radius);
@@ -41,7 +41,7 @@ impl GrainState {
 
     /// The grain of its wire values.
     #[cfg(feature = "mpi")]
-    pub(crate) fn read(v: &[f64]) -> Self {
+    pub fn read(v: &[f64]) -> Self {
         let three = |o: usize| [v[o], v[o + 1], v[o + 2]];
         GrainState {
             id: v[0] as u64,

@@ -47,23 +47,25 @@ impl PairHistory {
 }
 
 /// Values of one history on the wire: a, b (a wall as -1 - its index), spring, damping.
-#[cfg(feature = "mpi")]
-const HISTORY_WIRE: usize = 6;
-#[cfg(feature = "mpi")]
-fn write_history(h: &PairHistory, out: &mut Vec<f64>) {
-    out.push(h.a as f64);
-    out.push(match h.b {
-        Partner::Grain(id) => id as f64,
-        Partner::Wall(w) => -1.0 - w as f64,
-    });
-    out.extend(h.spring);
-    out.push(h.damping);
-}
+pub const HISTORY_WIRE: usize = 6;
 
-#[cfg(feature = "mpi")]
-fn read_history(v: &[f64]) -> PairHistory {
-    let b = if v[1] < 0.0 { Partner::Wall((-1.0 - v[1]) as u32) } else { Partner::Grain(v[1] as u64) };
-    PairHistory { a: v[0] as u64, b, spring: [v[2], v[3], v[4]], damping: v[5] }
+impl PairHistory {
+    /// Appends the history's wire values to `out`.
+    pub fn write(&self, out: &mut Vec<f64>) {
+        out.push(self.a as f64);
+        out.push(match self.b {
+            Partner::Grain(id) => id as f64,
+            Partner::Wall(w) => -1.0 - w as f64,
+        });
+        out.extend(self.spring);
+        out.push(self.damping);
+    }
+
+    /// The history of its wire values.
+    pub fn read(v: &[f64]) -> Self {
+        let b = if v[1] < 0.0 { Partner::Wall((-1.0 - v[1]) as u32) } else { Partner::Grain(v[1] as u64) };
+        PairHistory { a: v[0] as u64, b, spring: [v[2], v[3], v[4]], damping: v[5] }
+    }
 }
 
 /// Keeps the histories with a grain of `owned` in them, each key once (the first met), in key
@@ -72,7 +74,7 @@ pub fn keep_owned(owned: &[GrainState], histories: &mut Vec<PairHistory>) {
     let ids: HashSet<u64> = owned.iter().map(|g| g.id).collect();
     histories.retain(|h| h.involves_any(&ids));
     // A stable sort keeps the first of equal keys first; the copies are equal anyway.
-    histories.sort_by(|x, y| x.key().cmp(&y.key()));
+    histories.sort_by_key(PairHistory::key);
     histories.dedup_by(|later, first| later.key() == first.key());
 }
 
@@ -130,7 +132,7 @@ impl Bricks {
                 }
                 let ids: HashSet<u64> = leaving.iter().map(|g| g.id).collect();
                 for h in histories.iter().filter(|h| h.involves_any(&ids)) {
-                    write_history(h, &mut send);
+                    h.write(&mut send);
                 }
                 let (to, from) = (neighbour(s), neighbour(-s));
                 let mut count = [0u64];
@@ -155,7 +157,7 @@ impl Bricks {
                 let grains = recv[0] as usize;
                 let (g_part, h_part) = recv[1..].split_at(grains * WIRE);
                 owned.extend(g_part.chunks_exact(WIRE).map(GrainState::read));
-                histories.extend(h_part.chunks_exact(HISTORY_WIRE).map(read_history));
+                histories.extend(h_part.chunks_exact(HISTORY_WIRE).map(PairHistory::read));
             }
         }
         owned.sort_by_key(|g| g.id);

@@ -123,10 +123,10 @@ impl CellList {
 }
 
 impl CellList {
-    /// The largest squared distance [m^2] any of `grains` (id, centre [m]) has moved since the
-    /// last build: over ranks, each rank's share of the test of a rebuild.
-    pub fn farthest_moved(&self, grains: impl Iterator<Item = (u32, Vec3)>, periodic: &Periodic) -> f64 {
-        grains.map(|(i, x)| periodic.nearest(x - self.built_at[i as usize]).norm_squared()).fold(0.0, f64::max)
+    /// The squared distance [m^2] grain `i`, now at `x` [m], has moved since the last build:
+    /// over ranks, each rank's share of the test of a rebuild.
+    pub fn moved_squared(&self, i: u32, x: Vec3, periodic: &Periodic) -> f64 {
+        periodic.nearest(x - self.built_at[i as usize]).norm_squared()
     }
 
     /// Reach beyond touching within which pairs are listed [m].

@@ -2,6 +2,8 @@
 //! scene for a snapshot.
 
 use super::*;
+use saltus_kernels::contact::ghosts::WIRE;
+use saltus_kernels::contact::migration::HISTORY_WIRE;
 
 impl Ranks {
     /// Brings rank 0's records of every moving grain up to date for a frame: their motion, and
@@ -13,13 +15,13 @@ impl Ranks {
         let grains = self.gather(world);
         let mut extra = Vec::new();
         if let Some((lowest, firsts, _)) = &tally {
-            for g in self.owned(world) {
-                let i = g.id as usize;
-                extra.extend([
-                    g.id as f64,
-                    lowest.get(i).copied().unwrap_or(f64::INFINITY),
-                    firsts.get(i).copied().unwrap_or(0) as f64,
-                ]);
+            // Every grain owned here during the step the tally is of, fixed ones too: a fixed
+            // grain with the lower id is its contact's first grain.
+            let moving = self.counted.as_ref().unwrap_or(&self.owned_ids);
+            let fixed = self.fixed_owned.iter();
+            for i in moving.iter().chain(fixed).map(|&i| i as usize) {
+                let low = lowest.get(i).copied().unwrap_or(f64::INFINITY);
+                extra.extend([i as f64, low, firsts.get(i).copied().unwrap_or(0) as f64]);
             }
         }
         let extra = self.gather_values(&extra);
@@ -53,24 +55,15 @@ impl Ranks {
         let grains = self.gather(world);
         let mut mine = Vec::new();
         for h in self.histories(world) {
-            let b = match h.b {
-                Partner::Grain(j) => j as f64,
-                Partner::Wall(w) => -1.0 - w as f64,
-            };
-            mine.extend([h.a as f64, b, h.spring[0], h.spring[1], h.spring[2], h.damping]);
+            h.write(&mut mine);
         }
         let all = self.gather_values(&mine);
         if self.rank != 0 {
             return None;
         }
         self.write(world, &grains);
-        let mut arrived: Vec<Candidate> = all
-            .chunks_exact(6)
-            .map(|v| {
-                let b = if v[1] < 0.0 { Partner::Wall((-1.0 - v[1]) as u32) } else { Partner::Grain(v[1] as u64) };
-                candidate(&PairHistory { a: v[0] as u64, b, spring: [v[2], v[3], v[4]], damping: v[5] })
-            })
-            .collect();
+        let mut arrived: Vec<Candidate> =
+            all.chunks_exact(HISTORY_WIRE).map(|v| candidate(&PairHistory::read(v))).collect();
         // A pair across a face is held by both its owners, to the bit the same.
         arrived.sort_by_key(|c| c.key.packed());
         arrived.dedup_by_key(|c| c.key.packed());
@@ -95,24 +88,9 @@ impl Ranks {
     pub fn gather(&self, world: &mut World) -> Vec<GrainState> {
         let mut mine = Vec::new();
         for g in self.owned(world) {
-            mine.push(g.id as f64);
-            mine.extend(g.position.iter().chain(&g.velocity).chain(&g.spin));
-            mine.push(g.radius);
-            mine.push(g.rate);
+            g.write(&mut mine);
         }
-        let all = self.gather_values(&mine);
-        let three = |v: &[f64], o: usize| [v[o], v[o + 1], v[o + 2]];
-        let mut grains: Vec<GrainState> = all
-            .chunks_exact(12)
-            .map(|v| GrainState {
-                id: v[0] as u64,
-                position: three(v, 1),
-                velocity: three(v, 4),
-                spin: three(v, 7),
-                radius: v[10],
-                rate: v[11],
-            })
-            .collect();
+        let mut grains: Vec<GrainState> = self.gather_values(&mine).chunks_exact(WIRE).map(GrainState::read).collect();
         grains.sort_by_key(|g| g.id);
         grains
     }

@@ -35,10 +35,16 @@ pub struct Ranks {
     entities: Vec<Entity>,
     /// This rank's role of each grain, by particle id.
     roles: Vec<Role>,
-    /// The moving grains held here (owned or ghosts), by id.
-    held: Vec<u32>,
-    /// The ghosts of the last exchange, in id order.
+    /// The moving grains owned here since the last rebuild, and the ghosts of the last
+    /// exchange, in id order: together the moving grains held here.
+    owned_ids: Vec<u32>,
     ghosts: Vec<u32>,
+    /// After a step that rebuilt, the moving grains owned here during it, whose contacts the
+    /// step's tally holds (the grains that moved in had theirs counted on their old ranks);
+    /// `None` after a step that did not.
+    counted: Option<Vec<u32>>,
+    /// The fixed grains owned here (they never change rank).
+    fixed_owned: Vec<u32>,
     /// Rebuilds the exchange asked for, grains received on migration, and the springs (of
     /// touching pairs) that came with them.
     pub rebuilds: u64,
@@ -75,20 +81,8 @@ impl Ranks {
         let skin = list.skin();
         let bricks = Bricks { origin: [x.0, y.0], length: [x.1 - x.0, y.1 - y.0], px, py };
         let mut q = world.query::<(Entity, &ParticleId, &Position, &Velocity, &Spin, &Sphere, Has<Fixed>)>();
-        let mut grains: Vec<(Entity, GrainState, bool)> = q
-            .iter(world)
-            .map(|(e, id, x, u, w, s, fixed)| {
-                let g = GrainState {
-                    id: id.0 as u64,
-                    position: array(x.0),
-                    velocity: array(u.0),
-                    spin: array(w.0),
-                    radius: 0.5 * s.diameter,
-                    rate: 0.0,
-                };
-                (e, g, fixed)
-            })
-            .collect();
+        let mut grains: Vec<(Entity, GrainState, bool)> =
+            q.iter(world).map(|(e, id, x, u, w, s, fixed)| (e, state(id, x, u, w, s, &[]), fixed)).collect();
         grains.sort_by_key(|g| g.1.id);
         let d_max = grains.iter().map(|g| 2.0 * g.1.radius).fold(0.0, f64::max);
         let cutoff = d_max + skin;
@@ -116,8 +110,17 @@ impl Ranks {
             }
         }
         let entities = grains.iter().map(|g| g.0).collect();
-        let held =
-            grains.iter().filter(|g| !g.2 && roles[g.1.id as usize] != Role::Away).map(|g| g.1.id as u32).collect();
+        let moving = |role: Role| -> Vec<u32> {
+            grains.iter().filter(|g| !g.2 && roles[g.1.id as usize] == role).map(|g| g.1.id as u32).collect()
+        };
+        let (owned_ids, ghosts) = (moving(Role::Owned), moving(Role::Ghost));
+        let fixed_owned =
+            grains.iter().filter(|g| g.2 && roles[g.1.id as usize] == Role::Owned).map(|g| g.1.id as u32).collect();
+        let held: Vec<(u32, Vec3)> = grains
+            .iter()
+            .filter(|g| !g.2 && roles[g.1.id as usize] != Role::Away)
+            .map(|g| (g.1.id as u32, vec3(g.1.position)))
+            .collect();
         let mut ranks = Ranks {
             comm,
             rank,
@@ -125,14 +128,16 @@ impl Ranks {
             cutoff,
             entities,
             roles,
-            held,
-            ghosts: Vec::new(),
+            owned_ids,
+            ghosts,
+            counted: None,
+            fixed_owned,
             rebuilds: 0,
             arrivals: 0,
             springs_carried: 0,
         };
         mark(world, &ranks.roles);
-        ranks.rebuild(world, &[]);
+        ranks.rebuild(world, held, &[]);
         Ok(ranks)
     }
 
@@ -167,15 +172,10 @@ impl Ranks {
         }
     }
 
-    /// Rebuilds the contact list for this rank's roles, carrying `arrived` histories into it.
-    fn rebuild(&mut self, world: &mut World, arrived: &[Candidate]) {
+    /// Rebuilds the contact list for this rank's roles from the moving grains held here
+    /// (`held`: id, centre [m]), carrying `arrived` histories into it.
+    fn rebuild(&mut self, world: &mut World, held: Vec<(u32, Vec3)>, arrived: &[Candidate]) {
         let periodic = *world.resource::<Periodic>();
-        let mut q = world.query_filtered::<(&ParticleId, &Position), Without<Fixed>>();
-        let held: Vec<(u32, Vec3)> = q
-            .iter(world)
-            .filter(|(id, _)| self.roles[id.0 as usize] != Role::Away)
-            .map(|(id, x)| (id.0, x.0))
-            .collect();
         let roles = self.roles.clone();
         let mut list = world.resource_mut::<CellList>();
         list.rebuild_shared(roles, held.into_iter(), arrived, &periodic, &Workers::default(), 1);
@@ -190,6 +190,7 @@ impl Ranks {
         // One pass over the owned grains: the farthest move since the build, and the grains
         // near a face, which are all a step between rebuilds sends.
         let (here, near) = self.scan(world);
+        self.counted = None;
         // One reduction a step: the farthest move and whether some rank faulted.
         let mut all = [0.0; 2];
         self.comm.all_reduce_into(&[here, f64::from(u8::from(faulted))][..], &mut all[..], SystemOperation::max());
@@ -199,30 +200,9 @@ impl Ranks {
         if !world.resource::<CellList>().due(all[0]) {
             let ghosts = self.bricks.ghosts(&self.comm, self.rank, &near, self.cutoff, Images::InBox);
             self.write(world, &ghosts);
-            // Only ghosts come and go between rebuilds; both lists are in id order.
+            // Only ghosts come and go between rebuilds.
             let ids: Vec<u32> = ghosts.iter().map(|g| g.id as u32).collect();
-            let (mut changed, mut old) = (Vec::new(), self.ghosts.iter().peekable());
-            for &i in &ids {
-                while let Some(&&gone) = old.peek().filter(|&&&o| o < i) {
-                    changed.push(gone);
-                    old.next();
-                }
-                if old.next_if_eq(&&i).is_none() {
-                    changed.push(i);
-                }
-            }
-            changed.extend(old.copied());
-            let now: std::collections::HashSet<u32> = ids.iter().copied().collect();
-            let changed: Vec<(Entity, Role)> = changed
-                .into_iter()
-                .map(|i| {
-                    let role = if now.contains(&i) { Role::Ghost } else { Role::Away };
-                    self.roles[i as usize] = role;
-                    (self.entities[i as usize], role)
-                })
-                .collect();
-            set_roles(world, changed);
-            self.ghosts = ids;
+            self.set_moving_roles(world, None, ids);
             return false;
         }
         let mut owned = self.owned(world);
@@ -237,37 +217,46 @@ impl Ranks {
         self.write(world, &arrived);
         let ghosts = self.bricks.ghosts(&self.comm, self.rank, &owned, self.cutoff, Images::InBox);
         self.write(world, &ghosts);
-        // The moving grains' roles anew (the fixed keep theirs): those held here before, away
-        // unless owned or a ghost now; only the grains whose role changed are marked again.
-        let before: Vec<(u32, Role)> = self.held.iter().map(|&i| (i, self.roles[i as usize])).collect();
-        for &(i, _) in &before {
-            self.roles[i as usize] = Role::Away;
-        }
-        for g in &owned {
-            self.roles[g.id as usize] = Role::Owned;
-        }
-        for g in &ghosts {
-            self.roles[g.id as usize] = Role::Ghost;
-        }
-        let mut changed: Vec<(Entity, Role)> = before
-            .iter()
-            .filter(|&&(i, was)| self.roles[i as usize] != was)
-            .map(|&(i, _)| (self.entities[i as usize], self.roles[i as usize]))
-            .collect();
-        let was_held: std::collections::HashSet<u32> = self.held.iter().copied().collect();
-        self.held = owned.iter().chain(&ghosts).map(|g| g.id as u32).collect();
-        changed.extend(
-            self.held
-                .iter()
-                .filter(|i| !was_held.contains(i))
-                .map(|&i| (self.entities[i as usize], self.roles[i as usize])),
-        );
-        set_roles(world, changed);
-        self.ghosts = ghosts.iter().map(|g| g.id as u32).collect();
+        let held = owned.iter().chain(&ghosts).map(|g| (g.id as u32, vec3(g.position))).collect();
+        let ids = |grains: &[GrainState]| grains.iter().map(|g| g.id as u32).collect();
+        self.set_moving_roles(world, Some(ids(&owned)), ids(&ghosts));
         let mut arrived: Vec<Candidate> = histories.iter().map(candidate).collect();
         arrived.sort_by_key(|c| c.key.packed());
-        self.rebuild(world, &arrived);
+        self.rebuild(world, held, &arrived);
         false
+    }
+
+    /// Gives the moving grains their roles from the ghosts and, at a rebuild, the grains owned
+    /// here (`owned`; `None` between rebuilds, when only ghosts come and go), each in id order;
+    /// the fixed keep theirs. A moving grain held here before and now neither is away; only the
+    /// grains whose role changed are marked again, so a step between rebuilds costs its ghosts.
+    fn set_moving_roles(&mut self, world: &mut World, owned: Option<Vec<u32>>, ghosts: Vec<u32>) {
+        let old_owned = if owned.is_some() { &self.owned_ids[..] } else { &[] };
+        let new_owned = owned.as_deref().unwrap_or(&[]);
+        // Every grain whose role may change, with its role before (the first entry of an id).
+        let mut before: Vec<(u32, Role)> = (self.ghosts.iter().chain(old_owned).chain(&ghosts).chain(new_owned))
+            .map(|&i| (i, self.roles[i as usize]))
+            .collect();
+        before.sort_by_key(|b| b.0);
+        before.dedup_by_key(|b| b.0);
+        for &i in self.ghosts.iter().chain(old_owned) {
+            self.roles[i as usize] = Role::Away;
+        }
+        for &i in new_owned {
+            self.roles[i as usize] = Role::Owned;
+        }
+        for &i in &ghosts {
+            self.roles[i as usize] = Role::Ghost;
+        }
+        let changed = before
+            .into_iter()
+            .filter(|&(i, was)| self.roles[i as usize] != was)
+            .map(|(i, _)| (self.entities[i as usize], self.roles[i as usize]));
+        set_roles(world, changed.collect::<Vec<_>>());
+        if let Some(owned) = owned {
+            self.counted = Some(std::mem::replace(&mut self.owned_ids, owned));
+        }
+        self.ghosts = ghosts;
     }
 
     /// The farthest squared move [m^2] of this rank's own moving grains since the list's last
@@ -280,7 +269,7 @@ impl Ranks {
         let (mut farthest, mut near) = (0.0f64, Vec::new());
         let shared = self.bricks.px * self.bricks.py > 1;
         for (id, x, u, w, s) in q.iter(world) {
-            farthest = farthest.max(list.farthest_moved(std::iter::once((id.0, x.0)), &periodic));
+            farthest = farthest.max(list.moved_squared(id.0, x.0, &periodic));
             if shared && self.bricks.near_a_face(self.rank, array(x.0), self.cutoff) {
                 near.push(state(id, x, u, w, s, rates));
             }
