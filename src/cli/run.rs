@@ -1,7 +1,7 @@
 //! `saltus run`: a case to its end (or from a snapshot), with a progress bar, a summary, and
 //! an orderly stop on SIGINT / SIGTERM.
 
-use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside, load, refuse};
+use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside, load};
 use indicatif::{ProgressBar, ProgressStyle};
 use saltus::case::Case;
 use saltus::systems::resources::FaultKind;
@@ -45,6 +45,30 @@ pub(super) fn run(case_path: Option<&Path>, out: Option<&Path>, end: Option<f64>
     run_then(case_path, out, end, continuity, |_, _, _| ExitCode::SUCCESS)
 }
 
+/// What a run starts from: the case (with `--end` applied and checked), its text, and the
+/// output file; or the refusal of a bad argument or case.
+pub(super) fn prepare(
+    case_path: Option<&Path>,
+    out: Option<&Path>,
+    end: Option<f64>,
+    continuity: &Continuity,
+) -> Result<(Case, String, PathBuf), String> {
+    if let Some(t) = continuity.checkpoint_every.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        return Err(format!("--checkpoint-every: {t} s; allowed: a positive, finite number of simulated seconds"));
+    }
+    let (mut case, text) = load(case_path).map_err(|e| e.to_string())?;
+    if let Some(end) = end {
+        case.time.end = end;
+        case.validate().map_err(|e| e.to_string())?;
+    }
+    let default_out = PathBuf::from(case.output_path());
+    let out = out.map(Path::to_path_buf).unwrap_or_else(|| match continuity.resume {
+        Some(_) => beside(&default_out, "resumed.mcap"),
+        None => default_out,
+    });
+    Ok((case, text, out))
+}
+
 /// Runs a case and, when it succeeds, hands the finished simulation to `after`.
 pub(super) fn run_then(
     case_path: Option<&Path>,
@@ -53,25 +77,13 @@ pub(super) fn run_then(
     continuity: Continuity,
     after: impl FnOnce(&Case, &Simulation, f64) -> ExitCode,
 ) -> ExitCode {
-    if let Some(t) = continuity.checkpoint_every.filter(|t| !(t.is_finite() && *t > 0.0)) {
-        eprintln!("error: --checkpoint-every: {t} s; allowed: a positive, finite number of simulated seconds");
-        return ExitCode::from(EXIT_BAD_INPUT);
-    }
-    let (mut case, text) = match load(case_path) {
-        Ok(c) => c,
-        Err(e) => return refuse(&e),
-    };
-    if let Some(end) = end {
-        case.time.end = end;
-        if let Err(e) = case.validate() {
-            return refuse(&e);
+    let (case, text, out) = match prepare(case_path, out, end, &continuity) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_BAD_INPUT);
         }
-    }
-    let default_out = PathBuf::from(case.output_path());
-    let out = out.map(Path::to_path_buf).unwrap_or_else(|| match continuity.resume {
-        Some(_) => beside(&default_out, "resumed.mcap"),
-        None => default_out.clone(),
-    });
+    };
     let built = match &continuity.resume {
         Some(snapshot) => Simulation::resume(&case, snapshot, Some((&out, &text))),
         None => Simulation::new(&case, Some((&out, &text))),

@@ -8,7 +8,8 @@
 //! own, surfaces other than planes and saltation statistics are not shared yet, and are refused
 //! by name.
 
-use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside, load};
+use super::run::{Continuity, prepare};
+use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside};
 use mpi::traits::*;
 use saltus::case::{Case, FluidKind};
 use saltus::systems::contacts::ContactTally;
@@ -17,7 +18,7 @@ use saltus::systems::recorder::Recorder;
 use saltus::systems::recorder::frame_due;
 use saltus::systems::resources::FaultKind;
 use saltus::systems::run::{RunError, Simulation};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -73,24 +74,14 @@ pub fn run(
             eprintln!("{line}");
         }
     };
-    if let Some(t) = checkpoint_every.filter(|t| !(t.is_finite() && *t > 0.0)) {
-        say(&format!("error: --checkpoint-every: {t} s; allowed: a positive, finite number of simulated seconds"));
-        return ExitCode::from(EXIT_BAD_INPUT);
-    }
-    let (mut case, text) = match load(case_path) {
-        Ok(c) => c,
+    let continuity = Continuity { checkpoint_every, resume: resume.map(Path::to_path_buf) };
+    let (case, text, out) = match prepare(case_path, out, end, &continuity) {
+        Ok(p) => p,
         Err(e) => {
             say(&format!("error: {e}"));
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
-    if let Some(end) = end {
-        case.time.end = end;
-        if let Err(e) = case.validate() {
-            say(&format!("error: {e}"));
-            return ExitCode::from(EXIT_BAD_INPUT);
-        }
-    }
     if let Some(why) = unshareable(&case) {
         say(&format!("error: {why}"));
         return ExitCode::from(EXIT_BAD_INPUT);
@@ -102,11 +93,6 @@ pub fn run(
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
-    let default_out = PathBuf::from(case.output_path());
-    let out = out.map(Path::to_path_buf).unwrap_or_else(|| match resume {
-        Some(_) => beside(&default_out, "resumed.mcap"),
-        None => default_out.clone(),
-    });
     let output = (rank == 0).then_some((out.as_path(), text.as_str()));
     let built = match resume {
         Some(snapshot) => Simulation::resume(&case, snapshot, output),
