@@ -1,7 +1,8 @@
 //! The LES's mean flow over a frozen bed of grains against the rough-wall log law: the docs'
 //! near-bed table, one row per candidate of grid, box and kernel.
 //!
-//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;NAME] [--perturbation 0.15]`
+//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;NAME] [--perturbation 0.15]
+//! [--fluid-step SECONDS]`
 //!
 //! Each candidate is `cases/saltation_les_mobile_t2.toml` with every grain fixed (the bed
 //! tiled across the span when the box is wider), started from the rough-wall log law over the
@@ -34,6 +35,8 @@ struct Candidate {
     name: &'static str,
     kernel: Option<f64>,
     tiles: usize,
+    /// Streamwise tiles of the 16 mm bed (1: the cases' box, one depth long).
+    tiles_x: usize,
     z_cells: usize,
     stretch: f64,
     /// Horizontal cells per 0.5 mm (1: the cases' cells, one diameter across).
@@ -56,6 +59,7 @@ const BASE: Candidate = Candidate {
     name: "",
     kernel: None,
     tiles: 1,
+    tiles_x: 1,
     z_cells: 32,
     stretch: 1.2,
     refine: 1,
@@ -65,7 +69,7 @@ const BASE: Candidate = Candidate {
     fraction: false,
 };
 
-const CANDIDATES: [Candidate; 16] = [
+const CANDIDATES: [Candidate; 18] = [
     Candidate { name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)", kernel: Some(1.5e-3), ..BASE },
     Candidate { name: "trilinear, 6 mm span", ..BASE },
     Candidate { name: "trilinear, 12 mm span", tiles: 2, ..BASE },
@@ -147,11 +151,32 @@ const CANDIDATES: [Candidate; 16] = [
         fraction: true,
         ..BASE
     },
+    // A box three depths long (48 mm, 1300 wall units): the cases' 16 mm (440 wall units) is
+    // shorter than the near-wall streaks (about 1000 wall units, MacDonald et al. 2017 ask for
+    // max(3 spans, 1000 wall units)), which a box that short holds to its own length.
+    Candidate {
+        name: "trilinear, 48 mm long, 18 mm span, 64 z (uniform), fluid fraction",
+        tiles: 3,
+        tiles_x: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        fraction: true,
+        ..BASE
+    },
+    Candidate {
+        name: "trilinear, 48 mm long, 18 mm span, 64 z (uniform)",
+        tiles: 3,
+        tiles_x: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        ..BASE
+    },
 ];
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut end, mut from, mut only, mut perturbation) = (12.0, 6.0, None::<Vec<String>>, None::<f64>);
+    let mut fluid_step = None::<f64>;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let v = it.next().unwrap_or_else(|| panic!("{a} takes a value"));
@@ -160,6 +185,7 @@ fn main() {
             "--from" => from = v.parse().expect("--from takes seconds"),
             "--only" => only = Some(v.split(';').map(str::to_string).collect()),
             "--perturbation" => perturbation = Some(v.parse().expect("--perturbation takes a fraction of U_b")),
+            "--fluid-step" => fluid_step = Some(v.parse().expect("--fluid-step takes seconds")),
             other => panic!("unknown argument {other}"),
         }
     }
@@ -172,6 +198,9 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| c.name.contains(n.as_str())))) {
         let mut case = frozen(&base, c, end, from);
+        if let Some(dt) = fluid_step {
+            case.time.step = dt;
+        }
         if let (Some(p), Some(les)) = (perturbation, case.fluid.les.as_mut()) {
             les.perturbation = p;
         }
@@ -251,15 +280,20 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     case.name = format!("near_bed_{}", c.tiles);
     case.statistics = None;
     let span = base.domain.periodic_y.expect("periodic in y")[1];
+    let length = base.domain.periodic_x.expect("periodic in x")[1];
     let bed = std::mem::take(&mut case.particles.loaded_bed);
-    for t in 0..c.tiles {
-        for g in &bed {
-            let mut g = g.clone();
-            g.position[1] += t as f64 * span;
-            g.fixed = true;
-            case.particles.loaded_bed.push(g);
+    for tx in 0..c.tiles_x {
+        for t in 0..c.tiles {
+            for g in &bed {
+                let mut g = g.clone();
+                g.position[0] += tx as f64 * length;
+                g.position[1] += t as f64 * span;
+                g.fixed = true;
+                case.particles.loaded_bed.push(g);
+            }
         }
     }
+    case.domain.periodic_x = Some([0.0, length * c.tiles_x as f64]);
     case.domain.periodic_y = Some([0.0, span * c.tiles as f64]);
     // The bed's drag is explicit over a fluid step: a cell's fluid relaxes toward rest at about
     // beta / (rho eps V_cell) per second (beta the drag per unit slip, eps the fluid fraction),
@@ -270,8 +304,9 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     case.time.coupling_substeps = 1;
     case.time.end = end;
     let les: &mut LesSpec = case.fluid.les.as_mut().expect("a resolved flow");
+    les.size[0] = length * c.tiles_x as f64;
     les.size[1] = span * c.tiles as f64;
-    les.cells[0] *= c.refine;
+    les.cells[0] *= c.tiles_x * c.refine;
     les.cells[1] *= c.tiles * c.refine;
     les.cells[2] = c.z_cells;
     les.stretch = c.stretch;

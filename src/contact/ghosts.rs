@@ -91,26 +91,10 @@ impl Bricks {
         along(0, self.px) + self.px * along(1, self.py)
     }
 
-    /// Whether a centre `p` [m] lies within `cutoff` [m] of a face of `rank`'s brick along an
-    /// axis of more than one brick (measured from the brick's centre the short way round the
-    /// box, as [`Images::InBox`] sends): the owned grains a ghost exchange may send.
-    pub fn near_a_face(&self, rank: usize, p: [f64; 3], cutoff: f64) -> bool {
-        let at = [rank % self.px, rank / self.px];
-        (0..2).any(|d| {
-            let [lo, hi] = self.faces(d, at[d]);
-            // A centre inside the brick's interior is far from its faces (and from the seam,
-            // so the fold would leave it as it is): most grains stop here.
-            if [self.px, self.py][d] == 1 || (p[d] >= lo + cutoff && p[d] < hi - cutoff) {
-                return false;
-            }
-            let x = self.folded(d, at[d], p[d]);
-            x >= hi - cutoff || x < lo + cutoff
-        })
-    }
-
     /// Coordinate `x` [m] along axis `d` taken the short way round the box from the centre of
     /// brick `n` along it: a grain that crossed the seam since it was last given a rank (ranks
     /// change at the contact list's rebuilds) is measured on the side it is near.
+    #[cfg(feature = "mpi")]
     fn folded(&self, d: usize, n: usize, x: f64) -> f64 {
         let [lo, hi] = self.faces(d, n);
         let (c, l) = (0.5 * (lo + hi), self.length[d]);
@@ -130,25 +114,71 @@ impl Bricks {
         cutoff: f64,
         images: Images,
     ) -> Vec<GrainState> {
-        let mut ghosts = self.exchange_ghosts(world, rank, owned, cutoff, images == Images::Shifted);
-        if images == Images::InBox {
-            let own: std::collections::HashSet<u64> = owned.iter().map(|g| g.id).collect();
-            ghosts.retain(|g| !own.contains(&g.id));
-            ghosts.sort_by_key(|g| g.id);
-            ghosts.dedup_by_key(|g| g.id);
-        }
-        ghosts
+        self.planned_ghosts(world, rank, owned, cutoff, images).0
     }
 
     #[cfg(feature = "mpi")]
-    fn exchange_ghosts(
+    /// As [`Self::ghosts`], with the plan of what this rank sent, which
+    /// [`Self::replay_ghosts`] sends again (the same grains, their new states) until the
+    /// contact list's next build. Between builds no grain moves far enough for a pair the plan
+    /// leaves out to touch (the cut-off holds the list's skin, as LAMMPS's fixed send lists do),
+    /// so the exchange need not look for grains near the faces at every step.
+    pub fn planned_ghosts(
         &self,
         world: &SimpleCommunicator,
         rank: usize,
         owned: &[GrainState],
         cutoff: f64,
-        shift: bool,
+        images: Images,
+    ) -> (Vec<GrainState>, GhostPlan) {
+        let (ghosts, picks) =
+            self.exchange_ghosts(world, rank, owned, Sends::Within(cutoff), images == Images::Shifted);
+        // The owned grains any phase sends, in the order of `owned`; the picks renumbered over
+        // them, then the first phase's ghosts after them.
+        let mut sent: Vec<usize> = picks.iter().flatten().copied().filter(|&i| i < owned.len()).collect();
+        sent.sort_unstable();
+        sent.dedup();
+        let mut at = vec![usize::MAX; owned.len()];
+        for (n, &i) in sent.iter().enumerate() {
+            at[i] = n;
+        }
+        let picks = picks
+            .into_iter()
+            .map(|p| {
+                p.into_iter().map(|i| if i < owned.len() { at[i] } else { i - owned.len() + sent.len() }).collect()
+            })
+            .collect();
+        let plan = GhostPlan { owned: sent.iter().map(|&i| owned[i].id).collect(), picks, images };
+        (finish(ghosts, owned, images), plan)
+    }
+
+    #[cfg(feature = "mpi")]
+    /// The ghosts of `plan` again: `sent` are the states now of the grains
+    /// [`GhostPlan::owned`] names, in its order. Collective, every rank replaying its own plan.
+    pub fn replay_ghosts(
+        &self,
+        world: &SimpleCommunicator,
+        rank: usize,
+        sent: &[GrainState],
+        plan: &GhostPlan,
     ) -> Vec<GrainState> {
+        debug_assert!(sent.iter().map(|g| g.id).eq(plan.owned.iter().copied()), "the plan's grains in its order");
+        let (ghosts, _) =
+            self.exchange_ghosts(world, rank, sent, Sends::Picks(&plan.picks), plan.images == Images::Shifted);
+        finish(ghosts, sent, plan.images)
+    }
+
+    #[cfg(feature = "mpi")]
+    /// One exchange: the ghosts received, and per phase (axis, then toward +d and -d) the
+    /// indices of what it sent among its sources (`owned`, then along y the x phase's ghosts).
+    fn exchange_ghosts(
+        &self,
+        world: &SimpleCommunicator,
+        rank: usize,
+        owned: &[GrainState],
+        sends: Sends,
+        shift: bool,
+    ) -> (Vec<GrainState>, Vec<Vec<usize>>) {
         let in_box = !shift;
         let (rx, ry) = (rank % self.px, rank / self.px);
         let neighbour = |dx: isize, dy: isize| {
@@ -156,6 +186,7 @@ impl Bricks {
             ((rx as isize + dx).rem_euclid(px) + px * (ry as isize + dy).rem_euclid(py)) as usize
         };
         let mut ghosts = Vec::new();
+        let mut picked = Vec::new();
         for d in 0..2 {
             if !shift && [self.px, self.py][d] == 1 {
                 continue;
@@ -176,16 +207,28 @@ impl Bricks {
             ];
             let mut received = Vec::new();
             for (tag, (to, from, shift, high)) in moves.into_iter().enumerate() {
-                let mut send = Vec::new();
-                // In the box, measured the short way round (see `folded`), so that a grain
-                // goes to the neighbour it is near.
-                let at =
-                    |g: &GrainState| if in_box { self.folded(d, [rx, ry][d], g.position[d]) } else { g.position[d] };
-                for g in sources.iter().filter(|g| if high { at(g) >= hi - cutoff } else { at(g) < lo + cutoff }) {
-                    let mut g = *g;
+                let picks: Vec<usize> = match sends {
+                    Sends::Picks(p) => p[picked.len()].clone(),
+                    Sends::Within(cutoff) => {
+                        // In the box, measured the short way round (see `folded`), so that a
+                        // grain goes to the neighbour it is near.
+                        let at = |g: &GrainState| {
+                            if in_box { self.folded(d, [rx, ry][d], g.position[d]) } else { g.position[d] }
+                        };
+                        (0..sources.len())
+                            .filter(
+                                |&i| if high { at(&sources[i]) >= hi - cutoff } else { at(&sources[i]) < lo + cutoff },
+                            )
+                            .collect()
+                    }
+                };
+                let mut send = Vec::with_capacity(picks.len() * WIRE);
+                for &i in &picks {
+                    let mut g = sources[i];
                     g.position[d] += shift;
                     g.write(&mut send);
                 }
+                picked.push(picks);
                 // One message each way: the receiver learns its length by probing for it.
                 let tag = (2 * d + tag) as i32;
                 let recv: Vec<f64> = mpi::request::scope(|scope| {
@@ -199,6 +242,40 @@ impl Bricks {
             }
             ghosts.extend(received);
         }
-        ghosts
+        (ghosts, picked)
     }
+}
+
+/// What an exchange sends.
+#[cfg(feature = "mpi")]
+#[derive(Clone, Copy)]
+enum Sends<'a> {
+    /// The sources within this distance [m] of the face each message crosses.
+    Within(f64),
+    /// The sources a plan names, per message.
+    Picks(&'a [Vec<usize>]),
+}
+
+/// The ghosts as `images` places them: in the box, each grain once, in id order, none of the
+/// receiver's own.
+#[cfg(feature = "mpi")]
+fn finish(mut ghosts: Vec<GrainState>, owned: &[GrainState], images: Images) -> Vec<GrainState> {
+    if images == Images::InBox {
+        let own: std::collections::HashSet<u64> = owned.iter().map(|g| g.id).collect();
+        ghosts.retain(|g| !own.contains(&g.id));
+        ghosts.sort_by_key(|g| g.id);
+        ghosts.dedup_by_key(|g| g.id);
+    }
+    ghosts
+}
+
+/// What one rank sent in a ghost exchange, to send again until the contact list's next build.
+#[cfg(feature = "mpi")]
+#[derive(Clone, Debug)]
+pub struct GhostPlan {
+    /// Ids of the owned grains sent, in the order the exchange took them.
+    pub owned: Vec<u64>,
+    /// Per message, indices into those grains followed by the first phase's ghosts.
+    picks: Vec<Vec<usize>>,
+    images: Images,
 }

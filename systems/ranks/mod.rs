@@ -1,6 +1,7 @@
 //! The grains over MPI ranks (feature `mpi`): every rank builds the whole scene from the case,
 //! then owns the grains of its brick of the periodic box (`share.rs`). After each step a rank
-//! sends its grains near its faces to its neighbours as ghosts; once some grain anywhere has
+//! sends its neighbours, as ghosts, the grains it found near its faces at the contact list's
+//! last build (LAMMPS's fixed send lists: the cut-off holds the skin); once some grain anywhere has
 //! moved half the contact list's skin since the last build (one reduction, so every rank
 //! rebuilds at the same step), grains that left their brick go to the rank that now holds them,
 //! with their contacts' histories, and every rank rebuilds its list. Between rebuilds no grain
@@ -17,7 +18,7 @@ use bevy_ecs::prelude::*;
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
-use saltus_kernels::contact::ghosts::{Bricks, GrainState, Images};
+use saltus_kernels::contact::ghosts::{Bricks, GhostPlan, GrainState, Images};
 use saltus_kernels::contact::migration::{PairHistory, Partner};
 use saltus_kernels::math::Vec3;
 
@@ -39,6 +40,9 @@ pub struct Ranks {
     /// exchange, in id order: together the moving grains held here.
     owned_ids: Vec<u32>,
     ghosts: Vec<u32>,
+    /// What this rank sent of its moving grains at the list's last build, sent again at every
+    /// step until the next.
+    plan: GhostPlan,
     /// After a step that rebuilt, the moving grains owned here during it, whose contacts the
     /// step's tally holds (the grains that moved in had theirs counted on their old ranks);
     /// `None` after a step that did not.
@@ -99,14 +103,19 @@ impl Ranks {
         let mut roles = vec![Role::Away; grains.len()];
         // Fixed grains and moving ones apart: the fixed never change rank, so their ghosts are
         // found once.
+        let mut plan = None;
         for fixed in [true, false] {
             let owned: Vec<GrainState> =
                 grains.iter().filter(|g| g.2 == fixed && bricks.owner(g.1.position) == rank).map(|g| g.1).collect();
             for g in &owned {
                 roles[g.id as usize] = Role::Owned;
             }
-            for g in bricks.ghosts(&comm, rank, &owned, cutoff, Images::InBox) {
+            let (ghosts, sent) = bricks.planned_ghosts(&comm, rank, &owned, cutoff, Images::InBox);
+            for g in ghosts {
                 roles[g.id as usize] = Role::Ghost;
+            }
+            if !fixed {
+                plan = Some(sent);
             }
         }
         let entities = grains.iter().map(|g| g.0).collect();
@@ -130,6 +139,7 @@ impl Ranks {
             roles,
             owned_ids,
             ghosts,
+            plan: plan.expect("the moving grains' exchange planned"),
             counted: None,
             fixed_owned,
             rebuilds: 0,
@@ -187,9 +197,7 @@ impl Ranks {
     /// Returns whether any rank's did, in which case nothing is exchanged (every rank stops).
     /// Collective.
     pub fn after_step(&mut self, world: &mut World, faulted: bool) -> bool {
-        // One pass over the owned grains: the farthest move since the build, and the grains
-        // near a face, which are all a step between rebuilds sends.
-        let (here, near) = self.scan(world);
+        let here = self.farthest_move(world);
         self.counted = None;
         // One reduction a step: the farthest move and whether some rank faulted.
         let mut all = [0.0; 2];
@@ -198,11 +206,11 @@ impl Ranks {
             return true;
         }
         if !world.resource::<CellList>().due(all[0]) {
-            let ghosts = self.bricks.ghosts(&self.comm, self.rank, &near, self.cutoff, Images::InBox);
+            // Between rebuilds the same grains go as at the last, so the roles stay.
+            let sent: Vec<GrainState> = self.plan.owned.iter().map(|&id| self.state_of(world, id as u32)).collect();
+            let ghosts = self.bricks.replay_ghosts(&self.comm, self.rank, &sent, &self.plan);
+            debug_assert!(ghosts.iter().map(|g| g.id as u32).eq(self.ghosts.iter().copied()), "the build's ghosts");
             self.write(world, &ghosts);
-            // Only ghosts come and go between rebuilds.
-            let ids: Vec<u32> = ghosts.iter().map(|g| g.id as u32).collect();
-            self.set_moving_roles(world, None, ids);
             return false;
         }
         let mut owned = self.owned(world);
@@ -215,24 +223,23 @@ impl Ranks {
         self.springs_carried +=
             histories.iter().filter(|h| h.involves_any(&came) && h.spring != [0.0; 3]).count() as u64;
         self.write(world, &arrived);
-        let ghosts = self.bricks.ghosts(&self.comm, self.rank, &owned, self.cutoff, Images::InBox);
+        let (ghosts, plan) = self.bricks.planned_ghosts(&self.comm, self.rank, &owned, self.cutoff, Images::InBox);
+        self.plan = plan;
         self.write(world, &ghosts);
         let held = owned.iter().chain(&ghosts).map(|g| (g.id as u32, vec3(g.position))).collect();
         let ids = |grains: &[GrainState]| grains.iter().map(|g| g.id as u32).collect();
-        self.set_moving_roles(world, Some(ids(&owned)), ids(&ghosts));
+        self.set_moving_roles(world, ids(&owned), ids(&ghosts));
         let mut arrived: Vec<Candidate> = histories.iter().map(candidate).collect();
         arrived.sort_by_key(|c| c.key.packed());
         self.rebuild(world, held, &arrived);
         false
     }
 
-    /// Gives the moving grains their roles from the ghosts and, at a rebuild, the grains owned
-    /// here (`owned`; `None` between rebuilds, when only ghosts come and go), each in id order;
-    /// the fixed keep theirs. A moving grain held here before and now neither is away; only the
-    /// grains whose role changed are marked again, so a step between rebuilds costs its ghosts.
-    fn set_moving_roles(&mut self, world: &mut World, owned: Option<Vec<u32>>, ghosts: Vec<u32>) {
-        let old_owned = if owned.is_some() { &self.owned_ids[..] } else { &[] };
-        let new_owned = owned.as_deref().unwrap_or(&[]);
+    /// Gives the moving grains their roles at a rebuild from the grains owned here and the
+    /// ghosts, each in id order; the fixed keep theirs. A moving grain held here before and now
+    /// neither is away; only the grains whose role changed are marked again.
+    fn set_moving_roles(&mut self, world: &mut World, owned: Vec<u32>, ghosts: Vec<u32>) {
+        let (old_owned, new_owned) = (&self.owned_ids[..], &owned[..]);
         // Every grain whose role may change, with its role before (the first entry of an id).
         let mut before: Vec<(u32, Role)> = (self.ghosts.iter().chain(old_owned).chain(&ghosts).chain(new_owned))
             .map(|&i| (i, self.roles[i as usize]))
@@ -253,28 +260,34 @@ impl Ranks {
             .filter(|&(i, was)| self.roles[i as usize] != was)
             .map(|(i, _)| (self.entities[i as usize], self.roles[i as usize]));
         set_roles(world, changed.collect::<Vec<_>>());
-        if let Some(owned) = owned {
-            self.counted = Some(std::mem::replace(&mut self.owned_ids, owned));
-        }
+        self.counted = Some(std::mem::replace(&mut self.owned_ids, owned));
         self.ghosts = ghosts;
     }
 
     /// The farthest squared move [m^2] of this rank's own moving grains since the list's last
-    /// build, and those of them within the cut-off of a face of a brick that has neighbours.
-    fn scan(&self, world: &mut World) -> (f64, Vec<GrainState>) {
+    /// build.
+    fn farthest_move(&self, world: &mut World) -> f64 {
         let periodic = *world.resource::<Periodic>();
-        let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &Spin, &Sphere), Moving>();
+        let mut q = world.query_filtered::<(&ParticleId, &Position), Moving>();
         let list = world.resource::<CellList>();
+        q.iter(world).map(|(id, x)| list.moved_squared(id.0, x.0, &periodic)).fold(0.0, f64::max)
+    }
+
+    /// Moving grain `id`'s record as the exchange sends it.
+    fn state_of(&self, world: &World, id: u32) -> GrainState {
+        let e = world.entity(self.entities[id as usize]);
         let rates = world.get_resource::<DashpotRates>().map_or(&[][..], |r| &r.0[..]);
-        let (mut farthest, mut near) = (0.0f64, Vec::new());
-        let shared = self.bricks.px * self.bricks.py > 1;
-        for (id, x, u, w, s) in q.iter(world) {
-            farthest = farthest.max(list.moved_squared(id.0, x.0, &periodic));
-            if shared && self.bricks.near_a_face(self.rank, array(x.0), self.cutoff) {
-                near.push(state(id, x, u, w, s, rates));
-            }
-        }
-        (farthest, near)
+        let get = || -> Option<GrainState> {
+            Some(state(
+                e.get::<ParticleId>()?,
+                e.get::<Position>()?,
+                e.get::<Velocity>()?,
+                e.get::<Spin>()?,
+                e.get::<Sphere>()?,
+                rates,
+            ))
+        };
+        get().expect("a moving grain has its motion")
     }
 
     /// The histories this rank holds of its own moving grains' contacts.

@@ -1,7 +1,8 @@
 //! Under `mpirun -n N`: each rank's ghost grains are exactly the grains and periodic images
 //! whose centres lie within the cut-off outside its brick (found by brute force over every
 //! grain and image), their states equal to the bit, on every process grid `px x py = N` whose
-//! bricks are at least the cut-off wide. Exits non-zero, naming the rank and the difference,
+//! bricks are at least the cut-off wide; a plan of the exchange, replayed after every grain
+//! moved, brings the same ghosts with their new states. Exits non-zero, naming the rank and the difference,
 //! where they are not.
 
 mod common;
@@ -72,7 +73,26 @@ fn main() {
             .collect();
         want_in_box.sort_by_key(|g| g.id);
         want_in_box.dedup_by_key(|g| g.id);
-        let here = u64::from(got != want || in_box != want_in_box);
+        // The plan sends the same grains again with their new states: every grain moved and
+        // sped up (as a step between the contact list's builds would), the replay gives the
+        // planned ghosts, each with its grain's new state to the bit.
+        let (planned, plan) = bricks.planned_ghosts(&world, rank, &owned, cutoff, Images::InBox);
+        let moved = |g: &GrainState| {
+            let mut g = *g;
+            g.position[0] += 1.0e-5 * (g.id % 7) as f64;
+            g.velocity[2] -= 0.01;
+            g
+        };
+        let sent: Vec<GrainState> =
+            plan.owned.iter().map(|id| moved(owned.iter().find(|g| g.id == *id).expect("an owned grain"))).collect();
+        let replayed = bricks.replay_ghosts(&world, rank, &sent, &plan);
+        let replay_right = planned == in_box
+            && replayed.len() == planned.len()
+            && replayed.iter().zip(&planned).all(|(r, p)| *r == moved(p));
+        if !replay_right {
+            eprintln!("{px} x {py}, rank {rank}: the replayed plan's ghosts differ from the grains it planned, moved");
+        }
+        let here = u64::from(got != want || in_box != want_in_box || !replay_right);
         if here > 0 {
             let missing = want.iter().filter(|w| !got.contains(w)).count();
             let extra = got.iter().filter(|g| !want.contains(g)).count();
