@@ -54,7 +54,8 @@ pub fn unsupported(case: &Case) -> Option<String> {
     None
 }
 
-type Components<'a> = (
+/// A grain's components a snapshot holds.
+pub(crate) type Components<'a> = (
     &'a ParticleId,
     Option<&'a Position>,
     Option<&'a Velocity>,
@@ -67,6 +68,34 @@ type Components<'a> = (
     Option<&'a RotationalDrag>,
     Option<&'a FluidReaction>,
 );
+
+/// What a snapshot holds of one grain (its id apart).
+pub(crate) fn put_grain(w: &mut Writer, (_, x, u, s, f, t, fl, d, b, rd, re): Components) {
+    put_optional(w, x);
+    put_optional(w, u);
+    put_optional(w, s);
+    put_optional(w, f);
+    put_optional(w, t);
+    put_optional(w, fl);
+    put_optional(w, d);
+    put_optional(w, b);
+    put_optional(w, rd);
+    put_optional(w, re);
+}
+
+/// Writes what [`put_grain`] wrote of grain `id` into its entity `e`.
+pub(crate) fn get_grain(world: &mut World, e: Entity, r: &mut Reader, id: u32) -> Result<(), String> {
+    get_optional::<Position>(world, e, r, id, "position")?;
+    get_optional::<Velocity>(world, e, r, id, "velocity")?;
+    get_optional::<Spin>(world, e, r, id, "spin")?;
+    get_optional::<Force>(world, e, r, id, "force")?;
+    get_optional::<Torque>(world, e, r, id, "torque")?;
+    get_optional::<FluidAtParticle>(world, e, r, id, "fluid sample")?;
+    get_optional::<Drag>(world, e, r, id, "drag")?;
+    get_optional::<Basset>(world, e, r, id, "Basset history")?;
+    get_optional::<RotationalDrag>(world, e, r, id, "rotational drag")?;
+    get_optional::<FluidReaction>(world, e, r, id, "fluid reaction")
+}
 
 fn put_optional<T: Persist>(w: &mut Writer, c: Option<&T>) {
     w.u64(c.is_some() as u64);
@@ -87,18 +116,9 @@ fn body(world: &mut World) -> Vec<u8> {
     let mut grains: Vec<_> = q.iter(world).collect();
     grains.sort_unstable_by_key(|g| *g.0);
     w.u64(grains.len() as u64);
-    for (id, x, u, s, f, t, fl, d, b, rd, re) in grains {
-        w.u64(id.0 as u64);
-        put_optional(&mut w, x);
-        put_optional(&mut w, u);
-        put_optional(&mut w, s);
-        put_optional(&mut w, f);
-        put_optional(&mut w, t);
-        put_optional(&mut w, fl);
-        put_optional(&mut w, d);
-        put_optional(&mut w, b);
-        put_optional(&mut w, rd);
-        put_optional(&mut w, re);
+    for g in grains {
+        w.u64(g.0.0 as u64);
+        put_grain(&mut w, g);
     }
     w.tag("contacts");
     put_optional(&mut w, world.get_resource::<CellList>());
@@ -239,16 +259,7 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
         if theirs != id as u64 {
             return Err(format!("grain {theirs} of the snapshot where the case has grain {id}"));
         }
-        get_optional::<Position>(world, e, &mut r, id, "position")?;
-        get_optional::<Velocity>(world, e, &mut r, id, "velocity")?;
-        get_optional::<Spin>(world, e, &mut r, id, "spin")?;
-        get_optional::<Force>(world, e, &mut r, id, "force")?;
-        get_optional::<Torque>(world, e, &mut r, id, "torque")?;
-        get_optional::<FluidAtParticle>(world, e, &mut r, id, "fluid sample")?;
-        get_optional::<Drag>(world, e, &mut r, id, "drag")?;
-        get_optional::<Basset>(world, e, &mut r, id, "Basset history")?;
-        get_optional::<RotationalDrag>(world, e, &mut r, id, "rotational drag")?;
-        get_optional::<FluidReaction>(world, e, &mut r, id, "fluid reaction")?;
+        get_grain(world, e, &mut r, id)?;
     }
     r.tag("contacts")?;
     get_resource::<CellList>(world, &mut r, "a contact list")?;

@@ -6,7 +6,7 @@
 //! impulses; at the last substep the flow advances over the interval with that impulse spread
 //! as a uniform-in-time source. The fluid thus lags the grains by at most one interval.
 
-use super::components::{BedStencils, Drag, Fixed, FluidAtParticle, FluidReaction, ParticleId, Position};
+use super::components::{BedStencils, Drag, Fixed, FluidAtParticle, FluidReaction, Moving, ParticleId, Position};
 use super::resources::{Clock, Fault, FaultKind};
 use super::rows::{TABLES, threads_for_heavy};
 use super::workers::StepThreads;
@@ -104,7 +104,7 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
 pub fn sample_les(
     les: Res<LesFlow>,
     mut threads: StepThreads,
-    mut q: Query<(&Position, &mut FluidAtParticle), Without<Fixed>>,
+    mut q: Query<(&Position, &mut FluidAtParticle), Moving>,
 ) {
     let (workers, threads) = threads.get();
     let les = &*les;
@@ -150,7 +150,7 @@ pub fn sample_bed_les(
 
 /// Adds each moving grain's reaction impulse of this step, `F dt`, to its running sum over the
 /// fluid interval (two-way coupling only).
-pub fn sum_reactions(clock: Res<Clock>, mut q: Query<&mut FluidReaction, Without<Fixed>>) {
+pub fn sum_reactions(clock: Res<Clock>, mut q: Query<&mut FluidReaction, Moving>) {
     for mut r in &mut q {
         let step = r.force * clock.dt;
         r.impulse += step;

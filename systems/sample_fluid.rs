@@ -1,4 +1,4 @@
-use super::components::{FluidAtParticle, Position, Velocity};
+use super::components::{FluidAtParticle, Moving, Position, Velocity};
 use super::resources::{Clock, Fluid, IntegratorSettings};
 use bevy_ecs::prelude::*;
 
@@ -12,7 +12,7 @@ pub fn sample_fluid(
     clock: Res<Clock>,
     settings: Res<IntegratorSettings>,
     fluid: Res<Fluid>,
-    mut q: Query<(&Position, &Velocity, &mut FluidAtParticle)>,
+    mut q: Query<(&Position, &Velocity, &mut FluidAtParticle), Moving>,
 ) {
     // With staggered velocities the force time level is the current one.
     let lead = if settings.staggered { 0.0 } else { settings.alpha * clock.dt };

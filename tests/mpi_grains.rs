@@ -1,8 +1,10 @@
 //! The grains over MPI ranks against one process (run under `mpirun -n N`, N = 1, 2, ...): a
 //! crowded fall (grains colliding in a periodic box with gravity tilted across its faces, so
 //! that they cross brick faces and the box's seam mid-contact) and a fall onto a bed of fixed
-//! grains, stepped on every process grid of N ranks, give every grain's position, velocity and
-//! spin the same to the bit as the whole scene in one process.
+//! grains, dry and in a log-law flow with every fluid force (a grain's Basset history and held
+//! forces going with it when it changes rank), stepped on every process grid of N ranks, give
+//! every grain's position, velocity and spin the same to the bit as the whole scene in one
+//! process.
 
 mod common;
 use mpi::collective::SystemOperation;
@@ -15,9 +17,11 @@ fn main() {
     let universe = mpi::initialize().expect("MPI initialises");
     let world = universe.world();
     let mut wrong = 0u64;
-    for (scene, case) in
-        [("crowded fall", common::crowded_fall("detection = \"cells\"")), ("fall onto a fixed bed", onto_bed())]
-    {
+    for (scene, case) in [
+        ("crowded fall", common::crowded_fall("detection = \"cells\"")),
+        ("fall onto a fixed bed", onto_bed(false)),
+        ("fall onto a fixed bed in a log-law flow", onto_bed(true)),
+    ] {
         wrong += compare(&world, scene, &case);
     }
     let mut total = 0u64;
@@ -28,10 +32,29 @@ fn main() {
 }
 
 /// The crowded fall's grains, six layers of them, over a square layer of fixed grains of the
-/// same size on the floor.
-fn onto_bed() -> saltus::case::Case {
+/// same size on the floor; `in_flow`: in water flowing over the bed by the log law, with every
+/// fluid force, the Basset history among them, and the fluid forces held over 3 DEM steps, so
+/// that a grain changing rank must take its history, held forces and fluid sample with it.
+fn onto_bed(in_flow: bool) -> saltus::case::Case {
     let (d, spacing, side) = (1.0e-3, 1.05e-3, 14);
-    let mut scene = common::scene::Scene::new("onto_bed", [30.0, 30.0, -300.0])
+    // In water the grains drift across the faces more slowly: gravity tilted further along y.
+    let gravity = if in_flow { [30.0, 120.0, -300.0] } else { [30.0, 30.0, -300.0] };
+    let mut scene = common::scene::Scene::new("onto_bed", gravity);
+    // A fluid step of three DEM steps of 1e-5 s, the fluid forces held over them.
+    let (mut step, mut held) = (1.0e-5, "");
+    if in_flow {
+        scene = scene
+            .fluid(
+                "log_law",
+                (998.2, 1.0016e-3),
+                "friction_velocity = 0.05\nroughness_height = 2.5e-3\nbed_level = 1.0e-3\ndisplacement = -2.5e-4\ndepth = 0.1\n",
+            )
+            .forces(&["drag", "pressure_gradient", "viscous_stress", "added_mass", "rotational_drag"])
+            .table("[forces.lift]\nspin = \"tracked\"\n")
+            .table("[forces.basset]\nmethod = \"window_tail\"\nwindow_steps = 16\n");
+        (step, held) = (3.0e-5, "dem_substeps = 3\ncoupling_substeps = 3");
+    }
+    let mut scene = scene
         .forces(&["buoyancy_gravity"])
         .contacts(&common::scene::Contacts {
             youngs_modulus: 5.0e6,
@@ -43,7 +66,7 @@ fn onto_bed() -> saltus::case::Case {
         .floor()
         .periodic(side as f64 * spacing, side as f64 * spacing)
         .lattice([side, side, 6], spacing, [0.525e-3, 0.525e-3, 1.6e-3], 0.02e-3, 5, d, 2650.0)
-        .time(1.0e-5, 4.0e-3, 4.0e-3, "");
+        .time(step, 4.0e-3, 4.0e-3, held);
     for i in 0..side {
         for j in 0..side {
             let at = |k: usize| (k as f64 + 0.5) * spacing;

@@ -4,9 +4,10 @@
 //! same grains, to the bit, as a run on one process (tests/mpi). A snapshot (`--checkpoint-every`)
 //! is the whole scene's, written by rank 0 from what every rank holds, so that it resumes on any
 //! number of ranks, one process included, and `--resume` takes a snapshot of any rank count.
-//! Scenes of grains, contacts and gravity only, for now: a fluid, a force with a history of its
-//! own, surfaces other than planes and saltation statistics are not shared yet, and are refused
-//! by name.
+//! Scenes of grains and contacts in a prescribed flow, every force included (a grain's Basset
+//! history, held forces and fluid sample go with it when it changes rank), for now: the resolved
+//! flow, surfaces other than planes and saltation statistics are not shared yet, and are
+//! refused by name.
 
 use super::run::{Continuity, prepare};
 use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside};
@@ -24,21 +25,10 @@ use std::time::Instant;
 
 /// Why a case cannot run over ranks yet, naming its key; `None` where it can.
 pub fn unshareable(case: &Case) -> Option<String> {
-    let f = &case.forces;
-    let others = f.on().into_iter().filter(|&k| k != "buoyancy_gravity").collect::<Vec<_>>();
-    if case.fluid.kind != FluidKind::Vacuum {
-        // The case file's name of the kind (snake case, as the schema spells it).
-        let name = format!("{:?}", case.fluid.kind).chars().fold(String::new(), |mut s, c| {
-            if c.is_uppercase() && !s.is_empty() {
-                s.push('_');
-            }
-            s.push(c.to_ascii_lowercase());
-            s
-        });
-        return Some(format!("fluid.kind = \"{name}\": a run over ranks has no fluid yet (allowed: \"vacuum\")"));
-    }
-    if let Some(k) = others.first() {
-        return Some(format!("forces.{k}: a run over ranks has only forces.buoyancy_gravity yet"));
+    if case.fluid.kind == FluidKind::Les {
+        return Some(
+            "fluid.kind = \"les\": a run over ranks has prescribed flows only yet (allowed: \"vacuum\", \"quiescent\", \"uniform\", \"linear_shear\", \"log_law\")".into(),
+        );
     }
     if case.contacts.is_none() {
         return Some(

@@ -1,6 +1,6 @@
 use super::add_force;
 use super::model::{ForceModel, no_resources, prescribed};
-use crate::components::{AddedMass, FluidAtParticle, FluidReaction, Force, Sphere};
+use crate::components::{AddedMass, FluidAtParticle, FluidReaction, Force, Moving, Sphere};
 use crate::resources::FluidProperties;
 use crate::rows::{TABLES, threads_for};
 use crate::workers::StepThreads;
@@ -14,7 +14,7 @@ use saltus_kernels::forces::added_mass::added_mass_fluid_force;
 pub fn added_mass_system(
     fluid: Res<FluidProperties>,
     mut threads: StepThreads,
-    mut q: Query<(&Sphere, &AddedMass, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>)>,
+    mut q: Query<(&Sphere, &AddedMass, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>), Moving>,
 ) {
     let (workers, threads) = threads.get();
     let rho = fluid.density;

@@ -1,5 +1,5 @@
 use super::model::{ForceModel, never};
-use crate::components::{Basset, FluidAtParticle, FluidReaction, Force, Position, Velocity};
+use crate::components::{Basset, FluidAtParticle, FluidReaction, Force, Moving, Position, Velocity};
 use crate::resources::{BassetQuadrature, Clock, Fluid, IntegratorSettings};
 use crate::rows::{TABLES, threads_for_heavy};
 use crate::workers::StepThreads;
@@ -26,7 +26,7 @@ pub fn basset_system(
     clock: Res<Clock>,
     fluid: Option<Res<Fluid>>,
     mut threads: StepThreads,
-    mut q: Query<(&Position, &Velocity, &FluidAtParticle, &mut Basset, &mut Force, Option<&mut FluidReaction>)>,
+    mut q: Query<(&Position, &Velocity, &FluidAtParticle, &mut Basset, &mut Force, Option<&mut FluidReaction>), Moving>,
 ) {
     let k = &quad.kernel;
     let (h, c0) = (quad.dem_step, k.implicit_weight());

@@ -11,7 +11,7 @@
 //! Either way a step's force is `contact + (F_1 + F_2 + ...)` summed in the same order, so the
 //! interval's first step and its held steps agree to the bit.
 
-use crate::components::{Fixed, FluidReaction, Force};
+use crate::components::{FluidReaction, Force, Moving};
 use crate::resources::Clock;
 use bevy_ecs::prelude::*;
 use saltus_kernels::math::Vec3;
@@ -41,7 +41,7 @@ pub fn coupling_held(clock: Res<Clock>) -> bool {
 
 /// At an interval's first step, sets the contact force aside, so that the held forces sum from
 /// zero. (The reactive sums were cleared with the step.)
-pub fn set_contact_aside(mut q: Query<(&mut Force, &mut HeldForce), Without<Fixed>>) {
+pub fn set_contact_aside(mut q: Query<(&mut Force, &mut HeldForce), Moving>) {
     for (mut f, mut held) in &mut q {
         let f = &mut f.bypass_change_detection().0;
         held.bypass_change_detection().before = *f;
@@ -50,7 +50,7 @@ pub fn set_contact_aside(mut q: Query<(&mut Force, &mut HeldForce), Without<Fixe
 }
 
 /// At an interval's first step, keeps the held forces' sum and adds the contact force back.
-pub fn hold_forces(mut q: Query<(&mut Force, &mut HeldForce, Option<&FluidReaction>), Without<Fixed>>) {
+pub fn hold_forces(mut q: Query<(&mut Force, &mut HeldForce, Option<&FluidReaction>), Moving>) {
     for (mut f, mut held, reaction) in &mut q {
         let (f, held) = (&mut f.bypass_change_detection().0, held.bypass_change_detection());
         held.force = *f;
@@ -60,7 +60,7 @@ pub fn hold_forces(mut q: Query<(&mut Force, &mut HeldForce, Option<&FluidReacti
 }
 
 /// At a later step of the interval, adds the held forces to the contact force.
-pub fn apply_held_forces(mut q: Query<(&mut Force, &HeldForce, Option<&mut FluidReaction>), Without<Fixed>>) {
+pub fn apply_held_forces(mut q: Query<(&mut Force, &HeldForce, Option<&mut FluidReaction>), Moving>) {
     for (mut f, held, reaction) in &mut q {
         let f = &mut f.bypass_change_detection().0;
         *f = *f + held.force;
@@ -69,3 +69,5 @@ pub fn apply_held_forces(mut q: Query<(&mut Force, &HeldForce, Option<&mut Fluid
         }
     }
 }
+
+saltus_kernels::persist_fields!(HeldForce { before, force, reactive });

@@ -1,6 +1,6 @@
 use super::add_force;
 use super::model::{ForceModel, never, no_components};
-use crate::components::{Fixed, FluidAtParticle, FluidReaction, Force, Sphere, Spin, Velocity};
+use crate::components::{FluidAtParticle, FluidReaction, Force, Moving, Sphere, Spin, Velocity};
 use crate::resources::{FluidProperties, LiftModel};
 use crate::rows::{TABLES, threads_for_heavy};
 use crate::workers::StepThreads;
@@ -14,7 +14,7 @@ pub fn lift_system(
     fluid: Res<FluidProperties>,
     model: Res<LiftModel>,
     mut threads: StepThreads,
-    mut q: Query<(&Sphere, &Velocity, &Spin, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>), Without<Fixed>>,
+    mut q: Query<(&Sphere, &Velocity, &Spin, &FluidAtParticle, &mut Force, Option<&mut FluidReaction>), Moving>,
 ) {
     let (workers, threads) = threads.get();
     let (rho, nu, mode) = (fluid.density, fluid.kinematic_viscosity, model.0);

@@ -1,10 +1,10 @@
 use super::model::{ForceModel, no_components, no_resources, prescribed};
-use crate::components::{Fixed, FluidAtParticle, Force, Sphere};
+use crate::components::{FluidAtParticle, Force, Moving, Sphere};
 use bevy_ecs::prelude::*;
 use saltus_kernels::forces::pressure_gradient::pressure_gradient_force;
 
 /// Pressure-gradient force (supplement eq. 5).
-pub fn pressure_gradient_system(mut q: Query<(&Sphere, &FluidAtParticle, &mut Force), Without<Fixed>>) {
+pub fn pressure_gradient_system(mut q: Query<(&Sphere, &FluidAtParticle, &mut Force), Moving>) {
     for (sphere, sample, mut f) in &mut q {
         f.bypass_change_detection().0 += pressure_gradient_force(sphere.diameter, sample.0.pressure_gradient);
     }

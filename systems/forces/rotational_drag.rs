@@ -1,5 +1,5 @@
 use super::model::{ForceModel, never, no_resources};
-use crate::components::{FluidAtParticle, RotationalDrag, Sphere};
+use crate::components::{FluidAtParticle, Moving, RotationalDrag, Sphere};
 use crate::resources::FluidProperties;
 use bevy_ecs::prelude::*;
 use saltus_kernels::forces::rotational_drag::rotational_drag_coefficient;
@@ -8,7 +8,7 @@ use saltus_kernels::forces::rotational_drag::rotational_drag_torque;
 /// Rotational drag toward half the fluid vorticity; applied implicitly by the spin update.
 pub fn rotational_drag_system(
     fluid: Res<FluidProperties>,
-    mut q: Query<(&Sphere, &FluidAtParticle, &mut RotationalDrag)>,
+    mut q: Query<(&Sphere, &FluidAtParticle, &mut RotationalDrag), Moving>,
 ) {
     for (sphere, sample, mut r) in &mut q {
         r.coefficient = rotational_drag_coefficient(sphere.diameter, fluid.density, fluid.kinematic_viscosity);

@@ -1,10 +1,10 @@
 use super::model::{ForceModel, no_components, no_resources, prescribed};
-use crate::components::{Fixed, FluidAtParticle, Force, Sphere};
+use crate::components::{FluidAtParticle, Force, Moving, Sphere};
 use bevy_ecs::prelude::*;
 use saltus_kernels::forces::viscous_stress::viscous_stress_force;
 
 /// Force of the fluid's deviatoric stress (supplement eq. 6, sign per Maxey & Riley).
-pub fn viscous_stress_system(mut q: Query<(&Sphere, &FluidAtParticle, &mut Force), Without<Fixed>>) {
+pub fn viscous_stress_system(mut q: Query<(&Sphere, &FluidAtParticle, &mut Force), Moving>) {
     for (sphere, sample, mut f) in &mut q {
         f.bypass_change_detection().0 += viscous_stress_force(sphere.diameter, sample.0.stress_divergence);
     }

@@ -1,5 +1,5 @@
 //! What rank 0 gathers from every rank: each frame's grains and contact tally, and the whole
-//! scene for a snapshot.
+//! scene for a snapshot (every grain's record included).
 
 use super::*;
 use saltus_kernels::contact::ghosts::WIRE;
@@ -58,10 +58,15 @@ impl Ranks {
             h.write(&mut mine);
         }
         let all = self.gather_values(&mine);
+        // Each moving grain's own state beyond its motion (fluid sample, Basset history, ...).
+        let owned = self.owned_ids.clone();
+        let records = self.records(world, owned.into_iter());
+        let records = self.gather_values(&records);
         if self.rank != 0 {
             return None;
         }
         self.write(world, &grains);
+        self.write_records(world, &records);
         let mut arrived: Vec<Candidate> =
             all.chunks_exact(HISTORY_WIRE).map(|v| candidate(&PairHistory::read(v))).collect();
         // A pair across a face is held by both its owners, to the bit the same.
@@ -97,7 +102,7 @@ impl Ranks {
 
     /// Every rank's `mine` one after another on rank 0, in rank order (empty elsewhere).
     /// Collective.
-    fn gather_values(&self, mine: &[f64]) -> Vec<f64> {
+    fn gather_values<T: mpi::datatype::Equivalence + Clone + Default>(&self, mine: &[T]) -> Vec<T> {
         let root = self.comm.process_at_rank(0);
         let count = mine.len() as i32;
         if self.rank != 0 {
@@ -115,7 +120,7 @@ impl Ranks {
                 Some(d)
             })
             .collect();
-        let mut all = vec![0.0; counts.iter().sum::<i32>() as usize];
+        let mut all = vec![T::default(); counts.iter().sum::<i32>() as usize];
         let mut partition = mpi::datatype::PartitionMut::new(&mut all[..], counts, displs);
         root.gather_varcount_into_root(mine, &mut partition);
         all

@@ -23,6 +23,7 @@ use saltus_kernels::contact::migration::{PairHistory, Partner};
 use saltus_kernels::math::Vec3;
 
 mod gather;
+mod records;
 
 /// One rank's share of the scene and the exchange that keeps it.
 pub struct Ranks {
@@ -215,9 +216,18 @@ impl Ranks {
         }
         let mut owned = self.owned(world);
         let mut histories = self.histories(world);
+        let before = owned.clone();
         self.bricks.migrate(&self.comm, self.rank, &mut owned, &mut histories);
         let arrived: Vec<GrainState> =
             owned.iter().filter(|g| self.roles[g.id as usize] != Role::Owned).copied().collect();
+        // What else a grain holds goes with it (both lists are in id order).
+        let staying: std::collections::HashSet<u64> = owned.iter().map(|g| g.id).collect();
+        let leaving: Vec<(u32, usize)> = before
+            .iter()
+            .filter(|g| !staying.contains(&g.id))
+            .map(|g| (g.id as u32, self.bricks.owner(g.position)))
+            .collect();
+        self.move_records(world, &leaving);
         self.arrivals += arrived.len() as u64;
         let came: std::collections::HashSet<u64> = arrived.iter().map(|g| g.id).collect();
         self.springs_carried +=
