@@ -6,6 +6,7 @@ use super::components::{Moving, ParticleId, Position, Sphere, Velocity};
 use super::contacts::{ContactTally, Periodic};
 use super::resources::Clock;
 use bevy_ecs::prelude::*;
+use saltus_kernels::les::exact_sum::ExactSum;
 use saltus_kernels::math::{Vec3, sphere_volume};
 use saltus_scene::case::{Case, FluidKind, StatisticsSpec};
 use saltus_scene::saltation::flume::{
@@ -27,7 +28,7 @@ pub const MOVING_SPEED_OF_SCALE: f64 = 0.1;
 
 /// One moving grain's detector state.
 #[derive(Clone, Debug, Default)]
-struct Follow {
+pub struct Follow {
     tracker: HopTracker,
     unwrap: Unwrapper,
     /// Box lengths crossed downstream so far (unwrapped x over L_x, floored).
@@ -81,6 +82,48 @@ pub struct Saltation {
     pub moving_speed: f64,
     /// The resolved flow's mean profile against the rough-wall log law, once measured.
     pub near_bed: Option<NearBedFlow>,
+    /// Over MPI ranks a step's sums are this rank's part, added once the ranks have merged
+    /// them (`systems/ranks`): they wait here.
+    pub shared: bool,
+    pub pending: Option<StepSums>,
+}
+
+/// What a step adds to the transport rate and the moving grains' velocity, summed over the
+/// grains in an order-free sum, so that any split of the grains over ranks gives the same bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepSums {
+    /// `sum V_p u_x` [m^4/s].
+    pub flux: ExactSum,
+    /// Grain volume through the face x = x_lo this step, downstream positive [m^3].
+    pub crossed: ExactSum,
+    /// Summed streamwise velocity of the moving grains [m/s].
+    pub moving_u: ExactSum,
+    pub moving: u64,
+}
+
+impl StepSums {
+    /// Words for a message: three per sum, then the count.
+    pub fn to_words(&self) -> [u64; 10] {
+        let mut w = [0u64; 10];
+        for (k, s) in [self.flux, self.crossed, self.moving_u].iter().enumerate() {
+            w[3 * k..3 * k + 3].copy_from_slice(&s.to_words());
+        }
+        w[9] = self.moving;
+        w
+    }
+
+    /// The sum of [`Self::to_words`] of every rank.
+    pub fn merged(words: &[u64]) -> StepSums {
+        let mut m = StepSums::default();
+        for w in words.chunks_exact(10) {
+            let sum = |k: usize| ExactSum::from_words([w[3 * k], w[3 * k + 1], w[3 * k + 2]]);
+            m.flux.merge(sum(0));
+            m.crossed.merge(sum(1));
+            m.moving_u.merge(sum(2));
+            m.moving += w[9];
+        }
+        m
+    }
 }
 
 impl Saltation {
@@ -103,6 +146,8 @@ impl Saltation {
             moving: MovingVelocity::default(),
             moving_speed,
             near_bed: None,
+            shared: false,
+            pending: None,
         })
     }
 
@@ -112,7 +157,42 @@ impl Saltation {
     pub fn uncensored(&self) -> impl Iterator<Item = &(u32, Hop)> {
         let end = self.spec.start + self.transport.time();
         let longest = self.hops.iter().map(|(_, h)| h.duration).fold(0.0, f64::max);
-        self.hops.iter().filter(move |(_, h)| h.start <= end - longest)
+        self.in_order().into_iter().filter(move |(_, h)| h.start <= end - longest)
+    }
+
+    /// The hops by lift-off time, then grain: an order that does not depend on where (on which
+    /// rank, in which order of the grains) they were found.
+    pub fn in_order(&self) -> Vec<&(u32, Hop)> {
+        let mut hops: Vec<&(u32, Hop)> = self.hops.iter().collect();
+        hops.sort_by(|a, b| a.1.start.total_cmp(&b.1.start).then(a.0.cmp(&b.0)));
+        hops
+    }
+
+    /// Adds a step of length `dt` [s] to the transport rate and the moving grains' velocity
+    /// (`area` the box's, L_x L_y [m^2]).
+    pub fn add_step(&mut self, sums: StepSums, dt: f64, area: f64) {
+        self.transport.add(sums.flux.value(), sums.crossed.value(), dt, area, self.spec.batch);
+        self.moving.add(sums.moving_u.value(), sums.moving as usize, dt, self.spec.batch);
+    }
+
+    /// The box's area L_x L_y [m^2] (NaN where it is not periodic in both).
+    pub fn area(periodic: &Periodic) -> f64 {
+        let len = |p: Option<(f64, f64)>| p.map_or(f64::NAN, |(a, b)| b - a);
+        len(periodic.x) * len(periodic.y)
+    }
+
+    /// The detector's state of grain `id`, for a grain changing rank.
+    pub fn follow_of(&self, id: u32) -> Option<&Follow> {
+        self.follow.get(id as usize).and_then(Option::as_ref)
+    }
+
+    /// Sets grain `id`'s detector state, as its old rank held it.
+    pub fn set_follow(&mut self, id: u32, follow: Option<Follow>) {
+        let k = id as usize;
+        if self.follow.len() <= k {
+            self.follow.resize(k + 1, None);
+        }
+        self.follow[k] = follow;
     }
 
     /// Everything the run measured, with the flume relations at its stage.
@@ -202,7 +282,7 @@ impl Saltation {
         let mut csv = String::from(
             "grain,start_s,duration_s,length_m,lateral_m,height_centroid_m,height_bottom_m,mean_velocity_m_s,takeoff_u_m_s,takeoff_w_m_s,takeoff_angle_deg,impact_u_m_s,impact_w_m_s,impact_angle_deg\n",
         );
-        for (id, h) in &self.hops {
+        for (id, h) in self.in_order() {
             csv.push_str(&format!(
                 "{id},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:.3},{:e},{:e},{:.3}\n",
                 h.start,
@@ -252,11 +332,9 @@ pub fn track_saltation(
     let stats = &mut *stats;
     let lengths = [periodic.x.map(|(a, b)| b - a), periodic.y.map(|(a, b)| b - a)];
     let (x_lo, lx) = periodic.x.map_or((0.0, f64::INFINITY), |(a, b)| (a, b - a));
-    let area = lengths[0].unwrap_or(f64::NAN) * lengths[1].unwrap_or(f64::NAN);
     let on_bed_below = stats.rules.rest_level + stats.rules.lift_off;
     let counting = clock.time >= stats.spec.start;
-    let (mut flux, mut crossed) = (0.0, 0.0);
-    let (mut moving_u, mut moving) = (0.0, 0usize);
+    let mut sums = StepSums::default();
     let fast = stats.moving_speed * stats.moving_speed;
     for (id, x, u, sphere) in &q {
         let k = id.0 as usize;
@@ -272,12 +350,12 @@ pub fn track_saltation(
         });
         let position = f.unwrap.unwrap(x.0, lengths);
         let laps = ((position.x - x_lo) / lx).floor() as i64;
-        crossed += (laps - f.laps) as f64 * f.volume;
+        sums.crossed.add((laps - f.laps) as f64 * f.volume);
         f.laps = laps;
-        flux += f.volume * u.0.x;
+        sums.flux.add(f.volume * u.0.x);
         if u.0.norm_squared() > fast {
-            moving_u += u.0.x;
-            moving += 1;
+            sums.moving_u.add(u.0.x);
+            sums.moving += 1;
         }
         let lowest = tally.lowest_partner.get(k).copied().unwrap_or(f64::INFINITY);
         let sample = GrainSample { time: clock.time, position, velocity: u.0, on_bed: lowest < on_bed_below };
@@ -288,8 +366,11 @@ pub fn track_saltation(
         }
     }
     if counting {
-        stats.transport.add(flux, crossed, clock.dt, area, stats.spec.batch);
-        stats.moving.add(moving_u, moving, clock.dt, stats.spec.batch);
+        if stats.shared {
+            stats.pending = Some(sums);
+        } else {
+            stats.add_step(sums, clock.dt, Saltation::area(&periodic));
+        }
     }
 }
 

@@ -6,8 +6,10 @@
 //! number of ranks, one process included, and `--resume` takes a snapshot of any rank count.
 //! Scenes of grains and contacts in a prescribed flow, every force included (a grain's Basset
 //! history, held forces and fluid sample go with it when it changes rank), for now: the resolved
-//! flow, surfaces other than planes and saltation statistics are not shared yet, and are
-//! refused by name.
+//! flow and surfaces other than planes are not shared yet, and are refused by name. Saltation
+//! statistics are kept as one process keeps them: each grain's hop detector goes with it, each
+//! step's transport sums are merged over the ranks in order-free sums, and rank 0 gathers the
+//! hops and writes the files.
 
 use super::run::{Continuity, prepare};
 use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside};
@@ -19,6 +21,7 @@ use saltus::systems::recorder::Recorder;
 use saltus::systems::recorder::frame_due;
 use saltus::systems::resources::FaultKind;
 use saltus::systems::run::{RunError, Simulation};
+use saltus::systems::statistics::Saltation;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -37,9 +40,6 @@ pub fn unshareable(case: &Case) -> Option<String> {
     }
     if !case.surfaces.is_empty() {
         return Some("[[surfaces]]: a run over ranks has plane walls only yet".into());
-    }
-    if case.statistics.is_some() {
-        return Some("[statistics]: a run over ranks does not gather saltation statistics yet".into());
     }
     None
 }
@@ -181,6 +181,18 @@ pub fn run(
     let mut moved = 0u64;
     world.all_reduce_into(&ranks.arrivals, &mut moved, mpi::collective::SystemOperation::sum());
     let wall = started.elapsed().as_secs_f64();
+    // The statistics too, as one process writes them (also after a fault: what was measured).
+    ranks.gather_statistics(sim.world_mut());
+    let mut written = Vec::new();
+    if let (Ok(Some(path)), Some(stats)) = (&closed, sim.world().get_resource::<Saltation>()) {
+        match stats.write(path, wall) {
+            Ok(w) => written = w,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
     let stopped = sim.clock().step < sim.total_steps();
     if let Some(f) = &fault {
         // The rank whose step faulted says why; the others stop with it.
@@ -209,8 +221,11 @@ pub fn run(
             ranks.rebuilds,
             moved
         );
-        if let Some(p) = snapshot_written {
+        for p in snapshot_written.iter().chain(&written) {
             println!("wrote       {}", p.display());
+        }
+        if let Some(stats) = sim.world().get_resource::<Saltation>() {
+            println!("hops        {}", stats.summary(wall).headline());
         }
     }
     ExitCode::SUCCESS

@@ -2,8 +2,18 @@
 //! scene for a snapshot (every grain's record included).
 
 use super::*;
+use crate::statistics::Saltation;
 use saltus_kernels::contact::ghosts::WIRE;
 use saltus_kernels::contact::migration::HISTORY_WIRE;
+use saltus_kernels::persist::{Reader, Writer};
+use saltus_scene::saltation::hops::Hop;
+
+/// What rank 0 puts back after a snapshot: its own contact list, and its own hops and bounces
+/// (the snapshot held every rank's).
+pub struct SnapshotHeld {
+    list: CellList,
+    statistics: Option<(Vec<(u32, Hop)>, u64)>,
+}
 
 impl Ranks {
     /// Brings rank 0's records of every moving grain up to date for a frame: their motion, and
@@ -51,7 +61,7 @@ impl Ranks {
     /// (the list a one process would hold, built now). Returns, on rank 0, rank 0's own list,
     /// to put back once the snapshot is written ([`Self::after_snapshot`]), so that its rebuilds
     /// stay in step with the other ranks'. Collective.
-    pub fn gather_snapshot(&self, world: &mut World) -> Option<CellList> {
+    pub fn gather_snapshot(&self, world: &mut World) -> Option<SnapshotHeld> {
         let grains = self.gather(world);
         let mut mine = Vec::new();
         for h in self.histories(world) {
@@ -62,11 +72,17 @@ impl Ranks {
         let owned = self.owned_ids.clone();
         let records = self.records(world, owned.into_iter());
         let records = self.gather_values(&records);
+        let found = self.gather_hops(world);
         if self.rank != 0 {
             return None;
         }
         self.write(world, &grains);
         self.write_records(world, &records);
+        let statistics = found.and_then(|(hops, bounces)| {
+            let mut s = world.get_resource_mut::<Saltation>()?;
+            let own = (std::mem::replace(&mut s.hops, hops), std::mem::replace(&mut s.bounces, bounces));
+            Some(own)
+        });
         let mut arrived: Vec<Candidate> =
             all.chunks_exact(HISTORY_WIRE).map(|v| candidate(&PairHistory::read(v))).collect();
         // A pair across a face is held by both its owners, to the bit the same.
@@ -78,14 +94,52 @@ impl Ranks {
         let mut list = world.resource_mut::<CellList>();
         let own = list.clone();
         list.rebuild_shared(Vec::new(), moving.into_iter(), &arrived, &periodic, &Workers::default(), 1);
-        Some(own)
+        Some(SnapshotHeld { list: own, statistics })
     }
 
-    /// Puts back rank 0's own contact list after a snapshot ([`Self::gather_snapshot`]).
-    pub fn after_snapshot(&self, world: &mut World, own: Option<CellList>) {
+    /// Puts back rank 0's own contact list and hops after a snapshot ([`Self::gather_snapshot`]).
+    pub fn after_snapshot(&self, world: &mut World, own: Option<SnapshotHeld>) {
         if let Some(own) = own {
-            *world.resource_mut::<CellList>() = own;
+            *world.resource_mut::<CellList>() = own.list;
+            if let (Some((hops, bounces)), Some(mut s)) = (own.statistics, world.get_resource_mut::<Saltation>()) {
+                (s.hops, s.bounces) = (hops, bounces);
+            }
         }
+    }
+
+    /// Makes rank 0's statistics the whole run's at its end: every rank's hops and bounces.
+    /// Collective.
+    pub fn gather_statistics(&self, world: &mut World) {
+        if let (Some((hops, bounces)), Some(mut s)) = (self.gather_hops(world), world.get_resource_mut::<Saltation>()) {
+            (s.hops, s.bounces) = (hops, bounces);
+        }
+    }
+
+    /// Every rank's hops (in rank order) and the bounces summed, on rank 0 (`None` elsewhere,
+    /// and without statistics). Collective.
+    fn gather_hops(&self, world: &World) -> Option<(Vec<(u32, Hop)>, u64)> {
+        let stats = world.get_resource::<Saltation>()?;
+        let mut w = Writer::default();
+        // `Persist` by its full path: imported, its `get` would shadow the slices'.
+        saltus_kernels::persist::Persist::put(&stats.hops, &mut w);
+        saltus_kernels::persist::Persist::put(&stats.bounces, &mut w);
+        let all = self.gather_values(&w.0);
+        if self.rank != 0 {
+            return None;
+        }
+        let (mut hops, mut bounces) = (Vec::new(), 0);
+        let mut r = Reader::new(&all);
+        while !r.finished() {
+            let (mut h, mut b): (Vec<(u32, Hop)>, u64) = (Vec::new(), 0);
+            let mut read = |r: &mut Reader| -> Result<(), String> {
+                saltus_kernels::persist::Persist::get(&mut h, r)?;
+                saltus_kernels::persist::Persist::get(&mut b, r)
+            };
+            read(&mut r).expect("a rank's hops read as written");
+            hops.extend(h);
+            bounces += b;
+        }
+        Some((hops, bounces))
     }
 
     /// Gathers every rank's own moving grains on rank 0, sorted by id (empty elsewhere).

@@ -12,7 +12,9 @@
 
 use crate::components::{Fixed, Moving, ParticleId, Position, Sphere, Spin, Velocity};
 use crate::contacts::{Candidate, Candidates, CellList, ContactTally, DashpotRates, PairKey, Periodic};
+use crate::resources::Clock;
 use crate::share::{Role, mark, set_roles};
+use crate::statistics::{Saltation, StepSums};
 use crate::workers::Workers;
 use bevy_ecs::prelude::*;
 use mpi::collective::SystemOperation;
@@ -24,6 +26,8 @@ use saltus_kernels::math::Vec3;
 
 mod gather;
 mod records;
+
+pub use gather::SnapshotHeld;
 
 /// One rank's share of the scene and the exchange that keeps it.
 pub struct Ranks {
@@ -149,6 +153,14 @@ impl Ranks {
         };
         mark(world, &ranks.roles);
         ranks.rebuild(world, held, &[]);
+        if let Some(mut stats) = world.get_resource_mut::<Saltation>() {
+            stats.shared = true;
+            // Rank 0 holds the hops found before (a continuation's), the others only their own.
+            if rank != 0 {
+                stats.hops.clear();
+                stats.bounces = 0;
+            }
+        }
         Ok(ranks)
     }
 
@@ -198,6 +210,7 @@ impl Ranks {
     /// Returns whether any rank's did, in which case nothing is exchanged (every rank stops).
     /// Collective.
     pub fn after_step(&mut self, world: &mut World, faulted: bool) -> bool {
+        self.merge_statistics(world);
         let here = self.farthest_move(world);
         self.counted = None;
         // One reduction a step: the farthest move and whether some rank faulted.
@@ -272,6 +285,19 @@ impl Ranks {
         set_roles(world, changed.collect::<Vec<_>>());
         self.counted = Some(std::mem::replace(&mut self.owned_ids, owned));
         self.ghosts = ghosts;
+    }
+
+    /// Adds the step's transport and moving-grain sums of every rank to the statistics, the
+    /// same on every rank (order-free sums, so the same bits as one process). Collective.
+    fn merge_statistics(&self, world: &mut World) {
+        let Some(pending) = world.get_resource_mut::<Saltation>().and_then(|mut s| s.pending.take()) else {
+            return;
+        };
+        let mine = pending.to_words();
+        let mut all = vec![0u64; mine.len() * self.comm.size() as usize];
+        self.comm.all_gather_into(&mine[..], &mut all[..]);
+        let (dt, area) = (world.resource::<Clock>().dt, Saltation::area(world.resource::<Periodic>()));
+        world.resource_mut::<Saltation>().add_step(StepSums::merged(&all), dt, area);
     }
 
     /// The farthest squared move [m^2] of this rank's own moving grains since the list's last

@@ -1,10 +1,12 @@
 //! A grain's own state beyond its motion — its fluid sample and forces held over a coupling
 //! interval, its Basset history, what the snapshot holds of a grain (`checkpoint::put_grain`)
-//! — which goes with it when it changes rank and which rank 0 gathers for a snapshot.
+//! and its hop detector's state — which goes with it when it changes rank and which rank 0
+//! gathers for a snapshot.
 
 use super::*;
 use crate::checkpoint::{Components, get_grain, put_grain};
 use crate::forces::held::HeldForce;
+use crate::statistics::{Follow, Saltation};
 use mpi::point_to_point::MatchedReceiveVec;
 use saltus_kernels::persist::{Persist, Reader, Writer};
 
@@ -16,6 +18,7 @@ impl Ranks {
     pub(super) fn records(&self, world: &mut World, ids: impl Iterator<Item = u32>) -> Vec<u8> {
         let mut w = Writer::default();
         let mut q = world.query::<(Components, Option<&HeldForce>)>();
+        let stats = world.get_resource::<Saltation>();
         for id in ids {
             let (grain, held) = q.get(world, self.entities[id as usize]).expect("every grain is an entity");
             w.u64(id as u64);
@@ -23,6 +26,10 @@ impl Ranks {
             w.u64(held.is_some() as u64);
             if let Some(h) = held {
                 h.put(&mut w);
+            }
+            w.u64(stats.is_some() as u64);
+            if let Some(s) = stats {
+                s.follow_of(id).cloned().put(&mut w);
             }
         }
         w.0
@@ -38,6 +45,11 @@ impl Ranks {
             if r.u64()? == 1 {
                 let mut held = world.get_mut::<HeldForce>(e).ok_or(format!("grain {id} holds no forces here"))?;
                 held.bypass_change_detection().get(r)?;
+            }
+            if r.u64()? == 1 {
+                let mut follow: Option<Follow> = None;
+                follow.get(r)?;
+                world.get_resource_mut::<Saltation>().ok_or("no statistics here")?.set_follow(id, follow);
             }
             Ok(())
         };
