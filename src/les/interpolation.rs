@@ -182,6 +182,11 @@ pub fn interpolate(stencil: &[Entry], field: &[f64], walls: &Walls, mirror: Mirr
 /// with the stencil's carrier weights; returns the momentum over density it added
 /// (`sum V a` [N m^3/kg]), which equals `force_over_rho` to round-off.
 pub fn spread(stencil: &[Entry], field: &mut [f64], force_over_rho: f64) -> f64 {
+    spread_into(stencil, force_over_rho, |i, a| field[i] += a)
+}
+
+/// As [`spread`], handing each node's acceleration [m/s^2] to `add` (node index, value).
+pub fn spread_into(stencil: &[Entry], force_over_rho: f64, mut add: impl FnMut(usize, f64)) -> f64 {
     let total: f64 = stencil.iter().filter(|e| e.carrier).map(|e| e.weight).sum();
     if total == 0.0 {
         return 0.0;
@@ -189,7 +194,7 @@ pub fn spread(stencil: &[Entry], field: &mut [f64], force_over_rho: f64) -> f64 
     let mut added = 0.0;
     for e in stencil.iter().filter(|e| e.carrier) {
         let share = force_over_rho * e.weight / total;
-        field[e.index] += share / e.volume;
+        add(e.index, share / e.volume);
         added += share;
     }
     added

@@ -9,6 +9,8 @@ pub mod closures;
 #[cfg(feature = "mpi")]
 pub mod distributed_channel;
 #[cfg(feature = "mpi")]
+pub mod distributed_coupling;
+#[cfg(feature = "mpi")]
 pub mod distributed_halo;
 #[cfg(feature = "mpi")]
 pub mod distributed_poisson;
