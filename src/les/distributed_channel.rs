@@ -18,6 +18,7 @@
 //! reaction) is each brick's own, set by whoever spreads it.
 
 use super::advection::advection;
+use super::channel::Blowup;
 use super::closures::{Closure, effective_viscosity};
 use super::distributed_halo::HaloBrick;
 use super::distributed_poisson::DistributedPoisson;
@@ -26,9 +27,11 @@ use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
 use super::pencils::FLOW_HALO;
 use super::projection::{Velocity, divergence_into, subtract_gradient};
+use super::sample::{Derived, FlowParts};
 use super::stress::{StressWork, stress_divergence};
 use super::walls::Walls;
 use super::{Driving, channel};
+use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 
@@ -63,6 +66,10 @@ pub struct DistributedChannel {
     divergence: Vec<f64>,
     columns: Vec<f64>,
     solver: DistributedPoisson,
+    /// Driving acceleration of the last substep [m/s^2] (the mean pressure gradient over the
+    /// density, or the held bulk velocity's shift over its substep), as the one-process flow's
+    /// `forcing`.
+    pub forcing: f64,
     /// Simulated time [s].
     pub time: f64,
     pub steps: u64,
@@ -106,6 +113,7 @@ impl DistributedChannel {
             divergence: vec![0.0; local.cells()],
             columns: Vec::new(),
             solver,
+            forcing: driving.body_acceleration(),
             time: 0.0,
             steps: 0,
             exchanges: [0; 2],
@@ -198,6 +206,114 @@ impl DistributedChannel {
         self.steps += 1;
     }
 
+    /// Advances over `interval` [s] in as many equal steps as the Courant number `cfl` allows,
+    /// as [`ChannelFlow::advance`](super::ChannelFlow::advance) does (the same step count and
+    /// bits: the rates are maxima over the ranks, which no order changes). A field that blows
+    /// up stops it, naming a cell (global indices) of the largest Courant number. Collective.
+    pub fn advance(&mut self, world: &SimpleCommunicator, interval: f64, cfl: f64) -> Result<u64, Blowup> {
+        let (rate, _) = self.largest_advective_rate(world);
+        let rate = Some(rate).filter(|r| r.is_finite()).unwrap_or(0.0);
+        let g = &self.local;
+        let [bx, by] = [self.cells.x.len() as isize, self.cells.y.len() as isize];
+        let mut nu_here = self.nu;
+        for k in 0..g.n[2] {
+            for j in 0..by {
+                for i in 0..bx {
+                    nu_here = nu_here.max(self.nu_e[self.cells.at(i, j, k)]);
+                }
+            }
+        }
+        let mut nu_max = 0.0;
+        world.all_reduce_into(&nu_here, &mut nu_max, SystemOperation::max());
+        let dz = g.dz_min();
+        let diffusive =
+            channel::DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
+        let advective = if rate > 0.0 { channel::ADVECTIVE_LIMIT / rate } else { f64::INFINITY };
+        let n = (interval / (cfl * advective.min(diffusive))).ceil().max(1.0) as u64;
+        let dt = interval / n as f64;
+        for _ in 0..n {
+            self.step(world, dt);
+            let (rate, cell) = self.largest_advective_rate(world);
+            let courant = rate * dt;
+            if !(courant <= 2.0 * channel::ADVECTIVE_LIMIT) {
+                return Err(Blowup { cell, courant, time: self.time });
+            }
+        }
+        Ok(n)
+    }
+
+    /// The largest advective rate `|u|/dx + |v|/dy + |w|/dz` [1/s] over every rank's brick and
+    /// a cell of it (global indices); NaN, and the lowest rank's first non-finite cell, where a
+    /// cell is not finite. Collective.
+    fn largest_advective_rate(&self, world: &SimpleCommunicator) -> (f64, [usize; 3]) {
+        let g = &self.local;
+        let [bx, by] = [self.cells.x.len(), self.cells.y.len()];
+        let (mut worst, mut at, mut nan) = (0.0f64, [0usize; 3], false);
+        'cells: for k in 0..g.n[2] {
+            let idz = 1.0 / g.dz(k);
+            for j in 0..by {
+                for i in 0..bx {
+                    let c = self.cells.at(i as isize, j as isize, k);
+                    let r = self.vel.u[c].abs() / g.dx
+                        + self.vel.v[c].abs() / g.dy
+                        + 0.5 * (self.vel.w[c].abs() + self.vel.w[c + g.plane()].abs()) * idz;
+                    let cell = [self.cells.x.start + i, self.cells.y.start + j, k];
+                    if r.is_nan() {
+                        (worst, at, nan) = (f64::NAN, cell, true);
+                        break 'cells;
+                    }
+                    if r > worst {
+                        (worst, at) = (r, cell);
+                    }
+                }
+            }
+        }
+        // Every rank's rate, flag and cell; the largest wins, the lowest rank on a tie.
+        let mine = [
+            if nan { f64::INFINITY } else { worst },
+            f64::from(u8::from(nan)),
+            at[0] as f64,
+            at[1] as f64,
+            at[2] as f64,
+        ];
+        let mut all = vec![0.0; 5 * world.size() as usize];
+        world.all_gather_into(&mine[..], &mut all[..]);
+        let best = all.chunks_exact(5).fold(None::<&[f64]>, |b, r| match b {
+            Some(b) if b[0] >= r[0] => Some(b),
+            _ => Some(r),
+        });
+        let b = best.expect("at least one rank");
+        let cell = [b[2] as usize, b[3] as usize, b[4] as usize];
+        if b[1] > 0.0 { (f64::NAN, cell) } else { (b[0], cell) }
+    }
+
+    /// What grains sample of the flow as it stands (pressure gradient, stress divergence,
+    /// vorticity), on the brick and its halo, each value the one-process [`Derived`]'s to the
+    /// bit: computed on the brick from fresh halos, then the halo's own (computed with the
+    /// brick's wrap-around) replaced by the neighbours'. Collective.
+    pub fn derived(&mut self, world: &SimpleCommunicator) -> Derived {
+        self.exchange_velocity(world);
+        let mut d = Derived::of_parts(&FlowParts {
+            grid: &self.local,
+            neighbours: &self.nb,
+            walls: &self.walls,
+            vel: &self.vel,
+            nu_e: &self.nu_e,
+            pressure: &self.pressure,
+            forcing: self.forcing,
+            threads: 1,
+        });
+        for f in [&mut d.grad_p, &mut d.div_tau] {
+            self.cells.exchange(world, &mut f.u);
+            self.cells.exchange(world, &mut f.v);
+            self.faces.exchange(world, &mut f.w);
+        }
+        for f in &mut d.vorticity {
+            self.cells.exchange(world, f);
+        }
+        d
+    }
+
     /// The substep's update `u += gamma dt R + zeta dt R_prev`, `R = -div(u u) + div(tau) +
     /// driving + source`, in the one-process flow's arithmetic (over the halo too, whose values
     /// the next exchange replaces).
@@ -211,10 +327,12 @@ impl DistributedChannel {
             source: &self.source,
         };
         channel::explicit_update(self.local.plane(), self.local.n[2], 1, fields, body, gamma_dt, zeta_dt);
+        self.forcing = body;
         if let Driving::BulkVelocity(target) = self.driving {
             // A uniform shift keeps the field solenoidal, as in the one-process flow.
             let shift = target - self.bulk_velocity(world);
             self.vel.u.iter_mut().for_each(|x| *x += shift);
+            self.forcing = shift / (gamma_dt + zeta_dt);
         }
     }
 

@@ -5,10 +5,11 @@
 
 use super::channel::ChannelFlow;
 use super::gradient::{Centred, GhostRows, vorticity};
-use super::grid::along_x;
+use super::grid::{Grid, Neighbours, along_x};
 use super::interpolation::{Kernel, Location, Mirror, interpolate, stencil};
 use super::projection::{Velocity, subtract_gradient};
 use super::stress::{StressWork, stress_divergence};
+use super::walls::Walls;
 use crate::fluid::FluidSample;
 use crate::math::Vec3;
 
@@ -25,30 +26,47 @@ pub struct Derived {
     pub forcing: f64,
 }
 
+/// The fields a [`Derived`] is computed from: a flow's grid (or a brick's, as a grid of its
+/// own), its neighbours, walls, velocity [m/s], effective viscosity [m^2/s], kinematic pressure
+/// [m^2/s^2] and driving acceleration [m/s^2].
+pub struct FlowParts<'a> {
+    pub grid: &'a Grid,
+    pub neighbours: &'a Neighbours,
+    pub walls: &'a Walls,
+    pub vel: &'a Velocity,
+    pub nu_e: &'a [f64],
+    pub pressure: &'a [f64],
+    pub forcing: f64,
+    pub threads: usize,
+}
+
 impl Derived {
     pub fn of(flow: &ChannelFlow) -> Derived {
-        let g = &flow.grid;
-        let nb = flow.neighbours();
+        Derived::of_parts(&FlowParts {
+            grid: &flow.grid,
+            neighbours: flow.neighbours(),
+            walls: &flow.walls,
+            vel: &flow.vel,
+            nu_e: &flow.nu_e,
+            pressure: &flow.pressure,
+            forcing: flow.forcing,
+            threads: flow.threads,
+        })
+    }
+
+    pub fn of_parts(f: &FlowParts) -> Derived {
+        let (g, nb) = (f.grid, f.neighbours);
         let [nx, ny, nz] = g.n;
         let mut grad_p = Velocity::zeros(g);
-        subtract_gradient(g, nb, &flow.pressure, -1.0, &mut grad_p, flow.threads);
+        subtract_gradient(g, nb, f.pressure, -1.0, &mut grad_p, f.threads);
         let mut div_tau = Velocity::zeros(g);
-        stress_divergence(
-            g,
-            nb,
-            &flow.walls,
-            &flow.vel,
-            &flow.nu_e,
-            &mut StressWork::default(),
-            &mut div_tau,
-            flow.threads,
-        );
+        stress_divergence(g, nb, f.walls, f.vel, f.nu_e, &mut StressWork::default(), &mut div_tau, f.threads);
         let mut vort = [vec![0.0; g.cells()], vec![0.0; g.cells()], vec![0.0; g.cells()]];
-        let centred = Centred::of(g, nb, &flow.vel);
+        let centred = Centred::of(g, nb, f.vel);
         let mut ghosts = GhostRows::default();
         for k in 0..nz {
             for j in 0..ny {
-                let rows = centred.rows(g, nb, &flow.walls, &flow.vel, j, k, &mut ghosts);
+                let rows = centred.rows(g, nb, f.walls, f.vel, j, k, &mut ghosts);
                 let row = nx * (j + ny * k);
                 along_x!(nx, |i, ie, iw| {
                     let w = vorticity(&rows.at(i, ie, iw));
@@ -58,7 +76,7 @@ impl Derived {
                 });
             }
         }
-        Derived { grad_p, div_tau, vorticity: vort, forcing: flow.forcing }
+        Derived { grad_p, div_tau, vorticity: vort, forcing: f.forcing }
     }
 }
 

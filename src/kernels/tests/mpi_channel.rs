@@ -1,14 +1,17 @@
 //! Under `mpirun -n N`: the channel flow advanced over the ranks, each its brick, is the
-//! one-process flow to the bit (velocity and pressure, every cell of every brick) after a few
-//! steps from a perturbed turbulent start, on every process grid `px x py = N`, over a resting
+//! one-process flow to the bit (velocity and pressure, every cell of every brick) after an
+//! interval of a few steps (as many as the Courant number allows, the same count) from a
+//! perturbed turbulent start, on every process grid `px x py = N`, over a resting
 //! wall and over the rough-wall law's floor, the latter with a momentum source (a grains'
-//! reaction stand-in, each brick given its part). Exits non-zero, naming the first differing
-//! cell.
+//! reaction stand-in, each brick given its part); and what grains sample of it (pressure
+//! gradient, stress divergence, vorticity, the driving), the brick's halo included. Exits
+//! non-zero, naming the first differing cell.
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
 use saltus_kernels::les::distributed_channel::DistributedChannel;
 use saltus_kernels::les::initial::perturbed;
+use saltus_kernels::les::sample::Derived;
 use saltus_kernels::les::{ChannelFlow, Closure, Driving, Grid, Velocity, Wall, Walls};
 
 fn main() {
@@ -57,11 +60,10 @@ fn main() {
                 }
             }
         }
-        let dt = serial.stable_dt(0.6);
-        let steps = 4;
-        for _ in 0..steps {
-            serial.step(dt);
-        }
+        // Four steps' worth at the Courant number 0.6, in as many steps as `advance` takes.
+        let (cfl, dt) = (0.6, serial.stable_dt(0.6));
+        let interval = 4.0 * dt;
+        let steps = serial.advance(interval, cfl).expect("a stable start") as usize;
         for px in (1..=size).filter(|p| size % p == 0) {
             let py = size / px;
             let mut flow = match DistributedChannel::new(&grid, walls, closure, driving, nu, px, py, rank) {
@@ -90,8 +92,11 @@ fn main() {
                     }
                 }
             }
-            for _ in 0..steps {
-                flow.step(&world, dt);
+            let taken = flow.advance(&world, interval, cfl).expect("a stable start") as usize;
+            if taken != steps {
+                eprintln!("{name} over {px} x {py}: {taken} steps against {steps} in one process");
+                differing += 1;
+                continue;
             }
             let per_step = saltus_kernels::les::pencils::HALO_EXCHANGES_PER_STEP.map(|e| (e * steps) as u64);
             assert_eq!(flow.exchanges, per_step, "the exchanges the planner counts");
@@ -117,6 +122,38 @@ fn main() {
                                 here += 1;
                             }
                         }
+                    }
+                }
+            }
+            // What grains sample: the brick's derived fields, its halo too, the one process's.
+            let derived = flow.derived(&world);
+            let whole = Derived::of(&serial);
+            here += u64::from(derived.forcing.to_bits() != whole.forcing.to_bits());
+            let (sx, sy) = (bx.len() as isize, by.len() as isize);
+            for k in 0..=n[2] {
+                for j in -1..sy + 1 {
+                    for i in -1..sx + 1 {
+                        let gi = (bx.start as isize + i).rem_euclid(n[0] as isize) as usize;
+                        let gj = (by.start as isize + j).rem_euclid(n[1] as isize) as usize;
+                        let (l, g) = (flow.at(i, j, k), gi + n[0] * (gj + n[1] * k));
+                        let mut pairs =
+                            vec![(derived.grad_p.w[l], whole.grad_p.w[g]), (derived.div_tau.w[l], whole.div_tau.w[g])];
+                        if k < n[2] {
+                            pairs.extend([
+                                (derived.grad_p.u[l], whole.grad_p.u[g]),
+                                (derived.grad_p.v[l], whole.grad_p.v[g]),
+                                (derived.div_tau.u[l], whole.div_tau.u[g]),
+                                (derived.div_tau.v[l], whole.div_tau.v[g]),
+                            ]);
+                            pairs.extend((0..3).map(|d| (derived.vorticity[d][l], whole.vorticity[d][g])));
+                        }
+                        let wrong = pairs.iter().filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+                        if wrong > 0 && here == 0 {
+                            eprintln!(
+                                "{name} over {px} x {py}, rank {rank}: derived fields at ({gi}, {gj}, {k}) differ"
+                            );
+                        }
+                        here += wrong as u64;
                     }
                 }
             }
