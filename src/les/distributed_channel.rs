@@ -133,6 +133,11 @@ impl DistributedChannel {
         &self.local
     }
 
+    /// The brick of the cell-level fields and of the w faces, with their halos.
+    pub fn halo_bricks(&self) -> [&HaloBrick; 2] {
+        [&self.cells, &self.faces]
+    }
+
     /// The brick's global x and y cell ranges.
     pub fn brick(&self) -> [std::ops::Range<usize>; 2] {
         [self.cells.x.clone(), self.cells.y.clone()]

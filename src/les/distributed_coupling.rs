@@ -10,10 +10,14 @@
 //! which rank, or in which order, its grains were spread: the same bits on any process grid
 //! and in one process summing the same way.
 
+use super::distributed_channel::DistributedChannel;
 use super::distributed_halo::HaloBrick;
 use super::exact_sum::ExactSum;
 use super::grid::Grid;
-use super::interpolation::{Entry, spread_into};
+use super::interpolation::{Entry, Kernel, Location, spread_into, stencil};
+use super::sample::{Derived, sample_with};
+use crate::fluid::FluidSample;
+use crate::math::Vec3;
 use mpi::point_to_point::send_receive_into_with_tags;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -48,6 +52,28 @@ pub fn on_brick(g: &Grid, brick: &HaloBrick, entries: &[Entry]) -> Option<Vec<En
             Some(Entry { index: brick.at(li, lj, k), ..*e })
         })
         .collect()
+}
+
+/// The flow a grain at `x` [m] sees, sampled on this rank's brick of `flow` with its `derived`
+/// fields ([`DistributedChannel::derived`]): what [`sample`](super::sample::sample) gives over
+/// the whole grid, to the bit. `None` where the stencil reaches beyond the halo.
+pub fn sample_on_brick(
+    flow: &DistributedChannel,
+    derived: &Derived,
+    x: Vec3,
+    kernel: Kernel,
+    rho: f64,
+) -> Option<FluidSample> {
+    let [cells, faces] = flow.halo_bricks();
+    let g = &flow.grid;
+    let placed = |loc: Location, brick: &HaloBrick| on_brick(g, brick, &stencil(g, loc, x, kernel));
+    let stencils = [
+        placed(Location::U, cells)?,
+        placed(Location::V, cells)?,
+        placed(Location::W, faces)?,
+        placed(Location::Centre, cells)?,
+    ];
+    Some(sample_with(&stencils, &flow.vel, derived, &flow.walls, rho))
 }
 
 /// Adds a point force `force_over_rho` [N m^3/kg] to `field` as [`super::interpolation::spread`]

@@ -6,7 +6,7 @@
 use super::channel::ChannelFlow;
 use super::gradient::{Centred, GhostRows, vorticity};
 use super::grid::{Grid, Neighbours, along_x};
-use super::interpolation::{Kernel, Location, Mirror, interpolate, stencil};
+use super::interpolation::{Entry, Kernel, Location, Mirror, interpolate, stencil};
 use super::projection::{Velocity, subtract_gradient};
 use super::stress::{StressWork, stress_divergence};
 use super::walls::Walls;
@@ -82,27 +82,35 @@ impl Derived {
 
 /// The flow at point `x` [m] for a fluid of density `rho` [kg/m^3].
 pub fn sample(flow: &ChannelFlow, derived: &Derived, x: Vec3, kernel: Kernel, rho: f64) -> FluidSample {
-    let g = &flow.grid;
-    let walls = &flow.walls;
-    let su = stencil(g, Location::U, x, kernel);
-    let sv = stencil(g, Location::V, x, kernel);
-    let sw = stencil(g, Location::W, x, kernel);
-    let sc = stencil(g, Location::Centre, x, kernel);
+    let stencils =
+        [Location::U, Location::V, Location::W, Location::Centre].map(|loc| stencil(&flow.grid, loc, x, kernel));
+    sample_with(&stencils, &flow.vel, derived, &flow.walls, rho)
+}
+
+/// The flow of `vel` and `derived` at a point through its stencils at the u, v, w and centre
+/// locations (as [`stencil`] builds them, or placed on a rank's brick).
+pub fn sample_with(
+    stencils: &[Vec<Entry>; 4],
+    vel: &Velocity,
+    derived: &Derived,
+    walls: &Walls,
+    rho: f64,
+) -> FluidSample {
+    let [su, sv, sw, sc] = stencils;
     let velocity = Vec3::new(
-        interpolate(&su, &flow.vel.u, walls, Mirror::Velocity(0)),
-        interpolate(&sv, &flow.vel.v, walls, Mirror::Velocity(1)),
-        interpolate(&sw, &flow.vel.w, walls, Mirror::Even),
+        interpolate(su, &vel.u, walls, Mirror::Velocity(0)),
+        interpolate(sv, &vel.v, walls, Mirror::Velocity(1)),
+        interpolate(sw, &vel.w, walls, Mirror::Even),
     );
     let even = |s: &[_], f: &[f64]| interpolate(s, f, walls, Mirror::Even);
     let grad_p = Vec3::new(
-        even(&su, &derived.grad_p.u) - derived.forcing,
-        even(&sv, &derived.grad_p.v),
-        even(&sw, &derived.grad_p.w),
+        even(su, &derived.grad_p.u) - derived.forcing,
+        even(sv, &derived.grad_p.v),
+        even(sw, &derived.grad_p.w),
     );
-    let div_tau =
-        Vec3::new(even(&su, &derived.div_tau.u), even(&sv, &derived.div_tau.v), even(&sw, &derived.div_tau.w));
+    let div_tau = Vec3::new(even(su, &derived.div_tau.u), even(sv, &derived.div_tau.v), even(sw, &derived.div_tau.w));
     let vorticity =
-        Vec3::new(even(&sc, &derived.vorticity[0]), even(&sc, &derived.vorticity[1]), even(&sc, &derived.vorticity[2]));
+        Vec3::new(even(sc, &derived.vorticity[0]), even(sc, &derived.vorticity[1]), even(sc, &derived.vorticity[2]));
     FluidSample {
         velocity,
         pressure_gradient: grad_p * rho,

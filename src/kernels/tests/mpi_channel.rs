@@ -4,15 +4,20 @@
 //! perturbed turbulent start, on every process grid `px x py = N`, over a resting
 //! wall and over the rough-wall law's floor, the latter with a momentum source (a grains'
 //! reaction stand-in, each brick given its part); and what grains sample of it (pressure
-//! gradient, stress divergence, vorticity, the driving), the brick's halo included. Exits
+//! gradient, stress divergence, vorticity, the driving), the brick's halo included, and the
+//! samples of grains in the brick's cells. Exits
 //! non-zero, naming the first differing cell.
 
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
 use saltus_kernels::les::distributed_channel::DistributedChannel;
+use saltus_kernels::les::distributed_coupling::sample_on_brick;
 use saltus_kernels::les::initial::perturbed;
-use saltus_kernels::les::sample::Derived;
+use saltus_kernels::les::interpolation::Kernel;
+use saltus_kernels::les::sample::{Derived, sample};
 use saltus_kernels::les::{ChannelFlow, Closure, Driving, Grid, Velocity, Wall, Walls};
+use saltus_kernels::math::Vec3;
+use saltus_kernels::rng::SplitMix64;
 
 fn main() {
     let universe = mpi::initialize().expect("MPI initialises");
@@ -155,6 +160,23 @@ fn main() {
                         }
                         here += wrong as u64;
                     }
+                }
+            }
+            // A grain in a brick cell samples there what one process samples (trilinear).
+            let mut rng = SplitMix64::new(5);
+            let [lx, ly, lz] = grid.lengths();
+            for _ in 0..200 {
+                let x = Vec3::new(rng.uniform(0.0, lx), rng.uniform(0.0, ly), rng.uniform(0.0, lz));
+                let (i, j) = ((x.x / grid.dx) as usize, (x.y / grid.dy) as usize);
+                if !(bx.contains(&i) && by.contains(&j)) {
+                    continue;
+                }
+                let want = sample(&serial, &whole, x, Kernel::Trilinear, 998.2);
+                if sample_on_brick(&flow, &derived, x, Kernel::Trilinear, 998.2) != Some(want) {
+                    if here == 0 {
+                        eprintln!("{name} over {px} x {py}, rank {rank}: the sample at {x:?} differs");
+                    }
+                    here += 1;
                 }
             }
             let mut total = 0u64;
