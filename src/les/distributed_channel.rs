@@ -14,7 +14,8 @@
 //!
 //! The bulk velocity and the walls' shear (the Smagorinsky closure's wall units) are reduced
 //! over the ranks in order-free sums ([`super::exact_sum::ExactSum`]), as the one-process flow
-//! sums them. Not yet: the fluid fraction. A momentum source (the grains'
+//! sums them. A bed's plane-averaged fluid fraction (its weights depend on the level alone)
+//! enters each brick's operators and the pressure's z solves as in one process. A momentum source (the grains'
 //! reaction) is each brick's own, set by whoever spreads it.
 
 use super::advection::advection;
@@ -23,6 +24,7 @@ use super::closures::{Closure, effective_viscosity};
 use super::distributed_halo::HaloBrick;
 use super::distributed_poisson::DistributedPoisson;
 use super::exact_sum::ExactSum;
+use super::fluid_fraction::FluidFraction;
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
 use super::pencils::FLOW_HALO;
@@ -58,6 +60,8 @@ pub struct DistributedChannel {
     /// [`Self::vel`]; empty: none (as [`ChannelFlow::source`](super::ChannelFlow)).
     pub source: Velocity,
     nu_e: Vec<f64>,
+    /// The bed's plane-averaged fluid fraction (levels only, so each brick's is the whole's).
+    fluid_fraction: Option<FluidFraction>,
     rhs: Velocity,
     rhs_prev: Velocity,
     adv: Velocity,
@@ -104,6 +108,7 @@ impl DistributedChannel {
             pressure: vec![0.0; local.cells()],
             source: Velocity { u: Vec::new(), v: Vec::new(), w: Vec::new() },
             nu_e: vec![nu; local.cells()],
+            fluid_fraction: None,
             rhs: zeros.clone(),
             rhs_prev: zeros.clone(),
             adv: zeros.clone(),
@@ -131,6 +136,13 @@ impl DistributedChannel {
     /// The brick with its halo as a grid (the layout of [`Self::vel`] and [`Self::pressure`]).
     pub fn local_grid(&self) -> &Grid {
         &self.local
+    }
+
+    /// Solves the volume-filtered equations of a bed's plane-averaged fluid fraction (None: the
+    /// fluid fills every cell), as [`ChannelFlow::set_fluid_fraction`](super::ChannelFlow::set_fluid_fraction).
+    pub fn set_fluid_fraction(&mut self, eps: Option<FluidFraction>) {
+        self.solver.set_weights(eps.as_ref().map(FluidFraction::weights));
+        self.fluid_fraction = eps;
     }
 
     /// The brick of the cell-level fields and of the w faces, with their halos.
@@ -202,6 +214,9 @@ impl DistributedChannel {
             let g = &self.local;
             advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv, 1);
             stress_divergence(g, &self.nb, &self.walls, &self.vel, &self.nu_e, &mut self.work, &mut self.rhs, 1);
+            if let Some(eps) = &self.fluid_fraction {
+                eps.add_vertical_weights(g, &self.nb, &self.vel, &self.nu_e, &self.work, &self.source, &mut self.rhs);
+            }
             self.advance_substep(world, channel::GAMMA[s] * dt, channel::ZETA[s] * dt);
             // The one-process flow's product, not the sum of the two above: the same bits.
             self.project(world, (channel::GAMMA[s] + channel::ZETA[s]) * dt);
@@ -388,6 +403,9 @@ impl DistributedChannel {
         self.exchange_velocity(world);
         let g = &self.local;
         divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut self.divergence, 1);
+        if let Some(eps) = &self.fluid_fraction {
+            eps.weight_divergence(g, &self.vel, 1.0 / alpha_dt, &mut self.divergence);
+        }
         let (bx, by, nz) = (self.cells.x.len(), self.cells.y.len(), g.n[2]);
         self.columns.clear();
         for k in 0..nz {

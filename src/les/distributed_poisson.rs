@@ -51,6 +51,13 @@ struct Work {
 }
 
 impl DistributedPoisson {
+    /// Makes it the solver of `(1/eps_c) div(eps grad p) = f` for a plane-averaged fluid
+    /// fraction (None: the plain Laplacian), as [`PoissonSolver::weighted`](super::poisson::PoissonSolver::weighted):
+    /// only the z solves change.
+    pub fn set_weights(&mut self, eps: Option<super::poisson::Weights>) {
+        (self.lower, self.inv_pivot, self.sweep) = thomas_factors(&self.grid, eps);
+    }
+
     /// The solver for `grid` over `px x py` ranks; this process is `rank`. An error names the
     /// limit a pencil would break ([`Pencils::new`]).
     pub fn new(grid: &Grid, px: usize, py: usize, rank: usize) -> Result<Self, String> {

@@ -2,8 +2,9 @@
 //! one-process flow to the bit (velocity and pressure, every cell of every brick) after an
 //! interval of a few steps (as many as the Courant number allows, the same count) from a
 //! perturbed turbulent start, on every process grid `px x py = N`, over a resting
-//! wall and over the rough-wall law's floor, the latter with a momentum source (a grains'
-//! reaction stand-in, each brick given its part); and what grains sample of it (pressure
+//! wall (also under a bed's plane-averaged fluid fraction) and over the rough-wall law's floor,
+//! the latter two with a momentum source (a grains' reaction stand-in, each brick given its
+//! part); and what grains sample of it (pressure
 //! gradient, stress divergence, vorticity, the driving), the brick's halo included, and the
 //! samples of grains in the brick's cells. Exits
 //! non-zero, naming the first differing cell.
@@ -12,6 +13,7 @@ use mpi::collective::SystemOperation;
 use mpi::traits::*;
 use saltus_kernels::les::distributed_channel::DistributedChannel;
 use saltus_kernels::les::distributed_coupling::sample_on_brick;
+use saltus_kernels::les::fluid_fraction::FluidFraction;
 use saltus_kernels::les::initial::perturbed;
 use saltus_kernels::les::interpolation::Kernel;
 use saltus_kernels::les::sample::{Derived, sample};
@@ -29,7 +31,8 @@ fn main() {
     let u_star: f64 = 0.02;
     let by_gradient = Driving::PressureGradient(u_star * u_star / 0.01);
     let scenes = [
-        ("resting wall", [12usize, 10, 9], Walls::OPEN, false, by_gradient, wale),
+        ("resting wall", [12usize, 10, 9], Walls::OPEN, false, by_gradient, wale, false),
+        ("a bed's fluid fraction, with a source", [12, 10, 9], Walls::OPEN, true, by_gradient, wale, true),
         (
             "closed channel at a held bulk velocity, Smagorinsky",
             [8, 12, 10],
@@ -37,6 +40,7 @@ fn main() {
             false,
             Driving::BulkVelocity(0.2),
             smagorinsky,
+            false,
         ),
         (
             "rough-wall floor, with a source",
@@ -45,14 +49,20 @@ fn main() {
             true,
             by_gradient,
             smagorinsky,
+            false,
         ),
     ];
     // A source on every face of a component, different everywhere [m/s^2].
     let source_at = |c: usize, component: usize| -0.05 * ((c * 31 + component * 7) % 17) as f64 / 17.0;
     let (mut differing, mut checked) = (0u64, 0u64);
-    for (name, n, walls, with_source, driving, closure) in scenes {
+    for (name, n, walls, with_source, driving, closure, fraction) in scenes {
         let grid = Grid::channel(n, [0.02, 0.012, 0.01], 1.3);
         let mut serial = ChannelFlow::new(grid.clone(), walls, closure, driving, nu);
+        // A bed in the lowest three levels: 0.4 in it, 0.7 at its top, open above.
+        let eps = fraction.then(|| {
+            FluidFraction::of_levels((0..n[2]).map(|k| [0.4, 0.4, 0.7].get(k).copied().unwrap_or(1.0)).collect())
+        });
+        serial.set_fluid_fraction(eps.clone());
         let mean = |z: f64| 0.3 * (z / 0.01).powf(1.0 / 7.0);
         serial.vel = perturbed(&grid, &walls, &mean, 0.25, 0.3, 4.0e-3, 7);
         serial.make_solenoidal();
@@ -80,6 +90,7 @@ fn main() {
                     continue;
                 }
             };
+            flow.set_fluid_fraction(eps.clone());
             flow.set_velocity(&start);
             if with_source {
                 flow.source = Velocity::zeros(flow.local_grid());
