@@ -224,9 +224,14 @@ fn main() {
                 .collect();
             eprintln!("{}: fluid fraction at the levels {}", c.name, levels.join(", "));
         }
+        // The first sample of each whole second, whatever the fluid step.
+        let mut second = -1i64;
         let history: Vec<String> = bulk
             .iter()
-            .filter(|(t, _)| ((t + 1e-9) % 1.0) < 2.0e-3 + 1e-9)
+            .filter(|(t, _)| {
+                let s = (t + 1e-9).floor() as i64;
+                std::mem::replace(&mut second, s) != s
+            })
             .map(|(t, u)| format!("{t:.0} s {u:.3}"))
             .collect();
         eprintln!("{}: bulk velocity [m/s] {}", c.name, history.join(", "));
