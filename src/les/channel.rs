@@ -198,13 +198,9 @@ impl ChannelFlow {
     pub fn stable_dt(&self, cfl: f64) -> f64 {
         let g = &self.grid;
         // A non-finite field has no stable step; the Courant check after the step names its cell.
-        let rate = Some(self.largest_advective_rate().0).filter(|r| r.is_finite()).unwrap_or(0.0);
+        let rate = self.largest_advective_rate().0;
         let nu_max = self.nu_e.iter().copied().fold(self.nu, f64::max);
-        let dz = g.dz_min();
-        let diffusive =
-            DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
-        let advective = if rate > 0.0 { ADVECTIVE_LIMIT / rate } else { f64::INFINITY };
-        cfl * advective.min(diffusive)
+        stable_step(g, rate, nu_max, cfl)
     }
 
     /// Advances by `dt` [s] (one Runge–Kutta step).
@@ -368,9 +364,7 @@ impl ChannelFlow {
         for k in 0..g.n[2] {
             let idz = 1.0 / g.dz(k);
             for c in plane * k..plane * (k + 1) {
-                let r = self.vel.u[c].abs() / g.dx
-                    + self.vel.v[c].abs() / g.dy
-                    + 0.5 * (self.vel.w[c].abs() + self.vel.w[c + plane].abs()) * idz;
+                let r = advective_rate(g, &self.vel, c, plane, idz);
                 if r.is_nan() {
                     return (f64::NAN, cell(c));
                 }
@@ -381,6 +375,25 @@ impl ChannelFlow {
         }
         (worst, cell(at))
     }
+}
+
+/// The largest stable step [s] at Courant number `cfl` for the largest advective rate `rate`
+/// [1/s] (0 where not finite: a non-finite field has no stable step, and the Courant check
+/// after the step names its cell) and the largest effective viscosity `nu_max` [m^2/s] on `g`:
+/// the RK3 limits [`ADVECTIVE_LIMIT`] and [`DIFFUSIVE_LIMIT`].
+pub(super) fn stable_step(g: &Grid, rate: f64, nu_max: f64, cfl: f64) -> f64 {
+    let rate = Some(rate).filter(|r| r.is_finite()).unwrap_or(0.0);
+    let dz = g.dz_min();
+    let diffusive = DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
+    let advective = if rate > 0.0 { ADVECTIVE_LIMIT / rate } else { f64::INFINITY };
+    cfl * advective.min(diffusive)
+}
+
+/// The advective rate `|u|/dx + |v|/dy + |w|/dz` [1/s] of cell `c` of `vel` on `g`, `plane` its
+/// storage's plane and `idz` its level's `1/dz`.
+#[inline]
+pub(super) fn advective_rate(g: &Grid, vel: &Velocity, c: usize, plane: usize, idz: f64) -> f64 {
+    vel.u[c].abs() / g.dx + vel.v[c].abs() / g.dy + 0.5 * (vel.w[c].abs() + vel.w[c + plane].abs()) * idz
 }
 
 /// The fields one substep's explicit update reads and writes.

@@ -232,7 +232,6 @@ impl DistributedChannel {
     /// up stops it, naming a cell (global indices) of the largest Courant number. Collective.
     pub fn advance(&mut self, world: &SimpleCommunicator, interval: f64, cfl: f64) -> Result<u64, Blowup> {
         let (rate, _) = self.largest_advective_rate(world);
-        let rate = Some(rate).filter(|r| r.is_finite()).unwrap_or(0.0);
         let g = &self.local;
         let [bx, by] = [self.cells.x.len() as isize, self.cells.y.len() as isize];
         let mut nu_here = self.nu;
@@ -245,11 +244,7 @@ impl DistributedChannel {
         }
         let mut nu_max = 0.0;
         world.all_reduce_into(&nu_here, &mut nu_max, SystemOperation::max());
-        let dz = g.dz_min();
-        let diffusive =
-            channel::DIFFUSIVE_LIMIT / (nu_max * 4.0 * (1.0 / (g.dx * g.dx) + 1.0 / (g.dy * g.dy) + 1.0 / (dz * dz)));
-        let advective = if rate > 0.0 { channel::ADVECTIVE_LIMIT / rate } else { f64::INFINITY };
-        let n = (interval / (cfl * advective.min(diffusive))).ceil().max(1.0) as u64;
+        let n = (interval / channel::stable_step(g, rate, nu_max, cfl)).ceil().max(1.0) as u64;
         let dt = interval / n as f64;
         for _ in 0..n {
             self.step(world, dt);
@@ -274,9 +269,7 @@ impl DistributedChannel {
             for j in 0..by {
                 for i in 0..bx {
                     let c = self.cells.at(i as isize, j as isize, k);
-                    let r = self.vel.u[c].abs() / g.dx
-                        + self.vel.v[c].abs() / g.dy
-                        + 0.5 * (self.vel.w[c].abs() + self.vel.w[c + g.plane()].abs()) * idz;
+                    let r = channel::advective_rate(g, &self.vel, c, g.plane(), idz);
                     let cell = [self.cells.x.start + i, self.cells.y.start + j, k];
                     if r.is_nan() {
                         (worst, at, nan) = (f64::NAN, cell, true);

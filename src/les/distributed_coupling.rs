@@ -93,9 +93,7 @@ impl HaloBrick {
         let layers = |from: isize| (from..from + h).collect::<Vec<_>>();
         let all_x: Vec<isize> = (-h..nx + h).collect();
         let rows: Vec<isize> = (0..ny).collect();
-        let (px, py) = (self.px as isize, self.py as isize);
-        let (rx, ry) = ((self.rank % self.px) as isize, (self.rank / self.px) as isize);
-        let neighbour = |dx: isize, dy: isize| ((rx + dx).rem_euclid(px) + px * (ry + dy).rem_euclid(py)) as usize;
+        let neighbour = |dx: isize, dy: isize| self.neighbour(dx, dy);
         // (to, from, halo layers sent, own layers they land on at the sender's partner, across, along x)
         let phases = [
             (neighbour(0, -1), neighbour(0, 1), layers(-h), layers(ny - h), all_x.clone(), false),

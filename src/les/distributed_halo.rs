@@ -54,7 +54,7 @@ impl HaloBrick {
     }
 
     /// The rank `(dx, dy)` bricks away, periodic.
-    fn neighbour(&self, dx: isize, dy: isize) -> usize {
+    pub(super) fn neighbour(&self, dx: isize, dy: isize) -> usize {
         let (px, py) = (self.px as isize, self.py as isize);
         let (rx, ry) = ((self.rank % self.px) as isize, (self.rank / self.px) as isize);
         ((rx + dx).rem_euclid(px) + px * (ry + dy).rem_euclid(py)) as usize

@@ -69,8 +69,7 @@ impl Ranks {
         }
         let all = self.gather_values(&mine);
         // Each moving grain's own state beyond its motion (fluid sample, Basset history, ...).
-        let owned = self.owned_ids.clone();
-        let records = self.records(world, owned.into_iter());
+        let records = self.records(world, self.owned_ids.iter().copied());
         let records = self.gather_values(&records);
         let found = self.gather_hops(world);
         if self.rank != 0 {

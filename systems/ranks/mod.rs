@@ -221,7 +221,7 @@ impl Ranks {
         }
         if !world.resource::<CellList>().due(all[0]) {
             // Between rebuilds the same grains go as at the last, so the roles stay.
-            let sent: Vec<GrainState> = self.plan.owned.iter().map(|&id| self.state_of(world, id as u32)).collect();
+            let sent = self.states_of(world, &self.plan.owned);
             let ghosts = self.bricks.replay_ghosts(&self.comm, self.rank, &sent, &self.plan);
             debug_assert!(ghosts.iter().map(|g| g.id as u32).eq(self.ghosts.iter().copied()), "the build's ghosts");
             self.write(world, &ghosts);
@@ -309,11 +309,11 @@ impl Ranks {
         q.iter(world).map(|(id, x)| list.moved_squared(id.0, x.0, &periodic)).fold(0.0, f64::max)
     }
 
-    /// Moving grain `id`'s record as the exchange sends it.
-    fn state_of(&self, world: &World, id: u32) -> GrainState {
-        let e = world.entity(self.entities[id as usize]);
+    /// Moving grains `ids`' records as the exchange sends them, in that order.
+    fn states_of(&self, world: &World, ids: &[u64]) -> Vec<GrainState> {
         let rates = world.get_resource::<DashpotRates>().map_or(&[][..], |r| &r.0[..]);
-        let get = || -> Option<GrainState> {
+        let of = |id: u64| -> Option<GrainState> {
+            let e = world.entity(self.entities[id as usize]);
             Some(state(
                 e.get::<ParticleId>()?,
                 e.get::<Position>()?,
@@ -323,7 +323,7 @@ impl Ranks {
                 rates,
             ))
         };
-        get().expect("a moving grain has its motion")
+        ids.iter().map(|&id| of(id).expect("a moving grain has its motion")).collect()
     }
 
     /// The histories this rank holds of its own moving grains' contacts.
