@@ -28,7 +28,7 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"SALTUSSN";
 /// Raised whenever what a snapshot holds changes.
-pub const FORMAT: u64 = 2;
+pub const FORMAT: u64 = 3;
 const HEADER: usize = 8 + 4 * 8;
 
 /// The digest of a case as far as a continuation depends on it: every key but `time.end` (a
@@ -128,8 +128,9 @@ fn body(world: &mut World) -> Vec<u8> {
     let les = world.get_resource::<LesFlow>();
     w.u64(les.is_some() as u64);
     if let Some(les) = les {
+        // Not the grains' impulse sums: a snapshot is taken at a fluid step's boundary, where
+        // they were just emptied into the source.
         les.flow.put(&mut w);
-        les.impulse.put(&mut w);
         les.returned.put(&mut w);
         les.statistics.put(&mut w);
         les.steps.put(&mut w);
@@ -298,12 +299,10 @@ pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32
             let les = les.bypass_change_detection();
             let lengths = |l: &LesFlow| {
                 let f = &l.flow;
-                [&f.vel.u, &f.vel.v, &f.vel.w, &f.pressure, &f.nu_e, &l.impulse.u, &l.impulse.v, &l.impulse.w]
-                    .map(|a| a.len())
+                [&f.vel.u, &f.vel.v, &f.vel.w, &f.pressure, &f.nu_e].map(|a| a.len())
             };
             let before = lengths(les);
             Persist::get(&mut les.flow, &mut r)?;
-            Persist::get(&mut les.impulse, &mut r)?;
             Persist::get(&mut les.returned, &mut r)?;
             Persist::get(&mut les.statistics, &mut r)?;
             Persist::get(&mut les.steps, &mut r)?;

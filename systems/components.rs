@@ -116,6 +116,9 @@ pub type Moving = (Without<Fixed>, Without<Ghost>, Without<Away>);
 /// The moving grains whose records are current here: this rank's own and its ghosts.
 pub type Held = (Without<Fixed>, Without<Away>);
 
+/// The fixed grains a rank owns (every fixed grain, in one process).
+pub type OwnedFixed = (bevy_ecs::query::With<Fixed>, Without<Ghost>, Without<Away>);
+
 /// A fixed grain's velocity stencils (u, v, w locations) in a two-way coupled LES, built on
 /// first use and kept: the grain never moves, so its sampling and spreading weights never change.
 #[derive(Component, Clone, Debug, Default, PartialEq)]

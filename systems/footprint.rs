@@ -53,7 +53,13 @@ pub fn grain_footprints(world: &mut World) -> Vec<GrainClassFootprint> {
             match (world.get_resource::<LesFlow>(), world.get::<BedStencils>(e), world.get::<Position>(e)) {
                 (Some(les), Some(cache), Some(x)) => {
                     let mut copy = cache.clone();
-                    bed_stencils(les, *x, &mut copy);
+                    bed_stencils(
+                        les,
+                        #[cfg(feature = "mpi")]
+                        None,
+                        *x,
+                        &mut copy,
+                    );
                     copy.heap_bytes()
                 }
                 _ => 0,

@@ -6,16 +6,21 @@
 //! impulses; at the last substep the flow advances over the interval with that impulse spread
 //! as a uniform-in-time source. The fluid thus lags the grains by at most one interval.
 
-use super::components::{BedStencils, Drag, Fixed, FluidAtParticle, FluidReaction, Moving, ParticleId, Position};
+use super::components::{
+    Away, BedStencils, Drag, FluidAtParticle, FluidReaction, Ghost, Moving, OwnedFixed, ParticleId, Position,
+};
+#[cfg(feature = "mpi")]
+use super::ranks::les::LesBricks;
 use super::resources::{Clock, Fault, FaultKind};
 use super::rows::{TABLES, threads_for_heavy};
 use super::workers::StepThreads;
 use bevy_ecs::prelude::*;
+use saltus_kernels::les::ChannelFlow;
 use saltus_kernels::les::channel::ADVECTIVE_LIMIT;
-use saltus_kernels::les::interpolation::{Kernel, Location, Mirror, interpolate, spread, stencil};
+use saltus_kernels::les::exact_sum::ExactSum;
+use saltus_kernels::les::interpolation::{Kernel, Location, Mirror, interpolate, spread_exact, stencil};
 use saltus_kernels::les::sample::{Derived, sample};
 use saltus_kernels::les::statistics::Profiles;
-use saltus_kernels::les::{ChannelFlow, Velocity};
 use saltus_kernels::math::Vec3;
 use saltus_scene::case::{CouplingKind, LesSpec};
 
@@ -28,9 +33,11 @@ pub struct LesFlow {
     pub kernel: Kernel,
     pub cfl: f64,
     pub two_way: bool,
-    /// Velocity impulse of the grains' reactions since the interval began [m/s].
-    pub impulse: Velocity,
-    /// Momentum over density returned to the flow so far, `sum V a dt` [N s m^3/kg].
+    /// Velocity impulse of the grains' reactions since the interval began [m/s], by velocity
+    /// component, in order-free sums: the same bits whatever order (or rank) spreads them.
+    pub impulse: [Vec<ExactSum>; 3],
+    /// Momentum over density returned to the flow so far, `sum V a dt` [N s m^3/kg] (over
+    /// ranks: by this rank's grains).
     pub returned: nalgebra::Vector3<f64>,
     /// Fluid density [kg/m^3].
     pub density: f64,
@@ -82,7 +89,7 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
     let kernel = spec.kernel_width.map_or(Kernel::Trilinear, |w| Kernel::Cosine { radius: 0.5 * w });
     Ok(LesFlow {
         derived: Derived::of(&flow),
-        impulse: Velocity::zeros(grid),
+        impulse: [grid.cells(), grid.cells(), grid.cells() + grid.plane()].map(|n| vec![ExactSum::default(); n]),
         returned: nalgebra::Vector3::zeros(),
         flow,
         kernel,
@@ -100,15 +107,28 @@ pub fn les_flow(spec: &LesSpec, density: f64, nu: f64) -> Result<LesFlow, String
 }
 
 /// Samples the flow at every moving grain that needs it (once per fluid step), the grains shared
-/// among the step's threads.
+/// among the step's threads; over ranks, on this rank's brick.
 pub fn sample_les(
     les: Res<LesFlow>,
     mut threads: StepThreads,
-    mut q: Query<(&Position, &mut FluidAtParticle), Moving>,
+    mut q: Query<(&ParticleId, &Position, &mut FluidAtParticle), Moving>,
+    #[cfg(feature = "mpi")] ranks: Option<NonSend<LesBricks>>,
+    #[cfg(feature = "mpi")] mut fault: ResMut<Fault>,
+    #[cfg(feature = "mpi")] clock: Res<Clock>,
 ) {
+    #[cfg(feature = "mpi")]
+    if let Some(bricks) = ranks {
+        for (id, x, mut s) in &mut q {
+            match bricks.sample(&les, x.0) {
+                Some(sample) => s.bypass_change_detection().0 = sample,
+                None => fault.raise(beyond_halo(id.0, &clock)),
+            }
+        }
+        return;
+    }
     let (workers, threads) = threads.get();
     let les = &*les;
-    for (x, mut s) in q.contiguous_iter_mut().expect(TABLES) {
+    for (_, x, mut s) in q.contiguous_iter_mut().expect(TABLES) {
         let n = x.len();
         workers.rows((x, s.bypass_change_detection()), n, threads_for_heavy(n, threads), |(x, s), _| {
             for (x, s) in x.iter().zip(s) {
@@ -118,28 +138,66 @@ pub fn sample_les(
     }
 }
 
-/// The velocity stencils of a grain that never moves, built on first use.
+/// The fault of a grain whose stencil reaches past its rank's halo (over ranks only: in one
+/// process every stencil is on the whole grid).
+fn beyond_halo(particle: u32, clock: &Clock) -> FaultKind {
+    FaultKind::Unstable {
+        particle,
+        step: clock.step + 1,
+        time: clock.time,
+        cause: "its flow stencil reaches past its rank's halo: it moved further out of its brick between two migrations than the contact list's skin".into(),
+    }
+}
+
+/// The velocity stencils of a grain that never moves, built on first use (over ranks, placed
+/// on this rank's brick; `None` where they reach past its halo).
 pub(crate) fn bed_stencils<'a>(
     les: &LesFlow,
+    #[cfg(feature = "mpi")] bricks: Option<&LesBricks>,
     x: Position,
     cache: &'a mut BedStencils,
-) -> &'a [Vec<saltus_kernels::les::interpolation::Entry>; 3] {
-    cache.0.get_or_insert_with(|| {
+) -> Option<&'a Stencils> {
+    if cache.0.is_none() {
+        #[cfg(feature = "mpi")]
+        if let Some(b) = bricks {
+            cache.0 = Some(b.stencils(les, x.0)?);
+            return cache.0.as_ref();
+        }
         let g = &les.flow.grid;
-        [Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, x.0, les.kernel))
-    })
+        cache.0 = Some([Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, x.0, les.kernel)));
+    }
+    cache.0.as_ref()
 }
 
 /// Samples the flow velocity at every fixed bed grain of a two-way coupled flow (once per fluid
 /// step): all its drag needs, from stencils built once since the grain never moves.
 pub fn sample_bed_les(
     les: Res<LesFlow>,
-    mut q: Query<(&Position, &mut FluidAtParticle, &mut BedStencils), With<Fixed>>,
+    mut q: Query<(&ParticleId, &Position, &mut FluidAtParticle, &mut BedStencils), OwnedFixed>,
+    #[cfg(feature = "mpi")] ranks: Option<NonSend<LesBricks>>,
+    mut fault: ResMut<Fault>,
+    clock: Res<Clock>,
 ) {
     let walls = &les.flow.walls;
+    #[cfg(feature = "mpi")]
+    let (bricks, vel) = match &ranks {
+        Some(b) => (Some(&**b), b.velocity()),
+        None => (None, &les.flow.vel),
+    };
+    #[cfg(not(feature = "mpi"))]
     let vel = &les.flow.vel;
-    for (x, mut s, mut cache) in &mut q {
-        let [su, sv, sw] = bed_stencils(&les, *x, &mut cache);
+    for (id, x, mut s, mut cache) in &mut q {
+        let placed = bed_stencils(
+            &les,
+            #[cfg(feature = "mpi")]
+            bricks,
+            *x,
+            &mut cache,
+        );
+        let Some([su, sv, sw]) = placed else {
+            fault.raise(beyond_halo(id.0, &clock));
+            continue;
+        };
         s.0.velocity = Vec3::new(
             interpolate(su, &vel.u, walls, Mirror::Velocity(0)),
             interpolate(sv, &vel.v, walls, Mirror::Velocity(1)),
@@ -161,7 +219,7 @@ pub fn sum_reactions(clock: Res<Clock>, mut q: Query<&mut FluidReaction, Moving>
 /// steady over the interval (the grain is at rest and the flow it samples is that of the
 /// interval's start), so one product replaces a sum over the substeps, and the flow feels the
 /// roughness of the bed.
-pub fn sum_bed_reactions(clock: Res<Clock>, mut q: Query<(&mut FluidReaction, &Drag, &FluidAtParticle), With<Fixed>>) {
+pub fn sum_bed_reactions(clock: Res<Clock>, mut q: Query<(&mut FluidReaction, &Drag, &FluidAtParticle), OwnedFixed>) {
     let interval = clock.dt * clock.fluid_every as f64;
     for (mut r, drag, sample) in &mut q {
         r.force = sample.0.velocity * drag.beta;
@@ -170,21 +228,48 @@ pub fn sum_bed_reactions(clock: Res<Clock>, mut q: Query<(&mut FluidReaction, &D
     }
 }
 
+/// The grains whose reactions a rank spreads: its own (every grain, in one process).
+type Spread = (Without<Ghost>, Without<Away>);
+
 /// Spreads the interval's reaction impulses `-sum F dt` onto the flow with the sampling stencil
 /// at the grains' current positions, once per fluid interval: the sum is what the grains
 /// received, so momentum is returned exactly, and the stencils are built once per interval
-/// instead of once per DEM substep (once per run for fixed grains).
+/// instead of once per DEM substep (once per run for fixed grains). Each cell's impulse is an
+/// order-free sum, so no order of the grains (threads, ranks) changes its bits.
 pub fn spread_reactions(
     mut les: ResMut<LesFlow>,
     mut threads: StepThreads,
-    mut q: Query<(&ParticleId, &Position, &mut FluidReaction, Option<&mut BedStencils>)>,
+    mut q: Query<(&ParticleId, &Position, &mut FluidReaction, Option<&mut BedStencils>), Spread>,
+    #[cfg(feature = "mpi")] ranks: Option<NonSendMut<LesBricks>>,
+    mut fault: ResMut<Fault>,
+    clock: Res<Clock>,
 ) {
     let les = &mut *les;
-    // Sum in particle order so that the same case gives the same field to the bit.
-    let mut grains: Vec<_> = q.iter_mut().collect();
-    grains.sort_unstable_by_key(|(id, _, _, _)| **id);
+    #[cfg(feature = "mpi")]
+    if let Some(mut bricks) = ranks {
+        for (id, x, mut r, cache) in &mut q {
+            let p = -r.impulse / les.density;
+            r.impulse = Vec3::zeros();
+            let own;
+            let placed = match cache {
+                Some(c) => bed_stencils(les, Some(&bricks), *x, c.into_inner()),
+                None => {
+                    own = bricks.stencils(les, x.0);
+                    own.as_ref()
+                }
+            };
+            let Some(stencils) = placed else {
+                fault.raise(beyond_halo(id.0, &clock));
+                continue;
+            };
+            let added = bricks.spread(stencils, p);
+            les.returned += nalgebra::Vector3::from(added);
+        }
+        return;
+    }
     // The moving grains' stencils are built apart, shared among the step's threads (each is the
-    // grain's own); the spreading itself adds into shared cells, in particle order.
+    // grain's own); the spreading itself adds into shared cells.
+    let mut grains: Vec<_> = q.iter_mut().collect();
     let moving: Vec<(usize, Vec3)> =
         grains.iter().enumerate().filter(|(_, g)| g.3.is_none()).map(|(k, g)| (k, g.1.0)).collect();
     let mut built: Vec<Option<Stencils>> = vec![None; moving.len()];
@@ -197,30 +282,47 @@ pub fn spread_reactions(
     });
     let mut built = moving.iter().map(|m| m.0).zip(built);
     let mut next = built.next();
-    for (k, (_, x, mut r, cache)) in grains.into_iter().enumerate() {
+    for (k, (id, x, r, cache)) in grains.iter_mut().enumerate() {
         let p = -r.impulse / les.density;
         r.impulse = Vec3::zeros();
         let own;
         let stencils = match cache {
-            Some(c) => bed_stencils(les, *x, c.into_inner()),
+            Some(c) => bed_stencils(
+                les,
+                #[cfg(feature = "mpi")]
+                None,
+                **x,
+                c,
+            ),
             None => {
                 let (at, s) = next.take().expect("a stencil for every moving grain");
                 debug_assert_eq!(at, k);
                 own = s.expect("built above");
                 next = built.next();
-                &own
+                Some(&own)
             }
         };
-        for (d, (s, field)) in
-            stencils.iter().zip([&mut les.impulse.u, &mut les.impulse.v, &mut les.impulse.w]).enumerate()
-        {
-            les.returned[d] += spread(s, field, p[d]);
+        let Some(stencils) = stencils else {
+            fault.raise(beyond_halo(id.0, &clock));
+            continue;
+        };
+        for (d, (s, field)) in stencils.iter().zip(&mut les.impulse).enumerate() {
+            les.returned[d] += spread_exact(s, field, p[d]);
         }
     }
 }
 
+/// Turns an interval's impulse sums into the source `sums / interval` [m/s^2] (`inv`: one over
+/// the interval [1/s]) and empties them: one expression for one process and ranks alike.
+pub(crate) fn take_source(sums: &mut [ExactSum], inv: f64, out: &mut [f64]) {
+    for (a, b) in out.iter_mut().zip(sums.iter_mut()) {
+        *a = b.value() * inv;
+        *b = ExactSum::default();
+    }
+}
+
 /// A grain's sampling stencils at the u, v and w locations.
-type Stencils = [Vec<saltus_kernels::les::interpolation::Entry>; 3];
+pub(crate) type Stencils = [Vec<saltus_kernels::les::interpolation::Entry>; 3];
 
 /// Whether this DEM step ends a fluid interval.
 pub fn fluid_interval_ends(clock: Res<Clock>) -> bool {
@@ -228,44 +330,63 @@ pub fn fluid_interval_ends(clock: Res<Clock>) -> bool {
 }
 
 /// Advances the flow over one fluid interval, with the grains' impulse as a source, and
-/// refreshes what the grains sample. A non-finite field stops the run naming the cell.
-pub fn advance_les(clock: Res<Clock>, mut les: ResMut<LesFlow>, mut fault: ResMut<Fault>) {
+/// refreshes what the grains sample. A non-finite field stops the run naming the cell. Over
+/// ranks the bricks advance together, and the mean profiles are taken from the whole flow
+/// gathered on rank 0.
+pub fn advance_les(
+    clock: Res<Clock>,
+    mut les: ResMut<LesFlow>,
+    mut fault: ResMut<Fault>,
+    #[cfg(feature = "mpi")] ranks: Option<NonSendMut<LesBricks>>,
+) {
     let les = &mut *les;
     let interval = clock.dt * clock.fluid_every as f64;
+    #[cfg(feature = "mpi")]
+    if let Some(mut bricks) = ranks {
+        match bricks.advance(interval, les.cfl, les.two_way) {
+            Ok(n) => record_steps(les, n, interval),
+            Err(b) => return fault.raise(fluid_fault(&b, &clock)),
+        }
+        les.flow.time = bricks.flow.time;
+        if les.flow.time >= les.statistics_from {
+            bricks.gather(les);
+            if bricks.keeps_whole() {
+                les.statistics.accumulate(&les.flow);
+            }
+        }
+        return;
+    }
     if les.two_way {
         let inv = 1.0 / interval;
         let source = les.flow.source_mut();
-        for (s, i) in [
-            (&mut source.u, &mut les.impulse.u),
-            (&mut source.v, &mut les.impulse.v),
-            (&mut source.w, &mut les.impulse.w),
-        ] {
-            for (a, b) in s.iter_mut().zip(i.iter_mut()) {
-                *a = *b * inv;
-                *b = 0.0;
-            }
+        for (s, i) in [&mut source.u, &mut source.v, &mut source.w].into_iter().zip(&mut les.impulse) {
+            take_source(i, inv, s);
         }
     }
     match les.flow.advance(interval, les.cfl) {
-        Ok(n) => {
-            les.steps += n;
-            les.last_step = interval / n.max(1) as f64;
-        }
-        Err(b) => {
-            fault.raise(FaultKind::FluidUnstable {
-                cell: b.cell,
-                step: clock.step + 1,
-                time: b.time,
-                cause: format!(
-                    "Courant number {:.3e} there exceeds twice the RK3 limit {ADVECTIVE_LIMIT:.4} within the fluid step: a momentum source or an acceleration faster than the step (lower time.step or fluid.les.cfl, or refine the grid)",
-                    b.courant
-                ),
-            });
-            return;
-        }
+        Ok(n) => record_steps(les, n, interval),
+        Err(b) => return fault.raise(fluid_fault(&b, &clock)),
     }
     les.derived = Derived::of(&les.flow);
     if les.flow.time >= les.statistics_from {
         les.statistics.accumulate(&les.flow);
+    }
+}
+
+fn record_steps(les: &mut LesFlow, n: u64, interval: f64) {
+    les.steps += n;
+    les.last_step = interval / n.max(1) as f64;
+}
+
+/// The fault of a flow that left the scheme's stability region within the interval.
+fn fluid_fault(b: &saltus_kernels::les::channel::Blowup, clock: &Clock) -> FaultKind {
+    FaultKind::FluidUnstable {
+        cell: b.cell,
+        step: clock.step + 1,
+        time: b.time,
+        cause: format!(
+            "Courant number {:.3e} there exceeds twice the RK3 limit {ADVECTIVE_LIMIT:.4} within the fluid step: a momentum source or an acceleration faster than the step (lower time.step or fluid.les.cfl, or refine the grid)",
+            b.courant
+        ),
     }
 }

@@ -303,6 +303,28 @@ impl Simulation {
         Ok(Some(rec.path().to_path_buf()))
     }
 
+    /// Writes the resolved flow's field and mean profiles the case asked for, unless the flow
+    /// itself went unstable (`flow_faulted`), and measures the near-bed flow of the statistics
+    /// from the profiles: at the end of a run, even one a particle fault stopped, since they
+    /// are what was reached. Over MPI ranks, rank 0's, once the flow is gathered.
+    pub fn finish_flow(&mut self, flow_faulted: bool) -> Result<(), String> {
+        if let Some(les) = self.world.get_resource::<super::les_flow::LesFlow>()
+            && !flow_faulted
+        {
+            les.write_outputs()?;
+        }
+        let profile = self.world.get_resource::<super::les_flow::LesFlow>().and_then(|les| {
+            let m = les.statistics.means(&les.flow)?;
+            Some((m.z, m.u, les.flow.grid.z_faces.last().copied().unwrap_or(0.0)))
+        });
+        if let (Some((z, u, h)), Some(mut stats)) =
+            (profile, self.world.get_resource_mut::<super::statistics::Saltation>())
+        {
+            stats.measure_near_bed(&z, &u, h);
+        }
+        Ok(())
+    }
+
     /// Records what the recorder has due at the clock's time, if anything: for a run stepped
     /// from outside [`Self::run`].
     pub fn record_if_due(&mut self) {
@@ -392,21 +414,7 @@ impl Simulation {
         if let Some(mut rec) = self.world.get_resource_mut::<Recorder>() {
             rec.finish().map_err(RunError::output)?;
         }
-        // The field and profiles are written even after a particle fault: they are what was reached.
-        if let Some(les) = self.world.get_resource::<super::les_flow::LesFlow>() {
-            if !matches!(outcome, Err(FaultKind::FluidUnstable { .. })) {
-                les.write_outputs().map_err(RunError::output)?;
-            }
-        }
-        let profile = self.world.get_resource::<super::les_flow::LesFlow>().and_then(|les| {
-            let m = les.statistics.means(&les.flow)?;
-            Some((m.z, m.u, les.flow.grid.z_faces.last().copied().unwrap_or(0.0)))
-        });
-        if let (Some((z, u, h)), Some(mut stats)) =
-            (profile, self.world.get_resource_mut::<super::statistics::Saltation>())
-        {
-            stats.measure_near_bed(&z, &u, h);
-        }
+        self.finish_flow(matches!(outcome, Err(FaultKind::FluidUnstable { .. }))).map_err(RunError::output)?;
         // Statistics too: a run stopped by a fault leaves what it measured up to the fault.
         let mut written = Vec::new();
         if let (Some(stats), Some(p)) = (self.world.get_resource::<super::statistics::Saltation>(), &path) {

@@ -158,28 +158,7 @@ pub(super) fn run_then(
                     p.position.x, p.position.y, p.position.z, p.velocity.x, p.velocity.y, p.velocity.z
                 );
             }
-            if let Some(les) = sim.world().get_resource::<saltus::systems::les_flow::LesFlow>() {
-                println!("fluid       {} LES steps on {:?} cells", les.steps, les.flow.grid.n);
-                for path in les.profiles.iter().chain(les.save.iter()) {
-                    println!("wrote       {path}");
-                }
-            }
-            for path in &summary.written {
-                println!("wrote       {}", path.display());
-            }
-            if let Some(stats) = sim.world().get_resource::<saltus::systems::statistics::Saltation>() {
-                println!("hops        {}", stats.summary(wall).headline());
-                if let Some(n) = &stats.near_bed {
-                    println!(
-                        "near bed    mean u against the rough-wall log law (ks = 2.5 D) at {} levels: rms {:.1} %, largest {:+.1} %; fitted u*/u* {:.2}, ks/D {:.2}",
-                        n.levels,
-                        100.0 * n.rms_deviation,
-                        100.0 * n.max_deviation,
-                        n.fitted_friction_velocity / n.friction_velocity,
-                        n.fitted_roughness / stats.scene.diameter
-                    );
-                }
-            }
+            report_flow_and_statistics(&sim, summary.written.iter().map(|p| p.as_path()), wall);
             after(&case, &sim, wall)
         }
         Err(e @ RunError::Stopped { fault: FaultKind::Interrupted { .. }, .. }) => {
@@ -193,6 +172,33 @@ pub(super) fn run_then(
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
+        }
+    }
+}
+
+/// The end of a run's report after its frames: the LES steps, the files written (the flow's and
+/// `written`), the hops' headline and the near-bed check (one process, or rank 0 over ranks).
+pub(super) fn report_flow_and_statistics<'a>(sim: &Simulation, written: impl Iterator<Item = &'a Path>, wall: f64) {
+    if let Some(les) = sim.world().get_resource::<saltus::systems::les_flow::LesFlow>() {
+        println!("fluid       {} LES steps on {:?} cells", les.steps, les.flow.grid.n);
+        for path in les.profiles.iter().chain(les.save.iter()) {
+            println!("wrote       {path}");
+        }
+    }
+    for path in written {
+        println!("wrote       {}", path.display());
+    }
+    if let Some(stats) = sim.world().get_resource::<saltus::systems::statistics::Saltation>() {
+        println!("hops        {}", stats.summary(wall).headline());
+        if let Some(n) = &stats.near_bed {
+            println!(
+                "near bed    mean u against the rough-wall log law (ks = 2.5 D) at {} levels: rms {:.1} %, largest {:+.1} %; fitted u*/u* {:.2}, ks/D {:.2}",
+                n.levels,
+                100.0 * n.rms_deviation,
+                100.0 * n.max_deviation,
+                n.fitted_friction_velocity / n.friction_velocity,
+                n.fitted_roughness / stats.scene.diameter
+            );
         }
     }
 }

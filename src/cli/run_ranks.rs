@@ -4,9 +4,12 @@
 //! same grains, to the bit, as a run on one process (tests/mpi). A snapshot (`--checkpoint-every`)
 //! is the whole scene's, written by rank 0 from what every rank holds, so that it resumes on any
 //! number of ranks, one process included, and `--resume` takes a snapshot of any rank count.
-//! Scenes of grains and contacts in a prescribed flow, every force included (a grain's Basset
-//! history, held forces and fluid sample go with it when it changes rank), for now: the resolved
-//! flow and surfaces other than planes are not shared yet, and are refused by name. Saltation
+//! Scenes of grains and contacts in a prescribed flow or a resolved one, every force included (a
+//! grain's Basset history, held forces and fluid sample go with it when it changes rank); the
+//! LES is shared in bricks of the same process grid, each rank coupling the grains it owns to
+//! its brick (`systems/ranks/les.rs`), and rank 0 writes its slices, field and profiles from the
+//! flow gathered there. Surfaces other than planes and the grains' subgrid wakes are not shared
+//! yet, and are refused by name. Saltation
 //! statistics are kept as one process keeps them: each grain's hop detector goes with it, each
 //! step's transport sums are merged over the ranks in order-free sums, and rank 0 gathers the
 //! hops and writes the files.
@@ -14,7 +17,7 @@
 use super::run::{Continuity, prepare};
 use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside};
 use mpi::traits::*;
-use saltus::case::{Case, FluidKind};
+use saltus::case::Case;
 use saltus::systems::contacts::ContactTally;
 use saltus::systems::ranks::Ranks;
 use saltus::systems::recorder::Recorder;
@@ -28,11 +31,6 @@ use std::time::Instant;
 
 /// Why a case cannot run over ranks yet, naming its key; `None` where it can.
 pub fn unshareable(case: &Case) -> Option<String> {
-    if case.fluid.kind == FluidKind::Les {
-        return Some(
-            "fluid.kind = \"les\": a run over ranks has prescribed flows only yet (allowed: \"vacuum\", \"quiescent\", \"uniform\", \"linear_shear\", \"log_law\")".into(),
-        );
-    }
     if case.contacts.is_none() {
         return Some(
             "no [contacts]: a run over ranks shares the grains' contacts; without them run on one process".into(),
@@ -178,6 +176,14 @@ pub fn run(
         }
     }
     let closed = sim.finish_output();
+    // The flow's field and profiles, as one process writes them, from the gathered flow.
+    saltus::systems::ranks::les::gather_flow(sim.world_mut());
+    if rank == 0
+        && let Err(e) = sim.finish_flow(matches!(fault, Some(FaultKind::FluidUnstable { .. })))
+    {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
     let mut moved = 0u64;
     world.all_reduce_into(&ranks.arrivals, &mut moved, mpi::collective::SystemOperation::sum());
     let wall = started.elapsed().as_secs_f64();
@@ -221,12 +227,8 @@ pub fn run(
             ranks.rebuilds,
             moved
         );
-        for p in snapshot_written.iter().chain(&written) {
-            println!("wrote       {}", p.display());
-        }
-        if let Some(stats) = sim.world().get_resource::<Saltation>() {
-            println!("hops        {}", stats.summary(wall).headline());
-        }
+        let files = snapshot_written.iter().chain(&written).map(|p| p.as_path());
+        super::run::report_flow_and_statistics(&sim, files, wall);
     }
     ExitCode::SUCCESS
 }

@@ -75,14 +75,27 @@ pub struct Bricks {
     pub length: [f64; 2],
     pub px: usize,
     pub py: usize,
+    /// The resolved flow's cells along x and y over the same box, whose faces the bricks' faces
+    /// then follow (each brick the flow's brick of cells, `pencils::split`), so that a grain's
+    /// owner is the owner of its cell; `None`: equal bricks.
+    pub cells: Option<[usize; 2]>,
 }
 
 impl Bricks {
     /// Faces of brick `n` of `parts` along axis `d` [m].
     pub fn faces(&self, d: usize, n: usize) -> [f64; 2] {
-        let parts = [self.px, self.py][d] as f64;
-        let at = |n: usize| self.origin[d] + self.length[d] * n as f64 / parts;
+        let parts = [self.px, self.py][d];
+        let fraction = |n: usize| match self.cells {
+            Some(c) => (c[d] * n / parts) as f64 / c[d] as f64,
+            None => n as f64 / parts as f64,
+        };
+        let at = |n: usize| self.origin[d] + self.length[d] * fraction(n);
         [at(n), at(n + 1)]
+    }
+
+    /// Width of the narrowest brick along axis `d` [m].
+    pub fn narrowest(&self, d: usize) -> f64 {
+        (0..[self.px, self.py][d]).map(|n| self.faces(d, n)).map(|[a, b]| b - a).fold(f64::INFINITY, f64::min)
     }
 
     /// The rank owning a centre at `x`, `y` (inside the box).

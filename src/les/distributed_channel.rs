@@ -32,7 +32,7 @@ use super::projection::{Velocity, divergence_into, subtract_gradient};
 use super::sample::{Derived, FlowParts};
 use super::stress::{StressWork, stress_divergence};
 use super::walls::Walls;
-use super::{Driving, channel};
+use super::{ChannelFlow, Driving, channel};
 use mpi::collective::SystemOperation;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
@@ -82,8 +82,8 @@ pub struct DistributedChannel {
 }
 
 impl DistributedChannel {
-    /// The flow at rest on `grid` over `px x py` ranks, this process `rank`. An error names what
-    /// the decomposition or this path cannot take.
+    /// The flow at rest on `grid` over `px x py` ranks, this process `rank`, with the halo its
+    /// own stencils need. An error names what the decomposition or this path cannot take.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         grid: &Grid,
@@ -95,10 +95,27 @@ impl DistributedChannel {
         py: usize,
         rank: usize,
     ) -> Result<Self, String> {
+        Self::with_halo(grid, walls, closure, driving, nu, [px, py, rank], FLOW_HALO)
+    }
+
+    /// As [`Self::new`] (`place`: `[px, py, rank]`) with `halo` layers (at least the flow's
+    /// own, [`FLOW_HALO`]): wider where grains sample the flow and return their reactions
+    /// from outside the brick, as grains owned here do between two migrations.
+    pub fn with_halo(
+        grid: &Grid,
+        walls: Walls,
+        closure: Closure,
+        driving: Driving,
+        nu: f64,
+        place: [usize; 3],
+        halo: usize,
+    ) -> Result<Self, String> {
+        let [px, py, rank] = place;
         let [nx, ny, nz] = grid.n;
+        let halo = halo.max(FLOW_HALO);
         let solver = DistributedPoisson::new(grid, px, py, rank)?;
-        let cells = HaloBrick::new([nx, ny], px, py, rank, FLOW_HALO, nz)?;
-        let faces = HaloBrick::new([nx, ny], px, py, rank, FLOW_HALO, nz + 1)?;
+        let cells = HaloBrick::new([nx, ny], px, py, rank, halo, nz)?;
+        let faces = HaloBrick::new([nx, ny], px, py, rank, halo, nz + 1)?;
         debug_assert_eq!([cells.x.clone(), cells.y.clone()], solver.brick(), "the halo's brick is the solver's");
         let [sx, sy, _] = cells.dims();
         let local = Grid { n: [sx, sy, nz], dx: grid.dx, dy: grid.dy, z_faces: grid.z_faces.clone() };
@@ -163,22 +180,83 @@ impl DistributedChannel {
 
     /// Sets the brick and its halo from a whole field known on every rank (a start field).
     pub fn set_velocity(&mut self, global: &Velocity) {
-        let [nx, ny, nz] = self.grid.n;
-        let (h, bx, by) = (1isize, self.cells.x.len() as isize, self.cells.y.len() as isize);
-        for k in 0..=nz {
-            for j in -h..by + h {
-                for i in -h..bx + h {
-                    let gi = (self.cells.x.start as isize + i).rem_euclid(nx as isize) as usize;
-                    let gj = (self.cells.y.start as isize + j).rem_euclid(ny as isize) as usize;
-                    let (l, g) = (self.cells.at(i, j, k), gi + nx * (gj + ny * k));
-                    if k < nz {
-                        self.vel.u[l] = global.u[g];
-                        self.vel.v[l] = global.v[g];
-                    }
-                    self.vel.w[l] = global.w[g];
+        self.vel = Velocity {
+            u: self.cells.from_whole(&self.grid, &global.u),
+            v: self.cells.from_whole(&self.grid, &global.v),
+            w: self.faces.from_whole(&self.grid, &global.w),
+        };
+    }
+
+    /// Takes over `whole`, the one-process flow every rank holds (a start, or a continuation's
+    /// field read from a snapshot): its velocity, pressure, eddy viscosity, source, bed fraction,
+    /// driving acceleration, time and step count, so that the next interval is the one process's.
+    pub fn set_from(&mut self, whole: &ChannelFlow) {
+        self.set_velocity(&whole.vel);
+        self.pressure = self.cells.from_whole(&self.grid, &whole.pressure);
+        self.nu_e = self.cells.from_whole(&self.grid, &whole.nu_e);
+        self.source = if whole.source.u.is_empty() {
+            Velocity { u: Vec::new(), v: Vec::new(), w: Vec::new() }
+        } else {
+            Velocity {
+                u: self.cells.from_whole(&self.grid, &whole.source.u),
+                v: self.cells.from_whole(&self.grid, &whole.source.v),
+                w: self.faces.from_whole(&self.grid, &whole.source.w),
+            }
+        };
+        self.set_fluid_fraction(whole.fluid_fraction().cloned());
+        (self.forcing, self.time, self.steps) = (whole.forcing, whole.time, whole.steps);
+    }
+
+    /// Makes rank 0's `whole` the flow as it stands on every brick (velocity, pressure, eddy
+    /// viscosity, source, driving acceleration, time, steps): what one process would hold, for
+    /// its output and statistics. Collective; the other ranks' `whole` is left as it was.
+    pub fn gather(&self, world: &SimpleCommunicator, whole: &mut ChannelFlow) {
+        let sourced = !self.source.u.is_empty();
+        let mut mine = Vec::new();
+        for (brick, field) in self.gathered(sourced) {
+            brick.interior_into(field, &mut mine);
+        }
+        if world.rank() != 0 {
+            world.process_at_rank(0).send(&mine[..]);
+            return;
+        }
+        if sourced {
+            whole.source_mut();
+        }
+        let n = self.grid.n;
+        for r in 0..world.size() as usize {
+            let theirs =
+                if r == 0 { std::mem::take(&mut mine) } else { world.process_at_rank(r as i32).receive_vec().0 };
+            let mut values = theirs.into_iter();
+            let bricks = [self.cells.moved_to(r), self.faces.moved_to(r)];
+            let fields: [(usize, &mut Vec<f64>); 5] = [
+                (0, &mut whole.vel.u),
+                (0, &mut whole.vel.v),
+                (1, &mut whole.vel.w),
+                (0, &mut whole.pressure),
+                (0, &mut whole.nu_e),
+            ];
+            for (b, field) in fields {
+                bricks[b].interior_from(n, &mut values, field);
+            }
+            if sourced {
+                for (b, field) in [(0, &mut whole.source.u), (0, &mut whole.source.v), (1, &mut whole.source.w)] {
+                    bricks[b].interior_from(n, &mut values, field);
                 }
             }
         }
+        (whole.forcing, whole.time, whole.steps) = (self.forcing, self.time, self.steps);
+    }
+
+    /// The fields [`Self::gather`] sends, each with its brick, in its order.
+    fn gathered(&self, sourced: bool) -> Vec<(&HaloBrick, &[f64])> {
+        let (c, f) = (&self.cells, &self.faces);
+        let mut out: Vec<(&HaloBrick, &[f64])> =
+            vec![(c, &self.vel.u), (c, &self.vel.v), (f, &self.vel.w), (c, &self.pressure), (c, &self.nu_e)];
+        if sourced {
+            out.extend([(c, &self.source.u[..]), (c, &self.source.v[..]), (f, &self.source.w[..])]);
+        }
+        out
     }
 
     fn exchange_velocity(&mut self, world: &SimpleCommunicator) {
@@ -353,8 +431,8 @@ impl DistributedChannel {
     /// [`ChannelFlow::friction_velocities`](super::ChannelFlow::friction_velocities): the brick's
     /// columns (its halo read by a rough wall's stencil) summed, then the ranks' sums. Collective.
     pub fn friction_velocities(&self, world: &SimpleCommunicator) -> [f64; 2] {
-        let (bx, by) = (self.cells.x.len(), self.cells.y.len());
-        let columns = (1..=by).flat_map(|j| (1..=bx).map(move |i| (i, j)));
+        let (bx, by, h) = (self.cells.x.len(), self.cells.y.len(), self.cells.halo);
+        let columns = (h..h + by).flat_map(move |j| (h..h + bx).map(move |i| (i, j)));
         let sums = channel::wall_shear_sums(&self.local, &self.nb, &self.walls, &self.vel, columns);
         let words: Vec<u64> = sums.iter().flatten().flat_map(|s| s.to_words()).collect();
         let mut all = vec![0u64; words.len() * world.size() as usize];

@@ -14,7 +14,8 @@ use super::distributed_channel::DistributedChannel;
 use super::distributed_halo::HaloBrick;
 use super::exact_sum::ExactSum;
 use super::grid::Grid;
-use super::interpolation::{Entry, Kernel, Location, spread_into, stencil};
+pub use super::interpolation::spread_exact;
+use super::interpolation::{Entry, Kernel, Location, stencil};
 use super::sample::{Derived, sample_with};
 use crate::fluid::FluidSample;
 use crate::math::Vec3;
@@ -74,13 +75,6 @@ pub fn sample_on_brick(
         placed(Location::Centre, cells)?,
     ];
     Some(sample_with(&stencils, &flow.vel, derived, &flow.walls, rho))
-}
-
-/// Adds a point force `force_over_rho` [N m^3/kg] to `field` as [`super::interpolation::spread`]
-/// does (the carrier weights normalised, each share over its node's volume), each share rounded
-/// once into its node's order-free sum; returns the momentum over density added [N m^3/kg].
-pub fn spread_exact(stencil: &[Entry], field: &mut [ExactSum], force_over_rho: f64) -> f64 {
-    spread_into(stencil, force_over_rho, |i, a| field[i].add(a))
 }
 
 impl HaloBrick {

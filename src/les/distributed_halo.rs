@@ -23,6 +23,8 @@ pub struct HaloBrick {
     pub y: Range<usize>,
     pub halo: usize,
     pub levels: usize,
+    /// Cells of the whole grid along x and y.
+    pub n: [usize; 2],
 }
 
 impl HaloBrick {
@@ -37,7 +39,7 @@ impl HaloBrick {
             }
         }
         let (rx, ry) = (rank % px, rank / px);
-        Ok(HaloBrick { px, py, rank, x: split(n[0], px, rx), y: split(n[1], py, ry), halo, levels })
+        Ok(HaloBrick { px, py, rank, x: split(n[0], px, rx), y: split(n[1], py, ry), halo, levels, n })
     }
 
     /// Stored values along x, y and z: the brick and its halo on both sides in x and y.
@@ -58,6 +60,56 @@ impl HaloBrick {
         let (px, py) = (self.px as isize, self.py as isize);
         let (rx, ry) = ((self.rank % self.px) as isize, (self.rank / self.px) as isize);
         ((rx + dx).rem_euclid(px) + px * (ry + dy).rem_euclid(py)) as usize
+    }
+
+    /// This brick's share of a whole field of `g` (levels as [`Self::levels`]), its halo
+    /// included (periodic in x and y), laid out as [`Self::dims`].
+    pub fn from_whole(&self, g: &super::grid::Grid, whole: &[f64]) -> Vec<f64> {
+        let [nx, ny, _] = g.n;
+        let [sx, sy, _] = self.dims();
+        let h = self.halo as isize;
+        let mut out = vec![0.0; sx * sy * self.levels];
+        for k in 0..self.levels {
+            for j in -h..self.y.len() as isize + h {
+                for i in -h..self.x.len() as isize + h {
+                    let gi = (self.x.start as isize + i).rem_euclid(nx as isize) as usize;
+                    let gj = (self.y.start as isize + j).rem_euclid(ny as isize) as usize;
+                    out[self.at(i, j, k)] = whole[gi + nx * (gj + ny * k)];
+                }
+            }
+        }
+        out
+    }
+
+    /// Appends the brick's own values of `field` (no halo), level by level, rows in y, x fastest.
+    pub fn interior_into(&self, field: &[f64], out: &mut Vec<f64>) {
+        let nx = self.x.len();
+        for k in 0..self.levels {
+            for j in 0..self.y.len() {
+                let start = self.at(0, j as isize, k);
+                out.extend_from_slice(&field[start..start + nx]);
+            }
+        }
+    }
+
+    /// Writes the values of [`Self::interior_into`], taken from `values`, into their cells of a
+    /// whole field of an `n` grid.
+    pub fn interior_from(&self, n: [usize; 3], values: &mut impl Iterator<Item = f64>, whole: &mut [f64]) {
+        let [nx, ny, _] = n;
+        for k in 0..self.levels {
+            for j in self.y.clone() {
+                for i in self.x.clone() {
+                    whole[i + nx * (j + ny * k)] = values.next().expect("a value for every cell of the brick");
+                }
+            }
+        }
+    }
+
+    /// The brick of rank `rank` of the same process grid, halo and levels.
+    pub fn moved_to(&self, rank: usize) -> HaloBrick {
+        let (rx, ry) = (rank % self.px, rank / self.px);
+        let n = self.n;
+        HaloBrick { rank, x: split(n[0], self.px, rx), y: split(n[1], self.py, ry), ..self.clone() }
     }
 
     /// Fills the halo of `field` (this rank's [`Self::dims`] values) from the neighbours' bricks.

@@ -200,6 +200,13 @@ pub fn spread_into(stencil: &[Entry], force_over_rho: f64, mut add: impl FnMut(u
     added
 }
 
+/// Adds a point force `force_over_rho` [N m^3/kg] to `field` as [`spread`] does (the carrier
+/// weights normalised, each share over its node's volume), each share rounded once into its
+/// node's order-free sum; returns the momentum over density added [N m^3/kg].
+pub fn spread_exact(stencil: &[Entry], field: &mut [super::exact_sum::ExactSum], force_over_rho: f64) -> f64 {
+    spread_into(stencil, force_over_rho, |i, a| field[i].add(a))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

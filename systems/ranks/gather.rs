@@ -18,8 +18,10 @@ pub struct SnapshotHeld {
 impl Ranks {
     /// Brings rank 0's records of every moving grain up to date for a frame: their motion, and
     /// the contact tally's per-grain entries and totals (each contact counted once, by the
-    /// owner of its first grain; the deepest overlap the largest of any rank's). Collective.
+    /// owner of its first grain; the deepest overlap the largest of any rank's), and the
+    /// resolved flow, if shared. Collective.
     pub fn gather_frame(&self, world: &mut World) {
+        super::les::gather_flow(world);
         let tally =
             world.get_resource::<ContactTally>().map(|t| (t.lowest_partner.clone(), t.firsts.clone(), t.deepest));
         let grains = self.gather(world);
@@ -58,10 +60,12 @@ impl Ranks {
 
     /// Makes rank 0's world the whole scene's for a snapshot: every moving grain's motion and
     /// dashpot rate, and a contact list of every grain with every rank's contact histories
-    /// (the list a one process would hold, built now). Returns, on rank 0, rank 0's own list,
+    /// (the list a one process would hold, built now), and the whole resolved flow. Returns,
+    /// on rank 0, rank 0's own list,
     /// to put back once the snapshot is written ([`Self::after_snapshot`]), so that its rebuilds
     /// stay in step with the other ranks'. Collective.
     pub fn gather_snapshot(&self, world: &mut World) -> Option<SnapshotHeld> {
+        super::les::gather_flow(world);
         let grains = self.gather(world);
         let mut mine = Vec::new();
         for h in self.histories(world) {

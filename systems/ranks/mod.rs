@@ -25,6 +25,7 @@ use saltus_kernels::contact::migration::{PairHistory, Partner};
 use saltus_kernels::math::Vec3;
 
 mod gather;
+pub mod les;
 mod records;
 
 pub use gather::SnapshotHeld;
@@ -88,7 +89,9 @@ impl Ranks {
             return Err("the grains are shared over ranks with contacts.detection = \"cells\"".into());
         };
         let skin = list.skin();
-        let bricks = Bricks { origin: [x.0, y.0], length: [x.1 - x.0, y.1 - y.0], px, py };
+        // Over a resolved flow each brick holds the grains of its cells.
+        let cells = world.get_resource::<crate::les_flow::LesFlow>().map(|l| [l.flow.grid.n[0], l.flow.grid.n[1]]);
+        let bricks = Bricks { origin: [x.0, y.0], length: [x.1 - x.0, y.1 - y.0], px, py, cells };
         let mut q = world.query::<(Entity, &ParticleId, &Position, &Velocity, &Spin, &Sphere, Has<Fixed>)>();
         let mut grains: Vec<(Entity, GrainState, bool)> =
             q.iter(world).map(|(e, id, x, u, w, s, fixed)| (e, state(id, x, u, w, s, &[]), fixed)).collect();
@@ -96,7 +99,7 @@ impl Ranks {
         let d_max = grains.iter().map(|g| 2.0 * g.1.radius).fold(0.0, f64::max);
         let cutoff = d_max + skin;
         for (d, parts) in [px, py].into_iter().enumerate() {
-            let width = bricks.length[d] / parts as f64;
+            let width = bricks.narrowest(d);
             if parts > 1 && width < cutoff {
                 return Err(format!(
                     "{parts} bricks along {} are {width:.4e} m wide, less than the contact cut-off {cutoff:.4e} m (largest diameter + skin): use at most {} along it",
@@ -153,6 +156,7 @@ impl Ranks {
         };
         mark(world, &ranks.roles);
         ranks.rebuild(world, held, &[]);
+        les::LesBricks::share(world, ranks.comm.duplicate(), px, py, skin)?;
         if let Some(mut stats) = world.get_resource_mut::<Saltation>() {
             stats.shared = true;
             // Rank 0 holds the hops found before (a continuation's), the others only their own.

@@ -4,7 +4,7 @@
 //! return a reaction made of what they sampled (a drag toward rest, `-beta u`), spread on the
 //! brick in order-free sums and folded into the neighbours' cells; the sums over the interval
 //! become the flow's source and both flows advance over the interval at the Courant limit.
-//! On every process grid `px x py = N`, every sample, the step count and every cell's velocity
+//! On every process grid `px x py = N`, with a halo of one layer and of three, every sample, the step count and every cell's velocity
 //! and pressure after the interval equal the one-process run's to the bit. Exits non-zero
 //! where any differs.
 
@@ -57,9 +57,12 @@ fn main() {
     *serial.source_mut() = Velocity { u: as_source(&whole[0]), v: as_source(&whole[1]), w: as_source(&whole[2]) };
     let steps = serial.advance(interval, cfl).expect("a stable interval");
     let (mut wrong, mut checked) = (0u64, 0u64);
-    for px in (1..=size).filter(|p| size % p == 0) {
+    // Every process grid, with the flow's own halo and the wider one of a coupled run over ranks.
+    let grids = (1..=size).filter(|p| size % p == 0).flat_map(|px| [(px, 1), (px, 3)]);
+    for (px, halo) in grids {
         let py = size / px;
-        let Ok(mut flow) = DistributedChannel::new(&grid, walls, closure, driving, nu, px, py, rank) else { continue };
+        let built = DistributedChannel::with_halo(&grid, walls, closure, driving, nu, [px, py, rank], halo);
+        let Ok(mut flow) = built else { continue };
         flow.set_velocity(&start);
         let mut here = 0u64;
         let derived = flow.derived(&world);
@@ -110,7 +113,7 @@ fn main() {
         world.all_reduce_into(&here, &mut total, SystemOperation::sum());
         if rank == 0 {
             println!(
-                "coupled interval over {px} x {py}: {steps} LES steps, {total} samples, step counts or cells differ"
+                "coupled interval over {px} x {py}, halo {halo}: {steps} LES steps, {total} samples, step counts or cells differ"
             );
         }
         wrong += total;

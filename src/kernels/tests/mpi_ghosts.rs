@@ -24,7 +24,7 @@ fn main() {
     let (mut wrong, mut checked) = (0u64, 0u64);
     for px in (1..=size).filter(|p| size % p == 0) {
         let py = size / px;
-        let bricks = Bricks { origin: [0.0, 0.0], length, px, py };
+        let bricks = Bricks { origin: [0.0, 0.0], length, px, py, cells: None };
         if length[0] / (px as f64) < cutoff || length[1] / (py as f64) < cutoff {
             continue;
         }
