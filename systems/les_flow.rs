@@ -331,8 +331,7 @@ pub fn fluid_interval_ends(clock: Res<Clock>) -> bool {
 
 /// Advances the flow over one fluid interval, with the grains' impulse as a source, and
 /// refreshes what the grains sample. A non-finite field stops the run naming the cell. Over
-/// ranks the bricks advance together, and the mean profiles are taken from the whole flow
-/// gathered on rank 0.
+/// ranks the bricks advance together, and the mean profiles take plane sums reduced over them.
 pub fn advance_les(
     clock: Res<Clock>,
     mut les: ResMut<LesFlow>,
@@ -349,10 +348,7 @@ pub fn advance_les(
         }
         les.flow.time = bricks.flow.time;
         if les.flow.time >= les.statistics_from {
-            bricks.gather(les);
-            if bricks.keeps_whole() {
-                les.statistics.accumulate(&les.flow);
-            }
+            bricks.add_profiles(les);
         }
         return;
     }

@@ -446,6 +446,25 @@ impl DistributedChannel {
         channel::friction_from_sums(&self.walls, self.nu, total, self.grid.plane() as f64)
     }
 
+    /// The plane sums of the mean profiles at every level ([`super::statistics::level_sums`]),
+    /// the brick's reduced over the ranks: the whole plane's bits. Collective.
+    pub fn profile_sums(&self, world: &SimpleCommunicator) -> Vec<super::statistics::LevelSums> {
+        let (bx, by, nz) = (self.cells.x.len() as isize, self.cells.y.len() as isize, self.grid.n[2]);
+        let c = &self.cells;
+        let columns = |k: usize| (0..by).flat_map(move |j| (0..bx).map(move |i| (c.at(i, j, k), c.at(i + 1, j, k))));
+        let mine = super::statistics::level_sums(&self.vel, &self.nu_e, self.nu, nz, self.local.plane(), columns);
+        let words: Vec<u64> = mine.iter().flatten().flat_map(|s| s.to_words()).collect();
+        let mut all = vec![0u64; words.len() * world.size() as usize];
+        world.all_gather_into(&words[..], &mut all[..]);
+        let mut total = vec![super::statistics::LevelSums::default(); nz];
+        for rank in all.chunks_exact(words.len()) {
+            for (n, w) in rank.chunks_exact(3).enumerate() {
+                total[n / 8][n % 8].merge(ExactSum::from_words([w[0], w[1], w[2]]));
+            }
+        }
+        total
+    }
+
     /// Volume-mean streamwise velocity of the whole channel [m/s], the same bits as
     /// [`ChannelFlow::bulk_velocity`](super::ChannelFlow::bulk_velocity). Collective.
     pub fn bulk_velocity(&self, world: &SimpleCommunicator) -> f64 {

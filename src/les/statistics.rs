@@ -2,7 +2,41 @@
 //! as CSV for comparison with reference data (anchors section 5).
 
 use super::channel::ChannelFlow;
+use super::exact_sum::ExactSum;
+use super::projection::Velocity;
 use std::fmt::Write as _;
+
+/// One sample's plane sums at a level: u, v, w, u u, v v, w w, u w (u and w at the cell centre)
+/// and the eddy viscosity `nu_e - nu`, each an order-free sum, so that bricks of the plane
+/// summed apart and merged give the whole plane's bits.
+pub type LevelSums = [ExactSum; 8];
+
+/// The plane sums of every level `k < nz` of a field laid out with `plane` values a level
+/// (`w` at level `k + 1` one plane on), over the cells `columns(k)` gives: each cell's index and
+/// that of its neighbour in +x (for the u at the cell centre).
+pub fn level_sums<I: Iterator<Item = (usize, usize)>>(
+    vel: &Velocity,
+    nu_e: &[f64],
+    nu: f64,
+    nz: usize,
+    plane: usize,
+    columns: impl Fn(usize) -> I,
+) -> Vec<LevelSums> {
+    (0..nz)
+        .map(|k| {
+            let mut s = LevelSums::default();
+            for (c, east) in columns(k) {
+                let (u, v) = (vel.u[c], vel.v[c]);
+                let uc = 0.5 * (u + vel.u[east]);
+                let wc = 0.5 * (vel.w[c] + vel.w[c + plane]);
+                for (sum, x) in s.iter_mut().zip([u, v, wc, u * u, v * v, wc * wc, uc * wc, nu_e[c] - nu]) {
+                    sum.add(x);
+                }
+            }
+            s
+        })
+        .collect()
+}
 
 /// Running sums per z level (cell centres).
 #[derive(Clone, Debug, Default)]
@@ -74,62 +108,45 @@ pub struct MeanProfiles {
 impl Profiles {
     /// Adds the current field.
     pub fn accumulate(&mut self, flow: &ChannelFlow) {
-        let g = &flow.grid;
-        let [nx, ny, nz] = g.n;
-        let plane = g.plane();
+        let [nx, ny, nz] = flow.grid.n;
+        let plane = flow.grid.plane();
+        let columns = |k: usize| {
+            (0..ny).flat_map(move |j| (0..nx).map(move |i| (i + nx * (j + ny * k), (i + 1) % nx + nx * (j + ny * k))))
+        };
+        let sums = level_sums(&flow.vel, &flow.nu_e, flow.nu, nz, plane, columns);
+        self.add_sample(&sums, plane, flow.friction_velocities(), flow.bulk_velocity(), flow.time);
+    }
+
+    /// Adds one sample from its plane sums at each level (over `plane` cells a level, as
+    /// [`level_sums`] gives them, reduced over ranks where the field is shared), the walls'
+    /// friction velocities `u_tau` [m/s] and the bulk velocity [m/s] at time `time` [s].
+    pub fn add_sample(&mut self, sums: &[LevelSums], plane: usize, u_tau: [f64; 2], bulk: f64, time: f64) {
+        let nz = sums.len();
         if self.u.is_empty() {
-            for a in [
-                &mut self.u,
-                &mut self.v,
-                &mut self.w,
-                &mut self.uu,
-                &mut self.vv,
-                &mut self.ww,
-                &mut self.uw,
-                &mut self.nu_t,
-            ] {
+            for a in self.sums_mut() {
                 *a = vec![0.0; nz];
             }
-            self.span.0 = flow.time;
+            self.span.0 = time;
         }
         let inv = 1.0 / plane as f64;
-        for k in 0..nz {
-            let (mut su, mut sv, mut sw, mut suu, mut svv, mut sww, mut suw, mut snu) =
-                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-            for j in 0..ny {
-                for i in 0..nx {
-                    let c = i + nx * (j + ny * k);
-                    let uc = 0.5 * (flow.vel.u[c] + flow.vel.u[(i + 1) % nx + nx * (j + ny * k)]);
-                    let wc = 0.5 * (flow.vel.w[c] + flow.vel.w[c + plane]);
-                    let vv = flow.vel.v[c];
-                    su += flow.vel.u[c];
-                    sv += vv;
-                    sw += wc;
-                    suu += flow.vel.u[c] * flow.vel.u[c];
-                    svv += vv * vv;
-                    sww += wc * wc;
-                    suw += uc * wc;
-                    snu += flow.nu_e[c] - flow.nu;
-                }
+        for (k, s) in sums.iter().enumerate() {
+            for (a, sum) in self.sums_mut().into_iter().zip(s) {
+                a[k] += sum.value() * inv;
             }
-            self.u[k] += su * inv;
-            self.v[k] += sv * inv;
-            self.w[k] += sw * inv;
-            self.uu[k] += suu * inv;
-            self.vv[k] += svv * inv;
-            self.ww[k] += sww * inv;
-            self.uw[k] += suw * inv;
-            self.nu_t[k] += snu * inv;
         }
-        let ut = flow.friction_velocities();
+        let ut = u_tau;
         // Average the wall shear (u_tau^2), not u_tau.
         self.u_tau[0] += ut[0] * ut[0];
         self.u_tau[1] += ut[1] * ut[1];
-        let bulk = flow.bulk_velocity();
         self.bulk += bulk;
         self.series.push([ut[0] * ut[0], ut[1] * ut[1], bulk]);
         self.samples += 1;
-        self.span.1 = flow.time;
+        self.span.1 = time;
+    }
+
+    /// The per-level running sums, in the order of [`LevelSums`].
+    fn sums_mut(&mut self) -> [&mut Vec<f64>; 8] {
+        [&mut self.u, &mut self.v, &mut self.w, &mut self.uu, &mut self.vv, &mut self.ww, &mut self.uw, &mut self.nu_t]
     }
 
     /// Skin friction `C_f` and bulk velocity in wall units `U_b+` with 95 % intervals from

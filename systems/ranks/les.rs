@@ -6,9 +6,9 @@
 //! source, and the bricks advance together. The one-process flow spreads in the same sums, so
 //! the flow and the grains are the same to the bit on any process grid.
 //!
-//! Rank 0 keeps the whole flow ([`LesFlow::flow`]) for what is written and averaged: it is
-//! gathered from the bricks for each frame, snapshot, the end of the run, and each fluid step
-//! of the mean profiles.
+//! Rank 0 keeps the whole flow ([`LesFlow::flow`]) for what is written: it is gathered from the
+//! bricks for each frame, snapshot and the end of the run. The mean profiles are kept on every
+//! rank from plane sums reduced over the ranks.
 //!
 //! The halo is as wide as a grain owned here can reach from outside its brick: between two
 //! migrations an owned grain moves at most the contact list's skin (half of it triggers the
@@ -153,14 +153,18 @@ impl LesBricks {
         Ok(n)
     }
 
+    /// Adds the flow as it stands to the mean profiles, on every rank: plane sums, walls' shear
+    /// and bulk velocity reduced over the ranks in order-free sums, the one process's bits.
+    /// Collective.
+    pub fn add_profiles(&self, les: &mut LesFlow) {
+        let sums = self.flow.profile_sums(&self.comm);
+        let (u_tau, bulk) = (self.flow.friction_velocities(&self.comm), self.flow.bulk_velocity(&self.comm));
+        les.statistics.add_sample(&sums, self.flow.grid.plane(), u_tau, bulk, self.flow.time);
+    }
+
     /// Makes rank 0's whole flow the bricks' as they stand. Collective.
     pub fn gather(&self, les: &mut LesFlow) {
         self.flow.gather(&self.comm, &mut les.flow);
-    }
-
-    /// Whether this is the rank that keeps the whole flow.
-    pub fn keeps_whole(&self) -> bool {
-        self.comm.rank() == 0
     }
 }
 
