@@ -119,6 +119,13 @@ pub fn loads(points: &[(f64, f64)], origin: (f64, f64), size: (f64, f64), b: Bri
     out
 }
 
+/// Halo layers of a flow on cells `dx` x `dy` [m] whose grains, sampling it with `kernel`, stray
+/// up to `drift` [m] (the contact list's skin) out of their brick between migrations: what the
+/// coupled run over ranks gives its bricks (`systems/ranks/les.rs`).
+pub fn coupling_halo(kernel: saltus_kernels::les::interpolation::Kernel, dx: f64, dy: f64, drift: f64) -> usize {
+    kernel.halo_layers(dx, drift).max(kernel.halo_layers(dy, drift)).max(FLOW_HALO)
+}
+
 /// The cells `n` split into `parts` contiguous runs as even as can be: their lengths.
 pub fn split(n: usize, parts: usize) -> Vec<usize> {
     (0..parts).map(|k| pencils::split(n, parts, k).len()).collect()
@@ -135,15 +142,17 @@ pub struct FlowLoad {
     pub bytes_per_step: f64,
 }
 
-/// The flow's load of every brick for a grid of `cells`, or a refusal where a brick would be
-/// narrower than its halo or a pencil would have no cells.
-pub fn flow_loads(cells: [usize; 3], b: Bricks) -> Result<Vec<FlowLoad>, Refusal> {
+/// The flow's load of every brick for a grid of `cells` with `halo` layers (at least the
+/// flow's own [`FLOW_HALO`]; more where grains couple to it, [`coupling_halo`]), or a refusal
+/// where a brick would be narrower than its halo or a pencil would have no cells.
+pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize) -> Result<Vec<FlowLoad>, Refusal> {
     let [nx, ny, nz] = cells;
+    let halo = halo.max(FLOW_HALO);
     for (n, parts, axis) in [(nx, b.x, "x"), (ny, b.y, "y")] {
-        if parts > 1 && n / parts < FLOW_HALO {
+        if parts > 1 && n / parts < halo {
             return Err(Refusal(format!(
-                "the LES's {n} cells along {axis} over {parts} bricks: each brick needs at least {FLOW_HALO} cells (its halo); at most {} bricks along {axis}",
-                n / FLOW_HALO
+                "the LES's {n} cells along {axis} over {parts} bricks: each brick needs at least {halo} cells (its halo); at most {} bricks along {axis}",
+                n / halo
             )));
         }
     }
@@ -153,9 +162,9 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks) -> Result<Vec<FlowLoad>, Refusal
     let mut out = Vec::new();
     for cy in split(ny, b.y) {
         for cx in split(nx, b.x) {
-            let halo_x = if b.x > 1 { 2 * FLOW_HALO * cy } else { 0 };
-            let halo_y = if b.y > 1 { 2 * FLOW_HALO * cx } else { 0 };
-            let corners = if b.x > 1 && b.y > 1 { 4 * FLOW_HALO * FLOW_HALO } else { 0 };
+            let halo_x = if b.x > 1 { 2 * halo * cy } else { 0 };
+            let halo_y = if b.y > 1 { 2 * halo * cx } else { 0 };
+            let corners = if b.x > 1 && b.y > 1 { 4 * halo * halo } else { 0 };
             let halo_cells = (halo_x + halo_y + corners) * nz;
             // Each exchange fills the halo of one field: n_z levels, or n_z + 1 for w.
             let [at_levels, at_faces] = HALO_EXCHANGES_PER_STEP;
@@ -186,7 +195,7 @@ mod tests {
         // 4 and 8 x 8 are wide enough for the grains; 16 x 4 cuts least, but its pencils would
         // split y's 12 cells over 16 ranks; 8 x 8 leaves bricks of 1 or 2 cells along y, enough
         // for the flow's one-layer halo.
-        let flow = |b: Bricks| flow_loads([32, 12, 32], b).map(|_| ());
+        let flow = |b: Bricks| flow_loads([32, 12, 32], b, FLOW_HALO).map(|_| ());
         assert_eq!(bricks(64, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 8 });
         // 128 ranks: only 16 x 8 is wide enough for the grains, and its pencils split y's 12
         // cells over 16 ranks. None fits: the refusal is the flow's, of the least-cutting split.
@@ -196,7 +205,7 @@ mod tests {
         assert_eq!(bricks(8, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 1 });
         // A 6 x 16 mm box of 4 x 64 x 4 cells on 4 ranks: 1 x 4 cuts least (4 x 6 mm) but would
         // split z's 2 level pairs over 4 ranks; 2 x 2 (cut 44 mm) fits.
-        let shallow = |b: Bricks| flow_loads([4, 64, 4], b).map(|_| ());
+        let shallow = |b: Bricks| flow_loads([4, 64, 4], b, FLOW_HALO).map(|_| ());
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, any).unwrap(), Bricks { x: 1, y: 4 });
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, shallow).unwrap(), Bricks { x: 2, y: 2 });
     }
@@ -251,10 +260,10 @@ mod tests {
 
     #[test]
     fn the_flow_halo_and_transposes_scale_with_the_cut() {
-        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }).unwrap();
+        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }, FLOW_HALO).unwrap();
         assert_eq!(one[0].halo_cells, 0);
         assert_eq!(one[0].bytes_per_step, 0.0, "a single rank exchanges nothing");
-        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }).unwrap();
+        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, FLOW_HALO).unwrap();
         assert_eq!(two.len(), 2);
         assert_eq!(two[0].cells, [32, 64, 64]);
         // Two faces of 1 layer x 64 x 64 cells, 16 fields of 64 levels and 6 of 65 a step.
@@ -263,7 +272,13 @@ mod tests {
         // Per substage one Poisson solve: half of each of its redistributions leaves the rank.
         let transposes = 3.0 * Pencils::new([64, 64, 64], 2, 1).unwrap().bytes_per_solve(0) as f64;
         assert!((two[0].bytes_per_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }).unwrap_err();
+        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }, FLOW_HALO).unwrap_err();
         assert!(e.0.contains("at most 8 bricks along x"), "{}", e.0);
+        // A coupling halo of two layers: twice the halo cells and halo bytes.
+        let wide = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2).unwrap();
+        assert_eq!(wide[0].halo_cells, 2 * two[0].halo_cells);
+        assert!((wide[0].bytes_per_step - (2.0 * halo + transposes)).abs() < 1e-6, "{:?}", wide[0]);
+        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2).unwrap_err();
+        assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);
     }
 }

@@ -9,6 +9,7 @@ use saltus::forces::drag::DragLaw;
 use saltus::math::vec3;
 use saltus::systems::forces::registry::{self, Start};
 use saltus::systems::run::Simulation;
+use saltus_kernels::les::interpolation::Kernel;
 
 use std::fmt::Write;
 
@@ -340,6 +341,19 @@ fn halo(case: &Case) -> f64 {
     case.contacts.as_ref().map_or(0.0, |k| d_max + k.skin * d_min)
 }
 
+/// Halo layers of the LES over ranks: the flow's own, or as far as the stencils of grains
+/// coupled to it reach from a skin outside their brick.
+fn flow_halo(case: &Case, les: &saltus::case::LesSpec) -> usize {
+    let grains = case.grains();
+    let (Some(contacts), false) = (case.contacts.as_ref(), grains.is_empty()) else {
+        return saltus::decompose::FLOW_HALO;
+    };
+    let d_min = grains.iter().map(|g| g.diameter).fold(f64::INFINITY, f64::min);
+    let kernel = les.kernel_width.map_or(Kernel::Trilinear, |w| Kernel::Cosine { radius: 0.5 * w });
+    let (dx, dy) = (les.size[0] / les.cells[0] as f64, les.size[1] / les.cells[1] as f64);
+    saltus::decompose::coupling_halo(kernel, dx, dy, contacts.skin * d_min)
+}
+
 /// The bricks `(x, y)` a run over `ranks` ranks cuts the case's periodic box into (those
 /// `--ranks` prints).
 #[cfg(feature = "mpi")]
@@ -367,10 +381,12 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     let (origin, size) = ((px[0], py[0]), (px[1] - px[0], py[1] - py[0]));
     let grains = case.grains();
     let halo = halo(case);
-    let cells = case.fluid.les.as_ref().map(|les| les.cells);
-    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b).map(|_| ()));
+    let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == saltus::case::FluidKind::Les);
+    let cells = les.map(|les| les.cells);
+    let layers = les.map_or(saltus::decompose::FLOW_HALO, |l| flow_halo(case, l));
+    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers).map(|_| ()));
     let b = bricks(ranks, size.0, size.1, halo, accept).map_err(|r| format!("--ranks {ranks}: {}", r.0))?;
-    let flow = cells.map(|c| flow_loads(c, b)).transpose().map_err(|r| r.0)?;
+    let flow = cells.map(|c| flow_loads(c, b, layers)).transpose().map_err(|r| r.0)?;
     let points: Vec<(f64, f64)> = grains.iter().map(|g| (g.position[0], g.position[1])).collect();
     let load = loads(&points, origin, size, b, halo);
     let mut s = String::new();
@@ -400,9 +416,8 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
         let halo_cells = flow.iter().map(|f| f.halo_cells).max().unwrap_or(0);
         let _ = writeln!(
             w,
-            "LES per rank    {c0} to {c1} cells ({:?} at most), halo {halo_cells} cells ({} layer; {} exchanges of it a step: u, v, w, the eddy viscosity, the pressure)",
+            "LES per rank    {c0} to {c1} cells ({:?} at most), halo {halo_cells} cells ({layers} layer(s), as far as the grains' stencils reach; {} exchanges of it a step: u, v, w, the eddy viscosity, the pressure)",
             flow.iter().map(|f| f.cells).max_by_key(|c| c.iter().product::<usize>()).unwrap_or_default(),
-            saltus::decompose::FLOW_HALO,
             saltus::decompose::HALO_EXCHANGES_PER_STEP.iter().sum::<usize>()
         );
         let _ = writeln!(

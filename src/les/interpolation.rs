@@ -36,6 +36,20 @@ pub enum Kernel {
     },
 }
 
+impl Kernel {
+    /// Layers of cells `dx` [m] across beyond a brick's faces that the stencils of a point up to
+    /// `drift` [m] outside the brick reach: the nodes within the kernel's reach of it (a cell
+    /// for trilinear weights, the radius for the cosine), and one more, since the last
+    /// face-located node of a brick's own cells is its neighbour's first.
+    pub fn halo_layers(&self, dx: f64, drift: f64) -> usize {
+        let reach = match *self {
+            Kernel::Trilinear => dx,
+            Kernel::Cosine { radius } => radius,
+        };
+        ((reach + drift) / dx).floor() as usize + 1
+    }
+}
+
 /// Which side's mirror ghost a stencil entry stands for, if any.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ghost {
@@ -210,6 +224,35 @@ pub fn spread_exact(stencil: &[Entry], field: &mut [super::exact_sum::ExactSum],
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn halo_layers_hold_every_stencil_node_of_a_point_that_far_out_of_its_brick_and_no_fewer_would() {
+        // Cells 0.5 mm across, a brick of x cells 4..8; points up to `drift` outside either face.
+        let g = Grid::channel([16, 8, 6], [8.0e-3, 4.0e-3, 3.0e-3], 1.1);
+        let (lo, hi) = (4isize, 8isize);
+        for (kernel, drift) in [
+            (Kernel::Trilinear, 0.1e-3),
+            (Kernel::Trilinear, 0.45e-3),
+            (Kernel::Cosine { radius: 0.75e-3 }, 0.1e-3),
+            (Kernel::Cosine { radius: 0.75e-3 }, 0.3e-3),
+        ] {
+            let layers = kernel.halo_layers(g.dx, drift) as isize;
+            let mut deepest = 0isize;
+            for n in 0..=200 {
+                let d = drift * n as f64 / 200.0;
+                for x in [lo as f64 * g.dx - d, hi as f64 * g.dx + d] {
+                    for loc in [Location::U, Location::V, Location::W, Location::Centre] {
+                        for e in stencil(&g, loc, Vec3::new(x, 1.3e-3, 1.1e-3), kernel) {
+                            let i = (e.index % g.n[0]) as isize;
+                            deepest = deepest.max(lo - i).max(i - (hi - 1));
+                        }
+                    }
+                }
+            }
+            assert!(deepest <= layers, "{kernel:?}, drift {drift}: a node {deepest} layers out, halo {layers}");
+            assert_eq!(deepest, layers, "{kernel:?}, drift {drift}: the halo is wider than any stencil reaches");
+        }
+    }
 
     #[test]
     fn trilinear_reproduces_linear_fields_at_every_location_on_a_floor_at_zero_or_above() {

@@ -28,7 +28,7 @@ use saltus_kernels::les::distributed_channel::DistributedChannel;
 use saltus_kernels::les::distributed_coupling::{on_brick, sample_on_brick, spread_exact};
 use saltus_kernels::les::exact_sum::ExactSum;
 use saltus_kernels::les::interpolation::Entry;
-use saltus_kernels::les::interpolation::{Kernel, Location, stencil};
+use saltus_kernels::les::interpolation::{Location, stencil};
 use saltus_kernels::les::sample::Derived;
 use saltus_kernels::math::Vec3;
 
@@ -41,17 +41,6 @@ pub struct LesBricks {
     derived: Derived,
     /// The interval's reaction impulses [m/s] on the brick and its halo, by velocity component.
     impulse: [Vec<ExactSum>; 3],
-}
-
-/// Halo layers a grain at most `drift` [m] outside its brick needs for `kernel` on cells `dx`
-/// [m] across: the nodes within the kernel's reach of it and one more (a face-located node
-/// past the last cell).
-pub fn halo_for(kernel: Kernel, dx: f64, drift: f64) -> usize {
-    let reach = match kernel {
-        Kernel::Trilinear => dx,
-        Kernel::Cosine { radius } => radius,
-    };
-    ((reach + drift) / dx).floor() as usize + 1
 }
 
 impl LesBricks {
@@ -80,7 +69,7 @@ impl LesBricks {
                 ));
             }
         }
-        let halo = halo_for(les.kernel, g.dx, drift).max(halo_for(les.kernel, g.dy, drift));
+        let halo = les.kernel.halo_layers(g.dx, drift).max(les.kernel.halo_layers(g.dy, drift));
         let rank = comm.rank() as usize;
         let mut flow =
             DistributedChannel::with_halo(g, whole.walls, whole.closure, whole.driving, whole.nu, [px, py, rank], halo)
