@@ -4,7 +4,9 @@
 //! peer runs the same grains; one rank a brick of the box (bricks R x 1), one thread a rank.
 //! Prints particle-steps per wall-second of the R ranks together, the fastest of `--repeat`
 //! runs, each from the same start, timed from a barrier to the slowest rank's end; on one rank
-//! also the one-process run without any exchange.
+//! also the one-process run without any exchange. Each rank's time is split into its step and
+//! the exchange after it, the latter apart in the steps that send the ghosts again and those
+//! that rebuild (each including the wait for the slower rank).
 //!
 //! Run: `tests/mpi --bench [N ...] [--steps S] [--repeat R]` (defaults N = 10000 50000, S = 2000,
 //! R = 3); the peers' states first, by `python3 ../shared/peers/run.py --dem N ...`.
@@ -63,36 +65,51 @@ fn main() {
                     "{workload:<8} N = {grains:>6}, one process:          {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps)"
                 );
             }
-            let (mut best, mut split) = (0.0f64, [0.0f64; 2]);
+            let (mut best, mut split) = (0.0f64, [0.0f64; 4]);
             for _ in 0..repeat {
                 let mut sim = Simulation::new(&case, None).expect("the benchmark's case builds");
                 let mut ranks = Ranks::new(sim.world_mut(), world.duplicate(), size, 1).expect("the scene is shared");
                 world.barrier();
                 let began = Instant::now();
                 // Where a rank's time goes: its schedule's step, and the exchange after it
-                // (which includes waiting for the slower rank at the step's reduction).
-                let mut exchange = 0.0;
+                // (which includes waiting for the slower rank at the step's reduction), apart
+                // in the steps that only send the ghosts again and those that rebuild.
+                let (mut replays, mut rebuilding) = (0.0, 0.0);
+                let before = ranks.rebuilds;
                 for _ in 0..steps {
                     if let Some(f) = sim.step_once() {
                         panic!("{workload} N = {n}, rank {rank}: {f}");
                     }
-                    let t = Instant::now();
+                    let (t, built) = (Instant::now(), ranks.rebuilds);
                     assert!(!ranks.after_step(sim.world_mut(), false), "a rank faulted");
-                    exchange += t.elapsed().as_secs_f64();
+                    let spent = t.elapsed().as_secs_f64();
+                    if ranks.rebuilds > built { rebuilding += spent } else { replays += spent }
                 }
+                let exchange = replays + rebuilding;
                 let here = began.elapsed().as_secs_f64();
                 let mut slowest = 0.0;
                 world.all_reduce_into(&here, &mut slowest, SystemOperation::max());
                 let rate = grains as f64 * steps as f64 / slowest;
                 if rate > best {
-                    (best, split) = (rate, [here - exchange, exchange]);
+                    (best, split) = (rate, [here - exchange, replays, rebuilding, (ranks.rebuilds - before) as f64]);
                 }
             }
-            let mut splits = vec![0.0f64; 2 * size];
+            let mut splits = vec![0.0f64; 4 * size];
             world.all_gather_into(&split[..], &mut splits[..]);
             if rank == 0 {
-                let per_rank: Vec<String> =
-                    splits.chunks(2).map(|s| format!("step {:.2} s + exchange {:.2} s", s[0], s[1])).collect();
+                let per_rank: Vec<String> = splits
+                    .chunks(4)
+                    .map(|s| {
+                        format!(
+                            "step {:.2} s + exchange {:.2} s ({:.2} s sending ghosts again, {:.2} s in {} rebuilds)",
+                            s[0],
+                            s[1] + s[2],
+                            s[1],
+                            s[2],
+                            s[3]
+                        )
+                    })
+                    .collect();
                 println!(
                     "{workload:<8} N = {grains:>6}, {size} rank(s) ({size} x 1): {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps; by rank: {})",
                     per_rank.join(", ")
