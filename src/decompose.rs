@@ -8,7 +8,7 @@ use saltus_kernels::les::pencils::{self, Pencils};
 /// Bytes of one ghost grain sent per step, as the ghost exchange sends it.
 pub use saltus_kernels::contact::ghosts::GHOST_BYTES;
 /// Halo layers and exchanges per step of the distributed LES step, as it does them.
-pub use saltus_kernels::les::pencils::{FLOW_HALO, HALO_EXCHANGES_PER_STEP};
+pub use saltus_kernels::les::pencils::{COUPLING_EXCHANGES_PER_FLUID_STEP, FLOW_HALO, HALO_EXCHANGES_PER_STEP};
 /// Substages of the LES step (low-storage RK3), each with a Poisson solve.
 pub const SUBSTAGES: usize = 3;
 /// Redistributions of one Poisson solve (`saltus_kernels::les::pencils`): the columns to x
@@ -144,8 +144,11 @@ pub struct FlowLoad {
 
 /// The flow's load of every brick for a grid of `cells` with `halo` layers (at least the
 /// flow's own [`FLOW_HALO`]; more where grains couple to it, [`coupling_halo`]), or a refusal
-/// where a brick would be narrower than its halo or a pencil would have no cells.
-pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize) -> Result<Vec<FlowLoad>, Refusal> {
+/// where a brick would be narrower than its halo or a pencil would have no cells. The step's
+/// own exchanges refresh the flow's layer; with grains coupled (`coupled`), once per fluid
+/// step the whole halo of what they sample ([`COUPLING_EXCHANGES_PER_FLUID_STEP`]), counted
+/// here with one LES step per fluid step.
+pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize, coupled: bool) -> Result<Vec<FlowLoad>, Refusal> {
     let [nx, ny, nz] = cells;
     let halo = halo.max(FLOW_HALO);
     for (n, parts, axis) in [(nx, b.x, "x"), (ny, b.y, "y")] {
@@ -162,18 +165,25 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize) -> Result<Vec<FlowL
     let mut out = Vec::new();
     for cy in split(ny, b.y) {
         for cx in split(nx, b.x) {
-            let halo_x = if b.x > 1 { 2 * halo * cy } else { 0 };
-            let halo_y = if b.y > 1 { 2 * halo * cx } else { 0 };
-            let corners = if b.x > 1 && b.y > 1 { 4 * halo * halo } else { 0 };
-            let halo_cells = (halo_x + halo_y + corners) * nz;
+            // A level's halo of `h` layers: the faces' strips and the corners.
+            let per_level = |h: usize| {
+                let halo_x = if b.x > 1 { 2 * h * cy } else { 0 };
+                let halo_y = if b.y > 1 { 2 * h * cx } else { 0 };
+                let corners = if b.x > 1 && b.y > 1 { 4 * h * h } else { 0 };
+                halo_x + halo_y + corners
+            };
             // Each exchange fills the halo of one field: n_z levels, or n_z + 1 for w.
-            let [at_levels, at_faces] = HALO_EXCHANGES_PER_STEP;
-            let per_level = halo_x + halo_y + corners;
-            let halo_bytes = (per_level * (at_levels * nz + at_faces * (nz + 1)) * 8) as f64;
+            let bytes = |h: usize, [at_levels, at_faces]: [usize; 2]| {
+                (per_level(h) * (at_levels * nz + at_faces * (nz + 1)) * 8) as f64
+            };
+            let mut halo_bytes = bytes(FLOW_HALO, HALO_EXCHANGES_PER_STEP);
+            if coupled {
+                halo_bytes += bytes(halo, COUPLING_EXCHANGES_PER_FLUID_STEP);
+            }
             let transposes = pencils.bytes_per_solve(out.len()) as f64;
             out.push(FlowLoad {
                 cells: [cx, cy, nz],
-                halo_cells,
+                halo_cells: per_level(halo) * nz,
                 bytes_per_step: halo_bytes + SUBSTAGES as f64 * transposes,
             });
         }
@@ -195,7 +205,7 @@ mod tests {
         // 4 and 8 x 8 are wide enough for the grains; 16 x 4 cuts least, but its pencils would
         // split y's 12 cells over 16 ranks; 8 x 8 leaves bricks of 1 or 2 cells along y, enough
         // for the flow's one-layer halo.
-        let flow = |b: Bricks| flow_loads([32, 12, 32], b, FLOW_HALO).map(|_| ());
+        let flow = |b: Bricks| flow_loads([32, 12, 32], b, FLOW_HALO, false).map(|_| ());
         assert_eq!(bricks(64, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 8 });
         // 128 ranks: only 16 x 8 is wide enough for the grains, and its pencils split y's 12
         // cells over 16 ranks. None fits: the refusal is the flow's, of the least-cutting split.
@@ -205,7 +215,7 @@ mod tests {
         assert_eq!(bricks(8, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 1 });
         // A 6 x 16 mm box of 4 x 64 x 4 cells on 4 ranks: 1 x 4 cuts least (4 x 6 mm) but would
         // split z's 2 level pairs over 4 ranks; 2 x 2 (cut 44 mm) fits.
-        let shallow = |b: Bricks| flow_loads([4, 64, 4], b, FLOW_HALO).map(|_| ());
+        let shallow = |b: Bricks| flow_loads([4, 64, 4], b, FLOW_HALO, false).map(|_| ());
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, any).unwrap(), Bricks { x: 1, y: 4 });
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, shallow).unwrap(), Bricks { x: 2, y: 2 });
     }
@@ -260,10 +270,10 @@ mod tests {
 
     #[test]
     fn the_flow_halo_and_transposes_scale_with_the_cut() {
-        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }, FLOW_HALO).unwrap();
+        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }, FLOW_HALO, false).unwrap();
         assert_eq!(one[0].halo_cells, 0);
         assert_eq!(one[0].bytes_per_step, 0.0, "a single rank exchanges nothing");
-        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, FLOW_HALO).unwrap();
+        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, FLOW_HALO, false).unwrap();
         assert_eq!(two.len(), 2);
         assert_eq!(two[0].cells, [32, 64, 64]);
         // Two faces of 1 layer x 64 x 64 cells, 16 fields of 64 levels and 6 of 65 a step.
@@ -272,13 +282,15 @@ mod tests {
         // Per substage one Poisson solve: half of each of its redistributions leaves the rank.
         let transposes = 3.0 * Pencils::new([64, 64, 64], 2, 1).unwrap().bytes_per_solve(0) as f64;
         assert!((two[0].bytes_per_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }, FLOW_HALO).unwrap_err();
+        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }, FLOW_HALO, false).unwrap_err();
         assert!(e.0.contains("at most 8 bricks along x"), "{}", e.0);
-        // A coupling halo of two layers: twice the halo cells and halo bytes.
-        let wide = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2).unwrap();
+        // A coupling halo of two layers: twice the halo cells; the step's exchanges as before,
+        // and once a fluid step 9 fields of 64 levels and 3 of 65 over two layers.
+        let wide = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, true).unwrap();
         assert_eq!(wide[0].halo_cells, 2 * two[0].halo_cells);
-        assert!((wide[0].bytes_per_step - (2.0 * halo + transposes)).abs() < 1e-6, "{:?}", wide[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2).unwrap_err();
+        let coupling = (2 * 2 * 64 * (9 * 64 + 3 * 65) * 8) as f64;
+        assert!((wide[0].bytes_per_step - (halo + coupling + transposes)).abs() < 1e-6, "{:?}", wide[0]);
+        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2, true).unwrap_err();
         assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);
     }
 }

@@ -341,17 +341,15 @@ fn halo(case: &Case) -> f64 {
     case.contacts.as_ref().map_or(0.0, |k| d_max + k.skin * d_min)
 }
 
-/// Halo layers of the LES over ranks: the flow's own, or as far as the stencils of grains
-/// coupled to it reach from a skin outside their brick.
-fn flow_halo(case: &Case, les: &saltus::case::LesSpec) -> usize {
+/// Halo layers of an LES over ranks that grains couple to: as far as their stencils reach from
+/// a skin outside their brick; `None` without grains in contact (nothing couples over ranks).
+fn coupling_halo(case: &Case, les: &saltus::case::LesSpec) -> Option<usize> {
     let grains = case.grains();
-    let (Some(contacts), false) = (case.contacts.as_ref(), grains.is_empty()) else {
-        return saltus::decompose::FLOW_HALO;
-    };
+    let contacts = case.contacts.as_ref().filter(|_| !grains.is_empty())?;
     let d_min = grains.iter().map(|g| g.diameter).fold(f64::INFINITY, f64::min);
     let kernel = les.kernel_width.map_or(Kernel::Trilinear, |w| Kernel::Cosine { radius: 0.5 * w });
     let (dx, dy) = (les.size[0] / les.cells[0] as f64, les.size[1] / les.cells[1] as f64);
-    saltus::decompose::coupling_halo(kernel, dx, dy, contacts.skin * d_min)
+    Some(saltus::decompose::coupling_halo(kernel, dx, dy, contacts.skin * d_min))
 }
 
 /// The bricks `(x, y)` a run over `ranks` ranks cuts the case's periodic box into (those
@@ -383,10 +381,11 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     let halo = halo(case);
     let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == saltus::case::FluidKind::Les);
     let cells = les.map(|les| les.cells);
-    let layers = les.map_or(saltus::decompose::FLOW_HALO, |l| flow_halo(case, l));
-    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers).map(|_| ()));
+    let coupling = les.and_then(|l| coupling_halo(case, l));
+    let layers = coupling.unwrap_or(saltus::decompose::FLOW_HALO);
+    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers, coupling.is_some()).map(|_| ()));
     let b = bricks(ranks, size.0, size.1, halo, accept).map_err(|r| format!("--ranks {ranks}: {}", r.0))?;
-    let flow = cells.map(|c| flow_loads(c, b, layers)).transpose().map_err(|r| r.0)?;
+    let flow = cells.map(|c| flow_loads(c, b, layers, coupling.is_some())).transpose().map_err(|r| r.0)?;
     let points: Vec<(f64, f64)> = grains.iter().map(|g| (g.position[0], g.position[1])).collect();
     let load = loads(&points, origin, size, b, halo);
     let mut s = String::new();
@@ -416,9 +415,18 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
         let halo_cells = flow.iter().map(|f| f.halo_cells).max().unwrap_or(0);
         let _ = writeln!(
             w,
-            "LES per rank    {c0} to {c1} cells ({:?} at most), halo {halo_cells} cells ({layers} layer(s), as far as the grains' stencils reach; {} exchanges of it a step: u, v, w, the eddy viscosity, the pressure)",
+            "LES per rank    {c0} to {c1} cells ({:?} at most), halo {halo_cells} cells ({layers} layer(s){}; {} exchanges of its first layer a step: u, v, w, the eddy viscosity, the pressure{})",
             flow.iter().map(|f| f.cells).max_by_key(|c| c.iter().product::<usize>()).unwrap_or_default(),
-            saltus::decompose::HALO_EXCHANGES_PER_STEP.iter().sum::<usize>()
+            if coupling.is_some() { ", as far as the grains' stencils reach" } else { "" },
+            saltus::decompose::HALO_EXCHANGES_PER_STEP.iter().sum::<usize>(),
+            if coupling.is_some() {
+                format!(
+                    "; {} of all of it a fluid step: what the grains sample",
+                    saltus::decompose::COUPLING_EXCHANGES_PER_FLUID_STEP.iter().sum::<usize>()
+                )
+            } else {
+                String::new()
+            }
         );
         let _ = writeln!(
             w,

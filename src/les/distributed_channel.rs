@@ -259,17 +259,19 @@ impl DistributedChannel {
         out
     }
 
-    fn exchange_velocity(&mut self, world: &SimpleCommunicator) {
-        self.cells.exchange(world, &mut self.vel.u);
-        self.cells.exchange(world, &mut self.vel.v);
-        self.faces.exchange(world, &mut self.vel.w);
+    /// Refreshes the velocity's innermost `layers` of halo: the flow's own stencils read
+    /// [`FLOW_HALO`], the grains' samples the whole halo.
+    fn exchange_velocity(&mut self, world: &SimpleCommunicator, layers: usize) {
+        self.cells.exchange_layers(world, &mut self.vel.u, layers);
+        self.cells.exchange_layers(world, &mut self.vel.v, layers);
+        self.faces.exchange_layers(world, &mut self.vel.w, layers);
         self.exchanges[0] += 2;
         self.exchanges[1] += 1;
     }
 
     /// Advances by `dt` [s] (one Runge–Kutta step). Collective: every rank calls it.
     pub fn step(&mut self, world: &SimpleCommunicator, dt: f64) {
-        self.exchange_velocity(world);
+        self.exchange_velocity(world, FLOW_HALO);
         let u_tau = self.friction_velocities(world);
         effective_viscosity(
             &self.local,
@@ -283,11 +285,11 @@ impl DistributedChannel {
             &mut self.centred,
             1,
         );
-        self.cells.exchange(world, &mut self.nu_e);
+        self.cells.exchange_layers(world, &mut self.nu_e, FLOW_HALO);
         self.exchanges[0] += 1;
         for s in 0..3 {
             if s > 0 {
-                self.exchange_velocity(world);
+                self.exchange_velocity(world, FLOW_HALO);
             }
             let g = &self.local;
             advection(g, &self.nb, &self.walls, &self.vel, &mut self.adv, 1);
@@ -383,7 +385,8 @@ impl DistributedChannel {
     /// bit: computed on the brick from fresh halos, then the halo's own (computed with the
     /// brick's wrap-around) replaced by the neighbours'. Collective.
     pub fn derived(&mut self, world: &SimpleCommunicator) -> Derived {
-        self.exchange_velocity(world);
+        // The grains read the whole halo, their stencils reaching out with them.
+        self.exchange_velocity(world, self.cells.halo);
         let mut d = Derived::of_parts(&FlowParts {
             grid: &self.local,
             neighbours: &self.nb,
@@ -490,7 +493,7 @@ impl DistributedChannel {
     /// Removes the divergence: the brick's divergence from the refreshed halo, the pressure
     /// solved over the ranks, its halo refreshed, its gradient subtracted.
     fn project(&mut self, world: &SimpleCommunicator, alpha_dt: f64) {
-        self.exchange_velocity(world);
+        self.exchange_velocity(world, FLOW_HALO);
         let g = &self.local;
         divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut self.divergence, 1);
         if let Some(eps) = &self.fluid_fraction {
@@ -514,7 +517,7 @@ impl DistributedChannel {
                 }
             }
         }
-        self.cells.exchange(world, &mut self.pressure);
+        self.cells.exchange_layers(world, &mut self.pressure, FLOW_HALO);
         self.exchanges[0] += 1;
         subtract_gradient(&self.local, &self.nb, &self.pressure, alpha_dt, &mut self.vel, 1);
     }

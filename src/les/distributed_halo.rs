@@ -115,7 +115,13 @@ impl HaloBrick {
     /// Fills the halo of `field` (this rank's [`Self::dims`] values) from the neighbours' bricks.
     /// Collective: every rank of `world` calls it.
     pub fn exchange(&self, world: &SimpleCommunicator, field: &mut [f64]) {
-        let (h, nx, ny) = (self.halo as isize, self.x.len() as isize, self.y.len() as isize);
+        self.exchange_layers(world, field, self.halo);
+    }
+
+    /// As [`Self::exchange`], the innermost `layers` of the halo only (at most [`Self::halo`]):
+    /// what a stencil of that reach reads; the layers beyond keep what they held.
+    pub fn exchange_layers(&self, world: &SimpleCommunicator, field: &mut [f64], layers: usize) {
+        let (h, nx, ny) = (layers.min(self.halo) as isize, self.x.len() as isize, self.y.len() as isize);
         // Along x: the brick's rows; along y: whole rows with their x halos.
         let layers = |from: isize| (from..from + h).collect::<Vec<_>>();
         let all_x: Vec<isize> = (-h..nx + h).collect();

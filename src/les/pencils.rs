@@ -24,6 +24,12 @@ pub const FLOW_HALO: usize = 1;
 /// step counts its own and its test holds it to these.
 pub const HALO_EXCHANGES_PER_STEP: [usize; 2] = [16, 6];
 
+/// Halo exchanges, of the whole halo, by which a coupled flow refreshes what its grains sample
+/// once per fluid step (`DistributedChannel::derived`): at the cell levels u, v, the pressure
+/// gradient's and the stress divergence's u and v, the vorticity's three components (9); on
+/// the z faces w and the two fields' w (3). The step's own exchanges refresh one layer.
+pub const COUPLING_EXCHANGES_PER_FLUID_STEP: [usize; 2] = [9, 3];
+
 /// The share `p` of `n` items split as evenly as possible into `parts` contiguous ranges.
 pub fn split(n: usize, parts: usize, p: usize) -> Range<usize> {
     n * p / parts..n * (p + 1) / parts
