@@ -17,7 +17,7 @@ use super::workers::StepThreads;
 use bevy_ecs::prelude::*;
 use saltus_kernels::les::ChannelFlow;
 use saltus_kernels::les::channel::ADVECTIVE_LIMIT;
-use saltus_kernels::les::exact_sum::ExactSum;
+use saltus_kernels::les::exact_sum::{ExactSum, drain_scaled};
 use saltus_kernels::les::interpolation::{Kernel, Location, Mirror, interpolate, spread_exact, stencil};
 use saltus_kernels::les::sample::{Derived, sample};
 use saltus_kernels::les::statistics::Profiles;
@@ -119,7 +119,7 @@ pub fn sample_les(
     #[cfg(feature = "mpi")]
     if let Some(bricks) = ranks {
         for (id, x, mut s) in &mut q {
-            match bricks.sample(&les, x.0) {
+            match bricks.sample(x.0) {
                 Some(sample) => s.bypass_change_detection().0 = sample,
                 None => fault.raise(beyond_halo(id.0, &clock)),
             }
@@ -160,7 +160,7 @@ pub(crate) fn bed_stencils<'a>(
     if cache.0.is_none() {
         #[cfg(feature = "mpi")]
         if let Some(b) = bricks {
-            cache.0 = Some(b.stencils(les, x.0)?);
+            cache.0 = Some(b.stencils(x.0)?);
             return cache.0.as_ref();
         }
         let g = &les.flow.grid;
@@ -254,7 +254,7 @@ pub fn spread_reactions(
             let placed = match cache {
                 Some(c) => bed_stencils(les, Some(&bricks), *x, c.into_inner()),
                 None => {
-                    own = bricks.stencils(les, x.0);
+                    own = bricks.stencils(x.0);
                     own.as_ref()
                 }
             };
@@ -312,17 +312,7 @@ pub fn spread_reactions(
     }
 }
 
-/// Turns an interval's impulse sums into the source `sums / interval` [m/s^2] (`inv`: one over
-/// the interval [1/s]) and empties them: one expression for one process and ranks alike.
-pub(crate) fn take_source(sums: &mut [ExactSum], inv: f64, out: &mut [f64]) {
-    for (a, b) in out.iter_mut().zip(sums.iter_mut()) {
-        *a = b.value() * inv;
-        *b = ExactSum::default();
-    }
-}
-
-/// A grain's sampling stencils at the u, v and w locations.
-pub(crate) type Stencils = [Vec<saltus_kernels::les::interpolation::Entry>; 3];
+use saltus_kernels::les::interpolation::VelocityStencils as Stencils;
 
 /// Whether this DEM step ends a fluid interval.
 pub fn fluid_interval_ends(clock: Res<Clock>) -> bool {
@@ -348,7 +338,7 @@ pub fn advance_les(
         }
         les.flow.time = bricks.flow.time;
         if les.flow.time >= les.statistics_from {
-            bricks.add_profiles(les);
+            bricks.add_profiles(&mut les.statistics);
         }
         return;
     }
@@ -356,7 +346,7 @@ pub fn advance_les(
         let inv = 1.0 / interval;
         let source = les.flow.source_mut();
         for (s, i) in [&mut source.u, &mut source.v, &mut source.w].into_iter().zip(&mut les.impulse) {
-            take_source(i, inv, s);
+            drain_scaled(i, inv, s);
         }
     }
     match les.flow.advance(interval, les.cfl) {

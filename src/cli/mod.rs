@@ -219,7 +219,7 @@ pub fn started_as_one_of_several_ranks(var: impl Fn(&str) -> Option<String>) -> 
         let ranks: usize = var(name)?.trim().parse().ok()?;
         (ranks > 1).then(|| {
             format!(
-                "saltus was started as one of {name} = {ranks} MPI ranks: only `saltus run`, built with `--features mpi`, runs over ranks (scenes of grains, contacts and gravity; README, \"Over MPI ranks\"); anything else would repeat on every rank into the same files. Run it on one process; `saltus check CASE --ranks {ranks}` plans a decomposition"
+                "saltus was started as one of {name} = {ranks} MPI ranks: only `saltus run`, built with `--features mpi`, runs over ranks (scenes of grains and contacts in a prescribed flow or the coupled LES; README, \"Over MPI ranks\"); anything else would repeat on every rank into the same files. Run it on one process; `saltus check CASE --ranks {ranks}` plans a decomposition"
             )
         })
     })

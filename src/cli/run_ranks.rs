@@ -177,7 +177,7 @@ pub fn run(
     }
     let closed = sim.finish_output();
     // The flow's field and profiles, as one process writes them, from the gathered flow.
-    saltus::systems::ranks::les::gather_flow(sim.world_mut());
+    saltus::systems::ranks::gather_flow(sim.world_mut());
     if rank == 0
         && let Err(e) = sim.finish_flow(matches!(fault, Some(FaultKind::FluidUnstable { .. })))
     {

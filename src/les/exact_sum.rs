@@ -49,6 +49,15 @@ impl ExactSum {
     }
 }
 
+/// Writes each sum times `scale` into `out` and empties the sums (an interval's impulse sums
+/// into its source, `scale` one over the interval [1/s]).
+pub fn drain_scaled(sums: &mut [ExactSum], scale: f64, out: &mut [f64]) {
+    for (a, b) in out.iter_mut().zip(sums.iter_mut()) {
+        *a = b.value() * scale;
+        *b = ExactSum::default();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

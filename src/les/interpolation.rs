@@ -50,6 +50,9 @@ impl Kernel {
     }
 }
 
+/// A point's stencils at the u, v and w locations.
+pub type VelocityStencils = [Vec<Entry>; 3];
+
 /// Which side's mirror ghost a stencil entry stands for, if any.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ghost {

@@ -21,7 +21,7 @@ impl Ranks {
     /// owner of its first grain; the deepest overlap the largest of any rank's), and the
     /// resolved flow, if shared. Collective.
     pub fn gather_frame(&self, world: &mut World) {
-        super::les::gather_flow(world);
+        super::gather_flow(world);
         let tally =
             world.get_resource::<ContactTally>().map(|t| (t.lowest_partner.clone(), t.firsts.clone(), t.deepest));
         let grains = self.gather(world);
@@ -65,7 +65,7 @@ impl Ranks {
     /// to put back once the snapshot is written ([`Self::after_snapshot`]), so that its rebuilds
     /// stay in step with the other ranks'. Collective.
     pub fn gather_snapshot(&self, world: &mut World) -> Option<SnapshotHeld> {
-        super::les::gather_flow(world);
+        super::gather_flow(world);
         let grains = self.gather(world);
         let mut mine = Vec::new();
         for h in self.histories(world) {

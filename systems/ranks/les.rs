@@ -6,7 +6,7 @@
 //! source, and the bricks advance together. The one-process flow spreads in the same sums, so
 //! the flow and the grains are the same to the bit on any process grid.
 //!
-//! Rank 0 keeps the whole flow ([`LesFlow::flow`]) for what is written: it is gathered from the
+//! Rank 0 keeps the whole flow (the `LesFlow` resource's) for what is written: it is gathered from the
 //! bricks for each frame, snapshot and the end of the run. The mean profiles are kept on every
 //! rank from plane sums reduced over the ranks.
 //!
@@ -17,19 +17,19 @@
 //!
 //! [`HaloBrick::fold`]: saltus_kernels::les::distributed_halo::HaloBrick
 
-use crate::les_flow::{LesFlow, Stencils, take_source};
-use bevy_ecs::prelude::*;
+use crate::contacts::Periodic;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use saltus_kernels::fluid::FluidSample;
+use saltus_kernels::les::ChannelFlow;
 use saltus_kernels::les::Velocity;
 use saltus_kernels::les::channel::Blowup;
 use saltus_kernels::les::distributed_channel::DistributedChannel;
 use saltus_kernels::les::distributed_coupling::{on_brick, sample_on_brick, spread_exact};
-use saltus_kernels::les::exact_sum::ExactSum;
-use saltus_kernels::les::interpolation::Entry;
-use saltus_kernels::les::interpolation::{Location, stencil};
+use saltus_kernels::les::exact_sum::{ExactSum, drain_scaled};
+use saltus_kernels::les::interpolation::{Entry, Kernel, Location, VelocityStencils as Stencils, stencil};
 use saltus_kernels::les::sample::Derived;
+use saltus_kernels::les::statistics::Profiles;
 use saltus_kernels::math::Vec3;
 
 /// This rank's brick of the flow and its coupling (a non-send resource: it holds the
@@ -41,23 +41,30 @@ pub struct LesBricks {
     derived: Derived,
     /// The interval's reaction impulses [m/s] on the brick and its halo, by velocity component.
     impulse: [Vec<ExactSum>; 3],
+    /// The grains' sampling kernel and the fluid's density [kg/m^3].
+    kernel: Kernel,
+    density: f64,
 }
 
 impl LesBricks {
-    /// Shares the world's flow over the ranks of `comm` in bricks `px x py` (every rank built
-    /// the same whole flow, or read it from the same snapshot), for grains that drift at most
-    /// `drift` [m] out of their brick between migrations. Does nothing without a resolved flow.
-    /// Collective. An error names what this path cannot take.
-    pub fn share(world: &mut World, comm: SimpleCommunicator, px: usize, py: usize, drift: f64) -> Result<(), String> {
-        let Some(les) = world.get_resource::<LesFlow>() else { return Ok(()) };
-        let whole = &les.flow;
+    /// Shares `whole` (the flow every rank built, or read from the same snapshot), sampled with
+    /// `kernel` in a fluid of `density` [kg/m^3], over the ranks of `comm` in bricks `px x py`
+    /// of the grains' `periodic` box, for grains that drift at most `drift` [m] out of their
+    /// brick between migrations. Collective. An error names what this path cannot take.
+    pub fn share(
+        whole: &ChannelFlow,
+        (kernel, density): (Kernel, f64),
+        periodic: Periodic,
+        comm: SimpleCommunicator,
+        [px, py]: [usize; 2],
+        drift: f64,
+    ) -> Result<LesBricks, String> {
         if whole.wake_length.is_some() {
             return Err(
                 "fluid.les.wake_length: the grains' subgrid wakes are not shared over ranks yet (leave it out, or run on one process)".into(),
             );
         }
         let g = &whole.grid;
-        let periodic = *world.resource::<crate::contacts::Periodic>();
         let box_of = [periodic.x, periodic.y];
         for (d, (axis, length)) in ["x", "y"].into_iter().zip(g.lengths()).enumerate() {
             // The grains' bricks follow the flow's cells only where both span the same box.
@@ -69,7 +76,7 @@ impl LesBricks {
                 ));
             }
         }
-        let halo = les.kernel.halo_layers(g.dx, drift).max(les.kernel.halo_layers(g.dy, drift));
+        let halo = kernel.halo_layers(g.dx, drift).max(kernel.halo_layers(g.dy, drift));
         let rank = comm.rank() as usize;
         let mut flow =
             DistributedChannel::with_halo(g, whole.walls, whole.closure, whole.driving, whole.nu, [px, py, rank], halo)
@@ -81,23 +88,22 @@ impl LesBricks {
         let [cells, faces] = flow.halo_bricks();
         let size = |b: &saltus_kernels::les::distributed_halo::HaloBrick| b.dims().iter().product::<usize>();
         let impulse = [size(cells), size(cells), size(faces)].map(|n| vec![ExactSum::default(); n]);
-        world.insert_non_send(LesBricks { comm, flow, derived, impulse });
-        Ok(())
+        Ok(LesBricks { comm, flow, derived, impulse, kernel, density })
     }
 
     /// The flow a grain at `x` [m] owned here samples; `None` where its stencil reaches past
     /// the halo (a grain further out of its brick than the halo was sized for).
-    pub fn sample(&self, les: &LesFlow, x: Vec3) -> Option<FluidSample> {
-        sample_on_brick(&self.flow, &self.derived, x, les.kernel, les.density)
+    pub fn sample(&self, x: Vec3) -> Option<FluidSample> {
+        sample_on_brick(&self.flow, &self.derived, x, self.kernel, self.density)
     }
 
     /// The stencils of a grain at `x` [m] at the u, v and w locations, placed on the brick.
-    pub fn stencils(&self, les: &LesFlow, x: Vec3) -> Option<Stencils> {
+    pub fn stencils(&self, x: Vec3) -> Option<Stencils> {
         let g = &self.flow.grid;
         let [cells, faces] = self.flow.halo_bricks();
         let place = |loc: Location| {
             let brick = if loc == Location::W { faces } else { cells };
-            on_brick(g, brick, &stencil(g, loc, x, les.kernel))
+            on_brick(g, brick, &stencil(g, loc, x, self.kernel))
         };
         Some([place(Location::U)?, place(Location::V)?, place(Location::W)?])
     }
@@ -134,7 +140,7 @@ impl LesBricks {
             let inv = 1.0 / interval;
             let s = &mut self.flow.source;
             for (sums, out) in self.impulse.iter_mut().zip([&mut s.u, &mut s.v, &mut s.w]) {
-                take_source(sums, inv, out);
+                drain_scaled(sums, inv, out);
             }
         }
         let n = self.flow.advance(&self.comm, interval, cfl)?;
@@ -145,23 +151,14 @@ impl LesBricks {
     /// Adds the flow as it stands to the mean profiles, on every rank: plane sums, walls' shear
     /// and bulk velocity reduced over the ranks in order-free sums, the one process's bits.
     /// Collective.
-    pub fn add_profiles(&self, les: &mut LesFlow) {
+    pub fn add_profiles(&self, statistics: &mut Profiles) {
         let sums = self.flow.profile_sums(&self.comm);
         let (u_tau, bulk) = (self.flow.friction_velocities(&self.comm), self.flow.bulk_velocity(&self.comm));
-        les.statistics.add_sample(&sums, self.flow.grid.plane(), u_tau, bulk, self.flow.time);
+        statistics.add_sample(&sums, self.flow.grid.plane(), u_tau, bulk, self.flow.time);
     }
 
-    /// Makes rank 0's whole flow the bricks' as they stand. Collective.
-    pub fn gather(&self, les: &mut LesFlow) {
-        self.flow.gather(&self.comm, &mut les.flow);
+    /// Makes rank 0's `whole` flow the bricks' as they stand. Collective.
+    pub fn gather(&self, whole: &mut ChannelFlow) {
+        self.flow.gather(&self.comm, whole);
     }
-}
-
-/// Gathers the world's flow onto rank 0's whole flow, if it is shared. Collective.
-pub fn gather_flow(world: &mut World) {
-    let Some(bricks) = world.remove_non_send::<LesBricks>() else { return };
-    if let Some(mut les) = world.get_resource_mut::<LesFlow>() {
-        bricks.gather(&mut les);
-    }
-    world.insert_non_send(bricks);
 }

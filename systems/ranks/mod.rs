@@ -156,7 +156,17 @@ impl Ranks {
         };
         mark(world, &ranks.roles);
         ranks.rebuild(world, held, &[]);
-        les::LesBricks::share(world, ranks.comm.duplicate(), px, py, skin)?;
+        if let Some(l) = world.get_resource::<crate::les_flow::LesFlow>() {
+            let bricks = les::LesBricks::share(
+                &l.flow,
+                (l.kernel, l.density),
+                periodic,
+                ranks.comm.duplicate(),
+                [px, py],
+                skin,
+            )?;
+            world.insert_non_send(bricks);
+        }
         if let Some(mut stats) = world.get_resource_mut::<Saltation>() {
             stats.shared = true;
             // Rank 0 holds the hops found before (a continuation's), the others only their own.
@@ -348,6 +358,15 @@ impl Ranks {
             })
             .collect()
     }
+}
+
+/// Gathers the world's flow onto rank 0's whole flow, if it is shared over the ranks. Collective.
+pub fn gather_flow(world: &mut World) {
+    let Some(bricks) = world.remove_non_send::<les::LesBricks>() else { return };
+    if let Some(mut l) = world.get_resource_mut::<crate::les_flow::LesFlow>() {
+        bricks.gather(&mut l.flow);
+    }
+    world.insert_non_send(bricks);
 }
 
 /// A moving grain's record as the exchange sends it, its dashpot rate from `rates` (by id).
