@@ -6,14 +6,14 @@
 //! source, and the bricks advance together. The one-process flow spreads in the same sums, so
 //! the flow and the grains are the same to the bit on any process grid.
 //!
-//! Rank 0 keeps the whole flow (the `LesFlow` resource's) for what is written: it is gathered from the
-//! bricks for each frame, snapshot and the end of the run. The mean profiles are kept on every
+//! Rank 0 keeps the whole flow (the `LesFlow` resource's) for what is written: it is gathered
+//! from the bricks for each frame, snapshot and the end of the run. The mean profiles are kept on every
 //! rank from plane sums reduced over the ranks.
 //!
 //! The halo is as wide as a grain owned here can reach from outside its brick: between two
 //! migrations an owned grain moves at most the contact list's skin (half of it triggers the
-//! rebuild, the step that overshoots adds less than the rest), and its stencil reaches the
-//! kernel's radius (a cell for trilinear weights) beyond it.
+//! rebuild, and the one step that passes it moves a grain far less than the other half), and
+//! its stencil reaches the kernel's radius (a cell for trilinear weights) beyond it.
 //!
 //! [`HaloBrick::fold`]: saltus_kernels::les::distributed_halo::HaloBrick
 
