@@ -60,14 +60,31 @@ pub fn bricks(
     candidates.iter().copied().find(|b| accept(*b).is_ok()).ok_or_else(|| accept(least).unwrap_err())
 }
 
-/// The brick index `(i, j)` holding the point `(x, y)` of the box `[x0, x0 + lx) x [y0, y0 + ly)`,
-/// the point wrapped into it first.
-pub fn brick_of(p: (f64, f64), origin: (f64, f64), size: (f64, f64), b: Bricks) -> (usize, usize) {
-    let cell = |v: f64, o: f64, l: f64, n: usize| {
-        let t = (v - o).rem_euclid(l) / l;
-        ((t * n as f64).floor() as usize).min(n - 1)
+/// Faces `[a, b)` [m, from the box's origin] of brick `n` of `parts` along an axis `length` [m]
+/// long: equal bricks, or over a resolved flow of `cells` along it, the flow's bricks of cells
+/// (`pencils::split`), as a run over ranks cuts them.
+fn brick_faces(length: f64, parts: usize, cells: Option<usize>, n: usize) -> (f64, f64) {
+    let at = |n: usize| match cells {
+        Some(c) => length * (c * n / parts) as f64 / c as f64,
+        None => length * n as f64 / parts as f64,
     };
-    (cell(p.0, origin.0, size.0, b.x), cell(p.1, origin.1, size.1, b.y))
+    (at(n), at(n + 1))
+}
+
+/// The brick index `(i, j)` holding the point `(x, y)` of the box `[x0, x0 + lx) x [y0, y0 + ly)`,
+/// the point wrapped into it first; bricks as [`brick_faces`] cuts them.
+pub fn brick_of(
+    p: (f64, f64),
+    origin: (f64, f64),
+    size: (f64, f64),
+    b: Bricks,
+    cells: Option<[usize; 2]>,
+) -> (usize, usize) {
+    let along = |v: f64, o: f64, l: f64, n: usize, c: Option<usize>| {
+        let t = (v - o).rem_euclid(l);
+        (0..n).find(|&k| t < brick_faces(l, n, c, k).1).unwrap_or(n - 1)
+    };
+    (along(p.0, origin.0, size.0, b.x, cells.map(|c| c[0])), along(p.1, origin.1, size.1, b.y, cells.map(|c| c[1])))
 }
 
 /// Grains and ghost grains of one brick.
@@ -94,13 +111,22 @@ fn periodic_gap(v: f64, a: f64, b: f64, l: f64) -> f64 {
 }
 
 /// Each brick's grains and ghosts for centres `points` (x, y) [m] in the periodic box, ghosts
-/// being grains outside the brick within `halo` [m] of it (in x and y), row-major by (j, i).
-pub fn loads(points: &[(f64, f64)], origin: (f64, f64), size: (f64, f64), b: Bricks, halo: f64) -> Vec<BrickLoad> {
+/// being grains outside the brick within `halo` [m] of it (in x and y), row-major by (j, i);
+/// the bricks equal, or over a resolved flow of `cells` along x and y its bricks of cells.
+pub fn loads(
+    points: &[(f64, f64)],
+    origin: (f64, f64),
+    size: (f64, f64),
+    b: Bricks,
+    halo: f64,
+    cells: Option<[usize; 2]>,
+) -> Vec<BrickLoad> {
     let mut out = vec![BrickLoad::default(); b.x * b.y];
-    let (wx, wy) = (size.0 / b.x as f64, size.1 / b.y as f64);
+    let face_x = |i: usize| brick_faces(size.0, b.x, cells.map(|c| c[0]), i);
+    let face_y = |j: usize| brick_faces(size.1, b.y, cells.map(|c| c[1]), j);
     for &p in points {
         let (px, py) = ((p.0 - origin.0).rem_euclid(size.0), (p.1 - origin.1).rem_euclid(size.1));
-        let home = brick_of(p, origin, size, b);
+        let home = brick_of(p, origin, size, b, cells);
         for j in 0..b.y {
             for i in 0..b.x {
                 let load = &mut out[j * b.x + i];
@@ -108,8 +134,9 @@ pub fn loads(points: &[(f64, f64)], origin: (f64, f64), size: (f64, f64), b: Bri
                     load.grains += 1;
                     continue;
                 }
-                let gx = periodic_gap(px, i as f64 * wx, (i + 1) as f64 * wx, size.0);
-                let gy = periodic_gap(py, j as f64 * wy, (j + 1) as f64 * wy, size.1);
+                let ((x0, x1), (y0, y1)) = (face_x(i), face_y(j));
+                let gx = periodic_gap(px, x0, x1, size.0);
+                let gy = periodic_gap(py, y0, y1, size.1);
                 if gx <= halo && gy <= halo {
                     load.ghosts += 1;
                 }
@@ -249,16 +276,23 @@ mod tests {
         // 2 columns per face of 10 grains, 40 ghosts.
         let points: Vec<(f64, f64)> =
             (0..20).flat_map(|i| (0..10).map(move |j| ((i as f64 + 0.5) * 1e-3, (j as f64 + 0.5) * 1e-3))).collect();
-        let l = loads(&points, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 1 }, 1.7e-3);
+        let l = loads(&points, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 1 }, 1.7e-3, None);
         assert_eq!(l, vec![BrickLoad { grains: 100, ghosts: 40 }; 2]);
         // Shifted by a whole box they are the same grains.
         let moved: Vec<(f64, f64)> = points.iter().map(|p| (p.0 + 0.02, p.1 - 0.01)).collect();
-        assert_eq!(loads(&moved, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 1 }, 1.7e-3), l);
+        assert_eq!(loads(&moved, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 1 }, 1.7e-3, None), l);
         // 2 x 2 bricks: a corner's ghosts include the diagonal neighbours' corner grains.
-        let l = loads(&points, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 2 }, 1.7e-3);
+        let l = loads(&points, (0.0, 0.0), (0.02, 0.01), Bricks { x: 2, y: 2 }, 1.7e-3, None);
         assert!(l.iter().all(|b| b.grains == 50), "{l:?}");
         // Brick 10 x 5 mm, strips 2 columns / rows wide on each side: (14 x 9) - (10 x 5) = 76.
         assert!(l.iter().all(|b| b.ghosts == 14 * 9 - 10 * 5), "{l:?}");
+        // Over a flow of 10 cells along x, 3 bricks follow its cells (3, 3 and 4: faces at 6 and
+        // 12 mm), not thirds of the box: 6, 6 and 8 columns of 10 grains.
+        let three = Bricks { x: 3, y: 1 };
+        let l = loads(&points, (0.0, 0.0), (0.02, 0.01), three, 1.0e-4, Some([10, 4]));
+        assert_eq!(l.iter().map(|b| b.grains).collect::<Vec<_>>(), vec![60, 60, 80]);
+        let equal = loads(&points, (0.0, 0.0), (0.02, 0.01), three, 1.0e-4, None);
+        assert_eq!(equal.iter().map(|b| b.grains).collect::<Vec<_>>(), vec![70, 60, 70]);
     }
 
     #[test]

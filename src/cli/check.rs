@@ -387,16 +387,25 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     let b = bricks(ranks, size.0, size.1, halo, accept).map_err(|r| format!("--ranks {ranks}: {}", r.0))?;
     let flow = cells.map(|c| flow_loads(c, b, layers, coupling.is_some())).transpose().map_err(|r| r.0)?;
     let points: Vec<(f64, f64)> = grains.iter().map(|g| (g.position[0], g.position[1])).collect();
-    let load = loads(&points, origin, size, b, halo);
+    // Over a flow the grains' bricks follow its cells, as the run cuts them.
+    let load = loads(&points, origin, size, b, halo, cells.map(|c| [c[0], c[1]]));
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(
         w,
-        "ranks           {ranks}: {} x {} bricks of {:.4e} x {:.4e} m (x by y), each with full columns in z",
+        "ranks           {ranks}: {} x {} bricks of {:.4e} x {:.4e} m (x by y), each with full columns in z{}",
         b.x,
         b.y,
         size.0 / b.x as f64,
-        size.1 / b.y as f64
+        size.1 / b.y as f64,
+        match cells {
+            Some(c) if c[0] % b.x != 0 || c[1] % b.y != 0 => format!(
+                ", their faces on the LES's cells ({:?} x {:?} cells)",
+                saltus::decompose::split(c[0], b.x),
+                saltus::decompose::split(c[1], b.y)
+            ),
+            _ => String::new(),
+        }
     );
     let range = |v: &mut dyn Iterator<Item = usize>| v.fold((usize::MAX, 0), |(a, b), n| (a.min(n), b.max(n)));
     let (g0, g1) = range(&mut load.iter().map(|l| l.grains));
