@@ -60,19 +60,14 @@ pub fn bricks(
     candidates.iter().copied().find(|b| accept(*b).is_ok()).ok_or_else(|| accept(least).unwrap_err())
 }
 
-/// Faces `[a, b)` [m, from the box's origin] of brick `n` of `parts` along an axis `length` [m]
-/// long: equal bricks, or over a resolved flow of `cells` along it, the flow's bricks of cells
-/// (`pencils::split`), as a run over ranks cuts them.
-fn brick_faces(length: f64, parts: usize, cells: Option<usize>, n: usize) -> (f64, f64) {
-    let at = |n: usize| match cells {
-        Some(c) => length * (c * n / parts) as f64 / c as f64,
-        None => length * n as f64 / parts as f64,
-    };
-    (at(n), at(n + 1))
+/// The run's own cut of the box (`contact::ghosts::Bricks`, whose faces follow a resolved flow's
+/// `cells` when there is one), measured from the box's origin.
+fn run_bricks(size: (f64, f64), b: Bricks, cells: Option<[usize; 2]>) -> saltus_kernels::contact::ghosts::Bricks {
+    saltus_kernels::contact::ghosts::Bricks { origin: [0.0, 0.0], length: [size.0, size.1], px: b.x, py: b.y, cells }
 }
 
 /// The brick index `(i, j)` holding the point `(x, y)` of the box `[x0, x0 + lx) x [y0, y0 + ly)`,
-/// the point wrapped into it first; bricks as [`brick_faces`] cuts them.
+/// the point wrapped into it first; bricks as a run over ranks cuts them.
 pub fn brick_of(
     p: (f64, f64),
     origin: (f64, f64),
@@ -80,11 +75,9 @@ pub fn brick_of(
     b: Bricks,
     cells: Option<[usize; 2]>,
 ) -> (usize, usize) {
-    let along = |v: f64, o: f64, l: f64, n: usize, c: Option<usize>| {
-        let t = (v - o).rem_euclid(l);
-        (0..n).find(|&k| t < brick_faces(l, n, c, k).1).unwrap_or(n - 1)
-    };
-    (along(p.0, origin.0, size.0, b.x, cells.map(|c| c[0])), along(p.1, origin.1, size.1, b.y, cells.map(|c| c[1])))
+    let (px, py) = ((p.0 - origin.0).rem_euclid(size.0), (p.1 - origin.1).rem_euclid(size.1));
+    let owner = run_bricks(size, b, cells).owner([px, py, 0.0]);
+    (owner % b.x, owner / b.x)
 }
 
 /// Grains and ghost grains of one brick.
@@ -122,8 +115,7 @@ pub fn loads(
     cells: Option<[usize; 2]>,
 ) -> Vec<BrickLoad> {
     let mut out = vec![BrickLoad::default(); b.x * b.y];
-    let face_x = |i: usize| brick_faces(size.0, b.x, cells.map(|c| c[0]), i);
-    let face_y = |j: usize| brick_faces(size.1, b.y, cells.map(|c| c[1]), j);
+    let cut = run_bricks(size, b, cells);
     for &p in points {
         let (px, py) = ((p.0 - origin.0).rem_euclid(size.0), (p.1 - origin.1).rem_euclid(size.1));
         let home = brick_of(p, origin, size, b, cells);
@@ -134,7 +126,7 @@ pub fn loads(
                     load.grains += 1;
                     continue;
                 }
-                let ((x0, x1), (y0, y1)) = (face_x(i), face_y(j));
+                let ([x0, x1], [y0, y1]) = (cut.faces(0, i), cut.faces(1, j));
                 let gx = periodic_gap(px, x0, x1, size.0);
                 let gy = periodic_gap(py, y0, y1, size.1);
                 if gx <= halo && gy <= halo {

@@ -270,19 +270,18 @@ pub fn spread_reactions(
     // The moving grains' stencils are built apart, shared among the step's threads (each is the
     // grain's own); the spreading itself adds into shared cells.
     let mut grains: Vec<_> = q.iter_mut().collect();
-    let moving: Vec<(usize, Vec3)> =
-        grains.iter().enumerate().filter(|(_, g)| g.3.is_none()).map(|(k, g)| (k, g.1.0)).collect();
+    let moving: Vec<Vec3> = grains.iter().filter(|g| g.3.is_none()).map(|g| g.1.0).collect();
     let mut built: Vec<Option<Stencils>> = vec![None; moving.len()];
     let (workers, threads) = threads.get();
     let (g, kernel) = (&les.flow.grid, les.kernel);
     workers.rows((&moving[..], &mut built[..]), moving.len(), threads_for_heavy(moving.len(), threads), |(m, b), _| {
-        for ((_, x), b) in m.iter().zip(b) {
+        for (x, b) in m.iter().zip(b) {
             *b = Some([Location::U, Location::V, Location::W].map(|loc| stencil(g, loc, *x, kernel)));
         }
     });
-    let mut built = moving.iter().map(|m| m.0).zip(built);
-    let mut next = built.next();
-    for (k, (id, x, r, cache)) in grains.iter_mut().enumerate() {
+    // The moving grains' stencils in the order the grains come.
+    let mut built = built.into_iter().map(|s| s.expect("built above"));
+    for (id, x, r, cache) in grains.iter_mut() {
         let p = -r.impulse / les.density;
         r.impulse = Vec3::zeros();
         let own;
@@ -295,10 +294,7 @@ pub fn spread_reactions(
                 c,
             ),
             None => {
-                let (at, s) = next.take().expect("a stencil for every moving grain");
-                debug_assert_eq!(at, k);
-                own = s.expect("built above");
-                next = built.next();
+                own = built.next().expect("a stencil for every moving grain");
                 Some(&own)
             }
         };

@@ -65,16 +65,17 @@ pub fn sample_on_brick(
     kernel: Kernel,
     rho: f64,
 ) -> Option<FluidSample> {
-    let [cells, faces] = flow.halo_bricks();
-    let g = &flow.grid;
-    let placed = |loc: Location, brick: &HaloBrick| on_brick(g, brick, &stencil(g, loc, x, kernel));
-    let stencils = [
-        placed(Location::U, cells)?,
-        placed(Location::V, cells)?,
-        placed(Location::W, faces)?,
-        placed(Location::Centre, cells)?,
-    ];
+    let placed = |loc: Location| placed_stencil(flow, loc, x, kernel);
+    let stencils = [placed(Location::U)?, placed(Location::V)?, placed(Location::W)?, placed(Location::Centre)?];
     Some(sample_with(&stencils, &flow.vel, derived, &flow.walls, rho))
+}
+
+/// The stencil at `x` [m] of `kernel` for `loc`, built on the whole grid and placed on this
+/// rank's brick of `flow` (the w faces' brick for w); `None` where it reaches beyond the halo.
+pub fn placed_stencil(flow: &DistributedChannel, loc: Location, x: Vec3, kernel: Kernel) -> Option<Vec<Entry>> {
+    let [cells, faces] = flow.halo_bricks();
+    let brick = if loc == Location::W { faces } else { cells };
+    on_brick(&flow.grid, brick, &stencil(&flow.grid, loc, x, kernel))
 }
 
 impl HaloBrick {

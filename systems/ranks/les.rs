@@ -25,9 +25,9 @@ use saltus_kernels::les::ChannelFlow;
 use saltus_kernels::les::Velocity;
 use saltus_kernels::les::channel::Blowup;
 use saltus_kernels::les::distributed_channel::DistributedChannel;
-use saltus_kernels::les::distributed_coupling::{on_brick, sample_on_brick, spread_exact};
+use saltus_kernels::les::distributed_coupling::{placed_stencil, sample_on_brick, spread_exact};
 use saltus_kernels::les::exact_sum::{ExactSum, drain_scaled};
-use saltus_kernels::les::interpolation::{Entry, Kernel, Location, VelocityStencils as Stencils, stencil};
+use saltus_kernels::les::interpolation::{Entry, Kernel, Location, VelocityStencils as Stencils};
 use saltus_kernels::les::sample::Derived;
 use saltus_kernels::les::statistics::Profiles;
 use saltus_kernels::math::Vec3;
@@ -99,12 +99,7 @@ impl LesBricks {
 
     /// The stencils of a grain at `x` [m] at the u, v and w locations, placed on the brick.
     pub fn stencils(&self, x: Vec3) -> Option<Stencils> {
-        let g = &self.flow.grid;
-        let [cells, faces] = self.flow.halo_bricks();
-        let place = |loc: Location| {
-            let brick = if loc == Location::W { faces } else { cells };
-            on_brick(g, brick, &stencil(g, loc, x, self.kernel))
-        };
+        let place = |loc: Location| placed_stencil(&self.flow, loc, x, self.kernel);
         Some([place(Location::U)?, place(Location::V)?, place(Location::W)?])
     }
 

@@ -8,7 +8,7 @@
 //! and pressure after the interval equal the one-process run's to the bit. Exits non-zero
 //! where any differs.
 
-use mpi::collective::SystemOperation;
+mod common;
 use mpi::traits::*;
 use saltus_kernels::les::distributed_channel::DistributedChannel;
 use saltus_kernels::les::distributed_coupling::{on_brick, sample_on_brick, spread_exact};
@@ -109,8 +109,7 @@ fn main() {
                 }
             }
         }
-        let mut total = 0u64;
-        world.all_reduce_into(&here, &mut total, SystemOperation::sum());
+        let total = common::summed(&world, here);
         if rank == 0 {
             println!(
                 "coupled interval over {px} x {py}, halo {halo}: {steps} LES steps, {total} samples, step counts or cells differ"
@@ -119,10 +118,5 @@ fn main() {
         wrong += total;
         checked += 1;
     }
-    if rank == 0 {
-        println!("{size} ranks: {checked} process grids, {wrong} values wrong");
-    }
-    if wrong > 0 || checked == 0 {
-        std::process::exit(1);
-    }
+    common::conclude(&world, checked, wrong);
 }

@@ -7,7 +7,7 @@
 //! one-process sum to the bit, so a stencil across a face returns its momentum to both sides,
 //! each cell's once. Exits non-zero, naming the count of wrong values, where any is.
 
-use mpi::collective::SystemOperation;
+mod common;
 use mpi::traits::*;
 use saltus_kernels::les::distributed_coupling::{on_brick, spread_exact};
 use saltus_kernels::les::distributed_halo::HaloBrick;
@@ -103,18 +103,12 @@ fn main() {
                 }
             }
         }
-        let mut total = 0u64;
-        world.all_reduce_into(&here, &mut total, SystemOperation::sum());
+        let total = common::summed(&world, here);
         if rank == 0 {
             println!("{px} x {py}: {total} samples or summed cells differ from one process");
         }
         wrong += total;
         checked += 1;
     }
-    if rank == 0 {
-        println!("{size} ranks: {checked} process grids, {wrong} values wrong");
-    }
-    if wrong > 0 || checked == 0 {
-        std::process::exit(1);
-    }
+    common::conclude(&world, checked, wrong);
 }

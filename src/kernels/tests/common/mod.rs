@@ -1,6 +1,29 @@
-//! What the multi-rank tests of the grains share: a deterministic scatter of grains.
+//! What the multi-rank tests share: a deterministic scatter of grains, and the verdict over
+//! the ranks. Each test binary uses a part of it.
+#![allow(dead_code)]
 
+use mpi::collective::SystemOperation;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
 use saltus_kernels::contact::ghosts::GrainState;
+
+/// The sum over every rank of this rank's count of wrong values. Collective.
+pub fn summed(world: &SimpleCommunicator, here: u64) -> u64 {
+    let mut total = 0u64;
+    world.all_reduce_into(&here, &mut total, SystemOperation::sum());
+    total
+}
+
+/// Says on rank 0 how many process grids were checked and how many values were wrong, and
+/// exits non-zero where any was, or where no grid could be checked.
+pub fn conclude(world: &SimpleCommunicator, checked: u64, wrong: u64) {
+    if world.rank() == 0 {
+        println!("{} ranks: {checked} process grids, {wrong} values wrong", world.size());
+    }
+    if wrong > 0 || checked == 0 {
+        std::process::exit(1);
+    }
+}
 
 /// A deterministic number in [0, 1).
 pub fn unit(k: u64) -> f64 {
