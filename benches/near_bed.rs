@@ -1,7 +1,7 @@
 //! The LES's mean flow over a frozen bed of grains against the rough-wall log law: the docs'
 //! near-bed table, one row per candidate of grid, box and kernel.
 //!
-//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;NAME] [--perturbation 0.15]
+//! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;=NAME] [--perturbation 0.15]
 //! [--fluid-step SECONDS]`
 //!
 //! Each candidate is `cases/saltation_les_mobile_t2.toml` with every grain fixed (the bed
@@ -69,7 +69,7 @@ const BASE: Candidate = Candidate {
     fraction: false,
 };
 
-const CANDIDATES: [Candidate; 18] = [
+const CANDIDATES: [Candidate; 20] = [
     Candidate { name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)", kernel: Some(1.5e-3), ..BASE },
     Candidate { name: "trilinear, 6 mm span", ..BASE },
     Candidate { name: "trilinear, 12 mm span", tiles: 2, ..BASE },
@@ -171,6 +171,26 @@ const CANDIDATES: [Candidate; 18] = [
         stretch: 0.0,
         ..BASE
     },
+    // Over the sheltered bed the roughness is right and the log layer too sheared: whether
+    // the subgrid closure carries too little of its stress where the eddies span few cells.
+    Candidate {
+        name: "trilinear, 18 mm span, 64 z (uniform), fluid fraction, Smagorinsky",
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        fraction: true,
+        closure: ClosureKind::Smagorinsky,
+        ..BASE
+    },
+    Candidate {
+        name: "trilinear, 18 mm span, 64 z (uniform), fluid fraction, wakes",
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        fraction: true,
+        wakes: true,
+        ..BASE
+    },
 ];
 
 fn main() {
@@ -196,7 +216,9 @@ fn main() {
         "| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | about it: slope / u*, ks / D, rms | U_b [m/s] | rough-wall U_b | stationary | wall s |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
-    for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| c.name.contains(n.as_str())))) {
+    // `--only NAME` picks every candidate whose name holds NAME; `=NAME` the one named so.
+    let picked = |c: &Candidate, n: &str| n.strip_prefix('=').map_or(c.name.contains(n), |exact| c.name == exact);
+    for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| picked(c, n)))) {
         let mut case = frozen(&base, c, end, from);
         if let Some(dt) = fluid_step {
             case.time.step = dt;
@@ -239,6 +261,23 @@ fn main() {
         let u_star = les.friction_velocity.expect("driven by u*");
         let h = les.size[2];
         let nu = case.fluid.nu();
+        // Which part of the stress the fit range's levels carry: resolved, subgrid, viscous,
+        // as shares of the total stress rho u*^2 (1 - (z - z0) / (h - z0)) the driving implies.
+        let partition: Vec<String> = (1..m.z.len() - 1)
+            .filter(|&k| m.z[k] > ZERO_PLANE + 0.5 * D && m.z[k] < ZERO_PLANE + 0.3 * (h - ZERO_PLANE))
+            .map(|k| {
+                let dudz = (m.u[k + 1] - m.u[k - 1]) / (m.z[k + 1] - m.z[k - 1]);
+                let total = u_star * u_star * (1.0 - (m.z[k] - ZERO_PLANE) / (h - ZERO_PLANE));
+                format!(
+                    "{:.2} D: {:.2} / {:.2} / {:.2}",
+                    (m.z[k] - ZERO_PLANE) / D,
+                    -m.uw[k] / total,
+                    m.nu_t[k] * dudz / total,
+                    nu * dudz / total
+                )
+            })
+            .collect();
+        eprintln!("{}: stress resolved / subgrid / viscous of the total {}", c.name, partition.join(", "));
         let range = [D, 0.2 * (h - ZERO_PLANE)];
         let fit = compare_with_log_law(&m.z, &m.u, ZERO_PLANE, range, u_star, KS, nu).expect("levels in range");
         // Over the wall model no grain's drag is in the flow: the zero plane is the floor's.
