@@ -157,17 +157,24 @@ pub struct FlowLoad {
     pub cells: [usize; 3],
     /// Halo cells of one field the brick receives at each exchange.
     pub halo_cells: usize,
-    /// Bytes one step sends from this brick: halos and the Poisson solves' transposes.
-    pub bytes_per_step: f64,
+    /// Bytes one fluid step sends from this brick: each LES step's halos and Poisson
+    /// transposes, and with grains coupled the halo of what they sample.
+    pub bytes_per_fluid_step: f64,
 }
 
 /// The flow's load of every brick for a grid of `cells` with `halo` layers (at least the
 /// flow's own [`FLOW_HALO`]; more where grains couple to it, [`coupling_halo`]), or a refusal
 /// where a brick would be narrower than its halo or a pencil would have no cells. The step's
 /// own exchanges refresh the flow's layer; with grains coupled (`coupled`), once per fluid
-/// step the whole halo of what they sample ([`COUPLING_EXCHANGES_PER_FLUID_STEP`]), counted
-/// here with one LES step per fluid step.
-pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize, coupled: bool) -> Result<Vec<FlowLoad>, Refusal> {
+/// step the whole halo of what they sample ([`COUPLING_EXCHANGES_PER_FLUID_STEP`]); a fluid
+/// step takes `les_steps` LES steps (at least one).
+pub fn flow_loads(
+    cells: [usize; 3],
+    b: Bricks,
+    halo: usize,
+    coupled: bool,
+    les_steps: usize,
+) -> Result<Vec<FlowLoad>, Refusal> {
     let [nx, ny, nz] = cells;
     let halo = halo.max(FLOW_HALO);
     for (n, parts, axis) in [(nx, b.x, "x"), (ny, b.y, "y")] {
@@ -195,15 +202,13 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize, coupled: bool) -> R
             let bytes = |h: usize, [at_levels, at_faces]: [usize; 2]| {
                 (per_level(h) * (at_levels * nz + at_faces * (nz + 1)) * 8) as f64
             };
-            let mut halo_bytes = bytes(FLOW_HALO, HALO_EXCHANGES_PER_STEP);
-            if coupled {
-                halo_bytes += bytes(halo, COUPLING_EXCHANGES_PER_FLUID_STEP);
-            }
             let transposes = pencils.bytes_per_solve(out.len()) as f64;
+            let per_les_step = bytes(FLOW_HALO, HALO_EXCHANGES_PER_STEP) + SUBSTAGES as f64 * transposes;
+            let coupling = if coupled { bytes(halo, COUPLING_EXCHANGES_PER_FLUID_STEP) } else { 0.0 };
             out.push(FlowLoad {
                 cells: [cx, cy, nz],
                 halo_cells: per_level(halo) * nz,
-                bytes_per_step: halo_bytes + SUBSTAGES as f64 * transposes,
+                bytes_per_fluid_step: les_steps.max(1) as f64 * per_les_step + coupling,
             });
         }
     }
@@ -224,7 +229,7 @@ mod tests {
         // 4 and 8 x 8 are wide enough for the grains; 16 x 4 cuts least, but its pencils would
         // split y's 12 cells over 16 ranks; 8 x 8 leaves bricks of 1 or 2 cells along y, enough
         // for the flow's one-layer halo.
-        let flow = |b: Bricks| flow_loads([32, 12, 32], b, FLOW_HALO, false).map(|_| ());
+        let flow = |b: Bricks| flow_loads([32, 12, 32], b, FLOW_HALO, false, 1).map(|_| ());
         assert_eq!(bricks(64, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 8 });
         // 128 ranks: only 16 x 8 is wide enough for the grains, and its pencils split y's 12
         // cells over 16 ranks. None fits: the refusal is the flow's, of the least-cutting split.
@@ -234,7 +239,7 @@ mod tests {
         assert_eq!(bricks(8, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 1 });
         // A 6 x 16 mm box of 4 x 64 x 4 cells on 4 ranks: 1 x 4 cuts least (4 x 6 mm) but would
         // split z's 2 level pairs over 4 ranks; 2 x 2 (cut 44 mm) fits.
-        let shallow = |b: Bricks| flow_loads([4, 64, 4], b, FLOW_HALO, false).map(|_| ());
+        let shallow = |b: Bricks| flow_loads([4, 64, 4], b, FLOW_HALO, false, 1).map(|_| ());
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, any).unwrap(), Bricks { x: 1, y: 4 });
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, shallow).unwrap(), Bricks { x: 2, y: 2 });
     }
@@ -296,10 +301,10 @@ mod tests {
 
     #[test]
     fn the_flow_halo_and_transposes_scale_with_the_cut() {
-        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }, FLOW_HALO, false).unwrap();
+        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }, FLOW_HALO, false, 1).unwrap();
         assert_eq!(one[0].halo_cells, 0);
-        assert_eq!(one[0].bytes_per_step, 0.0, "a single rank exchanges nothing");
-        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, FLOW_HALO, false).unwrap();
+        assert_eq!(one[0].bytes_per_fluid_step, 0.0, "a single rank exchanges nothing");
+        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, FLOW_HALO, false, 1).unwrap();
         assert_eq!(two.len(), 2);
         assert_eq!(two[0].cells, [32, 64, 64]);
         // Two faces of 1 layer x 64 x 64 cells, 16 fields of 64 levels and 6 of 65 a step.
@@ -307,16 +312,20 @@ mod tests {
         let halo = (2 * 64 * (16 * 64 + 6 * 65) * 8) as f64;
         // Per substage one Poisson solve: half of each of its redistributions leaves the rank.
         let transposes = 3.0 * Pencils::new([64, 64, 64], 2, 1).unwrap().bytes_per_solve(0) as f64;
-        assert!((two[0].bytes_per_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }, FLOW_HALO, false).unwrap_err();
+        assert!((two[0].bytes_per_fluid_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
+        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }, FLOW_HALO, false, 1).unwrap_err();
         assert!(e.0.contains("at most 8 bricks along x"), "{}", e.0);
         // A coupling halo of two layers: twice the halo cells; the step's exchanges as before,
         // and once a fluid step 9 fields of 64 levels and 3 of 65 over two layers.
-        let wide = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, true).unwrap();
+        let wide = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, true, 1).unwrap();
         assert_eq!(wide[0].halo_cells, 2 * two[0].halo_cells);
         let coupling = (2 * 2 * 64 * (9 * 64 + 3 * 65) * 8) as f64;
-        assert!((wide[0].bytes_per_step - (halo + coupling + transposes)).abs() < 1e-6, "{:?}", wide[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2, true).unwrap_err();
+        assert!((wide[0].bytes_per_fluid_step - (halo + coupling + transposes)).abs() < 1e-6, "{:?}", wide[0]);
+        // Three LES steps a fluid step: each its own halos and solves, the grains' halo once.
+        let three = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, true, 3).unwrap();
+        let expected = 3.0 * (halo + transposes) + coupling;
+        assert!((three[0].bytes_per_fluid_step - expected).abs() < 1e-6, "{:?}", three[0]);
+        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2, true, 1).unwrap_err();
         assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);
     }
 }

@@ -288,6 +288,18 @@ fn initial_forces(case: &Case, field: &FluidField, grain: &GrainSpec) -> Vec<(&'
     registry::enabled(&case.forces).map(|m| (m.key, (m.initial)(&start))).collect()
 }
 
+/// LES steps a fluid step of `case` takes on its initial field, as the Courant limit at its
+/// `cfl` allows.
+fn les_steps_per_fluid_step(case: &Case, les: &saltus::case::LesSpec) -> Result<usize, String> {
+    let flow = saltus::systems::les_build::channel_flow(les, case.fluid.nu())?;
+    Ok(steps_within(case.time.step, flow.stable_dt(les.cfl)))
+}
+
+/// Steps of at most `dt` [s] that cover `interval` [s], at least one.
+fn steps_within(interval: f64, dt: f64) -> usize {
+    (interval / dt).ceil().max(1.0) as usize
+}
+
 /// The resolved flow: grid, resolution in wall units, closure, coupling and the step the
 /// Courant limit allows on the initial field.
 fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesFlow) {
@@ -324,7 +336,7 @@ fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesF
         "LES step        {:.4e} s allowed on the initial field at cfl = {} ({} LES steps per fluid step of {:e} s)",
         dt,
         les.cfl,
-        (case.time.step / dt).ceil().max(1.0),
+        steps_within(case.time.step, dt),
         case.time.step
     );
 }
@@ -383,9 +395,10 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     let cells = les.map(|les| les.cells);
     let coupling = les.and_then(|l| coupling_halo(case, l));
     let layers = coupling.unwrap_or(saltus::decompose::FLOW_HALO);
-    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers, coupling.is_some()).map(|_| ()));
+    let les_steps = les.map(|l| les_steps_per_fluid_step(case, l)).transpose()?.unwrap_or(1);
+    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers, coupling.is_some(), les_steps).map(|_| ()));
     let b = bricks(ranks, size.0, size.1, halo, accept).map_err(|r| format!("--ranks {ranks}: {}", r.0))?;
-    let flow = cells.map(|c| flow_loads(c, b, layers, coupling.is_some())).transpose().map_err(|r| r.0)?;
+    let flow = cells.map(|c| flow_loads(c, b, layers, coupling.is_some(), les_steps)).transpose().map_err(|r| r.0)?;
     let points: Vec<(f64, f64)> = grains.iter().map(|g| (g.position[0], g.position[1])).collect();
     // Over a flow the grains' bricks follow its cells, as the run cuts them.
     let load = loads(&points, origin, size, b, halo, cells.map(|c| [c[0], c[1]]));
@@ -420,7 +433,7 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     }
     if let Some(flow) = flow {
         let (c0, c1) = range(&mut flow.iter().map(|f| f.cells.iter().product()));
-        let worst = flow.iter().map(|f| f.bytes_per_step).fold(0.0, f64::max);
+        let worst = flow.iter().map(|f| f.bytes_per_fluid_step).fold(0.0, f64::max);
         let halo_cells = flow.iter().map(|f| f.halo_cells).max().unwrap_or(0);
         let _ = writeln!(
             w,
@@ -439,7 +452,7 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
         );
         let _ = writeln!(
             w,
-            "LES exchange    {:.3e} B per fluid step from each rank at most: halos and {} redistributions per Poisson solve (to x, y and z pencils and back), counted from the distributed step's exchanges and the solve's layout",
+            "LES exchange    {:.3e} B per fluid step from each rank at most: {les_steps} LES step(s) (on the initial field) of halos and {} redistributions per Poisson solve (to x, y and z pencils and back), counted from the distributed step's exchanges and the solve's layout",
             worst,
             saltus::decompose::REDISTRIBUTIONS_PER_SOLVE
         );
