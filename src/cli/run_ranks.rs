@@ -8,8 +8,9 @@
 //! grain's Basset history, held forces and fluid sample go with it when it changes rank); the
 //! LES is shared in bricks of the same process grid, each rank coupling the grains it owns to
 //! its brick (`systems/ranks/les.rs`), and rank 0 writes its slices, field and profiles from the
-//! flow gathered there. Surfaces other than planes and the grains' subgrid wakes are not shared
-//! yet, and are refused by name. Saltation
+//! flow gathered there. Surfaces other than planes are found by each grain's owner, their
+//! springs going with the grain; the grains' subgrid wakes are not shared yet, and are refused
+//! by name. Saltation
 //! statistics are kept as one process keeps them: each grain's hop detector goes with it, each
 //! step's transport sums are merged over the ranks in order-free sums, and rank 0 gathers the
 //! hops and writes the files.
@@ -35,9 +36,6 @@ pub fn unshareable(case: &Case) -> Option<String> {
         return Some(
             "no [contacts]: a run over ranks shares the grains' contacts; without them run on one process".into(),
         );
-    }
-    if !case.surfaces.is_empty() {
-        return Some("[[surfaces]]: a run over ranks has plane walls only yet".into());
     }
     None
 }
@@ -184,8 +182,12 @@ pub fn run(
         eprintln!("error: {e}");
         return ExitCode::FAILURE;
     }
-    let mut moved = 0u64;
-    world.all_reduce_into(&ranks.arrivals, &mut moved, mpi::collective::SystemOperation::sum());
+    let mut moved = [0u64; 2];
+    world.all_reduce_into(
+        &[ranks.arrivals, ranks.surface_springs_sent][..],
+        &mut moved[..],
+        mpi::collective::SystemOperation::sum(),
+    );
     let wall = started.elapsed().as_secs_f64();
     // The statistics too, as one process writes them (also after a fault: what was measured).
     ranks.gather_statistics(sim.world_mut());
@@ -222,10 +224,15 @@ pub fn run(
         println!("particles   {grains}");
         println!("frames      {frames} -> {}", out.display());
         println!(
-            "wall time   {wall:.3} s ({:.3e} particle-steps/s over the ranks; {} list rebuilds, {} grains changed rank)",
+            "wall time   {wall:.3} s ({:.3e} particle-steps/s over the ranks; {} list rebuilds, {} grains changed rank{})",
             sim.clock().step as f64 * grains as f64 / wall,
             ranks.rebuilds,
-            moved
+            moved[0],
+            if case.surfaces.is_empty() {
+                String::new()
+            } else {
+                format!(", {} of their contacts with surfaces carrying springs", moved[1])
+            }
         );
         let files = snapshot_written.iter().chain(&written).map(|p| p.as_path());
         super::run::report_flow_and_statistics(&sim, files, wall);

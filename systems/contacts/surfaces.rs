@@ -15,7 +15,7 @@
 //! Rapier sees the scene in units of the smallest moving grain's diameter, as in `bridge.rs`.
 
 use super::bridge::to_rapier;
-use crate::components::{Fixed, ParticleId, Position, Sphere};
+use crate::components::{Moving, ParticleId, Position, Sphere};
 use crate::contacts::Periodic;
 use crate::stage_times::{StageTimes, start, stop};
 use bevy_ecs::prelude::*;
@@ -185,6 +185,32 @@ impl SurfaceScene {
         }
     }
 
+    /// Takes grain `id`'s ball into the detection or out of it: over MPI ranks only the rank
+    /// that owns a grain finds its touches, so that each is found once.
+    pub fn hold(&mut self, id: u32, held: bool) {
+        if let Some(h) = self.balls.get(id as usize).copied().flatten() {
+            self.colliders[h].set_enabled(held);
+        }
+    }
+
+    /// Grain `id`'s contacts of the last detection, their springs as they stand (in the list's
+    /// order).
+    pub fn contacts_of(&self, id: u32) -> &[SurfaceContact] {
+        let from = self.contacts.partition_point(|c| c.hit.grain < id);
+        let to = self.contacts.partition_point(|c| c.hit.grain <= id);
+        &self.contacts[from..to]
+    }
+
+    /// Makes `contacts` (all of grain `id`'s, in their order) its contacts here, in place of
+    /// any held for it: a grain that changes rank brings its springs, which the next detection
+    /// carries on.
+    pub fn replace_contacts_of(&mut self, id: u32, contacts: Vec<SurfaceContact>) {
+        debug_assert!(contacts.iter().all(|c| c.hit.grain == id), "contacts of grain {id} only");
+        let from = self.contacts.partition_point(|c| c.hit.grain < id);
+        let to = self.contacts.partition_point(|c| c.hit.grain <= id);
+        self.contacts.splice(from..to, contacts);
+    }
+
     /// Moves grain `id`'s ball to `x` [m].
     fn place(&mut self, id: u32, x: Vec3) {
         if let Some(h) = self.balls.get(id as usize).copied().flatten() {
@@ -303,11 +329,12 @@ fn surface_collider(s: &Surface, offset: Vec3, scale: f64) -> ColliderBuilder {
     }
 }
 
-/// Moves the moving grains' balls and finds their contacts with the surfaces.
+/// Moves the moving grains' balls and finds their contacts with the surfaces (over ranks, the
+/// grains this rank owns).
 pub fn detect_surface_contacts(
     mut scene: ResMut<SurfaceScene>,
     mut times: Option<ResMut<StageTimes>>,
-    q: Query<(&ParticleId, &Position), (With<Sphere>, Without<Fixed>)>,
+    q: Query<(&ParticleId, &Position), (With<Sphere>, Moving)>,
 ) {
     let begun = start(&mut times);
     let scene = &mut *scene;

@@ -11,7 +11,7 @@
 //! one process.
 
 use crate::components::{Fixed, Moving, ParticleId, Position, Sphere, Spin, Velocity};
-use crate::contacts::{Candidate, Candidates, CellList, ContactTally, DashpotRates, PairKey, Periodic};
+use crate::contacts::{Candidate, Candidates, CellList, ContactTally, DashpotRates, PairKey, Periodic, SurfaceScene};
 use crate::resources::Clock;
 use crate::share::{Role, mark, set_roles};
 use crate::statistics::{Saltation, StepSums};
@@ -60,6 +60,9 @@ pub struct Ranks {
     pub rebuilds: u64,
     pub arrivals: u64,
     pub springs_carried: u64,
+    /// Contacts with surfaces that are not planes, their springs wound, that went with grains
+    /// leaving this rank.
+    pub surface_springs_sent: u64,
 }
 
 fn vec3(a: [f64; 3]) -> Vec3 {
@@ -153,8 +156,10 @@ impl Ranks {
             rebuilds: 0,
             arrivals: 0,
             springs_carried: 0,
+            surface_springs_sent: 0,
         };
         mark(world, &ranks.roles);
+        ranks.hold_surface_balls(world, 0..ranks.roles.len() as u32);
         ranks.rebuild(world, held, &[]);
         if let Some(l) = world.get_resource::<crate::les_flow::LesFlow>() {
             let bricks = les::LesBricks::share(
@@ -254,6 +259,10 @@ impl Ranks {
             .filter(|g| !staying.contains(&g.id))
             .map(|g| (g.id as u32, self.bricks.owner(g.position)))
             .collect();
+        if let Some(scene) = world.get_resource::<SurfaceScene>() {
+            let wound = |id: u32| scene.contacts_of(id).iter().filter(|c| c.spring != Vec3::zeros()).count() as u64;
+            self.surface_springs_sent += leaving.iter().map(|l| wound(l.0)).sum::<u64>();
+        }
         self.move_records(world, &leaving);
         self.arrivals += arrived.len() as u64;
         let came: std::collections::HashSet<u64> = arrived.iter().map(|g| g.id).collect();
@@ -292,13 +301,25 @@ impl Ranks {
         for &i in &ghosts {
             self.roles[i as usize] = Role::Ghost;
         }
-        let changed = before
-            .into_iter()
-            .filter(|&(i, was)| self.roles[i as usize] != was)
-            .map(|(i, _)| (self.entities[i as usize], self.roles[i as usize]));
-        set_roles(world, changed.collect::<Vec<_>>());
+        let changed: Vec<u32> =
+            before.into_iter().filter(|&(i, was)| self.roles[i as usize] != was).map(|(i, _)| i).collect();
+        set_roles(
+            world,
+            changed.iter().map(|&i| (self.entities[i as usize], self.roles[i as usize])).collect::<Vec<_>>(),
+        );
+        self.hold_surface_balls(world, changed.into_iter());
         self.counted = Some(std::mem::replace(&mut self.owned_ids, owned));
         self.ghosts = ghosts;
+    }
+
+    /// Takes the balls of grains `ids` into the surfaces' detection where this rank owns them
+    /// and out of it elsewhere, so that each grain's touches are found by its owner alone.
+    fn hold_surface_balls(&self, world: &mut World, ids: impl Iterator<Item = u32>) {
+        if let Some(mut scene) = world.get_resource_mut::<SurfaceScene>() {
+            for id in ids {
+                scene.hold(id, self.roles[id as usize] == Role::Owned);
+            }
+        }
     }
 
     /// Adds the step's transport and moving-grain sums of every rank to the statistics, the

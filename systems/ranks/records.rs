@@ -1,14 +1,16 @@
 //! A grain's own state beyond its motion — its fluid sample and forces held over a coupling
 //! interval, its Basset history, what the snapshot holds of a grain (`checkpoint::put_grain`)
-//! and its hop detector's state — which goes with it when it changes rank and which rank 0
-//! gathers for a snapshot.
+//! its hop detector's state and its contacts with the surfaces, springs included — which goes
+//! with it when it changes rank and which rank 0 gathers for a snapshot.
 
 use super::*;
 use crate::checkpoint::{Components, get_grain, put_grain};
+use crate::contacts::SurfaceScene;
 use crate::forces::held::HeldForce;
 use crate::statistics::{Follow, Saltation};
 use mpi::point_to_point::MatchedReceiveVec;
 use saltus_kernels::persist::{Persist, Reader, Writer};
+use saltus_kernels::surface::SurfaceContact;
 
 /// Tag of the records' messages (the ghosts' and migration's tags lie below it).
 const RECORDS: i32 = 64;
@@ -31,6 +33,12 @@ impl Ranks {
             if let Some(s) = stats {
                 s.follow_of(id).cloned().put(&mut w);
             }
+            // Its contacts with the surfaces, springs and damping as they stand.
+            let touching = world.get_resource::<SurfaceScene>().map(|scene| scene.contacts_of(id).to_vec());
+            w.u64(touching.is_some() as u64);
+            if let Some(t) = touching {
+                t.put(&mut w);
+            }
         }
         w.0
     }
@@ -50,6 +58,11 @@ impl Ranks {
                 let mut follow: Option<Follow> = None;
                 follow.get(r)?;
                 world.get_resource_mut::<Saltation>().ok_or("no statistics here")?.set_follow(id, follow);
+            }
+            if r.u64()? == 1 {
+                let mut touching: Vec<SurfaceContact> = Vec::new();
+                touching.get(r)?;
+                world.get_resource_mut::<SurfaceScene>().ok_or("no surfaces here")?.replace_contacts_of(id, touching);
             }
             Ok(())
         };
