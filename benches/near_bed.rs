@@ -51,6 +51,8 @@ struct Candidate {
     /// The volume-filtered equations with the bed's plane-averaged fluid fraction
     /// (`fluid_fraction = "plane_averaged"`).
     fraction: bool,
+    /// The same with each cell's fraction (`fluid_fraction = "resolved"`).
+    resolved: bool,
 }
 
 /// What a candidate is unless it says otherwise: the cases' 6 mm span, 32 stretched z cells and
@@ -67,9 +69,10 @@ const BASE: Candidate = Candidate {
     closure: ClosureKind::Wale,
     wakes: false,
     fraction: false,
+    resolved: false,
 };
 
-const CANDIDATES: [Candidate; 20] = [
+const CANDIDATES: [Candidate; 21] = [
     Candidate { name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)", kernel: Some(1.5e-3), ..BASE },
     Candidate { name: "trilinear, 6 mm span", ..BASE },
     Candidate { name: "trilinear, 12 mm span", tiles: 2, ..BASE },
@@ -191,6 +194,15 @@ const CANDIDATES: [Candidate; 20] = [
         wakes: true,
         ..BASE
     },
+    // The fraction of each cell: the crests stand in open fluid, the pores below sheltered.
+    Candidate {
+        name: "trilinear, 18 mm span, 64 z (uniform), resolved fraction",
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        resolved: true,
+        ..BASE
+    },
 ];
 
 fn main() {
@@ -238,7 +250,18 @@ fn main() {
         }
         let wall = began.elapsed().as_secs_f64();
         let lf = sim.world().resource::<LesFlow>();
-        if let Some(e) = lf.flow.fluid_fraction() {
+        let averaged = lf.flow.fluid_fraction().or(lf.flow.resolved_fraction().map(|r| &r.plane_averaged));
+        if let Some(r) = lf.flow.resolved_fraction() {
+            let w = &lf.flow.pressure_work;
+            eprintln!(
+                "{}: the last pressure solve took {} iterations to a relative residual {:.1e}; cells' fractions from {:.3}",
+                c.name,
+                w.iterations,
+                w.relative_residual,
+                r.centres.iter().cloned().fold(1.0, f64::min)
+            );
+        }
+        if let Some(e) = averaged {
             let g = &lf.flow.grid;
             let levels: Vec<String> = (0..g.n[2])
                 .filter(|&k| e.centres[k] < 1.0)
@@ -285,10 +308,7 @@ fn main() {
             ZERO_PLANE
         } else {
             let n = lf.flow.grid.n[2];
-            let eps = lf
-                .flow
-                .fluid_fraction()
-                .map_or((vec![1.0; n], vec![1.0; n + 1]), |e| (e.centres.clone(), e.faces.clone()));
+            let eps = averaged.map_or((vec![1.0; n], vec![1.0; n + 1]), |e| (e.centres.clone(), e.faces.clone()));
             drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE), &eps)
         };
         let floor = lf.flow.grid.floor();
@@ -359,6 +379,9 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     les.wake_length = c.wakes.then_some(D);
     if c.fraction {
         les.fluid_fraction = FluidFractionKind::PlaneAveraged;
+    }
+    if c.resolved {
+        les.fluid_fraction = FluidFractionKind::Resolved;
     }
     les.initial = InitialKind::RoughWall;
     les.zero_plane = Some(ZERO_PLANE);

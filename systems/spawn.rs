@@ -103,11 +103,21 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
     match les {
         Some(spec) => {
             let mut les = super::les_flow::les_flow(spec, rho_f, case.fluid.nu())?;
-            if spec.fluid_fraction == saltus_scene::case::FluidFractionKind::PlaneAveraged {
-                let bed = grains.iter().filter(|g| g.fixed).map(|g| (g.position[2], 0.5 * g.diameter));
-                let eps = saltus_kernels::les::fluid_fraction::FluidFraction::of_spheres(&les.flow.grid, bed)
-                    .map_err(|e| format!("`fluid.les.fluid_fraction` = \"plane_averaged\": {e}"))?;
-                les.flow.set_fluid_fraction(Some(eps));
+            use saltus_scene::case::FluidFractionKind;
+            if spec.fluid_fraction != FluidFractionKind::None {
+                let fixed = || grains.iter().filter(|g| g.fixed);
+                let g = &les.flow.grid;
+                if spec.fluid_fraction == FluidFractionKind::Resolved {
+                    let bed = fixed().map(|g| (g.position, 0.5 * g.diameter));
+                    let eps = saltus_kernels::les::resolved_fraction::ResolvedFraction::of_spheres(g, bed)
+                        .map_err(|e| format!("`fluid.les.fluid_fraction` = \"resolved\": {e}"))?;
+                    les.flow.set_resolved_fraction(eps);
+                } else {
+                    let bed = fixed().map(|g| (g.position[2], 0.5 * g.diameter));
+                    let eps = saltus_kernels::les::fluid_fraction::FluidFraction::of_spheres(g, bed)
+                        .map_err(|e| format!("`fluid.les.fluid_fraction` = \"plane_averaged\": {e}"))?;
+                    les.flow.set_fluid_fraction(Some(eps));
+                }
                 // The start field must satisfy the filtered continuity equation.
                 if spec.load.is_none() {
                     les.flow.make_solenoidal();

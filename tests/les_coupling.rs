@@ -277,3 +277,37 @@ fn over_a_rough_wall_floor_the_fixed_grains_are_the_wall_and_the_loose_ones_exch
     assert!(scale > 1e-12, "the grains must exchange momentum: {given:?}");
     assert!(err < 1e-12, "{err}");
 }
+
+#[test]
+fn a_resolved_fluid_fraction_runs_in_the_schedule_with_its_continuity_held() {
+    // The thrown grains over a fixed one with `fluid_fraction = "resolved"`: the fixed grain's
+    // volume in its cells, each pressure solve converged, and the filtered continuity
+    // `div(eps u) = 0` held through the coupled run.
+    let case = thrown_grains(
+        "resolved",
+        "cells = [8, 8, 8]\nsize = [0.02, 0.02, 0.01]\nfluid_fraction = \"resolved\"",
+        [0.006, 0.004, 0.005],
+        1,
+    );
+    let mut sim = Simulation::new(&case, None).unwrap();
+    for _ in 0..sim.total_steps() {
+        assert!(sim.step_once().is_none());
+    }
+    let les = sim.world().resource::<LesFlow>();
+    let eps = les.flow.resolved_fraction().expect("the case asks for a resolved fraction");
+    let g = &les.flow.grid;
+    let solid: f64 = (0..g.cells()).map(|c| (1.0 - eps.centres[c]) * g.volume(c / g.plane())).sum();
+    let grain = std::f64::consts::PI / 6.0 * 1e-9;
+    assert!((solid - grain).abs() < 1e-12 * grain, "{solid} vs {grain}");
+    let mut d = vec![0.0; g.cells()];
+    eps.divergence_into(g, &g.neighbours(), &les.flow.vel, 1.0, &mut d);
+    let largest = d.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    let speed = les.flow.vel.u.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    println!(
+        "div(eps u) {largest:.2e} 1/s with speeds to {speed:.2e} m/s; last solve {} iterations, residual {:.1e}",
+        les.flow.pressure_work.iterations, les.flow.pressure_work.relative_residual
+    );
+    assert!(speed > 1e-6, "the grains stir the flow");
+    assert!(largest < 1e-9 * speed / g.dx, "{largest}");
+    assert!(les.flow.pressure_work.relative_residual <= saltus::les::resolved_fraction::PRESSURE_TOLERANCE);
+}

@@ -249,6 +249,13 @@ const MISTAKES: &[Mistake] = &[
         "fluid.les.fluid_fraction",
     ),
     m(
+        "les_resolved_fluid_fraction_over_a_rough_wall_floor",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"perturbed\"\nbottom = \"rough_wall\"\nzero_plane = 2.0e-3\nroughness = 1.25e-3\nfluid_fraction = \"resolved\"",
+        "fluid.les.fluid_fraction",
+    ),
+    m(
         "les_unknown_fluid_fraction",
         LES,
         "coupling = \"two_way\"",

@@ -23,7 +23,7 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`fluid.les.closure`", unit: "–", default: r#"`"wale"`"#, allowed: r#"`"wale"`, `"smagorinsky"`, `"none"`"#, meaning: "subgrid model (`none`: DNS)" },
     Key { name: "`fluid.les.closure_constant`", unit: "–", default: "`0.325` (WALE), `0.1` (Smagorinsky)", allowed: "1e-6 to 1", meaning: "C_w or C_s" },
     Key { name: "`fluid.les.wake_length`", unit: "m", default: "absent (off)", allowed: "> 0 to half the height; two-way coupling", meaning: "the grains' drag work feeds subgrid wakes of this size (the grain diameter): eddy viscosity C_k l (P l / C_eps)^(1/3), Deardorff's constants (Shaw & Schumann 1992); see docs/validation/near-bed-flow.md" },
-    Key { name: "`fluid.les.fluid_fraction`", unit: "–", default: r#"`"none"`"#, allowed: r#"`"none"`, `"plane_averaged"`; not with `bottom = "rough_wall"`"#, meaning: "`plane_averaged`: the volume-filtered equations (continuity div(eps u) = 0, the momentum's vertical fluxes weighted by eps, the grains' reaction per unit fluid mass) with the fixed grains' fluid fraction averaged over each plane; see docs/validation/near-bed-flow.md" },
+    Key { name: "`fluid.les.fluid_fraction`", unit: "–", default: r#"`"none"`"#, allowed: r#"`"none"`, `"plane_averaged"`, `"resolved"`; not with `bottom = "rough_wall"`"#, meaning: "`plane_averaged`: the volume-filtered equations (continuity div(eps u) = 0, the momentum's vertical fluxes weighted by eps, the grains' reaction per unit fluid mass) with the fixed grains' fluid fraction averaged over each plane; `resolved`: the same with each cell's fraction and every flux weighted, the pressure by a conjugate gradient (one process only); see docs/validation/near-bed-flow.md" },
     Key { name: "`fluid.les.cfl`", unit: "–", default: "`0.9`", allowed: "0 < cfl <= 1", meaning: "Courant number relative to the RK3 limits (advective sqrt 3, diffusive 1.65); the flow takes as many steps per fluid step as it needs" },
     Key { name: "`fluid.les.coupling`", unit: "–", default: r#"`"one_way"`"#, allowed: r#"`"one_way"`, `"two_way"`"#, meaning: "whether the grains' drag, lift, added mass and Basset forces return to the flow" },
     Key { name: "`fluid.les.kernel_width`", unit: "m", default: "absent = trilinear", allowed: "2 largest cells to half the box", meaning: "smoothing kernel at the grains (about 3 D)" },
@@ -58,6 +58,10 @@ pub enum FluidFractionKind {
     /// The fixed grains' fluid fraction, averaged over each horizontal plane, in the
     /// volume-filtered equations (`saltus_kernels::les::fluid_fraction`).
     PlaneAveraged,
+    /// The fixed grains' fluid fraction of each cell, in the volume-filtered equations with
+    /// every flux weighted and the pressure solved by a preconditioned conjugate gradient
+    /// (`saltus_kernels::les::resolved_fraction`).
+    Resolved,
 }
 
 /// Condition at the bottom of the channel.
@@ -310,10 +314,10 @@ pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
             );
         }
     }
-    if les.fluid_fraction == FluidFractionKind::PlaneAveraged && les.bed_is_wall() {
+    if les.fluid_fraction != FluidFractionKind::None && les.bed_is_wall() {
         c.fail(
             key("fluid_fraction"),
-            "\"plane_averaged\"",
+            if les.fluid_fraction == FluidFractionKind::Resolved { "\"resolved\"" } else { "\"plane_averaged\"" },
             "\"none\" with bottom = \"rough_wall\" (the fixed grains are the floor there, not in the flow)",
         );
     }

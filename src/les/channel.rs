@@ -16,6 +16,7 @@ use super::grid::{Grid, Neighbours};
 use super::parallel::by_levels;
 use super::poisson::PoissonSolver;
 use super::projection::{Velocity, divergence_into, subtract_gradient};
+use super::resolved_fraction::{PressureWork, ResolvedFraction};
 use super::stress::{StressWork, stress_divergence};
 use super::walls::{Wall, Walls};
 
@@ -91,6 +92,11 @@ pub struct ChannelFlow {
     /// The plane-averaged fluid fraction of a fixed bed in the flow ([`super::fluid_fraction`]);
     /// None: the fluid fills every cell. Set with [`Self::set_fluid_fraction`].
     fluid_fraction: Option<FluidFraction>,
+    /// The fixed bed's fluid fraction resolved cell by cell ([`super::resolved_fraction`]),
+    /// in place of the plane-averaged one. Set with [`Self::set_resolved_fraction`].
+    resolved_fraction: Option<ResolvedFraction>,
+    /// The resolved fraction's pressure solve: its vectors and how the last solve ended.
+    pub pressure_work: PressureWork,
     /// Kinematic viscosity [m^2/s].
     pub nu: f64,
     pub vel: Velocity,
@@ -150,14 +156,33 @@ impl ChannelFlow {
             closure,
             wake_length: None,
             fluid_fraction: None,
+            resolved_fraction: None,
+            pressure_work: PressureWork::default(),
             driving,
             nu,
         }
     }
 
+    /// Makes the flow that of the volume-filtered equations with the fluid fraction `eps`
+    /// resolved cell by cell (of this grid): the pressure solve is then the conjugate gradient
+    /// preconditioned by the plane average's FFT solve. A plane-averaged fraction is dropped.
+    pub fn set_resolved_fraction(&mut self, eps: ResolvedFraction) {
+        assert_eq!(eps.centres.len(), self.grid.cells(), "a fraction per cell");
+        self.set_fluid_fraction(None);
+        self.solver = PoissonSolver::weighted(&self.grid, Some(eps.plane_averaged.weights()));
+        self.resolved_fraction = Some(eps);
+    }
+
+    /// The fluid fraction resolved cell by cell, if the flow has one.
+    pub fn resolved_fraction(&self) -> Option<&ResolvedFraction> {
+        self.resolved_fraction.as_ref()
+    }
+
     /// Makes the flow that of the volume-filtered equations with the fluid fraction `eps` (of
     /// this grid), or of the unfiltered ones (None): the pressure solve's factors follow it.
+    /// A resolved fraction set before is dropped.
     pub fn set_fluid_fraction(&mut self, eps: Option<FluidFraction>) {
+        self.resolved_fraction = None;
         assert!(eps.as_ref().is_none_or(|e| e.centres.len() == self.grid.n[2]), "a fraction per level");
         self.solver = PoissonSolver::weighted(&self.grid, eps.as_ref().map(FluidFraction::weights));
         self.fluid_fraction = eps;
@@ -232,6 +257,18 @@ impl ChannelFlow {
                     &mut self.rhs,
                 );
                 // The weights' advective part came in with the stress: R = rhs - adv stays.
+            }
+            if let Some(eps) = &self.resolved_fraction {
+                eps.weigh(
+                    &self.grid,
+                    &self.nb,
+                    &self.vel,
+                    &self.nu_e,
+                    &self.work,
+                    &self.adv,
+                    &self.source,
+                    &mut self.rhs,
+                );
             }
             lap.add_to(&mut self.timings.stress);
             self.advance_substep(GAMMA[s] * dt, ZETA[s] * dt);
@@ -311,12 +348,20 @@ impl ChannelFlow {
         let t0 = std::time::Instant::now();
         let mut d = std::mem::take(&mut self.divergence);
         d.resize(g.cells(), 0.0);
-        divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut d, self.threads);
-        if let Some(eps) = &self.fluid_fraction {
-            eps.weight_divergence(g, &self.vel, 1.0 / alpha_dt, &mut d);
+        let t1;
+        if let Some(eps) = &self.resolved_fraction {
+            eps.divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut d);
+            t1 = std::time::Instant::now();
+            let (solver, work) = (&mut self.solver, &mut self.pressure_work);
+            eps.solve_pressure(g, &self.nb, solver, &d, self.threads, &mut self.pressure, work);
+        } else {
+            divergence_into(g, &self.nb, &self.vel, 1.0 / alpha_dt, &mut d, self.threads);
+            if let Some(eps) = &self.fluid_fraction {
+                eps.weight_divergence(g, &self.vel, 1.0 / alpha_dt, &mut d);
+            }
+            t1 = std::time::Instant::now();
+            self.solver.solve_into(&d, self.threads, &mut self.pressure);
         }
-        let t1 = std::time::Instant::now();
-        self.solver.solve_into(&d, self.threads, &mut self.pressure);
         self.divergence = d;
         let t2 = std::time::Instant::now();
         subtract_gradient(g, &self.nb, &self.pressure, alpha_dt, &mut self.vel, self.threads);

@@ -24,6 +24,7 @@ pub mod parallel;
 pub mod pencils;
 pub mod poisson;
 pub mod projection;
+pub mod resolved_fraction;
 pub mod restart;
 pub mod sample;
 pub mod stationary;

@@ -64,6 +64,11 @@ impl LesBricks {
                 "fluid.les.wake_length: the grains' subgrid wakes are not shared over ranks yet (leave it out, or run on one process)".into(),
             );
         }
+        if whole.resolved_fraction().is_some() {
+            return Err(
+                "fluid.les.fluid_fraction = \"resolved\": the cells' fluid fraction is not shared over ranks yet (\"plane_averaged\" is, or run on one process)".into(),
+            );
+        }
         let g = &whole.grid;
         let box_of = [periodic.x, periodic.y];
         for (d, (axis, length)) in ["x", "y"].into_iter().zip(g.lengths()).enumerate() {
