@@ -9,11 +9,11 @@
 //! LES is shared in bricks of the same process grid, each rank coupling the grains it owns to
 //! its brick (`systems/ranks/les.rs`), and rank 0 writes its slices, field and profiles from the
 //! flow gathered there. Surfaces other than planes are found by each grain's owner, their
-//! springs going with the grain; the grains' subgrid wakes are not shared yet, and are refused
-//! by name. Saltation
-//! statistics are kept as one process keeps them: each grain's hop detector goes with it, each
-//! step's transport sums are merged over the ranks in order-free sums, and rank 0 gathers the
-//! hops and writes the files.
+//! springs going with the grain, and the grains' subgrid wakes on each brick (the source's first
+//! halo layer exchanged for them); a fluid fraction resolved cell by cell is not shared yet, and
+//! is refused by name. Saltation statistics are kept as one process keeps them: each grain's
+//! hop detector goes with it, each step's transport sums are merged over the ranks in
+//! order-free sums, and rank 0 gathers the hops and writes the files.
 
 use super::run::{Continuity, prepare};
 use super::{EXIT_BAD_INPUT, EXIT_UNSTABLE, beside};

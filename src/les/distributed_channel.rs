@@ -20,7 +20,7 @@
 
 use super::advection::advection;
 use super::channel::Blowup;
-use super::closures::{Closure, effective_viscosity};
+use super::closures::{Closure, add_wake_viscosity, effective_viscosity};
 use super::distributed_halo::HaloBrick;
 use super::distributed_poisson::DistributedPoisson;
 use super::exact_sum::ExactSum;
@@ -49,6 +49,8 @@ pub struct DistributedChannel {
     faces: HaloBrick,
     pub walls: Walls,
     pub closure: Closure,
+    /// Size [m] of the grains' subgrid wakes, as the one-process flow's `wake_length`.
+    pub wake_length: Option<f64>,
     pub driving: Driving,
     /// Kinematic viscosity [m^2/s].
     pub nu: f64,
@@ -126,6 +128,7 @@ impl DistributedChannel {
             source: Velocity { u: Vec::new(), v: Vec::new(), w: Vec::new() },
             nu_e: vec![nu; local.cells()],
             fluid_fraction: None,
+            wake_length: None,
             rhs: zeros.clone(),
             rhs_prev: zeros.clone(),
             adv: zeros.clone(),
@@ -204,6 +207,7 @@ impl DistributedChannel {
             }
         };
         self.set_fluid_fraction(whole.fluid_fraction().cloned());
+        self.wake_length = whole.wake_length;
         (self.forcing, self.time, self.steps) = (whole.forcing, whole.time, whole.steps);
     }
 
@@ -285,6 +289,16 @@ impl DistributedChannel {
             &mut self.centred,
             1,
         );
+        if let Some(l) = self.wake_length {
+            // A cell's wake work reads the source on its east, north and upper faces, the first
+            // two a layer into the halo where the cell is at the brick's edge.
+            if !self.source.u.is_empty() {
+                self.cells.exchange_layers(world, &mut self.source.u, 1);
+                self.cells.exchange_layers(world, &mut self.source.v, 1);
+                self.exchanges[0] += 2;
+            }
+            add_wake_viscosity(&self.local, &self.nb, &self.vel, &self.source, l, &mut self.nu_e);
+        }
         self.cells.exchange_layers(world, &mut self.nu_e, FLOW_HALO);
         self.exchanges[0] += 1;
         for s in 0..3 {

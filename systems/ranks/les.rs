@@ -59,11 +59,6 @@ impl LesBricks {
         [px, py]: [usize; 2],
         drift: f64,
     ) -> Result<LesBricks, String> {
-        if whole.wake_length.is_some() {
-            return Err(
-                "fluid.les.wake_length: the grains' subgrid wakes are not shared over ranks yet (leave it out, or run on one process)".into(),
-            );
-        }
         if whole.resolved_fraction().is_some() {
             return Err(
                 "fluid.les.fluid_fraction = \"resolved\": the cells' fluid fraction is not shared over ranks yet (\"plane_averaged\" is, or run on one process)".into(),
