@@ -8,7 +8,9 @@ use saltus_kernels::les::pencils::{self, Pencils};
 /// Bytes of one ghost grain sent per step, as the ghost exchange sends it.
 pub use saltus_kernels::contact::ghosts::GHOST_BYTES;
 /// Halo layers and exchanges per step of the distributed LES step, as it does them.
-pub use saltus_kernels::les::pencils::{COUPLING_EXCHANGES_PER_FLUID_STEP, FLOW_HALO, HALO_EXCHANGES_PER_STEP};
+pub use saltus_kernels::les::pencils::{
+    COUPLING_EXCHANGES_PER_FLUID_STEP, FLOW_HALO, HALO_EXCHANGES_PER_STEP, WAKE_EXCHANGES_PER_STEP,
+};
 /// Substages of the LES step (low-storage RK3), each with a Poisson solve.
 pub const SUBSTAGES: usize = 3;
 /// Redistributions of one Poisson solve (`saltus_kernels::les::pencils`): the columns to x
@@ -162,19 +164,31 @@ pub struct FlowLoad {
     pub bytes_per_fluid_step: f64,
 }
 
+/// What one fluid step of a flow exchanges beyond its LES steps' own halos and solves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FluidStep {
+    /// LES steps a fluid step takes (at least one).
+    pub les_steps: usize,
+    /// Grains coupled to the flow: once a fluid step the whole halo of what they sample.
+    pub coupled: bool,
+    /// The grains' subgrid wakes: each LES step the source's first layer
+    /// ([`WAKE_EXCHANGES_PER_STEP`]).
+    pub wakes: bool,
+}
+
+impl FluidStep {
+    /// One LES step, no grains coupled.
+    pub const ALONE: FluidStep = FluidStep { les_steps: 1, coupled: false, wakes: false };
+}
+
 /// The flow's load of every brick for a grid of `cells` with `halo` layers (at least the
 /// flow's own [`FLOW_HALO`]; more where grains couple to it, [`coupling_halo`]), or a refusal
 /// where a brick would be narrower than its halo or a pencil would have no cells. The step's
 /// own exchanges refresh the flow's layer; with grains coupled (`coupled`), once per fluid
-/// step the whole halo of what they sample ([`COUPLING_EXCHANGES_PER_FLUID_STEP`]); a fluid
-/// step takes `les_steps` LES steps (at least one).
-pub fn flow_loads(
-    cells: [usize; 3],
-    b: Bricks,
-    halo: usize,
-    coupled: bool,
-    les_steps: usize,
-) -> Result<Vec<FlowLoad>, Refusal> {
+/// step the whole halo of what they sample ([`COUPLING_EXCHANGES_PER_FLUID_STEP`]); what a
+/// fluid step does besides is `steps`.
+pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize, steps: FluidStep) -> Result<Vec<FlowLoad>, Refusal> {
+    let FluidStep { les_steps, coupled, wakes } = steps;
     let [nx, ny, nz] = cells;
     let halo = halo.max(FLOW_HALO);
     for (n, parts, axis) in [(nx, b.x, "x"), (ny, b.y, "y")] {
@@ -203,7 +217,8 @@ pub fn flow_loads(
                 (per_level(h) * (at_levels * nz + at_faces * (nz + 1)) * 8) as f64
             };
             let transposes = pencils.bytes_per_solve(out.len()) as f64;
-            let per_les_step = bytes(FLOW_HALO, HALO_EXCHANGES_PER_STEP) + SUBSTAGES as f64 * transposes;
+            let wake_halo = if wakes { bytes(FLOW_HALO, WAKE_EXCHANGES_PER_STEP) } else { 0.0 };
+            let per_les_step = bytes(FLOW_HALO, HALO_EXCHANGES_PER_STEP) + wake_halo + SUBSTAGES as f64 * transposes;
             let coupling = if coupled { bytes(halo, COUPLING_EXCHANGES_PER_FLUID_STEP) } else { 0.0 };
             out.push(FlowLoad {
                 cells: [cx, cy, nz],
@@ -229,7 +244,7 @@ mod tests {
         // 4 and 8 x 8 are wide enough for the grains; 16 x 4 cuts least, but its pencils would
         // split y's 12 cells over 16 ranks; 8 x 8 leaves bricks of 1 or 2 cells along y, enough
         // for the flow's one-layer halo.
-        let flow = |b: Bricks| flow_loads([32, 12, 32], b, FLOW_HALO, false, 1).map(|_| ());
+        let flow = |b: Bricks| flow_loads([32, 12, 32], b, FLOW_HALO, FluidStep::ALONE).map(|_| ());
         assert_eq!(bricks(64, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 8 });
         // 128 ranks: only 16 x 8 is wide enough for the grains, and its pencils split y's 12
         // cells over 16 ranks. None fits: the refusal is the flow's, of the least-cutting split.
@@ -239,7 +254,7 @@ mod tests {
         assert_eq!(bricks(8, 0.016, 0.006, 6e-4, flow).unwrap(), Bricks { x: 8, y: 1 });
         // A 6 x 16 mm box of 4 x 64 x 4 cells on 4 ranks: 1 x 4 cuts least (4 x 6 mm) but would
         // split z's 2 level pairs over 4 ranks; 2 x 2 (cut 44 mm) fits.
-        let shallow = |b: Bricks| flow_loads([4, 64, 4], b, FLOW_HALO, false, 1).map(|_| ());
+        let shallow = |b: Bricks| flow_loads([4, 64, 4], b, FLOW_HALO, FluidStep::ALONE).map(|_| ());
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, any).unwrap(), Bricks { x: 1, y: 4 });
         assert_eq!(bricks(4, 0.006, 0.016, 6e-4, shallow).unwrap(), Bricks { x: 2, y: 2 });
     }
@@ -301,10 +316,11 @@ mod tests {
 
     #[test]
     fn the_flow_halo_and_transposes_scale_with_the_cut() {
-        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }, FLOW_HALO, false, 1).unwrap();
+        let coupled = |les_steps, wakes| FluidStep { les_steps, coupled: true, wakes };
+        let one = flow_loads([64, 64, 64], Bricks { x: 1, y: 1 }, FLOW_HALO, FluidStep::ALONE).unwrap();
         assert_eq!(one[0].halo_cells, 0);
         assert_eq!(one[0].bytes_per_fluid_step, 0.0, "a single rank exchanges nothing");
-        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, FLOW_HALO, false, 1).unwrap();
+        let two = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, FLOW_HALO, FluidStep::ALONE).unwrap();
         assert_eq!(two.len(), 2);
         assert_eq!(two[0].cells, [32, 64, 64]);
         // Two faces of 1 layer x 64 x 64 cells, 16 fields of 64 levels and 6 of 65 a step.
@@ -313,19 +329,23 @@ mod tests {
         // Per substage one Poisson solve: half of each of its redistributions leaves the rank.
         let transposes = 3.0 * Pencils::new([64, 64, 64], 2, 1).unwrap().bytes_per_solve(0) as f64;
         assert!((two[0].bytes_per_fluid_step - (halo + transposes)).abs() < 1e-6, "{:?}", two[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }, FLOW_HALO, false, 1).unwrap_err();
+        let e = flow_loads([8, 8, 8], Bricks { x: 16, y: 1 }, FLOW_HALO, FluidStep::ALONE).unwrap_err();
         assert!(e.0.contains("at most 8 bricks along x"), "{}", e.0);
         // A coupling halo of two layers: twice the halo cells; the step's exchanges as before,
         // and once a fluid step 9 fields of 64 levels and 3 of 65 over two layers.
-        let wide = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, true, 1).unwrap();
+        let wide = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, coupled(1, false)).unwrap();
         assert_eq!(wide[0].halo_cells, 2 * two[0].halo_cells);
         let coupling = (2 * 2 * 64 * (9 * 64 + 3 * 65) * 8) as f64;
         assert!((wide[0].bytes_per_fluid_step - (halo + coupling + transposes)).abs() < 1e-6, "{:?}", wide[0]);
         // Three LES steps a fluid step: each its own halos and solves, the grains' halo once.
-        let three = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, true, 3).unwrap();
+        let three = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, coupled(3, false)).unwrap();
         let expected = 3.0 * (halo + transposes) + coupling;
         assert!((three[0].bytes_per_fluid_step - expected).abs() < 1e-6, "{:?}", three[0]);
-        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2, true, 1).unwrap_err();
+        // The wakes add the source's u and v over one layer to each LES step.
+        let wakes = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, coupled(3, true)).unwrap();
+        let source = (2 * 64 * 2 * 64 * 8) as f64;
+        assert!((wakes[0].bytes_per_fluid_step - (expected + 3.0 * source)).abs() < 1e-6, "{:?}", wakes[0]);
+        let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2, coupled(1, false)).unwrap_err();
         assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);
     }
 }

@@ -396,9 +396,11 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     let coupling = les.and_then(|l| coupling_halo(case, l));
     let layers = coupling.unwrap_or(saltus::decompose::FLOW_HALO);
     let les_steps = les.map(|l| les_steps_per_fluid_step(case, l)).transpose()?.unwrap_or(1);
-    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers, coupling.is_some(), les_steps).map(|_| ()));
+    let wakes = coupling.is_some() && les.is_some_and(|l| l.wake_length.is_some());
+    let step = saltus::decompose::FluidStep { les_steps, coupled: coupling.is_some(), wakes };
+    let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers, step).map(|_| ()));
     let b = bricks(ranks, size.0, size.1, halo, accept).map_err(|r| format!("--ranks {ranks}: {}", r.0))?;
-    let flow = cells.map(|c| flow_loads(c, b, layers, coupling.is_some(), les_steps)).transpose().map_err(|r| r.0)?;
+    let flow = cells.map(|c| flow_loads(c, b, layers, step)).transpose().map_err(|r| r.0)?;
     let points: Vec<(f64, f64)> = grains.iter().map(|g| (g.position[0], g.position[1])).collect();
     // Over a flow the grains' bricks follow its cells, as the run cuts them.
     let load = loads(&points, origin, size, b, halo, cells.map(|c| [c[0], c[1]]));
@@ -452,8 +454,9 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
         );
         let _ = writeln!(
             w,
-            "LES exchange    {:.3e} B per fluid step from each rank at most: {les_steps} LES step(s) (on the initial field) of halos and {} redistributions per Poisson solve (to x, y and z pencils and back), counted from the distributed step's exchanges and the solve's layout",
+            "LES exchange    {:.3e} B per fluid step from each rank at most: {les_steps} LES step(s) (on the initial field) of halos{} and {} redistributions per Poisson solve (to x, y and z pencils and back), counted from the distributed step's exchanges and the solve's layout",
             worst,
+            if wakes { " (the wakes' source among them)" } else { "" },
             saltus::decompose::REDISTRIBUTIONS_PER_SOLVE
         );
         if let Some(p) = cells.and_then(|c| saltus_kernels::les::pencils::Pencils::new(c, b.x, b.y).ok()) {

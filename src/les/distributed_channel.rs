@@ -27,7 +27,7 @@ use super::exact_sum::ExactSum;
 use super::fluid_fraction::FluidFraction;
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
-use super::pencils::FLOW_HALO;
+use super::pencils::{FLOW_HALO, WAKE_EXCHANGES_PER_STEP};
 use super::projection::{Velocity, divergence_into, subtract_gradient};
 use super::sample::{Derived, FlowParts};
 use super::stress::{StressWork, stress_divergence};
@@ -295,7 +295,7 @@ impl DistributedChannel {
             if !self.source.u.is_empty() {
                 self.cells.exchange_layers(world, &mut self.source.u, 1);
                 self.cells.exchange_layers(world, &mut self.source.v, 1);
-                self.exchanges[0] += 2;
+                self.exchanges[0] += WAKE_EXCHANGES_PER_STEP[0] as u64;
             }
             add_wake_viscosity(&self.local, &self.nb, &self.vel, &self.source, l, &mut self.nu_e);
         }
