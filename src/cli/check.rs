@@ -330,6 +330,21 @@ fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesF
         "LES model       closure {:?}, driving {:?}, coupling {:?}, kernel {:?}, {} threads",
         f.closure, f.driving, spec.coupling, les.kernel, f.threads
     );
+    let lowest = |e: &[f64]| e.iter().copied().fold(1.0, f64::min);
+    if let Some(e) = f.resolved_fraction() {
+        let _ = writeln!(
+            w,
+            "fluid fraction  of each cell, from {:.3} (levels' means from {:.3}); every flux weighted, the pressure by a conjugate gradient preconditioned by the plane average's FFT solve",
+            lowest(&e.centres),
+            lowest(&e.plane_averaged.centres)
+        );
+    } else if let Some(e) = f.fluid_fraction() {
+        let _ = writeln!(
+            w,
+            "fluid fraction  plane-averaged, levels from {:.3}; the vertical fluxes weighted, the pressure's z solves with it",
+            lowest(&e.centres)
+        );
+    }
     let dt = f.stable_dt(les.cfl);
     let _ = writeln!(
         w,

@@ -25,7 +25,7 @@
 //!
 //! The bed is at rest, so `eps` does not change in time; moving grains are not counted in it.
 
-use super::fluid_fraction::{FluidFraction, SMALLEST_FRACTION};
+use super::fluid_fraction::{FluidFraction, SMALLEST_FRACTION, sphere_slab_volume};
 use super::grid::{Grid, Neighbours};
 use super::poisson::PoissonSolver;
 use super::projection::Velocity;
@@ -76,9 +76,10 @@ pub struct PressureWork {
 
 impl ResolvedFraction {
     /// The fractions left by spheres of centres and radii `spheres` ([m], [m]) in the periodic
-    /// planes of `g` (its x and y from zero), each sphere's volume counted at
-    /// [`SAMPLES_PER_DIAMETER`]^3 points in its bounding cube (the part below the floor or above
-    /// the top left out). Fails, naming the cell and its fraction, where a cell is left with
+    /// planes of `g` (its x and y from zero): each level takes a sphere's exact slab between its
+    /// faces, as the plane average does (so the planes' means are its fractions), shared among
+    /// the level's cells by the share of [`SAMPLES_PER_DIAMETER`]^3 points over the sphere's
+    /// bounding cube that fall in each (the part below the floor or above the top left out). Fails, naming the cell and its fraction, where a cell is left with
     /// less fluid than [`SMALLEST_FRACTION`].
     pub fn of_spheres(g: &Grid, spheres: impl IntoIterator<Item = ([f64; 3], f64)>) -> Result<Self, String> {
         let [nx, ny, _] = g.n;
@@ -96,17 +97,41 @@ impl ResolvedFraction {
                 }
             }
         }
+        let nz = g.n[2];
+        let level_of = |z: f64| (g.z_faces.partition_point(|&f| f <= z).max(1) - 1).min(nz - 1);
+        let column = |x: f64, y: f64| {
+            (((x.rem_euclid(lx) / g.dx) as usize).min(nx - 1), ((y.rem_euclid(ly) / g.dy) as usize).min(ny - 1))
+        };
+        let mut hits: Vec<(usize, usize)> = Vec::with_capacity(offsets.len());
         for (centre, r) in spheres {
-            let share = 4.0 / 3.0 * std::f64::consts::PI * r * r * r / offsets.len() as f64;
+            // Each level takes the sphere's exact slab (as the plane average does), shared among
+            // its cells by the points that fall in them.
+            hits.clear();
             for p in &offsets {
                 let [x, y, z] = [0, 1, 2].map(|d| centre[d] + 2.0 * r * p[d]);
                 if z < g.floor() || z >= g.top() {
                     continue;
                 }
-                let i = ((x.rem_euclid(lx) / g.dx) as usize).min(nx - 1);
-                let j = ((y.rem_euclid(ly) / g.dy) as usize).min(ny - 1);
-                let k = g.z_faces.partition_point(|&f| f <= z) - 1;
-                solid[g.idx(i, j, k)] += share;
+                let (i, j) = column(x, y);
+                let k = level_of(z);
+                hits.push((k, g.idx(i, j, k)));
+            }
+            for k in level_of(centre[2] - r)..=level_of(centre[2] + r) {
+                let slab = sphere_slab_volume(centre[2], r, g.z_faces[k], g.z_faces[k + 1]);
+                if slab <= 0.0 {
+                    continue;
+                }
+                let count = hits.iter().filter(|h| h.0 == k).count();
+                if count == 0 {
+                    // A slab too thin for the points: the cell of the centre's column.
+                    let (i, j) = column(centre[0], centre[1]);
+                    solid[g.idx(i, j, k)] += slab;
+                    continue;
+                }
+                let share = slab / count as f64;
+                for &(_, c) in hits.iter().filter(|h| h.0 == k) {
+                    solid[c] += share;
+                }
             }
         }
         let centres: Vec<f64> = (0..g.cells()).map(|c| 1.0 - solid[c] / g.volume(c / g.plane())).collect();
@@ -480,6 +505,10 @@ mod tests {
         assert!(hi - lo > 0.3, "{lo} .. {hi}");
         let mean = level.iter().sum::<f64>() / plane as f64;
         assert!((eps.plane_averaged.centres[1] - mean).abs() < 1e-15);
+        // Each level holds the spheres' exact slabs: its mean is the plane-averaged fraction.
+        let exact = FluidFraction::of_spheres(&g, spheres.iter().map(|(c, r)| (c[2], *r))).unwrap();
+        let worst = (0..g.n[2]).map(|k| (eps.plane_averaged.centres[k] - exact.centres[k]).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-12, "{worst}");
         // A face's fraction is the mean of its two cells'; the walls' their level's.
         let nb = g.neighbours();
         let c = g.idx(0, 2, 1);
