@@ -13,7 +13,10 @@ use saltus_kernels::les::interpolation::Kernel;
 
 use std::fmt::Write;
 
-pub fn report(case: &Case) -> String {
+/// The case's check report, and the LES steps a fluid step takes on its initial field (where
+/// the case has a resolved flow whose schedule builds), which the decomposition's plan reuses.
+pub fn report(case: &Case) -> (String, Option<usize>) {
+    let mut les_steps = None;
     let mut s = String::new();
     let w = &mut s;
     let fluid = &case.fluid;
@@ -65,7 +68,7 @@ pub fn report(case: &Case) -> String {
                 let _ = writeln!(w, "                {}", list.join(", "));
             }
             if let Some(les) = sim.world().get_resource::<saltus::systems::les_flow::LesFlow>() {
-                les_report(w, case, les);
+                les_steps = Some(les_report(w, case, les));
             }
         }
         Err(e) => {
@@ -166,7 +169,7 @@ pub fn report(case: &Case) -> String {
             let _ = writeln!(w, "    {name:<18} {:.4e} N  ({:.3e})", f, f / weight(d, rho_p, fluid.density, g));
         }
     }
-    s
+    (s, les_steps)
 }
 
 /// Rayleigh time, Hertz contact time at the case's fastest initial speed (and at 1 m/s), and the
@@ -301,8 +304,8 @@ fn steps_within(interval: f64, dt: f64) -> usize {
 }
 
 /// The resolved flow: grid, resolution in wall units, closure, coupling and the step the
-/// Courant limit allows on the initial field.
-fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesFlow) {
+/// Courant limit allows on the initial field; returns the LES steps a fluid step takes there.
+fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesFlow) -> usize {
     let spec = case.fluid.les.as_ref().expect("an LES case has its table");
     let f = &les.flow;
     let g = &f.grid;
@@ -346,19 +349,15 @@ fn les_report(w: &mut String, case: &Case, les: &saltus::systems::les_flow::LesF
         );
     }
     let dt = f.stable_dt(les.cfl);
+    let steps = steps_within(case.time.step, dt);
     let _ = writeln!(
         w,
-        "LES step        {:.4e} s allowed on the initial field at cfl = {} ({} LES steps per fluid step of {:e} s)",
-        dt,
-        les.cfl,
-        steps_within(case.time.step, dt),
-        case.time.step
+        "LES step        {:.4e} s allowed on the initial field at cfl = {} ({steps} LES steps per fluid step of {:e} s)",
+        dt, les.cfl, case.time.step
     );
+    steps
 }
 
-/// The decomposition a run of `case` over `ranks` ranks would use: the bricks of the periodic
-/// box, each one's grains and ghost grains (those within the contact cut-off of its faces) and
-/// LES columns, and the bytes a step would exchange; or why that rank count cannot be used.
 /// The distance from a brick's faces within which grains are sent as ghosts [m]: a grain's
 /// contact partners lie within a largest diameter plus the skin of its centre.
 fn halo(case: &Case) -> f64 {
@@ -393,7 +392,12 @@ pub fn brick_grid(case: &Case, ranks: usize) -> Result<(usize, usize), String> {
     Ok((b.x, b.y))
 }
 
-pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
+/// The decomposition a run of `case` over `ranks` ranks would use: the bricks of the periodic
+/// box, each one's grains and ghost grains (those within the contact cut-off of its faces) and
+/// LES columns, and the bytes a fluid step would exchange; or why that rank count cannot be
+/// used. `les_steps`: the LES steps a fluid step takes, where the report found them (else the
+/// flow is built here to find them).
+pub fn decomposition(case: &Case, ranks: usize, les_steps: Option<usize>) -> Result<String, String> {
     use saltus::decompose::{GHOST_BYTES, bricks, flow_loads, loads};
     let (Some(px), Some(py)) = (case.domain.periodic_x, case.domain.periodic_y) else {
         if ranks == 1 {
@@ -410,7 +414,11 @@ pub fn decomposition(case: &Case, ranks: usize) -> Result<String, String> {
     let cells = les.map(|les| les.cells);
     let coupling = les.and_then(|l| coupling_halo(case, l));
     let layers = coupling.unwrap_or(saltus::decompose::FLOW_HALO);
-    let les_steps = les.map(|l| les_steps_per_fluid_step(case, l)).transpose()?.unwrap_or(1);
+    let les_steps = match (les, les_steps) {
+        (Some(_), Some(n)) => n,
+        (Some(l), None) => les_steps_per_fluid_step(case, l)?,
+        (None, _) => 1,
+    };
     let wakes = coupling.is_some() && les.is_some_and(|l| l.wake_length.is_some());
     let step = saltus::decompose::FluidStep { les_steps, coupled: coupling.is_some(), wakes };
     let accept = |b| cells.map_or(Ok(()), |c| flow_loads(c, b, layers, step).map(|_| ()));

@@ -190,8 +190,9 @@ pub fn dispatch(cli: Cli) -> ExitCode {
         }
         Command::Check { case, ranks } => match load(Some(case)) {
             Ok((case, _)) => {
-                print!("{}", check::report(&case));
-                match ranks.map(|n| check::decomposition(&case, n)) {
+                let (report, les_steps) = check::report(&case);
+                print!("{report}");
+                match ranks.map(|n| check::decomposition(&case, n, les_steps)) {
                     Some(Err(e)) => {
                         eprintln!("error: {e}");
                         ExitCode::from(EXIT_BAD_INPUT)
