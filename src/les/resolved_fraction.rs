@@ -234,19 +234,16 @@ impl ResolvedFraction {
                 for i in 0..nx {
                     let (ie, iw) = (nb.xp[i], nb.xm[i]);
                     let c = at(i, j, k);
-                    // Momentum flux (stress less advection) along z of the u cell (neighbour
-                    // cell `other` in x) or v cell (in y) of column `c` through its z face `f`.
-                    let z_flux = |comp: &[f64], shear: &[f64], cc: usize, other: usize, f: usize| {
-                        let col = cc % plane;
-                        let share = z_edge(col, other % plane, f);
+                    // Momentum flux (stress less advection) along z through face `f` of the u
+                    // cell (neighbour column `other` in x) or v cell (in y) of column `col`.
+                    let z_flux = |comp: &[f64], shear: &[f64], col: usize, other: usize, f: usize| {
+                        let (here, there) = (col + plane * f, other + plane * f);
+                        let share = z_edge(col, other, f);
                         if f == 0 || f == nz {
-                            return share * shear[col + plane * f];
+                            return share * shear[here];
                         }
-                        let mass = 0.5
-                            * (ez[col + plane * f] * w[col + plane * f]
-                                + ez[other % plane + plane * f] * w[other % plane + plane * f]);
-                        share * shear[col + plane * f]
-                            - mass * 0.5 * (comp[col + plane * f] + comp[col + plane * (f - 1)])
+                        let mass = 0.5 * (ez[here] * w[here] + ez[there] * w[there]);
+                        share * shear[here] - mass * 0.5 * (comp[here] + comp[here - plane])
                     };
                     // The u cell of face (i, j, k): halves of cells iw and i.
                     let fx = |ii: usize| {
@@ -260,10 +257,10 @@ impl ResolvedFraction {
                         let mass = 0.5 * (ey[a] * v[a] + ey[b] * v[b]);
                         xy(i, jj, k) - mass * 0.5 * (u[at(i, jj, k)] + u[at(i, nb.ym[jj], k)])
                     };
-                    let west = at(iw, j, k);
+                    let (col, west) = (at(i, j, 0), at(iw, j, 0));
                     let div_u = (fx(i) - fx(iw)) * idx
                         + (fy_u(jn) - fy_u(j)) * idy
-                        + (z_flux(u, xz, c, west, k + 1) - z_flux(u, xz, c, west, k)) / dz;
+                        + (z_flux(u, xz, col, west, k + 1) - z_flux(u, xz, col, west, k)) / dz;
                     rhs.u[c] = (div_u + q(&source.u, c)) / ex[c] + adv.u[c] - q(&source.u, c);
                     // The v cell of face (i, j, k): halves of cells js and j.
                     let fy = |jj: usize| {
@@ -277,10 +274,10 @@ impl ResolvedFraction {
                         let mass = 0.5 * (ex[a] * u[a] + ex[b] * u[b]);
                         xy(ii, j, k) - mass * 0.5 * (v[at(ii, j, k)] + v[at(nb.xm[ii], j, k)])
                     };
-                    let south = at(i, js, k);
+                    let south = at(i, js, 0);
                     let div_v = (fx_v(ie) - fx_v(i)) * idx
                         + (fy(j) - fy(js)) * idy
-                        + (z_flux(v, yz, c, south, k + 1) - z_flux(v, yz, c, south, k)) / dz;
+                        + (z_flux(v, yz, col, south, k + 1) - z_flux(v, yz, col, south, k)) / dz;
                     rhs.v[c] = (div_v + q(&source.v, c)) / ey[c] + adv.v[c] - q(&source.v, c);
                 }
             }
@@ -389,9 +386,9 @@ impl ResolvedFraction {
     ) {
         let (cells, plane) = (g.cells(), g.plane());
         p.resize(cells, 0.0);
-        let dz: Vec<f64> = (0..g.n[2]).map(|k| g.dz(k)).collect();
+        let levels = |k: usize| plane * k..plane * (k + 1);
         let dot = |a: &[f64], b: &[f64]| -> f64 {
-            (0..g.n[2]).map(|k| dz[k] * (plane * k..plane * (k + 1)).map(|c| a[c] * b[c]).sum::<f64>()).sum()
+            (0..g.n[2]).map(|k| g.dz(k) * levels(k).map(|c| a[c] * b[c]).sum::<f64>()).sum()
         };
         let PressureWork { residual: r, direction: d, applied: q, preconditioned: z, scaled, .. } = work;
         for x in [&mut *r, &mut *d, &mut *q, &mut *z, &mut *scaled] {
@@ -399,8 +396,8 @@ impl ResolvedFraction {
         }
         // The operator's range holds the fields of zero volume-weighted mean; round-off in f
         // would leave the residual a constant the iteration cannot remove.
-        let ones = vec![1.0; cells];
-        let mean = dot(f, &ones) / dot(&ones, &ones);
+        let mean = (0..g.n[2]).map(|k| g.dz(k) * levels(k).map(|c| f[c]).sum::<f64>()).sum::<f64>()
+            / (plane as f64 * g.height());
         self.apply(g, nb, p, q);
         for c in 0..cells {
             r[c] = f[c] - mean - q[c];
