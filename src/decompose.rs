@@ -9,7 +9,7 @@ use saltus_kernels::les::pencils::{self, Pencils};
 pub use saltus_kernels::contact::ghosts::GHOST_BYTES;
 /// Halo layers and exchanges per step of the distributed LES step, as it does them.
 pub use saltus_kernels::les::pencils::{
-    COUPLING_EXCHANGES_PER_FLUID_STEP, FLOW_HALO, HALO_EXCHANGES_PER_STEP, WAKE_EXCHANGES_PER_STEP,
+    COUPLING_EXCHANGES_PER_FLUID_STEP, FLOW_HALO, HALO_EXCHANGES_PER_STEP, WAKE_EXCHANGES_PER_FLUID_STEP,
 };
 /// Substages of the LES step (low-storage RK3), each with a Poisson solve.
 pub const SUBSTAGES: usize = 3;
@@ -171,8 +171,8 @@ pub struct FluidStep {
     pub les_steps: usize,
     /// Grains coupled to the flow: once a fluid step the whole halo of what they sample.
     pub coupled: bool,
-    /// The grains' subgrid wakes: each LES step the source's first layer
-    /// ([`WAKE_EXCHANGES_PER_STEP`]).
+    /// The grains' subgrid wakes: once a fluid step the source's first layer
+    /// ([`WAKE_EXCHANGES_PER_FLUID_STEP`]).
     pub wakes: bool,
 }
 
@@ -217,9 +217,9 @@ pub fn flow_loads(cells: [usize; 3], b: Bricks, halo: usize, steps: FluidStep) -
                 (per_level(h) * (at_levels * nz + at_faces * (nz + 1)) * 8) as f64
             };
             let transposes = pencils.bytes_per_solve(out.len()) as f64;
-            let wake_halo = if wakes { bytes(FLOW_HALO, WAKE_EXCHANGES_PER_STEP) } else { 0.0 };
-            let per_les_step = bytes(FLOW_HALO, HALO_EXCHANGES_PER_STEP) + wake_halo + SUBSTAGES as f64 * transposes;
-            let coupling = if coupled { bytes(halo, COUPLING_EXCHANGES_PER_FLUID_STEP) } else { 0.0 };
+            let per_les_step = bytes(FLOW_HALO, HALO_EXCHANGES_PER_STEP) + SUBSTAGES as f64 * transposes;
+            let wake_halo = if wakes { bytes(FLOW_HALO, WAKE_EXCHANGES_PER_FLUID_STEP) } else { 0.0 };
+            let coupling = if coupled { bytes(halo, COUPLING_EXCHANGES_PER_FLUID_STEP) + wake_halo } else { 0.0 };
             out.push(FlowLoad {
                 cells: [cx, cy, nz],
                 halo_cells: per_level(halo) * nz,
@@ -341,10 +341,10 @@ mod tests {
         let three = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, coupled(3, false)).unwrap();
         let expected = 3.0 * (halo + transposes) + coupling;
         assert!((three[0].bytes_per_fluid_step - expected).abs() < 1e-6, "{:?}", three[0]);
-        // The wakes add the source's u and v over one layer to each LES step.
+        // The wakes add the source's u and v over one layer once a fluid step.
         let wakes = flow_loads([64, 64, 64], Bricks { x: 2, y: 1 }, 2, coupled(3, true)).unwrap();
         let source = (2 * 64 * 2 * 64 * 8) as f64;
-        assert!((wakes[0].bytes_per_fluid_step - (expected + 3.0 * source)).abs() < 1e-6, "{:?}", wakes[0]);
+        assert!((wakes[0].bytes_per_fluid_step - (expected + source)).abs() < 1e-6, "{:?}", wakes[0]);
         let e = flow_loads([8, 8, 8], Bricks { x: 8, y: 1 }, 2, coupled(1, false)).unwrap_err();
         assert!(e.0.contains("at most 4 bricks along x"), "{}", e.0);
     }

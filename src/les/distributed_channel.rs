@@ -27,7 +27,7 @@ use super::exact_sum::ExactSum;
 use super::fluid_fraction::FluidFraction;
 use super::gradient::Centred;
 use super::grid::{Grid, Neighbours};
-use super::pencils::{FLOW_HALO, WAKE_EXCHANGES_PER_STEP};
+use super::pencils::{FLOW_HALO, WAKE_EXCHANGES_PER_FLUID_STEP};
 use super::projection::{Velocity, divergence_into, subtract_gradient};
 use super::sample::{Derived, FlowParts};
 use super::stress::{StressWork, stress_divergence};
@@ -273,6 +273,18 @@ impl DistributedChannel {
         self.exchanges[1] += 1;
     }
 
+    /// Refreshes the first layer of the source's halo where the grains' wakes read it (a cell's
+    /// wake work reads the source on its east and north faces, a layer into the halo at the
+    /// brick's edge): once a fluid step, after the source is set. Collective.
+    pub fn share_source(&mut self, world: &SimpleCommunicator) {
+        if self.wake_length.is_none() || self.source.u.is_empty() {
+            return;
+        }
+        self.cells.exchange_layers(world, &mut self.source.u, 1);
+        self.cells.exchange_layers(world, &mut self.source.v, 1);
+        self.exchanges[0] += WAKE_EXCHANGES_PER_FLUID_STEP[0] as u64;
+    }
+
     /// Advances by `dt` [s] (one Runge–Kutta step). Collective: every rank calls it.
     pub fn step(&mut self, world: &SimpleCommunicator, dt: f64) {
         self.exchange_velocity(world, FLOW_HALO);
@@ -290,13 +302,6 @@ impl DistributedChannel {
             1,
         );
         if let Some(l) = self.wake_length {
-            // A cell's wake work reads the source on its east, north and upper faces, the first
-            // two a layer into the halo where the cell is at the brick's edge.
-            if !self.source.u.is_empty() {
-                self.cells.exchange_layers(world, &mut self.source.u, 1);
-                self.cells.exchange_layers(world, &mut self.source.v, 1);
-                self.exchanges[0] += WAKE_EXCHANGES_PER_STEP[0] as u64;
-            }
             add_wake_viscosity(&self.local, &self.nb, &self.vel, &self.source, l, &mut self.nu_e);
         }
         self.cells.exchange_layers(world, &mut self.nu_e, FLOW_HALO);

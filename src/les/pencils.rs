@@ -30,9 +30,10 @@ pub const HALO_EXCHANGES_PER_STEP: [usize; 2] = [16, 6];
 /// the z faces w and the two fields' w (3). The step's own exchanges refresh one layer.
 pub const COUPLING_EXCHANGES_PER_FLUID_STEP: [usize; 2] = [9, 3];
 
-/// Halo exchanges, of the first layer, that the grains' subgrid wakes add to each LES step: the
-/// source's u and v, whose east and north faces a cell's wake work reads (at the cell levels).
-pub const WAKE_EXCHANGES_PER_STEP: [usize; 2] = [2, 0];
+/// Halo exchanges, of the first layer, that the grains' subgrid wakes add once per fluid step
+/// (`DistributedChannel::share_source`): the source's u and v, whose east and north faces a
+/// cell's wake work reads (at the cell levels).
+pub const WAKE_EXCHANGES_PER_FLUID_STEP: [usize; 2] = [2, 0];
 
 /// The share `p` of `n` items split as evenly as possible into `parts` contiguous ranges.
 pub fn split(n: usize, parts: usize, p: usize) -> Range<usize> {

@@ -137,6 +137,7 @@ impl LesBricks {
             for (sums, out) in self.impulse.iter_mut().zip([&mut s.u, &mut s.v, &mut s.w]) {
                 drain_scaled(sums, inv, out);
             }
+            self.flow.share_source(&self.comm);
         }
         let n = self.flow.advance(&self.comm, interval, cfl)?;
         self.derived = self.flow.derived(&self.comm);
