@@ -196,9 +196,12 @@ impl SurfaceScene {
     /// Grain `id`'s contacts of the last detection, their springs as they stand (in the list's
     /// order).
     pub fn contacts_of(&self, id: u32) -> &[SurfaceContact] {
-        let from = self.contacts.partition_point(|c| c.hit.grain < id);
-        let to = self.contacts.partition_point(|c| c.hit.grain <= id);
-        &self.contacts[from..to]
+        &self.contacts[self.span_of(id)]
+    }
+
+    /// Where grain `id`'s contacts lie in the list (sorted by grain).
+    fn span_of(&self, id: u32) -> std::ops::Range<usize> {
+        self.contacts.partition_point(|c| c.hit.grain < id)..self.contacts.partition_point(|c| c.hit.grain <= id)
     }
 
     /// Makes `contacts` (all of grain `id`'s, in their order) its contacts here, in place of
@@ -206,9 +209,8 @@ impl SurfaceScene {
     /// carries on.
     pub fn replace_contacts_of(&mut self, id: u32, contacts: Vec<SurfaceContact>) {
         debug_assert!(contacts.iter().all(|c| c.hit.grain == id), "contacts of grain {id} only");
-        let from = self.contacts.partition_point(|c| c.hit.grain < id);
-        let to = self.contacts.partition_point(|c| c.hit.grain <= id);
-        self.contacts.splice(from..to, contacts);
+        let span = self.span_of(id);
+        self.contacts.splice(span, contacts);
     }
 
     /// Moves grain `id`'s ball to `x` [m].
