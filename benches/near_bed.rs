@@ -44,6 +44,9 @@ struct Candidate {
     /// The fixed grains as a rough-wall floor at the zero plane (`bottom = "rough_wall"`)
     /// instead of grains in the flow.
     wall: bool,
+    /// Height above the floor [m] where the wall model reads the flow (`wall_model_height`);
+    /// None: the first cell's centre.
+    wall_height: Option<f64>,
     /// The subgrid closure (the cases': WALE).
     closure: ClosureKind,
     /// The bed's drag work feeds subgrid wakes of one diameter (`wake_length = D`).
@@ -66,13 +69,14 @@ const BASE: Candidate = Candidate {
     stretch: 1.2,
     refine: 1,
     wall: false,
+    wall_height: None,
     closure: ClosureKind::Wale,
     wakes: false,
     fraction: false,
     resolved: false,
 };
 
-const CANDIDATES: [Candidate; 21] = [
+const CANDIDATES: [Candidate; 28] = [
     Candidate { name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)", kernel: Some(1.5e-3), ..BASE },
     Candidate { name: "trilinear, 6 mm span", ..BASE },
     Candidate { name: "trilinear, 12 mm span", tiles: 2, ..BASE },
@@ -94,6 +98,71 @@ const CANDIDATES: [Candidate; 21] = [
         tiles: 2,
         stretch: 0.0,
         wall: true,
+        ..BASE
+    },
+    // The wall model reading the flow in the log layer, 0.1 of the depth above the floor, not
+    // in the under-resolved first cell (Kawai & Larsson 2012, Phys. Fluids 24:015105).
+    Candidate {
+        name: "wall model at 0.1 h, 6 mm span, 32 z (uniform)",
+        stretch: 0.0,
+        wall: true,
+        wall_height: Some(1.36e-3),
+        ..BASE
+    },
+    // The scene of the CI test (tests/near_bed_profile.rs), with `--end 8 --from 3`.
+    Candidate {
+        name: "wall model at 0.1 h, 12 mm span, 32 z (uniform)",
+        tiles: 2,
+        stretch: 0.0,
+        wall: true,
+        wall_height: Some(1.36e-3),
+        ..BASE
+    },
+    Candidate {
+        name: "wall model at 0.1 h, 18 mm span, 32 z (uniform)",
+        tiles: 3,
+        stretch: 0.0,
+        wall: true,
+        wall_height: Some(1.36e-3),
+        ..BASE
+    },
+    Candidate {
+        name: "wall model at 0.1 h, 18 mm span, 64 z (uniform)",
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        wall: true,
+        wall_height: Some(1.36e-3),
+        ..BASE
+    },
+    // Over the rough floor the grid's first cells must carry u*^2 by viscosity alone unless
+    // the closure mixes there: Smagorinsky's length matched to the law's mixing length
+    // (Mason & Thomson 1992), not damped as at a smooth wall.
+    Candidate {
+        name: "wall model at 0.1 h, Smagorinsky, 18 mm span, 32 z (uniform)",
+        tiles: 3,
+        stretch: 0.0,
+        wall: true,
+        wall_height: Some(1.36e-3),
+        closure: ClosureKind::Smagorinsky,
+        ..BASE
+    },
+    Candidate {
+        name: "wall model at 0.1 h, Smagorinsky, 18 mm span, 64 z (uniform)",
+        tiles: 3,
+        z_cells: 64,
+        stretch: 0.0,
+        wall: true,
+        wall_height: Some(1.36e-3),
+        closure: ClosureKind::Smagorinsky,
+        ..BASE
+    },
+    Candidate {
+        name: "wall model at 0.2 h, 18 mm span, 32 z (uniform)",
+        tiles: 3,
+        stretch: 0.0,
+        wall: true,
+        wall_height: Some(2.72e-3),
         ..BASE
     },
     Candidate {
@@ -388,6 +457,7 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     les.roughness = Some(KS);
     if c.wall {
         les.bottom = BottomKind::RoughWall;
+        les.wall_model_height = c.wall_height;
     }
     les.statistics_from = from;
     les.save = None;

@@ -16,6 +16,19 @@ pub const STREAK_SPACING_WALL_UNITS: f64 = 100.0;
 /// friction velocity to scale by): four streaks across.
 pub const LAMINAR_SPACING_OF_SPAN: f64 = 0.25;
 
+/// The level (from the floor) whose centre lies nearest to `height` [m] above the floor; the
+/// first without one.
+pub fn wall_model_level(grid: &Grid, height: Option<f64>) -> usize {
+    let Some(h) = height else { return 0 };
+    let floor = grid.floor();
+    (0..grid.n[2])
+        .min_by(|&a, &b| {
+            let d = |k: usize| (grid.z_centre(k) - floor - h).abs();
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap_or(0)
+}
+
 /// The flow of `spec` in a fluid of kinematic viscosity `nu` [m^2/s]; an error names
 /// `fluid.les.load` when the saved field cannot be read or does not fit the grid.
 pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
@@ -23,7 +36,11 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
     let grid = Grid::channel_above(floor, spec.cells, [spec.size[0], spec.size[1], spec.size[2] - floor], spec.stretch);
     let walls = Walls {
         bottom: if spec.bed_is_wall() {
-            Wall::Rough { roughness: spec.roughness.unwrap_or(0.0), nu }
+            Wall::Rough {
+                roughness: spec.roughness.unwrap_or(0.0),
+                nu,
+                sample: wall_model_level(&grid, spec.wall_model_height),
+            }
         } else {
             Wall::RESTING
         },
@@ -132,6 +149,18 @@ mod tests {
                 assert_eq!(u, 0.0, "no flow below the zero plane");
             }
         }
+    }
+
+    #[test]
+    fn the_wall_model_reads_the_level_whose_centre_lies_nearest_its_height() {
+        // 16 uniform levels over the 6 mm above the floor: centres at (k + 1/2) 0.375 mm.
+        let spec = bed_channel("bottom = \"rough_wall\"");
+        let grid = channel_flow(&spec, 1.0e-6).unwrap().grid;
+        assert_eq!(wall_model_level(&grid, None), 0);
+        assert_eq!(wall_model_level(&grid, Some(0.6e-3)), 1, "centres 0.5625 and 0.9375 mm");
+        assert_eq!(wall_model_level(&grid, Some(1.3e-3)), 3);
+        let flow = channel_flow(&bed_channel("bottom = \"rough_wall\"\nwall_model_height = 1.3e-3"), 1.0e-6).unwrap();
+        assert!(matches!(flow.walls.bottom, Wall::Rough { sample: 3, .. }));
     }
 
     #[test]

@@ -256,6 +256,20 @@ const MISTAKES: &[Mistake] = &[
         "fluid.les.fluid_fraction",
     ),
     m(
+        "les_wall_model_height_without_a_rough_wall_floor",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"perturbed\"\nwall_model_height = 1.0e-3",
+        "fluid.les.wall_model_height",
+    ),
+    m(
+        "les_wall_model_height_above_half_the_channel",
+        LES,
+        "initial = \"perturbed\"",
+        "initial = \"perturbed\"\nbottom = \"rough_wall\"\nzero_plane = 2.0e-3\nroughness = 1.25e-3\nwall_model_height = 1.0",
+        "fluid.les.wall_model_height",
+    ),
+    m(
         "les_unknown_fluid_fraction",
         LES,
         "coupling = \"two_way\"",

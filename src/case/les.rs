@@ -15,7 +15,8 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`fluid.les.size`", unit: "m", default: "required", allowed: "> 0", meaning: "periodic lengths in x, y; height in z" },
     Key { name: "`fluid.les.stretch`", unit: "–", default: "`0`", allowed: "0 to 5", meaning: "tanh clustering of z faces toward both walls (0 = uniform)" },
     Key { name: "`fluid.les.top`", unit: "–", default: r#"`"free_slip"`"#, allowed: r#"`"free_slip"`, `"no_slip"`"#, meaning: "open channel (rigid lid) or closed channel" },
-    Key { name: "`fluid.les.bottom`", unit: "–", default: r#"`"no_slip"`"#, allowed: r#"`"no_slip"`, `"rough_wall"`"#, meaning: "a resting wall at z = 0 (the flow feels every grain), or the floor at `zero_plane` carrying the rough-wall law of `roughness` under the first cell's velocity (the fixed grains leave the coupling); see docs/validation/near-bed-flow.md for what it gives on the saltation grids" },
+    Key { name: "`fluid.les.bottom`", unit: "–", default: r#"`"no_slip"`"#, allowed: r#"`"no_slip"`, `"rough_wall"`"#, meaning: "a resting wall at z = 0 (the flow feels every grain), or the floor at `zero_plane` carrying the rough-wall law of `roughness` under the velocity at `wall_model_height` (the fixed grains leave the coupling); see docs/validation/near-bed-flow.md for what it gives on the saltation grids" },
+    Key { name: "`fluid.les.wall_model_height`", unit: "m", default: "the first cell's centre", allowed: r#"> 0 to half the height above the floor; with `bottom = "rough_wall"`"#, meaning: "height above the floor whose level's velocity the floor's law reads (the level whose centre lies nearest): in the log layer, a few cells up (Kawai & Larsson 2012), the law no longer reads the under-resolved first cell" },
     Key { name: "`fluid.les.friction_velocity`", unit: "m/s", default: "one of the two", allowed: "> 0", meaning: "drive by the mean pressure gradient rho u*²/h (h: height above the zero plane, or half-height when closed)" },
     Key { name: "`fluid.les.bulk_velocity`", unit: "m/s", default: "one of the two", allowed: "> 0", meaning: "drive by holding the bulk velocity" },
     Key { name: "`fluid.les.zero_plane`", unit: "m", default: "absent (the wall at z = 0)", allowed: "0 to half the height; open channels", meaning: "a bed's zero plane: the gradient rho u*²/(h − zero_plane) gives it the stress rho u*²" },
@@ -135,6 +136,9 @@ pub struct LesSpec {
     pub top: TopKind,
     #[serde(default)]
     pub bottom: BottomKind,
+    /// Height above the floor [m] whose level's velocity a rough-wall floor's law reads (the
+    /// level whose centre lies nearest); absent: the first level's.
+    pub wall_model_height: Option<f64>,
     /// Drive by the mean pressure gradient `u*^2 / h` of this friction velocity [m/s]
     /// (h = height for an open channel, half-height for a closed one).
     pub friction_velocity: Option<f64>,
@@ -279,6 +283,24 @@ pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
                     ks.map_or(String::new(), |k| format!("; roughness is {k}"))
                 ),
             ),
+        }
+    }
+    if let Some(hm) = les.wall_model_height {
+        if les.bed_is_wall() {
+            let above = les.size[2] - les.floor();
+            c.within(
+                key("wall_model_height"),
+                hm,
+                f64::MIN_POSITIVE,
+                0.5 * above,
+                &format!("[m] (> 0, at most half the {above:.4e} m above the floor)"),
+            );
+        } else {
+            c.fail(
+                key("wall_model_height"),
+                hm,
+                "absent unless fluid.les.bottom = \"rough_wall\" (the height where the floor's law reads the flow)",
+            );
         }
     }
     if les.initial == super::les::InitialKind::RoughWall

@@ -514,8 +514,8 @@ pub(super) fn wall_shear_sums(
             continue;
         }
         for (i, j) in columns.clone() {
-            let (x, y) = if let Wall::Rough { roughness, nu } = *wall {
-                super::stress::rough_wall_face(g, nb, vel, k, j, i, roughness, nu)
+            let (x, y) = if let Wall::Rough { roughness, nu, sample } = *wall {
+                super::stress::rough_wall_face(g, nb, vel, side == 0, sample, j, i, roughness, nu)
             } else {
                 let c = i + nx * (j + ny * k);
                 ((vel.u[c] - wall.ghost(0, vel.u[c])) / g.dz(k), (vel.v[c] - wall.ghost(1, vel.v[c])) / g.dz(k))

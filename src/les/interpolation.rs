@@ -299,7 +299,7 @@ mod tests {
         // goes whole into the level above.
         let g = Grid::channel_above(2e-3, [4, 4, 6], [4e-3, 4e-3, 6e-3], 1.0);
         let walls = Walls {
-            bottom: super::super::walls::Wall::Rough { roughness: 1e-3, nu: 1e-6 },
+            bottom: super::super::walls::Wall::Rough { roughness: 1e-3, nu: 1e-6, sample: 0 },
             top: super::super::walls::Wall::FreeSlip,
         };
         let field = vec![0.7; g.cells()];

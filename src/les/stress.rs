@@ -56,8 +56,8 @@ pub fn stress_divergence(
         let cw = nb.xm[i] + nx * (j + ny * kc);
         let cs = i + nx * (nb.ym[j] + ny * kc);
         let h = g.dz(kc);
-        if let Wall::Rough { roughness, nu } = *wall {
-            let (tx, ty) = rough_wall_face(g, nb, vel, kc, j, i, roughness, nu);
+        if let Wall::Rough { roughness, nu, sample } = *wall {
+            let (tx, ty) = rough_wall_face(g, nb, vel, k == 0, sample, j, i, roughness, nu);
             return (sign * tx, sign * ty);
         }
         // (inner - ghost) / h, oriented upwards.
@@ -150,27 +150,32 @@ pub fn stress_divergence(
 }
 
 /// The rough-wall law's kinematic shear stress [m^2/s^2] (xz at the u node, yz at the v node of
-/// column (i, j)) on the wall face next to level `kc`, under the velocity at the nodes of that
-/// level, half a cell from the wall: the other horizontal component averaged from its four
-/// nearest nodes.
+/// column (i, j)) on the bottom wall's face (`bottom`) or the top's, under the velocity at the
+/// nodes of the level `sample` cells from that wall, at its centre's distance from the wall: the
+/// other horizontal component averaged from its four nearest nodes.
 #[allow(clippy::too_many_arguments)]
 pub fn rough_wall_face(
     g: &Grid,
     nb: &Neighbours,
     vel: &Velocity,
-    kc: usize,
+    bottom: bool,
+    sample: usize,
     j: usize,
     i: usize,
     roughness: f64,
     nu: f64,
 ) -> (f64, f64) {
-    let [nx, ny, _] = g.n;
+    let [nx, ny, nz] = g.n;
+    let (kc, y) = if bottom {
+        (sample, g.z_centre(sample) - g.floor())
+    } else {
+        (nz - 1 - sample, g.top() - g.z_centre(nz - 1 - sample))
+    };
     let (u, v) = (&vel.u[..], &vel.v[..]);
     let at = |a: &[f64], ii: usize, jj: usize| a[ii + nx * (jj + ny * kc)];
     let (ie, iw, jn, js) = (nb.xp[i], nb.xm[i], nb.yp[j], nb.ym[j]);
     let v_at_u = 0.25 * (at(v, i, j) + at(v, iw, j) + at(v, i, jn) + at(v, iw, jn));
     let u_at_v = 0.25 * (at(u, i, j) + at(u, ie, j) + at(u, i, js) + at(u, ie, js));
-    let y = 0.5 * g.dz(kc);
     let (tx, _) = rough_wall_stress(at(u, i, j), v_at_u, y, roughness, nu);
     let (_, ty) = rough_wall_stress(u_at_v, at(v, i, j), y, roughness, nu);
     (tx, ty)

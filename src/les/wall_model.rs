@@ -80,12 +80,17 @@ mod tests {
     }
 
     /// A channel on a rough floor at 2 mm whose every level holds the rough-wall law of
-    /// u* = 0.03 m/s, ks = 1.25 mm.
+    /// u* = 0.03 m/s, ks = 1.25 mm, the floor's law reading the first level.
     fn channel_of_the_law() -> (super::super::ChannelFlow, f64, f64) {
+        channel_of_the_law_read_at(0)
+    }
+
+    /// The same with the floor's law reading level `sample`.
+    fn channel_of_the_law_read_at(sample: usize) -> (super::super::ChannelFlow, f64, f64) {
         use super::super::{ChannelFlow, Closure, Driving, Grid, Wall, Walls};
         let (ut, ks, zp, nu) = (0.03, 1.25e-3, 2.0e-3, 1.0e-6);
         let grid = Grid::channel_above(zp, [6, 4, 10], [3e-3, 2e-3, 6e-3], 1.2);
-        let walls = Walls { bottom: Wall::Rough { roughness: ks, nu }, top: Wall::FreeSlip };
+        let walls = Walls { bottom: Wall::Rough { roughness: ks, nu, sample }, top: Wall::FreeSlip };
         let mut flow = ChannelFlow::new(grid, walls, Closure::None, Driving::None, nu);
         let law = LogLaw::rough_wall(ut, ks, zp, nu);
         for c in 0..flow.grid.cells() {
@@ -100,6 +105,26 @@ mod tests {
         assert!((flow.grid.floor() - 2.0e-3).abs() < 1e-18 && (flow.grid.top() - 8.0e-3).abs() < 1e-15);
         let got = flow.friction_velocities()[0];
         assert!((got / ut - 1.0).abs() < 1e-12, "{got} vs {ut}");
+    }
+
+    #[test]
+    fn a_floor_reading_a_higher_level_takes_the_law_at_that_levels_height() {
+        // Every level holds the law, so the law read at any level gives its u*; a first level
+        // slowed by half leaves the floor's stress as it was when the law reads level 3, and
+        // would change it by a factor of about 4 if it read level 0.
+        for sample in [1, 3, 6] {
+            let (mut flow, ut, _) = channel_of_the_law_read_at(sample);
+            let got = flow.friction_velocities()[0];
+            assert!((got / ut - 1.0).abs() < 1e-12, "level {sample}: {got} vs {ut}");
+            let plane = flow.grid.plane();
+            flow.vel.u[..plane].iter_mut().for_each(|u| *u *= 0.5);
+            let slowed = flow.friction_velocities()[0];
+            assert!((slowed / ut - 1.0).abs() < 1e-12, "level {sample} with the first slowed: {slowed} vs {ut}");
+        }
+        let (mut flow, ut, _) = channel_of_the_law_read_at(0);
+        let plane = flow.grid.plane();
+        flow.vel.u[..plane].iter_mut().for_each(|u| *u *= 0.5);
+        assert!(flow.friction_velocities()[0] < 0.8 * ut, "the first level's law feels it");
     }
 
     #[test]

@@ -10,11 +10,12 @@ pub enum Wall {
     /// Free slip (zero shear): the free surface of an open channel, as a rigid lid.
     FreeSlip,
     /// The zero plane of a bed of grains the grid does not resolve, at rest: its shear stress is
-    /// that of the rough-wall law of sand roughness `roughness` [m] under the first cell's
-    /// velocity in a fluid of kinematic viscosity `nu` [m^2/s] (the law's smooth part)
-    /// ([`super::wall_model`]); read across for sampling and gradients as a resting no-slip
-    /// wall, so that the flow vanishes at the zero plane as the law's does.
-    Rough { roughness: f64, nu: f64 },
+    /// that of the rough-wall law of sand roughness `roughness` [m] under the velocity of the
+    /// level `sample` cells from the wall (0: the adjacent cell; higher, the matching height in
+    /// the log layer of Kawai & Larsson 2012) in a fluid of kinematic viscosity `nu` [m^2/s]
+    /// (the law's smooth part) ([`super::wall_model`]); read across for sampling and gradients
+    /// as a resting no-slip wall, so that the flow vanishes at the zero plane as the law's does.
+    Rough { roughness: f64, nu: f64, sample: usize },
 }
 
 impl Wall {

@@ -45,7 +45,7 @@ fn main() {
         (
             "rough-wall floor, with a source",
             [9, 8, 12],
-            Walls { bottom: Wall::Rough { roughness: 5.0e-4, nu }, top: Wall::FreeSlip },
+            Walls { bottom: Wall::Rough { roughness: 5.0e-4, nu, sample: 0 }, top: Wall::FreeSlip },
             true,
             by_gradient,
             smagorinsky,

@@ -5,7 +5,7 @@ mod smagorinsky;
 mod wakes;
 mod wale;
 
-pub use smagorinsky::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, smagorinsky_van_driest};
+pub use smagorinsky::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, smagorinsky_rough_wall, smagorinsky_van_driest};
 pub use wakes::{WAKE_C_EPS, WAKE_C_K, wake_viscosity};
 pub use wale::{WALE_CONSTANT, wale};
 
@@ -20,7 +20,8 @@ use super::walls::Walls;
 pub enum Closure {
     /// No model: the grid must resolve the Kolmogorov scale.
     None,
-    /// Smagorinsky (1963) with van Driest (1956) damping toward no-slip walls.
+    /// Smagorinsky (1963) with van Driest (1956) damping toward no-slip walls; toward a rough
+    /// wall its length matched to the wall's mixing length (Mason & Thomson 1992).
     Smagorinsky { constant: f64, a_plus: f64 },
     /// Wall-adapting local eddy viscosity (Nicoud & Ducros 1999).
     Wale { constant: f64 },
@@ -67,6 +68,19 @@ pub fn effective_viscosity(
                 if walls.top.is_no_slip() { h - z } else { f64::INFINITY },
             );
             let z_plus = if d_bottom <= d_top { d_bottom * u_tau[0] / nu } else { d_top * u_tau[1] / nu };
+            // Over a rough floor the length meets the law's mixing length, its z0 of the
+            // floor's friction velocity (at rest, the law's ks / 30 alone).
+            let rough = match walls.bottom {
+                super::walls::Wall::Rough { roughness, .. } if d_bottom <= d_top => Some((
+                    z,
+                    if u_tau[0] > 0.0 {
+                        crate::fluid::LogLaw::roughness_length(u_tau[0], roughness, nu)
+                    } else {
+                        roughness / 30.0
+                    },
+                )),
+                _ => None,
+            };
             for j in 0..ny {
                 let o = nx * (j + ny * (k - k0))..nx * (j + ny * (k - k0)) + nx;
                 let out = &mut out[o];
@@ -74,9 +88,14 @@ pub fn effective_viscosity(
                 // One loop per closure, so that each vectorises.
                 match *closure {
                     Closure::None => out.iter_mut().for_each(|x| *x = nu),
-                    Closure::Smagorinsky { constant, a_plus } => along_x!(nx, |i, ie, iw| {
-                        out[i] = nu + smagorinsky_van_driest(&rows.at(i, ie, iw), delta, constant, z_plus, a_plus);
-                    }),
+                    Closure::Smagorinsky { constant, a_plus } => match rough {
+                        None => along_x!(nx, |i, ie, iw| {
+                            out[i] = nu + smagorinsky_van_driest(&rows.at(i, ie, iw), delta, constant, z_plus, a_plus);
+                        }),
+                        Some((y, z0)) => along_x!(nx, |i, ie, iw| {
+                            out[i] = nu + smagorinsky_rough_wall(&rows.at(i, ie, iw), delta, constant, y, z0);
+                        }),
+                    },
                     Closure::Wale { constant } => along_x!(nx, |i, ie, iw| {
                         out[i] = nu + wale(&rows.at(i, ie, iw), delta, constant);
                     }),
