@@ -171,9 +171,52 @@ pub fn read_bed_csv(text: &str, fixed_below: Option<f64>) -> Result<Vec<GrainSpe
     Ok(out)
 }
 
+/// The bed `grains` repeated `tiles` times along x and y, copy (a, b) shifted by a times the
+/// period `periods[0]` [m] over `tiles[0]` and b times `periods[1]` over `tiles[1]`, the
+/// original first: the bed of a box that is `tiles` of the bed's own. A direction without a
+/// period is not tiled.
+pub fn tile_bed(grains: Vec<GrainSpec>, tiles: [usize; 2], periods: [Option<f64>; 2]) -> Vec<GrainSpec> {
+    let step = |d: usize| periods[d].map_or(0.0, |l| l / tiles[d].max(1) as f64);
+    let counts = [0, 1].map(|d| if periods[d].is_some() { tiles[d].max(1) } else { 1 });
+    let mut out = Vec::with_capacity(grains.len() * counts[0] * counts[1]);
+    for b in 0..counts[1] {
+        for a in 0..counts[0] {
+            out.extend(grains.iter().map(|g| {
+                let mut g = g.clone();
+                g.position[0] += a as f64 * step(0);
+                g.position[1] += b as f64 * step(1);
+                g
+            }));
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tiled_bed_is_its_copies_shifted_by_the_period_over_the_count() {
+        let bed = vec![
+            GrainSpec::at_rest(5e-4, 2650.0, [1e-3, 2e-3, 3e-4], true),
+            GrainSpec::at_rest(5e-4, 2650.0, [4e-3, 5e-3, 8e-4], false),
+        ];
+        // A 16 x 18 mm box of three 6 mm tiles across; x not periodic, so not tiled.
+        let tiled = tile_bed(bed.clone(), [2, 3], [None, Some(18e-3)]);
+        assert_eq!(tiled.len(), 6);
+        for (b, chunk) in tiled.chunks(2).enumerate() {
+            for (g, o) in chunk.iter().zip(&bed) {
+                assert_eq!(g.position[0], o.position[0]);
+                assert!((g.position[1] - o.position[1] - b as f64 * 6e-3).abs() < 1e-15);
+                assert_eq!((g.position[2], g.fixed, g.diameter), (o.position[2], o.fixed, o.diameter));
+            }
+        }
+        let both = tile_bed(bed.clone(), [2, 1], [Some(32e-3), Some(6e-3)]);
+        assert_eq!(both.len(), 4);
+        assert!((both[2].position[0] - 17e-3).abs() < 1e-15, "{}", both[2].position[0]);
+        assert_eq!(tile_bed(bed.clone(), [1, 1], [Some(1.0), Some(1.0)]).len(), 2);
+    }
 
     #[test]
     fn hex_bed_layers_touch_without_overlap_before_jitter() {

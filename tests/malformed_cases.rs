@@ -56,6 +56,7 @@ const IMPACT: &str = "cases/wall_impact.toml";
 const HEX: &str = "cases/saltation_loglaw_hex_t2.toml";
 const LES: &str = "cases/saltation_demo.toml";
 const RIPPLES: &str = "cases/rippled_bed.toml";
+const MOBILE: &str = "cases/saltation_loglaw_mobile_t2.toml";
 
 const MISTAKES: &[Mistake] = &[
     m(
@@ -284,6 +285,20 @@ const MISTAKES: &[Mistake] = &[
         "periodic_x = [0.0, 1.0e-2]",
         "periodic_x = [0.0, 2.0e-2]",
         "domain.periodic_x",
+    ),
+    m(
+        "bed_tiled_zero_times",
+        MOBILE,
+        "fixed_below = 1.0e-3",
+        "fixed_below = 1.0e-3\ntiles = [0, 1]",
+        "particles.bed_file.tiles[0]",
+    ),
+    m(
+        "bed_tiled_along_a_direction_that_is_not_periodic",
+        MOBILE,
+        "periodic_y = [0.0, 0.6e-2]          # m\n\n[particles.bed_file]",
+        "\n[particles.bed_file]\ntiles = [1, 3]",
+        "particles.bed_file.tiles[1]",
     ),
     // Beyond this machine's memory, refused before anything is allocated.
     m("les_grid_beyond_memory", LES, "cells = [32, 16, 24]", "cells = [1024, 1024, 1024]", "fluid.les.cells"),

@@ -25,7 +25,7 @@ pub use error::{CaseError, Invalid};
 pub use fluid::{FluidKind, FluidSpec};
 pub use forces::{AddedMassSpec, BassetSpec, DragSpec, ForcesSpec, LiftSpec, NoKeys};
 pub use les::*;
-pub use particles::{BedFileSpec, GeneratorSpec, ParticlesSpec};
+pub use particles::{BedFileSpec, GeneratorSpec, MAX_BED_TILES, ParticlesSpec};
 pub use schema::*;
 pub use statistics::StatisticsSpec;
 pub use surfaces::{SurfaceShape, SurfaceSpec};
@@ -60,15 +60,21 @@ impl Case {
                 path: bed.path.clone(),
                 message: format!("particles.bed_file.path: {e}"),
             })?;
-            case.particles.loaded_bed = crate::bed::read_bed_csv(&text, bed.fixed_below).map_err(|e| {
+            let grains = crate::bed::read_bed_csv(&text, bed.fixed_below).map_err(|e| {
                 CaseError::Invalid(vec![Invalid {
                     key: "particles.bed_file.path".into(),
                     value: bed.path.clone(),
                     allowed: format!("a bed CSV written by `saltus bed` ({e})"),
                 }])
             })?;
+            // Out-of-range counts are refused by the checks below, untiled.
+            let tiles = if bed.tiles.iter().all(|t| (1..=MAX_BED_TILES).contains(t)) { bed.tiles } else { [1, 1] };
+            let d = &case.domain;
+            let periods = [d.periodic_x.map(|[a, b]| b - a), d.periodic_y.map(|[a, b]| b - a)];
+            case.particles.loaded_bed = crate::bed::tile_bed(grains, tiles, periods);
         }
         let mut problems = surfaces::load_surfaces(&mut case.surfaces, origin);
+        problems.extend(particles::bed_tiles_problems(&case.particles, &case.domain));
         problems.extend(validate::problems(&case));
         if !problems.is_empty() {
             return Err(CaseError::Invalid(problems));

@@ -33,6 +33,7 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`particles.hex_bed.seed`, `.diameter`, `.density`", unit: "–, m, kg/m³", default: "`0`, required, required", allowed: "", meaning: "" },
     Key { name: "`particles.bed_file.path`", unit: "–", default: "required", allowed: "a CSV from `saltus bed`", meaning: "grains loaded from a saved bed; a relative path is taken from the working directory, or else from the case file's folder" },
     Key { name: "`particles.bed_file.fixed_below`", unit: "m", default: "none", allowed: "finite", meaning: "grains with centres below this are fixed" },
+    Key { name: "`particles.bed_file.tiles`", unit: "–", default: "`[1, 1]`", allowed: "1 to 64 each; above 1 only along a periodic direction", meaning: "copies of the bed along x and y, each shifted by the periodic box's length over the count (the box is that many of the bed's own boxes: a wider span without a bigger file)" },
 ];
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -62,6 +63,14 @@ pub struct BedFileSpec {
     pub path: String,
     /// Grains whose centres lie below this height [m] are loaded as fixed.
     pub fixed_below: Option<f64>,
+    /// Copies of the bed along x and y, each shifted by the periodic box's length over the
+    /// count: the case's box is that many of the box the bed was built in.
+    #[serde(default = "one_tile")]
+    pub tiles: [usize; 2],
+}
+
+fn one_tile() -> [usize; 2] {
+    [1, 1]
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -86,6 +95,29 @@ pub struct GeneratorSpec {
 }
 
 /// The `[particles]` sources: each one's values, and at least one grain unless the scene is flow alone.
+/// Most copies of a bed file along one direction (`particles.bed_file.tiles`).
+pub const MAX_BED_TILES: usize = 64;
+
+/// The bed file's tiles: each count in range, above 1 only along a periodic direction.
+pub(super) fn bed_tiles_problems(p: &ParticlesSpec, domain: &super::domain::DomainSpec) -> Vec<super::Invalid> {
+    let mut c = Checks::default();
+    if let Some(bed) = &p.bed_file {
+        for (d, (&n, periodic)) in bed.tiles.iter().zip([domain.periodic_x, domain.periodic_y]).enumerate() {
+            let key = format!("particles.bed_file.tiles[{d}]");
+            if !(1..=MAX_BED_TILES).contains(&n) {
+                c.fail(key, n, &format!("an integer in 1..={MAX_BED_TILES}"));
+            } else if n > 1 && periodic.is_none() {
+                c.fail(
+                    key,
+                    n,
+                    &format!("1 unless domain.periodic_{} is given (copies tile a periodic box)", ["x", "y"][d]),
+                );
+            }
+        }
+    }
+    c.into_problems()
+}
+
 pub(super) fn particles_checks(c: &mut Checks, p: &ParticlesSpec, fluid: FluidKind) {
     for (i, g) in p.grains.iter().enumerate() {
         let key = |k: &str| format!("particles.grains[{i}].{k}");
