@@ -210,6 +210,33 @@ fn les_runs_are_bit_reproducible_and_a_saved_field_loads_exactly() {
 }
 
 #[test]
+fn a_field_saved_over_a_rough_wall_floor_loads_by_its_key() {
+    // The floor's grid stands on the zero plane, so the key's check must build it there too.
+    let dir = common::scratch_dir("les_rough_save_load");
+    let saved = dir.join("field.bin");
+    let case = |extra: String| {
+        Scene::new("rough_floor_field", EARTH)
+            .les(
+                1000.0,
+                1.0e-6,
+                &format!(
+                    "cells = [4, 4, 8]\nsize = [4.0e-3, 4.0e-3, 8.0e-3]\nstretch = 1.2\nbottom = \"rough_wall\"\n\
+                     zero_plane = 2.0e-3\nroughness = 1.0e-3\nfriction_velocity = 0.01\n{extra}"
+                ),
+            )
+            .table("[domain]\nperiodic_x = [0.0, 4.0e-3]\nperiodic_y = [0.0, 4.0e-3]")
+            .time(1.0e-3, 0.01, 1.0, "")
+            .case()
+    };
+    let mut sim = Simulation::new(&case(format!("save = {:?}", saved.to_str().unwrap())), None).unwrap();
+    sim.run(|_| {}).unwrap();
+    let field = sim.world().resource::<LesFlow>().flow.vel.clone();
+    let load = case(format!("load = {:?}", saved.to_str().unwrap()));
+    let sim = Simulation::new(&load, None).unwrap();
+    assert_eq!(sim.world().resource::<LesFlow>().flow.vel, field, "loaded field equals the saved one");
+}
+
+#[test]
 fn a_flow_driven_past_its_stability_limit_stops_naming_the_cell_and_step() {
     // A point source far beyond anything the step can carry, put into the built world.
     let case = laminar_case("", 5.0);

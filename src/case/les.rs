@@ -394,7 +394,14 @@ pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
         match saltus_kernels::les::restart::load(std::path::Path::new(path)) {
             Err(e) => c.fail(key("load"), path, &format!("a field saved by fluid.les.save ({e})")),
             Ok(snap) => {
-                let g = saltus_kernels::les::Grid::channel(les.cells, les.size, les.stretch);
+                // The grid the flow is built on: over a rough-wall floor it stands on the zero plane.
+                let floor = les.floor();
+                let g = saltus_kernels::les::Grid::channel_above(
+                    floor,
+                    les.cells,
+                    [les.size[0], les.size[1], les.size[2] - floor],
+                    les.stretch,
+                );
                 let same = snap.grid.n == g.n
                     && (snap.grid.dx - g.dx).abs() <= 1e-12 * g.dx
                     && (snap.grid.dy - g.dy).abs() <= 1e-12 * g.dy
