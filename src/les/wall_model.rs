@@ -1,8 +1,10 @@
 //! The wall stress of a bed of grains that the grid does not resolve: the channel's floor stands
-//! on the bed's zero plane and carries the stress of the rough-wall log law at the first cell
-//! centre, the equilibrium wall model of large-eddy simulation (Schumann 1975, J. Comput. Phys.
-//! 18:376; Grötzbach 1987; the review of Piomelli 2008, Prog. Aerosp. Sci. 44:437), here with
-//! the local instantaneous velocity and the law of a rough bed.
+//! on the bed's zero plane and carries the stress of the rough-wall log law under the velocity
+//! at a cell centre, the equilibrium wall model of large-eddy simulation (Schumann 1975, J.
+//! Comput. Phys. 18:376; Grötzbach 1987; the review of Piomelli 2008, Prog. Aerosp. Sci.
+//! 44:437), here with the local instantaneous velocity and the law of a rough bed. The level it
+//! reads may lie in the log layer a few cells up (Kawai & Larsson 2012, Phys. Fluids 24:015105),
+//! where the first cells, which do not resolve their eddies, no longer set the stress.
 
 use crate::fluid::KARMAN;
 use crate::fluid::LogLaw;
