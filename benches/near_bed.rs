@@ -76,6 +76,9 @@ const BASE: Candidate = Candidate {
     resolved: false,
 };
 
+/// The wall model read at 0.1 of the depth above the floor on uniform levels.
+const WALL_AT_0_1H: Candidate = Candidate { stretch: 0.0, wall: true, wall_height: Some(1.36e-3), ..BASE };
+
 const CANDIDATES: [Candidate; 28] = [
     Candidate { name: "cases: 3 D cosine, 6 mm span, 32 z (stretch 1.2)", kernel: Some(1.5e-3), ..BASE },
     Candidate { name: "trilinear, 6 mm span", ..BASE },
@@ -102,68 +105,32 @@ const CANDIDATES: [Candidate; 28] = [
     },
     // The wall model reading the flow in the log layer, 0.1 of the depth above the floor, not
     // in the under-resolved first cell (Kawai & Larsson 2012, Phys. Fluids 24:015105).
-    Candidate {
-        name: "wall model at 0.1 h, 6 mm span, 32 z (uniform)",
-        stretch: 0.0,
-        wall: true,
-        wall_height: Some(1.36e-3),
-        ..BASE
-    },
+    Candidate { name: "wall model at 0.1 h, 6 mm span, 32 z (uniform)", ..WALL_AT_0_1H },
     // The scene of the CI test (tests/near_bed_profile.rs), with `--end 8 --from 3`.
-    Candidate {
-        name: "wall model at 0.1 h, 12 mm span, 32 z (uniform)",
-        tiles: 2,
-        stretch: 0.0,
-        wall: true,
-        wall_height: Some(1.36e-3),
-        ..BASE
-    },
-    Candidate {
-        name: "wall model at 0.1 h, 18 mm span, 32 z (uniform)",
-        tiles: 3,
-        stretch: 0.0,
-        wall: true,
-        wall_height: Some(1.36e-3),
-        ..BASE
-    },
-    Candidate {
-        name: "wall model at 0.1 h, 18 mm span, 64 z (uniform)",
-        tiles: 3,
-        z_cells: 64,
-        stretch: 0.0,
-        wall: true,
-        wall_height: Some(1.36e-3),
-        ..BASE
-    },
+    Candidate { name: "wall model at 0.1 h, 12 mm span, 32 z (uniform)", tiles: 2, ..WALL_AT_0_1H },
+    Candidate { name: "wall model at 0.1 h, 18 mm span, 32 z (uniform)", tiles: 3, ..WALL_AT_0_1H },
+    Candidate { name: "wall model at 0.1 h, 18 mm span, 64 z (uniform)", tiles: 3, z_cells: 64, ..WALL_AT_0_1H },
     // Over the rough floor the grid's first cells must carry u*^2 by viscosity alone unless
     // the closure mixes there: Smagorinsky's length matched to the law's mixing length
     // (Mason & Thomson 1992), not damped as at a smooth wall.
     Candidate {
         name: "wall model at 0.1 h, Smagorinsky, 18 mm span, 32 z (uniform)",
         tiles: 3,
-        stretch: 0.0,
-        wall: true,
-        wall_height: Some(1.36e-3),
         closure: ClosureKind::Smagorinsky,
-        ..BASE
+        ..WALL_AT_0_1H
     },
     Candidate {
         name: "wall model at 0.1 h, Smagorinsky, 18 mm span, 64 z (uniform)",
         tiles: 3,
         z_cells: 64,
-        stretch: 0.0,
-        wall: true,
-        wall_height: Some(1.36e-3),
         closure: ClosureKind::Smagorinsky,
-        ..BASE
+        ..WALL_AT_0_1H
     },
     Candidate {
         name: "wall model at 0.2 h, 18 mm span, 32 z (uniform)",
         tiles: 3,
-        stretch: 0.0,
-        wall: true,
         wall_height: Some(2.72e-3),
-        ..BASE
+        ..WALL_AT_0_1H
     },
     Candidate {
         name: "trilinear, 12 mm span, 0.25 mm cells, 64 z (uniform)",
@@ -495,8 +462,5 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
 /// The rough-wall law's bulk velocity [m/s] over the channel from its floor to `h` (zero in
 /// the bed below the zero plane), as the LES reports it.
 fn rough_wall_bulk(u_star: f64, nu: f64, floor: f64, h: f64) -> f64 {
-    let law = LogLaw::rough_wall(u_star, KS, ZERO_PLANE, nu);
-    let n = 4000;
-    let dz = (h - floor) / n as f64;
-    (0..n).map(|i| law.profile(floor + (i as f64 + 0.5) * dz - ZERO_PLANE).0 * dz).sum::<f64>() / (h - floor)
+    LogLaw::rough_wall(u_star, KS, ZERO_PLANE, nu).mean_over(floor - ZERO_PLANE, h - ZERO_PLANE)
 }

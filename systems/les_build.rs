@@ -32,8 +32,8 @@ pub fn wall_model_level(grid: &Grid, height: Option<f64>) -> usize {
 /// The flow of `spec` in a fluid of kinematic viscosity `nu` [m^2/s]; an error names
 /// `fluid.les.load` when the saved field cannot be read or does not fit the grid.
 pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
-    let floor = spec.floor();
-    let grid = Grid::channel_above(floor, spec.cells, [spec.size[0], spec.size[1], spec.size[2] - floor], spec.stretch);
+    let grid = spec.grid();
+    let floor = grid.floor();
     let walls = Walls {
         bottom: if spec.bed_is_wall() {
             Wall::Rough {

@@ -50,9 +50,7 @@ fn over_a_wall_model_read_in_the_log_layer_the_near_bed_profile_is_the_rough_wal
     let m = lf.statistics.means(&lf.flow).expect("profiles sampled");
     let h = 1.6e-2 - ZERO_PLANE;
     let fit = compare_with_log_law(&m.z, &m.u, ZERO_PLANE, [D, 0.2 * h], U_STAR, KS, NU).expect("levels in range");
-    // The law's bulk velocity over the same depth, by the midpoint rule on 1000 levels.
-    let law = LogLaw::rough_wall(U_STAR, KS, 0.0, NU);
-    let law_bulk = (0..1000).map(|k| law.profile((k as f64 + 0.5) * h / 1000.0).0).sum::<f64>() / 1000.0;
+    let law_bulk = LogLaw::rough_wall(U_STAR, KS, 0.0, NU).mean_over(0.0, h);
     let last = &bulk[bulk.len() * 3 / 4..];
     let u_b = last.iter().sum::<f64>() / last.len() as f64;
     let slope = fit.fitted_friction_velocity / U_STAR;

@@ -224,6 +224,17 @@ impl LesSpec {
         if self.bed_is_wall() { self.zero_plane.unwrap_or(0.0) } else { 0.0 }
     }
 
+    /// The grid the flow is built on: over a rough-wall floor it stands on the zero plane.
+    pub fn grid(&self) -> saltus_kernels::les::Grid {
+        let floor = self.floor();
+        saltus_kernels::les::Grid::channel_above(
+            floor,
+            self.cells,
+            [self.size[0], self.size[1], self.size[2] - floor],
+            self.stretch,
+        )
+    }
+
     /// Height over which the driving pressure gradient balances the wall shear [m]: from the
     /// bed's zero plane (or the wall) to the free surface, or half a closed channel.
     pub fn shear_height(&self) -> f64 {
@@ -394,14 +405,7 @@ pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
         match saltus_kernels::les::restart::load(std::path::Path::new(path)) {
             Err(e) => c.fail(key("load"), path, &format!("a field saved by fluid.les.save ({e})")),
             Ok(snap) => {
-                // The grid the flow is built on: over a rough-wall floor it stands on the zero plane.
-                let floor = les.floor();
-                let g = saltus_kernels::les::Grid::channel_above(
-                    floor,
-                    les.cells,
-                    [les.size[0], les.size[1], les.size[2] - floor],
-                    les.stretch,
-                );
+                let g = les.grid();
                 let same = snap.grid.n == g.n
                     && (snap.grid.dx - g.dx).abs() <= 1e-12 * g.dx
                     && (snap.grid.dy - g.dy).abs() <= 1e-12 * g.dy

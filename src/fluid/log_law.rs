@@ -60,6 +60,14 @@ impl LogLaw {
         }
     }
 
+    /// Mean of the velocity [m/s] over heights `y0` to `y1` above the zero plane [m] (zero
+    /// below it), by the midpoint rule on 4000 levels: a channel's bulk velocity under the law.
+    pub fn mean_over(&self, y0: f64, y1: f64) -> f64 {
+        let n = 4000;
+        let dy = (y1 - y0) / n as f64;
+        (0..n).map(|i| self.profile(y0 + (i as f64 + 0.5) * dy).0).sum::<f64>() / n as f64
+    }
+
     /// Mean velocity [m/s] and its height derivative [1/s] at height `y` above the zero plane.
     pub fn profile(&self, y: f64) -> (f64, f64) {
         if y <= 0.0 {

@@ -16,11 +16,17 @@ pub const VAN_DRIEST_A_PLUS: f64 = 25.0;
 /// `cs`, wall distance in wall units `z_plus` (infinite away from walls) and damping `a_plus`.
 #[inline(always)]
 pub fn smagorinsky_van_driest(g: &Matrix3<f64>, delta: f64, cs: f64, z_plus: f64, a_plus: f64) -> f64 {
-    let s = 0.5 * (g + g.transpose());
-    let s_mag = (2.0 * s.component_mul(&s).sum()).sqrt();
+    let s_mag = strain_rate_magnitude(g);
     let damping = 1.0 - (-z_plus / a_plus).exp();
     let l = cs * delta * damping;
     l * l * s_mag
+}
+
+/// `|S| = sqrt(2 S_ij S_ij)` [1/s] of the gradient tensor `g` [1/s].
+#[inline(always)]
+fn strain_rate_magnitude(g: &Matrix3<f64>) -> f64 {
+    let s = 0.5 * (g + g.transpose());
+    (2.0 * s.component_mul(&s).sum()).sqrt()
 }
 
 /// Eddy viscosity [m^2/s] for the gradient tensor `g` [1/s] at height `y` [m] above a rough
@@ -31,8 +37,7 @@ pub fn smagorinsky_van_driest(g: &Matrix3<f64>, delta: f64, cs: f64, z_plus: f64
 /// eddies near it are those of the log law's mixing length, which the wall model imposes.
 #[inline(always)]
 pub fn smagorinsky_rough_wall(g: &Matrix3<f64>, delta: f64, cs: f64, y: f64, z0: f64) -> f64 {
-    let s = 0.5 * (g + g.transpose());
-    let s_mag = (2.0 * s.component_mul(&s).sum()).sqrt();
+    let s_mag = strain_rate_magnitude(g);
     let (outer, wall) = (cs * delta, crate::fluid::KARMAN * (y + z0));
     let l2 = 1.0 / (1.0 / (outer * outer) + 1.0 / (wall * wall));
     l2 * s_mag
