@@ -16,7 +16,7 @@ use super::exact_sum::ExactSum;
 use super::grid::Grid;
 pub use super::interpolation::spread_exact;
 use super::interpolation::{Entry, Kernel, Location, stencil};
-use super::sample::{Derived, sample_with};
+use super::sample::{Derived, pore_water, sample_with};
 use crate::fluid::FluidSample;
 use crate::math::Vec3;
 use mpi::point_to_point::send_receive_into_with_tags;
@@ -65,6 +65,9 @@ pub fn sample_on_brick(
     kernel: Kernel,
     rho: f64,
 ) -> Option<FluidSample> {
+    if x.z < flow.grid.floor() {
+        return Some(pore_water(derived, rho));
+    }
     let placed = |loc: Location| placed_stencil(flow, loc, x, kernel);
     let stencils = [placed(Location::U)?, placed(Location::V)?, placed(Location::W)?, placed(Location::Centre)?];
     Some(sample_with(&stencils, &flow.vel, derived, &flow.walls, rho))

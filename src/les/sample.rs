@@ -82,9 +82,31 @@ impl Derived {
 
 /// The flow at point `x` [m] for a fluid of density `rho` [kg/m^3].
 pub fn sample(flow: &ChannelFlow, derived: &Derived, x: Vec3, kernel: Kernel, rho: f64) -> FluidSample {
+    if x.z < flow.grid.floor() {
+        return pore_water(derived, rho);
+    }
     let stencils =
         [Location::U, Location::V, Location::W, Location::Centre].map(|loc| stencil(&flow.grid, loc, x, kernel));
     sample_with(&stencils, &flow.vel, derived, &flow.walls, rho)
+}
+
+/// The water a grain sees below the grid's floor (a bed's zero plane), in the bed the grid does
+/// not resolve: at rest under the driving, its mean pressure gradient balanced by the bed's
+/// resistance (the stress divergence), so that it accelerates nothing (`DU/Dt = 0`) and has
+/// no vorticity, as the log-law flavour's water below its zero plane. The resolved fields are
+/// not extended into the bed: the first cell's stress divergence carries the floor's whole
+/// stress (the sink of the bed's drag), and read below the floor as the water's acceleration it
+/// pushed every buried grain upstream through its added mass, a reaction the flow then felt
+/// (docs/validation/mobile-bed-family.md, "The water in the bed").
+pub fn pore_water(derived: &Derived, rho: f64) -> FluidSample {
+    let drive = Vec3::x() * (derived.forcing * rho);
+    FluidSample {
+        velocity: Vec3::zeros(),
+        pressure_gradient: -drive,
+        stress_divergence: -drive,
+        vorticity: Vec3::zeros(),
+        material_derivative: Vec3::zeros(),
+    }
 }
 
 /// The flow of `vel` and `derived` at a point through its stencils at the u, v, w and centre
@@ -117,5 +139,43 @@ pub fn sample_with(
         stress_divergence: div_tau * rho,
         vorticity,
         material_derivative: div_tau - grad_p,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fluid::LogLaw;
+    use crate::les::{Closure, Driving, Wall, Walls};
+
+    #[test]
+    fn below_a_rough_floor_a_grain_sees_the_pore_water_at_rest_under_the_driving() {
+        // The law over a zero plane at 2 mm, driven by G = u*^2 / (h - zp).
+        let (ut, ks, zp, nu, rho) = (0.03, 1.25e-3, 2.0e-3, 1.0e-6, 998.2);
+        let grid = Grid::channel_above(zp, [6, 4, 10], [3e-3, 2e-3, 6e-3], 1.0);
+        let walls = Walls { bottom: Wall::Rough { roughness: ks, nu, sample: 0 }, top: Wall::FreeSlip };
+        let g = ut * ut / 6e-3;
+        let mut flow = ChannelFlow::new(grid, walls, Closure::None, Driving::PressureGradient(g), nu);
+        let law = LogLaw::rough_wall(ut, ks, zp, nu);
+        for c in 0..flow.grid.cells() {
+            flow.vel.u[c] = law.profile(flow.grid.z_centre(c / flow.grid.plane()) - zp).0;
+        }
+        let derived = Derived::of(&flow);
+        let at = |z: f64| sample(&flow, &derived, Vec3::new(1.1e-3, 0.7e-3, z), Kernel::Trilinear, rho);
+        // Just above the floor the first cell's stress divergence holds the floor's whole
+        // stress, rho u*^2 over its 0.6 mm: the water there decelerates by about u*^2 / dz.
+        let above = at(zp + 0.1e-3);
+        assert!(above.velocity.x > 0.0);
+        assert!(above.material_derivative.x < -0.5 * ut * ut / 0.6e-3, "{:?}", above.material_derivative);
+        // Below it, the water in the bed: at rest, accelerating nothing, the driving balanced.
+        for z in [zp - 1e-6, zp - 0.4e-3, 0.5e-3] {
+            let pore = at(z);
+            assert_eq!(
+                (pore.velocity, pore.vorticity, pore.material_derivative),
+                (Vec3::zeros(), Vec3::zeros(), Vec3::zeros())
+            );
+            assert!((pore.pressure_gradient.x + rho * g).abs() <= 1e-12 * rho * g, "{:?}", pore.pressure_gradient);
+            assert_eq!(pore.stress_divergence, pore.pressure_gradient, "DU/Dt = (-grad p + div tau) / rho = 0");
+        }
     }
 }

@@ -1,7 +1,8 @@
-//! What rank 0 gathers from every rank: each frame's grains and contact tally, and the whole
-//! scene for a snapshot (every grain's record included).
+//! What rank 0 gathers from every rank: each frame's grains, their fluid reactions and contact
+//! tally, and the whole scene for a snapshot (every grain's record included).
 
 use super::*;
+use crate::components::FluidReaction;
 use crate::statistics::Saltation;
 use saltus_kernels::contact::ghosts::WIRE;
 use saltus_kernels::contact::migration::HISTORY_WIRE;
@@ -37,6 +38,14 @@ impl Ranks {
             }
         }
         let extra = self.gather_values(&extra);
+        // Each owned grain's fluid reaction (two-way), for the diagnostics' grain stresses.
+        let mut reactions = Vec::new();
+        for &i in self.owned_ids.iter().chain(&self.fixed_owned) {
+            if let Some(r) = world.get::<FluidReaction>(self.entities[i as usize]) {
+                reactions.extend([i as f64, r.force.x, r.force.y, r.force.z]);
+            }
+        }
+        let reactions = self.gather_values(&reactions);
         let deepest = tally.as_ref().map_or(0.0, |t| t.2);
         let mut deepest_all = 0.0;
         self.comm.all_reduce_into(&deepest, &mut deepest_all, SystemOperation::max());
@@ -44,6 +53,11 @@ impl Ranks {
             return;
         }
         self.write(world, &grains);
+        for v in reactions.chunks_exact(4) {
+            if let Some(mut r) = world.get_mut::<FluidReaction>(self.entities[v[0] as usize]) {
+                r.force = Vec3::new(v[1], v[2], v[3]);
+            }
+        }
         if let Some(mut t) = world.get_resource_mut::<ContactTally>() {
             let n = self.entities.len();
             t.lowest_partner.resize(n, f64::INFINITY);

@@ -29,7 +29,7 @@ pub use colour::viridis;
 pub use fluid_slices::colour_top;
 pub use saltus_scene::export::messages::{FlowField, ParticleState, ParticleStates};
 
-use super::components::{Fixed, ParticleId, Position, Sphere, Spin, Velocity};
+use super::components::{Fixed, FluidReaction, ParticleId, Position, Sphere, Spin, Velocity};
 use super::contacts::{ContactTally, Periodic};
 use super::les_flow::LesFlow;
 use super::resources::{Clock, Fault, FaultKind, FluidProperties};
@@ -262,7 +262,8 @@ pub fn frame_due(frames: u32, interval: f64, t: f64, dt: f64) -> bool {
     t + 0.5 * dt >= frames as f64 * interval
 }
 
-type Grains<'a> = (&'a ParticleId, &'a Sphere, &'a Position, &'a Velocity, &'a Spin, Option<&'a Fixed>);
+type Grains<'a> =
+    (&'a ParticleId, &'a Sphere, &'a Position, &'a Velocity, &'a Spin, Option<&'a Fixed>, Option<&'a FluidReaction>);
 
 /// Writes what is due: a frame on every channel, and the whole field at its own interval.
 #[allow(clippy::too_many_arguments)]
@@ -333,7 +334,12 @@ fn write_frame(
         velocity: g.3.0,
         spin: g.4.0,
         touching: tally.map(|t| t.lowest_partner.get(g.0.0 as usize).is_some_and(|l| *l < f64::INFINITY)),
+        reaction: g.6.map(|r| r.force.x),
     });
+    // The fixed grains' drag in id order, as every rank count sums it; None one-way.
+    let two_way = grains.iter().any(|g| g.6.is_some());
+    let fixed_drag =
+        two_way.then(|| grains.iter().filter(|g| g.5.is_some()).map(|g| g.6.map_or(0.0, |r| r.force.x)).sum::<f64>());
     let area = periodic.and_then(|p| Some((p.x?.1 - p.x?.0) * (p.y?.1 - p.y?.0)));
     let diag = diagnostics::diagnostics(
         clock.time,
@@ -341,6 +347,7 @@ fn write_frame(
         tally.map(|t| (t.touching, t.deepest)),
         area,
         les.map(|l| (&l.flow, density, l.last_step)),
+        fixed_drag,
     );
     let now = std::time::Instant::now();
     let wall = diagnostics::WallTime {
