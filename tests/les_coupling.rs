@@ -306,6 +306,46 @@ fn over_a_rough_wall_floor_the_fixed_grains_are_the_wall_and_the_loose_ones_exch
 }
 
 #[test]
+fn a_neutrally_buoyant_grain_buried_below_a_rough_floor_stays_at_rest_and_returns_nothing() {
+    // The rough-wall law over a zero plane 2 mm up, driven by u* = 0.03 m/s: the first cell's
+    // stress divergence carries the floor's whole stress. A grain of the water's density buried
+    // at 1 mm sees the bed's pore water at rest, the driving balanced, so every force on it
+    // vanishes; one in the flow above takes its drag and returns it.
+    let case = Scene::new("buried", EARTH)
+        .les(
+            1000.0,
+            1.0e-6,
+            "cells = [8, 8, 12]\nsize = [0.008, 0.008, 0.008]\nbottom = \"rough_wall\"\nzero_plane = 2.0e-3\n\
+             roughness = 1.25e-3\nfriction_velocity = 0.03\nclosure = \"wale\"\ninitial = \"rough_wall\"\n\
+             coupling = \"two_way\"",
+        )
+        .forces(&["drag", "pressure_gradient", "viscous_stress", "buoyancy_gravity", "lift", "added_mass"])
+        .grain(5e-4, 1000.0, [0.0031, 0.0043, 0.0010], [0.0; 3])
+        .grain(5e-4, 1000.0, [0.0052, 0.0021, 0.0030], [0.0; 3])
+        .time(2.0e-4, 4.0e-3, 1.0, "dem_substeps = 4")
+        .case();
+    let mut sim = Simulation::new(&case, None).unwrap();
+    for _ in 0..sim.total_steps() {
+        if let Some(f) = sim.step_once() {
+            panic!("{f:?}");
+        }
+    }
+    let world = sim.world_mut();
+    let mut q = world.query::<(&ParticleId, &Position, &saltus::systems::components::Velocity, &FluidReaction)>();
+    let mut seen = 0;
+    for (id, x, v, r) in q.iter(world) {
+        if id.0 == 0 {
+            assert_eq!(x.0, Vec3::new(0.0031, 0.0043, 0.0010), "the buried grain has not moved");
+            assert_eq!((v.0, r.force), (Vec3::zeros(), Vec3::zeros()), "nothing acts on it, nothing returns");
+        } else {
+            assert!(r.force.x > 0.0 && v.0.x > 0.0, "the grain in the flow is carried: {:?}", r.force);
+        }
+        seen += 1;
+    }
+    assert_eq!(seen, 2);
+}
+
+#[test]
 fn a_resolved_fluid_fraction_runs_in_the_schedule_with_its_continuity_held() {
     // The thrown grains over a fixed one with `fluid_fraction = "resolved"`: the fixed grain's
     // volume in its cells, each pressure solve converged, and the filtered continuity
