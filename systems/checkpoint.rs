@@ -32,9 +32,27 @@ pub const FORMAT: u64 = 3;
 const HEADER: usize = 8 + 4 * 8;
 
 /// The digest of a case as far as a continuation depends on it: every key but `time.end` (a
-/// run may be extended), `output.path` and `description`.
+/// run may be extended), `output.path`, `description` and the thread counts (which give the
+/// same bits, tests/determinism.rs, so a continuation may use others).
 pub fn case_digest(case: &Case) -> u64 {
     let mut c = case.clone();
+    if let Some(k) = c.contacts.as_mut() {
+        k.threads = 0;
+    }
+    if let Some(les) = c.fluid.les.as_mut() {
+        les.threads = 0;
+    }
+    digest_but_end(c)
+}
+
+/// The digests a snapshot of `case` may carry: [`case_digest`]'s, and the one snapshots had
+/// before the thread counts left it (their own counts in it), so that a campaign's snapshots
+/// written then still continue.
+pub fn accepted_digests(case: &Case) -> [u64; 2] {
+    [case_digest(case), digest_but_end(case.clone())]
+}
+
+fn digest_but_end(mut c: Case) -> u64 {
     c.time.end = 0.0;
     c.output.path = None;
     c.description.clear();
@@ -169,8 +187,10 @@ pub fn save(world: &mut World, digest: u64, path: &Path) -> Result<(), String> {
     std::fs::rename(&tmp, path).map_err(fail)
 }
 
-/// The body of the snapshot file `bytes`, checked against the case's `digest`.
-pub(crate) fn checked_body(bytes: &[u8], digest: u64) -> Result<&[u8], String> {
+/// The body of the snapshot file `bytes`, checked against the case's `accepted` digests
+/// ([`accepted_digests`]).
+pub(crate) fn checked_body(bytes: &[u8], accepted: [u64; 2]) -> Result<&[u8], String> {
+    let digest = accepted[0];
     if bytes.len() < HEADER || &bytes[..8] != MAGIC {
         return Err("not a saltus snapshot (no SALTUSSN header)".into());
     }
@@ -179,9 +199,9 @@ pub(crate) fn checked_body(bytes: &[u8], digest: u64) -> Result<&[u8], String> {
     if format != FORMAT {
         return Err(format!("snapshot format {format}; this saltus reads format {FORMAT}"));
     }
-    if theirs != digest {
+    if !accepted.contains(&theirs) {
         return Err(format!(
-            "the snapshot was written by another case (digest {theirs:016x}, this case {digest:016x}): only time.end, output.path and description may change between a run and its continuation"
+            "the snapshot was written by another case (digest {theirs:016x}, this case {digest:016x}): only time.end, output.path, description and the thread counts may change between a run and its continuation"
         ));
     }
     let body = &bytes[HEADER..];
@@ -232,10 +252,11 @@ fn get_resource<T: Resource + Component<Mutability = Mutable> + Persist>(
     }
 }
 
-/// Restores the snapshot `bytes` into `world`, built from the case whose digest is `digest`.
-/// Returns the numbers of frames, and of frames of the whole field, the run had recorded.
-pub fn restore(world: &mut World, bytes: &[u8], digest: u64) -> Result<(u32, u32), String> {
-    let mut r = Reader::new(checked_body(bytes, digest)?);
+/// Restores the snapshot `bytes` into `world`, built from the case whose digests are
+/// `accepted` ([`accepted_digests`]). Returns the numbers of frames, and of frames of the whole
+/// field, the run had recorded.
+pub fn restore(world: &mut World, bytes: &[u8], accepted: [u64; 2]) -> Result<(u32, u32), String> {
+    let mut r = Reader::new(checked_body(bytes, accepted)?);
     r.tag("clock")?;
     let step = r.u64()?;
     let time = r.f64()?;

@@ -357,7 +357,7 @@ fn altered(bytes: &[u8], edits: &[(usize, u8, u8)], keep: u16) -> Vec<u8> {
 #[test]
 fn altered_snapshots_are_refused_or_resumed_never_a_panic() {
     let (case, good) = snapshot();
-    let digest = saltus::systems::checkpoint::case_digest(case);
+    let digests = saltus::systems::checkpoint::accepted_digests(case);
     let (refused, resumed) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
     let cases = (config().cases / 10).max(1);
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases, ..config() });
@@ -368,7 +368,7 @@ fn altered_snapshots_are_refused_or_resumed_never_a_panic() {
     let result = runner.run(&strategy, |(edits, keep)| {
         let bytes = altered(good, &edits, keep);
         let mut sim = Simulation::new(case, None).unwrap();
-        match saltus::systems::checkpoint::restore(sim.world_mut(), &bytes, digest) {
+        match saltus::systems::checkpoint::restore(sim.world_mut(), &bytes, digests) {
             Err(e) => {
                 prop_assert!(!e.is_empty());
                 prop_assert!(!(edits.is_empty() && keep == 1000), "the unaltered snapshot is refused: {e}");

@@ -51,8 +51,15 @@ fn state(sim: &mut Simulation, dir: &Path, name: &str) -> Vec<u8> {
     std::fs::read(path).unwrap()
 }
 
+/// The case on `threads` threads for its contacts and its flow (the same bits on any count).
+fn case_on(end: f64, threads: i64) -> Case {
+    scene(end, &[("contacts.threads", threads.into()), ("fluid.les.threads", threads.into())]).case()
+}
+
 #[test]
-fn run_of_2t_equals_run_of_t_resumed_for_t_to_the_bit() {
+fn run_of_2t_equals_run_of_t_resumed_for_t_on_other_threads_to_the_bit() {
+    // The continuation runs on two threads where the first part ran on one: a thread count is
+    // no part of the scene, so the snapshot accepts it and the bits are the same.
     let dir = scratch_dir("restart_lib");
     let mut whole = Simulation::new(&case(2.0 * T), None).unwrap();
     whole.run(|_| {}).unwrap();
@@ -67,7 +74,7 @@ fn run_of_2t_equals_run_of_t_resumed_for_t_to_the_bit() {
         .iter()
         .filter(|c| c.spring != saltus::math::Vec3::zeros())
         .count();
-    let mut second = Simulation::resume(&case(2.0 * T), &snapshot, None).unwrap();
+    let mut second = Simulation::resume(&case_on(2.0 * T, 2), &snapshot, None).unwrap();
     assert_eq!(second.clock().step, STEPS);
     second.run(|_| {}).unwrap();
 
