@@ -166,8 +166,8 @@ impl Simulation {
         }
         let bytes = std::fs::read(snapshot).map_err(|e| refuse(e.to_string()))?;
         // Checked before the output file is created, so a wrong snapshot costs nothing.
-        let body =
-            super::checkpoint::checked_body(&bytes, super::checkpoint::accepted_digests(case)).map_err(refuse)?;
+        let accepted = super::checkpoint::accepted_digests(case);
+        let body = super::checkpoint::checked_body(&bytes, accepted).map_err(refuse)?;
         let (step, time) = super::checkpoint::clock_of(body).map_err(refuse)?;
         if step >= case.step_count() {
             return Err(refuse(format!(
@@ -176,8 +176,7 @@ impl Simulation {
             )));
         }
         let mut sim = Simulation::new(case, output)?;
-        let frames = super::checkpoint::restore(&mut sim.world, &bytes, super::checkpoint::accepted_digests(case))
-            .map_err(refuse)?;
+        let frames = super::checkpoint::restore(&mut sim.world, &bytes, accepted).map_err(refuse)?;
         if let Some(mut rec) = sim.world.get_resource_mut::<Recorder>() {
             (rec.frames, rec.field_frames) = frames;
         }
