@@ -2,7 +2,11 @@
 //! near-bed table, one row per candidate of grid, box and kernel.
 //!
 //! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;=NAME] [--perturbation 0.15]
-//! [--fluid-step SECONDS] [--seed N]`
+//! [--fluid-step SECONDS] [--seed N] [--column CASE;CASE --damping none;van_driest;cebeci_chang]`
+//!
+//! With `--column`, the rows are those column cases (`cases/CASE.toml`, a mixing-length column
+//! over the same bed) with every grain fixed and one DEM step per fluid step, each with every
+//! damping of `--damping` (default: the case's own).
 //!
 //! Each candidate is `cases/saltation_les_mobile_t2.toml` with every grain fixed (the bed
 //! tiled across the span when the box is wider), started from the rough-wall log law over the
@@ -14,7 +18,7 @@
 //! bulk velocity over the last quarter against the rough-wall law's, and whether it is
 //! stationary (its trend over the last quarter within twice the trend's standard error).
 
-use saltus::case::{BottomKind, Case, ClosureKind, FluidFractionKind, InitialKind, LesSpec};
+use saltus::case::{BottomKind, Case, ClosureKind, DampingKind, FluidFractionKind, InitialKind, LesSpec};
 use saltus::fluid::LogLaw;
 use saltus::les::stationary::trend;
 use saltus::saltation::near_bed::compare_with_log_law;
@@ -261,6 +265,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut end, mut from, mut only, mut perturbation) = (12.0, 6.0, None::<Vec<String>>, None::<f64>);
     let (mut fluid_step, mut seed) = (None::<f64>, None::<u64>);
+    let (mut columns, mut dampings) = (None::<Vec<String>>, None::<Vec<String>>);
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let v = it.next().unwrap_or_else(|| panic!("{a} takes a value"));
@@ -272,6 +277,8 @@ fn main() {
             "--fluid-step" => fluid_step = Some(v.parse().expect("--fluid-step takes seconds")),
             // Another realisation: the initial perturbation's seed (`fluid.les.seed`).
             "--seed" => seed = Some(v.parse().expect("--seed takes an integer")),
+            "--column" => columns = Some(v.split(';').map(str::to_string).collect()),
+            "--damping" => dampings = Some(v.split(';').map(str::to_string).collect()),
             other => panic!("unknown argument {other}"),
         }
     }
@@ -284,8 +291,28 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     // `--only NAME` picks every candidate whose name holds NAME; `=NAME` the one named so.
     let picked = |c: &Candidate, n: &str| n.strip_prefix('=').map_or(c.name.contains(n), |exact| c.name == exact);
-    for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| picked(c, n)))) {
-        let mut case = frozen(&base, c, end, from);
+    let mut rows: Vec<(String, Case, bool)> = Vec::new();
+    if let Some(columns) = &columns {
+        for name in columns {
+            let path = format!("cases/{name}.toml");
+            let column = Case::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"));
+            let own = vec![String::new()];
+            for d in dampings.as_ref().unwrap_or(&own) {
+                let case = frozen_column(&column, d, end, from);
+                rows.push((
+                    format!("{name}{}", if d.is_empty() { String::new() } else { format!(", {d}") }),
+                    case,
+                    false,
+                ));
+            }
+        }
+    } else {
+        for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| picked(c, n)))) {
+            rows.push((c.name.to_string(), frozen(&base, c, end, from), c.wall));
+        }
+    }
+    for (name, mut case, wall_floor) in rows {
+        let c = Named { name: &name, wall: wall_floor };
         if let Some(dt) = fluid_step {
             case.time.step = dt;
         }
@@ -393,6 +420,37 @@ fn main() {
             trend_se,
         );
     }
+}
+
+/// What a row's report needs of its candidate.
+struct Named<'a> {
+    name: &'a str,
+    wall: bool,
+}
+
+/// The column case with every grain fixed, one DEM step per fluid step (nothing moves to
+/// resolve), and the damping `damping` (empty: its own).
+fn frozen_column(column: &Case, damping: &str, end: f64, from: f64) -> Case {
+    let mut case = column.clone();
+    case.particles.lattice = None;
+    case.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
+    case.statistics = None;
+    case.time.dem_substeps = 1;
+    case.time.coupling_substeps = 1;
+    case.time.end = end;
+    case.contacts.as_mut().expect("a bed's contacts").allow_large_step = true;
+    let les = case.fluid.les.as_mut().expect("a resolved flow");
+    les.damping = match damping {
+        "" => les.damping,
+        "none" => DampingKind::None,
+        "van_driest" => DampingKind::VanDriest,
+        "cebeci_chang" => DampingKind::CebeciChang,
+        other => panic!("--damping {other}: one of none, van_driest, cebeci_chang"),
+    };
+    les.statistics_from = from;
+    les.save = None;
+    les.profiles = None;
+    case
 }
 
 /// The candidate's frozen-bed flow case.

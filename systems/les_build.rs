@@ -2,7 +2,7 @@
 //! that the LES kernels know nothing of the case schema: grid, walls, closure, driving and
 //! the start field (at rest, laminar, perturbed, or loaded from a saved run).
 
-use saltus_kernels::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT};
+use saltus_kernels::les::closures::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, WALE_CONSTANT, WallDamping};
 use saltus_kernels::les::initial::{laminar_profile, perturbed, reichardt_u_plus};
 use saltus_kernels::les::{ChannelFlow, Closure, Driving, Grid, Wall, Walls};
 use saltus_scene::case::{ClosureKind, DampingKind, InitialKind, LesSpec, TopKind};
@@ -58,8 +58,9 @@ pub fn channel_flow(spec: &LesSpec, nu: f64) -> Result<ChannelFlow, String> {
         ClosureKind::Wale => Closure::Wale { constant: spec.closure_constant.unwrap_or(WALE_CONSTANT) },
         ClosureKind::MixingLength => Closure::MixingLength {
             packing: spec.packing.unwrap_or(f64::NAN),
-            viscous_length: match (spec.damping, spec.friction_velocity) {
-                (DampingKind::VanDriest, Some(u)) => Some(nu / u),
+            damping: match (spec.damping, spec.friction_velocity, spec.roughness) {
+                (DampingKind::VanDriest, Some(u), _) => Some(WallDamping::smooth(nu / u)),
+                (DampingKind::CebeciChang, Some(u), Some(ks)) => Some(WallDamping::sand(nu / u, ks)),
                 _ => None,
             },
         },

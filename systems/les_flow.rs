@@ -318,10 +318,10 @@ use saltus_kernels::les::interpolation::VelocityStencils as Stencils;
 /// ([`saltus_kernels::les::closures::mixing_lengths`]). A snapshot is taken between intervals,
 /// so a resumed run sets the lengths the uninterrupted one does without storing them.
 pub fn set_mixing_lengths(mut les: ResMut<LesFlow>, q: Query<(&Position, &Sphere), Spread>) {
-    let Closure::MixingLength { packing, viscous_length } = les.flow.closure else { return };
+    let Closure::MixingLength { packing, damping } = les.flow.closure else { return };
     let g = &les.flow.grid;
     let eps = level_fractions(g, q.iter().map(|(x, s)| (x.0.z, 0.5 * s.diameter)));
-    let lengths = mixing_lengths(&eps, &g.z_faces, packing, viscous_length);
+    let lengths = mixing_lengths(&eps, &g.z_faces, packing, damping);
     les.flow.set_mixing_lengths(lengths);
 }
 

@@ -338,6 +338,13 @@ const MISTAKES: &[Mistake] = &[
         "bulk_velocity = 0.3\ndamping = \"van_driest\"",
         "fluid.les.damping",
     ),
+    m(
+        "cebeci_chang_damping_over_a_zero_roughness",
+        COLUMN,
+        "roughness = 1.25e-3                 # m, ks = 2.5 D, for the starting profile only",
+        "roughness = 0.0\ndamping = \"cebeci_chang\"",
+        "fluid.les.damping",
+    ),
     m("damping_unknown", COLUMN, "packing = 0.585", "packing = 0.585\ndamping = \"wolfshtein\"", "damping"),
     // Beyond this machine's memory, refused before anything is allocated.
     m("les_grid_beyond_memory", LES, "cells = [32, 16, 24]", "cells = [1024, 1024, 1024]", "fluid.les.cells"),

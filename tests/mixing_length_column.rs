@@ -6,6 +6,8 @@
 mod common;
 
 use common::scene::Scene;
+use saltus::fluid::LogLaw;
+use saltus::saltation::near_bed::compare_with_log_law;
 use saltus::systems::components::{Fixed, FluidReaction};
 use saltus::systems::les_flow::LesFlow;
 use saltus::systems::run::Simulation;
@@ -186,4 +188,44 @@ fn with_van_driests_damping_the_column_over_a_smooth_floor_gives_the_law_of_the_
         }
     }
     assert!(checked >= 8, "{checked} levels checked");
+}
+
+#[test]
+fn damped_as_over_nikuradses_sand_the_column_over_the_frozen_sand_bed_carries_the_rough_wall_laws_flow() {
+    // The T* = 4 column of cases/saltation_column_sand_mobile_t4.toml (ks+ = 44, Cebeci &
+    // Chang's shift 5.9 wall units) with every grain fixed and one DEM step per fluid step,
+    // 12 s from the rough-wall law, its profile over the last 6 s against the law of ks = 2.5 D
+    // over the case's zero plane between 1 D above it and 0.2 of the depth. The bulk velocity
+    // is the law's within 5 % and the profile within 10 % rms, the slope within 15 % of u*
+    // (measured 1.027, 8.4 %, 1.107; the undamped length gives 0.80 and 21.9 %, van Driest's
+    // smooth-wall damping 1.125 and 21.0 %: docs/validation/near-bed-flow.md).
+    let mut case = Scene::committed("saltation_column_sand_mobile_t4", &[("time.end", END.into())]).case();
+    case.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
+    case.statistics = None;
+    case.time.dem_substeps = 1;
+    case.time.coupling_substeps = 1;
+    case.contacts.as_mut().unwrap().allow_large_step = true;
+    let les = case.fluid.les.as_mut().unwrap();
+    les.statistics_from = 0.5 * END;
+    let (u_star, zp, ks, h) = (les.friction_velocity.unwrap(), les.zero_plane.unwrap(), 2.5 * D, les.size[2]);
+    let mut sim = Simulation::new(&case, None).unwrap();
+    while sim.clock().time < END - 1e-9 {
+        if let Some(f) = sim.step_once() {
+            panic!("{f:?}");
+        }
+    }
+    let lf = sim.world().resource::<LesFlow>();
+    let m = lf.statistics.means(&lf.flow).expect("profiles sampled");
+    let fit = compare_with_log_law(&m.z, &m.u, zp, [D, 0.2 * (h - zp)], u_star, ks, NU).expect("levels in range");
+    let law = LogLaw::rough_wall(u_star, ks, zp, NU).mean_over(lf.flow.grid.floor() - zp, h - zp);
+    let bulk = lf.flow.bulk_velocity();
+    println!(
+        "bulk {bulk:.4} m/s against the law's {law:.4}; slope {:.3} u*, ks {:.2} D, rms {:.1} %",
+        fit.fitted_friction_velocity / u_star,
+        fit.fitted_roughness / D,
+        100.0 * fit.rms_deviation
+    );
+    assert!((bulk / law - 1.0).abs() < 0.05, "bulk {bulk} against {law}");
+    assert!(fit.rms_deviation < 0.10, "{fit:?}");
+    assert!((fit.fitted_friction_velocity / u_star - 1.0).abs() < 0.15, "{fit:?}");
 }

@@ -20,10 +20,10 @@ pub(super) const KEYS: &[Key] = &[
     Key { name: "`fluid.les.friction_velocity`", unit: "m/s", default: "one of the two", allowed: "> 0", meaning: "drive by the mean pressure gradient rho u*²/h (h: height above the zero plane, or half-height when closed)" },
     Key { name: "`fluid.les.bulk_velocity`", unit: "m/s", default: "one of the two", allowed: "> 0", meaning: "drive by holding the bulk velocity" },
     Key { name: "`fluid.les.zero_plane`", unit: "m", default: "absent (the wall at z = 0)", allowed: "0 to half the height; open channels", meaning: "a bed's zero plane: the gradient rho u*²/(h − zero_plane) gives it the stress rho u*²" },
-    Key { name: "`fluid.les.roughness`", unit: "m", default: "absent", allowed: "0 to half the height", meaning: r#"the bed's equivalent sand roughness ks, for `initial = "rough_wall"` and `bottom = "rough_wall"` (> 0 there)"# },
+    Key { name: "`fluid.les.roughness`", unit: "m", default: "absent", allowed: "0 to half the height", meaning: r#"the bed's equivalent sand roughness ks, for `initial = "rough_wall"`, `bottom = "rough_wall"` and `damping = "cebeci_chang"` (> 0 there)"# },
     Key { name: "`fluid.les.closure`", unit: "–", default: r#"`"wale"`"#, allowed: r#"`"wale"`, `"smagorinsky"`, `"mixing_length"`, `"none"`"#, meaning: "subgrid model (`none`: DNS); `mixing_length`: Prandtl's length grown through the grains' plane-averaged solid fraction (Li & Sawamoto 1995), for a column of 1 x 1 cells across (the flow averaged over the bed: no eddies resolved)" },
     Key { name: "`fluid.les.packing`", unit: "–", default: r#"required with `closure = "mixing_length"`"#, allowed: "0.3 to 0.74", meaning: "the packing fraction of the bed at rest: the mixing length grows where a level's solid fraction falls below it" },
-    Key { name: "`fluid.les.damping`", unit: "–", default: r#"`"none"`"#, allowed: r#"`"none"`, `"van_driest"`; with `closure = "mixing_length"` and `friction_velocity`"#, meaning: "the mixing length damped near the bed as near a smooth wall, `1 - exp(-y+/26)` over the grains' own zero plane in the driving's wall units (van Driest 1956): the viscous sublayer of a transitional bed (u* D / nu < 70); `none`: fully rough; see docs/validation/mobile-bed-family.md" },
+    Key { name: "`fluid.les.damping`", unit: "–", default: r#"`"none"`"#, allowed: r#"`"none"`, `"van_driest"`, `"cebeci_chang"`; with `closure = "mixing_length"` and `friction_velocity` (`cebeci_chang`: and `roughness`)"#, meaning: "the mixing length damped near the bed, `1 - exp(-(y+ + Δy+)/26)` over the grains' own zero plane in the driving's wall units: `van_driest` as near a smooth wall (Δy+ = 0, van Driest 1956), `cebeci_chang` with the damping's wall shifted down by Cebeci & Chang's (1978) fit of Nikuradse's sand, `Δy+ = 0.9 (sqrt(ks+) - ks+ exp(-ks+/6))` of `roughness` (the smooth-rough transition, u* D / nu < 70); `none`: fully rough; see docs/validation/mobile-bed-family.md" },
     Key { name: "`fluid.les.closure_constant`", unit: "–", default: "`0.325` (WALE), `0.1` (Smagorinsky)", allowed: "1e-6 to 1", meaning: "C_w or C_s" },
     Key { name: "`fluid.les.wake_length`", unit: "m", default: "absent (off)", allowed: "> 0 to half the height; two-way coupling", meaning: "the grains' drag work feeds subgrid wakes of this size (the grain diameter): eddy viscosity C_k l (P l / C_eps)^(1/3), Deardorff's constants (Shaw & Schumann 1992); see docs/validation/near-bed-flow.md" },
     Key { name: "`fluid.les.fluid_fraction`", unit: "–", default: r#"`"none"`"#, allowed: r#"`"none"`, `"plane_averaged"`, `"resolved"`; not with `bottom = "rough_wall"`"#, meaning: "`plane_averaged`: the volume-filtered equations (continuity div(eps u) = 0, the momentum's vertical fluxes weighted by eps, the grains' reaction per unit fluid mass) with the fixed grains' fluid fraction averaged over each plane; `resolved`: the same with each cell's fraction and every flux weighted, the pressure by a conjugate gradient (one process only); see docs/validation/near-bed-flow.md" },
@@ -106,6 +106,9 @@ pub enum DampingKind {
     None,
     /// Van Driest's damping in the driving's wall units over the grains' zero plane.
     VanDriest,
+    /// The same with its wall shifted down under the sand roughness `roughness` (Cebeci &
+    /// Chang 1978, fitted to Nikuradse's sand).
+    CebeciChang,
 }
 
 /// Whether the grains act back on the flow.
@@ -351,15 +354,14 @@ pub(super) fn les_checks(c: &mut Checks, les: &LesSpec, domain: &DomainSpec) {
         (_, Some(p)) => c.fail(key("packing"), p, "absent unless closure = \"mixing_length\""),
         (_, None) => {}
     }
-    if les.damping == DampingKind::VanDriest {
+    if les.damping != DampingKind::None {
+        let name = if les.damping == DampingKind::VanDriest { "\"van_driest\"" } else { "\"cebeci_chang\"" };
         if les.closure != ClosureKind::MixingLength {
-            c.fail(
-                key("damping"),
-                "\"van_driest\"",
-                "given with closure = \"mixing_length\" (the LES closures damp their own)",
-            );
+            c.fail(key("damping"), name, "given with closure = \"mixing_length\" (the LES closures damp their own)");
         } else if les.friction_velocity.is_none() {
-            c.fail(key("damping"), "\"van_driest\"", "given with fluid.les.friction_velocity [m/s] (its wall units)");
+            c.fail(key("damping"), name, "given with fluid.les.friction_velocity [m/s] (its wall units)");
+        } else if les.damping == DampingKind::CebeciChang && les.roughness.is_none_or(|ks| ks <= 0.0) {
+            c.fail(key("damping"), name, "given with fluid.les.roughness [m] > 0 (the sand's ks)");
         }
     }
     if let Some(k) = les.closure_constant {

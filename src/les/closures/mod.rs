@@ -6,7 +6,9 @@ mod smagorinsky;
 mod wakes;
 mod wale;
 
-pub use mixing_length::{MIXING_LENGTH_A_PLUS, mixing_length_viscosity, mixing_lengths, van_driest_factor};
+pub use mixing_length::{
+    MIXING_LENGTH_A_PLUS, WallDamping, mixing_length_viscosity, mixing_lengths, rough_wall_shift, van_driest_factor,
+};
 pub use smagorinsky::{SMAGORINSKY_CONSTANT, VAN_DRIEST_A_PLUS, smagorinsky_rough_wall, smagorinsky_van_driest};
 pub use wakes::{WAKE_C_EPS, WAKE_C_K, wake_viscosity};
 pub use wale::{WALE_CONSTANT, wale};
@@ -29,9 +31,9 @@ pub enum Closure {
     Wale { constant: f64 },
     /// Prandtl's mixing length grown through a bed of grains of packing `packing` [-], for a
     /// flow averaged over the bed's area ([`mixing_lengths`]); each level's length is the
-    /// flow's [`super::ChannelFlow::mixing_lengths`]; damped by van Driest's factor in the
-    /// wall units of `viscous_length` (`nu / u*` [m]) where given.
-    MixingLength { packing: f64, viscous_length: Option<f64> },
+    /// flow's [`super::ChannelFlow::mixing_lengths`]; damped next to the bed where `damping`
+    /// is given.
+    MixingLength { packing: f64, damping: Option<WallDamping> },
 }
 
 /// Filter width `(dx dy dz)^(1/3)` of layer k [m] (Deardorff 1970).
