@@ -440,6 +440,13 @@ fn frozen_column(column: &Case, damping: &str, end: f64, from: f64) -> Case {
     case.time.end = end;
     case.contacts.as_mut().expect("a bed's contacts").allow_large_step = true;
     let les = case.fluid.les.as_mut().expect("a resolved flow");
+    // The rows compare about the first poured bed's zero plane and top (the constants above).
+    assert!(
+        les.zero_plane.is_some_and(|z| (z - ZERO_PLANE).abs() < 1e-9),
+        "--column {}: its zero plane {:?} m is not the bed's {ZERO_PLANE} m this bench compares about",
+        column.name,
+        les.zero_plane
+    );
     les.damping = match damping {
         "" => les.damping,
         "none" => DampingKind::None,
