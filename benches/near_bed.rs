@@ -312,7 +312,6 @@ fn main() {
         }
     }
     for (name, mut case, wall_floor) in rows {
-        let c = Named { name: &name, wall: wall_floor };
         if let Some(dt) = fluid_step {
             case.time.step = dt;
         }
@@ -324,11 +323,11 @@ fn main() {
         }
         let les = case.fluid.les.clone().expect("a resolved flow");
         let began = std::time::Instant::now();
-        let mut sim = Simulation::new(&case, None).unwrap_or_else(|e| panic!("{}: {e}", c.name));
+        let mut sim = Simulation::new(&case, None).unwrap_or_else(|e| panic!("{}: {e}", name));
         let mut bulk = Vec::new();
         while sim.clock().time < end - 1e-9 {
             if let Some(f) = sim.step_once() {
-                panic!("{}: {f:?}", c.name);
+                panic!("{}: {f:?}", name);
             }
             bulk.push((sim.clock().time, sim.world().resource::<LesFlow>().flow.bulk_velocity()));
         }
@@ -339,7 +338,7 @@ fn main() {
             let w = &lf.flow.pressure_work;
             eprintln!(
                 "{}: the last pressure solve took {} iterations to a relative residual {:.1e}; cells' fractions from {:.3}",
-                c.name,
+                name,
                 w.iterations,
                 w.relative_residual,
                 r.centres.iter().cloned().fold(1.0, f64::min)
@@ -351,7 +350,7 @@ fn main() {
                 .filter(|&k| e.centres[k] < 1.0)
                 .map(|k| format!("{:.2} mm {:.3}", g.z_centre(k) * 1e3, e.centres[k]))
                 .collect();
-            eprintln!("{}: fluid fraction at the levels {}", c.name, levels.join(", "));
+            eprintln!("{}: fluid fraction at the levels {}", name, levels.join(", "));
         }
         // The first sample of each whole second, whatever the fluid step.
         let mut second = -1i64;
@@ -363,7 +362,7 @@ fn main() {
             })
             .map(|(t, u)| format!("{t:.0} s {u:.3}"))
             .collect();
-        eprintln!("{}: bulk velocity [m/s] {}", c.name, history.join(", "));
+        eprintln!("{}: bulk velocity [m/s] {}", name, history.join(", "));
         let m = lf.statistics.means(&lf.flow).expect("profiles sampled");
         let u_star = les.friction_velocity.expect("driven by u*");
         let h = les.size[2];
@@ -384,11 +383,11 @@ fn main() {
                 )
             })
             .collect();
-        eprintln!("{}: stress resolved / subgrid / viscous of the total {}", c.name, partition.join(", "));
+        eprintln!("{}: stress resolved / subgrid / viscous of the total {}", name, partition.join(", "));
         let range = [D, 0.2 * (h - ZERO_PLANE)];
         let fit = compare_with_log_law(&m.z, &m.u, ZERO_PLANE, range, u_star, KS, nu).expect("levels in range");
         // Over the wall model no grain's drag is in the flow: the zero plane is the floor's.
-        let drag_plane = if c.wall {
+        let drag_plane = if wall_floor {
             ZERO_PLANE
         } else {
             let n = lf.flow.grid.n[2];
@@ -405,7 +404,7 @@ fn main() {
         let (mean, trend, trend_se) = (t.mean, t.change, t.change_error);
         println!(
             "| {} | {} | {:.3} | {:.2} | {:.1} % | {:.3} | {:.3}, {:.2}, {:.1} % | {mean:.4} | {:.4} | {} ({:+.1e} ± {:.1e} m/s over the quarter) | {wall:.0} |",
-            c.name,
+            name,
             fit.levels,
             fit.fitted_friction_velocity / u_star,
             fit.fitted_roughness / D,
@@ -422,20 +421,10 @@ fn main() {
     }
 }
 
-/// What a row's report needs of its candidate.
-struct Named<'a> {
-    name: &'a str,
-    wall: bool,
-}
-
 /// The column case with every grain fixed, one DEM step per fluid step (nothing moves to
 /// resolve), and the damping `damping` (empty: its own).
 fn frozen_column(column: &Case, damping: &str, end: f64, from: f64) -> Case {
-    let mut case = column.clone();
-    case.particles.lattice = None;
-    case.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
-    case.statistics = None;
-    case.time.dem_substeps = 1;
+    let mut case = column.bed_alone();
     case.time.coupling_substeps = 1;
     case.time.end = end;
     case.contacts.as_mut().expect("a bed's contacts").allow_large_step = true;

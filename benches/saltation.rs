@@ -112,14 +112,10 @@ fn main() {
         }
         if case.fluid.les.is_some() {
             let saved = out.join(format!("{}.flow.les", case.name)).display().to_string();
-            let mut flow = case.clone();
-            flow.name = format!("{}_flow", case.name);
             // The bed frozen and the released grains left out: the flow develops over the bed.
-            flow.particles.lattice = None;
-            flow.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
-            flow.statistics = None;
+            let mut flow = case.bed_alone();
+            flow.name = format!("{}_flow", case.name);
             flow.time.end = spin_up.max(spin_up_max);
-            flow.time.dem_substeps = 1;
             // No moving grains: the fluid step is bounded only by the flow's Courant number, which
             // the LES keeps by taking several steps per fluid step where it must.
             flow.time.step = 4.0 * case.time.step;

@@ -199,10 +199,7 @@ fn damped_as_over_nikuradses_sand_the_column_over_the_frozen_sand_bed_carries_th
     // is the law's within 5 % and the profile within 10 % rms, the slope within 15 % of u*
     // (measured 1.027, 8.4 %, 1.107; the undamped length gives 0.80 and 21.9 %, van Driest's
     // smooth-wall damping 1.125 and 21.0 %: docs/validation/near-bed-flow.md).
-    let mut case = Scene::committed("saltation_column_sand_mobile_t4", &[("time.end", END.into())]).case();
-    case.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
-    case.statistics = None;
-    case.time.dem_substeps = 1;
+    let mut case = Scene::committed("saltation_column_sand_mobile_t4", &[("time.end", END.into())]).case().bed_alone();
     case.time.coupling_substeps = 1;
     case.contacts.as_mut().unwrap().allow_large_step = true;
     let les = case.fluid.les.as_mut().unwrap();

@@ -106,6 +106,18 @@ impl Case {
         }
     }
 
+    /// The case's flow over its bed alone: every grain of the bed fixed, the released grains
+    /// (the lattice) left out, no statistics, one DEM step per fluid step (nothing moves for
+    /// the DEM to resolve). How a flow is developed over, or measured above, a frozen bed.
+    pub fn bed_alone(&self) -> Case {
+        let mut case = self.clone();
+        case.particles.lattice = None;
+        case.particles.loaded_bed.iter_mut().for_each(|g| g.fixed = true);
+        case.statistics = None;
+        case.time.dem_substeps = 1;
+        case
+    }
+
     /// The embedded default case.
     pub fn default_case() -> Case {
         Case::from_toml_str(DEFAULT_CASE, DEFAULT_CASE_ORIGIN).expect("the embedded default case is valid")
