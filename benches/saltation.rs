@@ -5,12 +5,14 @@
 //!
 //! `cargo bench --bench saltation -- [--family all|loglaw_hex|loglaw_mobile|les_hex|les_mobile|les_wall_mobile|column_mobile|column_damped_mobile|column_sand_mobile|column_surface_mobile]
 //!  [--stages 0.5,1,2,3,4] [--ablate 2] [--ablations lift,basset,...] [--end S] [--start S]
-//!  [--spin-up S] [--threads N] [--seed N] [--checkpoint-every S] [--resume] [--flows-only]`
+//!  [--spin-up S] [--threads N] [--seed N] [--checkpoint-every S] [--resume] [--flows-only] [--ablations-only]`
 //!
 //! Without options, the full sweep: every family at its stages with its ablations (`FAMILIES`);
 //! `--stages` and `--ablate` replace a family's own lists (an empty `--ablate ""`: none);
 //! `--ablations` runs only the ablations named (`wet_restitution` alone: the supplement's own
-//! configuration, the dry restitution, beside ours).
+//! configuration, the dry restitution, beside ours); `--ablations-only` leaves out an ablated
+//! stage's own run (its summary from an earlier sitting stands), so a second realisation of an
+//! ablation costs one run, not two.
 //! `--end` and `--start` override the cases' `time.end` and `statistics.start` (shorter runs for
 //! a first look; the cases' own values for the record). `--seed N` replaces the resolved flow's
 //! seed (`fluid.les.seed`, its initial perturbation) and adds `_seedN` to every run's name: a
@@ -56,9 +58,14 @@ fn main() {
     let (mut end, mut start, mut threads, mut spin_up, mut spin_up_max) =
         (None::<f64>, None::<f64>, 2usize, 3.0_f64, 30.0_f64);
     let (mut seed, mut checkpoint_every, mut resume, mut flows_only) = (None::<u64>, None::<f64>, false, false);
+    let mut ablations_only = false;
     let mut it = args.iter();
-    // Every option takes one value but `--resume` and `--flows-only`.
+    // Every option takes one value but `--resume`, `--flows-only` and `--ablations-only`.
     while let Some(a) = it.next() {
+        if a == "--ablations-only" {
+            ablations_only = true;
+            continue;
+        }
         if a == "--resume" {
             resume = true;
             continue;
@@ -145,7 +152,9 @@ fn main() {
                 jobs.push(c);
             }
         }
-        jobs.push(case);
+        if !(ablated && ablations_only) {
+            jobs.push(case);
+        }
     }
     // Each stage's flow first, then the runs that start from it.
     on_threads(threads, flows, |case| {

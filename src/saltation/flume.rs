@@ -56,6 +56,21 @@ pub fn wong_parker(theta: f64) -> f64 {
     3.97 * (theta - 0.0495).max(0.0).powf(1.5)
 }
 
+/// Pähtz & Durán (2020, Phys. Rev. Lett. 124:168001) transport rate from granular physics,
+/// `q* = 2 sqrt(theta_t) / (kappa mu_b) (theta - theta_t) [1 + c_M / mu_b (theta - theta_t)]`
+/// with kappa = 0.4, the bed friction coefficient mu_b = 0.63 and c_M = 1.7, zero below the
+/// threshold `theta_t`: linear in the excess near the threshold (the transported grains'
+/// energy dissipated by drag and lasting contacts), quadratic far above it (collisions). Its
+/// constants come from grain-scale simulations, not from a fit to flume rates; its authors set
+/// it against bedload in water and saltation in air. Its `theta_t` is the threshold below
+/// which transport stops; the report takes the Soulsby–Whitehouse threshold of the run's
+/// grains for it, as for the other relations.
+pub fn pahtz_duran(theta: f64, theta_t: f64) -> f64 {
+    let (kappa, mu_b, c_m) = (0.4, 0.63, 1.7);
+    let excess = (theta - theta_t).max(0.0);
+    2.0 * theta_t.max(0.0).sqrt() / (kappa * mu_b) * excess * (1.0 + c_m / mu_b * excess)
+}
+
 /// Einstein number `q* = q_s / sqrt(R g D^3)`; q_s [m^2/s] (grain volume per unit width and time).
 pub fn einstein_number(q_s: f64, submerged_specific_gravity: f64, g: f64, diameter: f64) -> f64 {
     q_s / (submerged_specific_gravity * g * diameter.powi(3)).sqrt()
@@ -100,6 +115,20 @@ mod tests {
         assert!((meyer_peter_muller(0.147) - 8.0 * 0.1f64.powf(1.5)).abs() < 1e-15);
         assert_eq!((meyer_peter_muller(0.04), wong_parker(0.049)), (0.0, 0.0));
         assert!((wong_parker(0.1495) - 3.97e-1 * 0.1f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pahtz_duran_rate_is_linear_near_its_threshold_and_quadratic_far_above() {
+        assert_eq!(pahtz_duran(0.02, 0.03), 0.0);
+        // By hand at theta_t = 0.0308 (0.5 mm quartz) and T* = 2: 2 sqrt(0.0308) / 0.252
+        // x 0.0616 x (1 + 1.7 x 0.0616 / 0.63) = 0.100061.
+        assert!((pahtz_duran(3.0 * 0.0308, 0.0308) - 0.100061).abs() < 1e-6, "{}", pahtz_duran(0.0924, 0.0308));
+        // Near the threshold the slope is 2 sqrt(theta_t) / (kappa mu_b).
+        let slope = pahtz_duran(0.0308 + 1e-9, 0.0308) / 1e-9;
+        assert!((slope / (2.0 * 0.0308f64.sqrt() / 0.252) - 1.0).abs() < 1e-6, "{slope}");
+        // Far above it the quadratic term: q* / excess^2 -> 2 sqrt(theta_t) c_M / (kappa mu_b^2).
+        let far = pahtz_duran(1e4, 0.0308) / (1e4f64 - 0.0308).powi(2);
+        assert!((far / (2.0 * 0.0308f64.sqrt() * 1.7 / (0.4 * 0.63 * 0.63)) - 1.0).abs() < 1e-4, "{far}");
     }
 
     #[test]

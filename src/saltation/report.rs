@@ -1,9 +1,9 @@
 //! `saltus report`: saltation summaries against the flume record, as a Markdown table and SVG
 //! plots. Hop heights, lengths and velocities are set against the Sklar & Dietrich (2004) fits
 //! and their factor-2 band at the stage their threshold (theta_c = 0.03) gives; the transport
-//! rate against Meyer-Peter & Müller and Wong & Parker at the run's Shields number.
+//! rate against Meyer-Peter & Müller, Wong & Parker and Pähtz & Durán at the run's Shields number.
 
-use super::flume::{SklarDietrich, lajeunesse_velocity, meyer_peter_muller, wong_parker};
+use super::flume::{SklarDietrich, lajeunesse_velocity, meyer_peter_muller, pahtz_duran, wong_parker};
 use super::summary::{Stat, Summary};
 use crate::plot::{Axis, Chart, Figure, Series};
 
@@ -49,17 +49,19 @@ pub fn markdown(runs: &[Summary]) -> String {
            compilation used (theta_c = 0.03), and `ratio` is ours over the fit (their data scatter by \
            about a factor 2). Hs (centroid) is the highest centre above the resting centre level; \
            Hs (bottom) the highest bottom above the tops of the bed grains. q* is compared with \
-           Meyer-Peter & Müller (1948) and Wong & Parker (2006) at the run's theta. The q* drift is the \
+           Meyer-Peter & Müller (1948) and Wong & Parker (2006) at the run's theta, both fitted to gravel \
+           flumes, and with Pähtz & Durán (2020, from grain-scale simulations, its threshold taken as \
+           the Soulsby–Whitehouse one; P&D). The q* drift is the \
            change of a least-squares line through q*'s batch means from the first batch to the last: \
            beyond twice its error the rate had not settled after the grains' release.\n\n";
-    md += "| case | theta | T*_SW | T*_SD | hops | Hs/D centroid | Hs/D bottom | S&D Hs/D | ratio | Ls/D | S&D Ls/D | ratio | Up | S&D Up | ratio | q* | MPM | W&P |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "| case | theta | T*_SW | T*_SD | hops | Hs/D centroid | Hs/D bottom | S&D Hs/D | ratio | Ls/D | S&D Ls/D | ratio | Up | S&D Up | ratio | q* | MPM | W&P | P&D |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for r in runs {
         let theta = r.shields.unwrap_or(f64::NAN);
         let t_sd = r.transport_stage_comparison.unwrap_or(f64::NAN);
         let fit = SklarDietrich::at(t_sd);
         md += &format!(
-            "| {} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {:.2} | {} | {} | {:.2} | {} | {} | {:.2} | {} | {} | {:.4} | {:.4} |\n",
+            "| {} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {:.2} | {} | {} | {:.2} | {} | {} | {:.2} | {} | {} | {:.4} | {:.4} | {:.4} |\n",
             r.scene.case,
             theta,
             r.transport_stage.unwrap_or(f64::NAN),
@@ -78,6 +80,7 @@ pub fn markdown(runs: &[Summary]) -> String {
             cell_small(&r.einstein_number),
             meyer_peter_muller(theta),
             wong_parker(theta),
+            pahtz_duran(theta, r.theta_c_soulsby_whitehouse),
         );
     }
     md += "\n| case | moving / fixed grains | averaged over [s] | bounces | take-off angle [deg] | impact angle [deg] | hop duration [s] | q_s (flux) [m²/s] | q_s (face) [m²/s] | q* drift across window | run time [s] |\n";
@@ -207,9 +210,14 @@ pub fn plots(runs: &[Summary]) -> Vec<(&'static str, Figure)> {
             }),
         ),
     ];
-    let q = Chart::new("Bedload transport rate", theta_axis(), Axis::linear("q* = q_s / sqrt(R g D^3)"))
+    let mut q = Chart::new("Bedload transport rate", theta_axis(), Axis::linear("q* = q_s / sqrt(R g D^3)"))
         .curve("Meyer-Peter & Müller (1948)", meyer_peter_muller, Some(2.0))
         .curve("Wong & Parker (2006)", wong_parker, None);
+    if let Some(first) = runs.first() {
+        // The threshold of the first run's grains, as for the moving grains' relation below.
+        let theta_t = first.theta_c_soulsby_whitehouse;
+        q = q.curve("Pähtz & Durán (2020)", move |theta: f64| pahtz_duran(theta, theta_t), None);
+    }
     let shields = |r: &Summary| r.shields.unwrap_or(f64::NAN);
     charts.push((
         "transport",
