@@ -19,7 +19,6 @@
 use saltus::systems::contacts::{CellList, ContactModel};
 use saltus::systems::run::Simulation;
 use saltus::systems::stage_times::StageTimes;
-use std::path::Path;
 use std::time::Instant;
 
 #[path = "support/dem_scene.rs"]

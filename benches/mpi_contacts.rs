@@ -8,7 +8,8 @@
 //! the exchange after it, the latter apart in the steps that send the ghosts again and those
 //! that rebuild (each including the wait for the slower rank), the former split into the step's
 //! reduction (where that wait falls), reading the sent grains, the messages and writing the
-//! ghosts.
+//! ghosts; and how many grains' entities each rank holds (rank 0 the whole scene, the others
+//! their own and their ghosts).
 //!
 //! Run: `tests/mpi --bench [N ...] [--steps S] [--repeat R]` (defaults N = 10000 50000, S = 2000,
 //! R = 3); the peers' states first, by `python3 ../shared/peers/run.py --dem N ...`.
@@ -67,10 +68,11 @@ fn main() {
                     "{workload:<8} N = {grains:>6}, one process:          {best:.3e} particle-steps per wall-second (fastest of {repeat}, {steps} steps)"
                 );
             }
-            let (mut best, mut split) = (0.0f64, [0.0f64; 8]);
+            let (mut best, mut split) = (0.0f64, [0.0f64; 9]);
             for _ in 0..repeat {
                 let mut sim = Simulation::new(&case, None).expect("the benchmark's case builds");
-                let mut ranks = Ranks::new(sim.world_mut(), world.duplicate(), size, 1).expect("the scene is shared");
+                let mut ranks =
+                    Ranks::new(sim.world_mut(), &case, world.duplicate(), size, 1).expect("the scene is shared");
                 world.barrier();
                 let began = Instant::now();
                 // Where a rank's time goes: its schedule's step, and the exchange after it
@@ -95,18 +97,30 @@ fn main() {
                 if rate > best {
                     let t = ranks.replay_times;
                     let counts = (ranks.rebuilds - before) as f64;
-                    (best, split) =
-                        (rate, [here - exchange, replays, rebuilding, counts, t.reduce, t.read, t.messages, t.write]);
+                    (best, split) = (
+                        rate,
+                        [
+                            here - exchange,
+                            replays,
+                            rebuilding,
+                            counts,
+                            t.reduce,
+                            t.read,
+                            t.messages,
+                            t.write,
+                            ranks.grains_held() as f64,
+                        ],
+                    );
                 }
             }
-            let mut splits = vec![0.0f64; 8 * size];
+            let mut splits = vec![0.0f64; 9 * size];
             world.all_gather_into(&split[..], &mut splits[..]);
             if rank == 0 {
                 let per_rank: Vec<String> = splits
-                    .chunks(8)
+                    .chunks(9)
                     .map(|s| {
                         format!(
-                            "step {:.2} s + exchange {:.2} s ({:.2} s sending ghosts again: reduction {:.2}, reading {:.2}, messages {:.2}, writing {:.2}; {:.2} s in {} rebuilds)",
+                            "step {:.2} s + exchange {:.2} s ({:.2} s sending ghosts again: reduction {:.2}, reading {:.2}, messages {:.2}, writing {:.2}; {:.2} s in {} rebuilds; {} grains' entities held)",
                             s[0],
                             s[1] + s[2],
                             s[1],
@@ -115,7 +129,8 @@ fn main() {
                             s[6],
                             s[7],
                             s[2],
-                            s[3]
+                            s[3],
+                            s[8]
                         )
                     })
                     .collect();

@@ -9,6 +9,7 @@ use crate::forces::registry;
 use bevy_ecs::prelude::*;
 use saltus_kernels::contact::{ContactLaw, ElasticMaterial};
 use saltus_kernels::math::{sphere_volume, vec3};
+use saltus_scene::bed::GrainSpec;
 use saltus_scene::case::{Case, ContactsSpec, Detection, FluidKind};
 
 /// The contact law and walls of a case.
@@ -76,6 +77,54 @@ fn surface_scene(
     SurfaceScene::new(&shapes, models, &moving, periodic)
 }
 
+/// Spawns grain `id` of `case` as `g` gives it, with the components the case's forces and
+/// coupling need and nothing else; the world's resources must be in place (`populate`). An MPI
+/// rank spawns so the grains that come into its reach during a run, then writes their records.
+pub fn spawn_grain(world: &mut World, case: &Case, id: u32, g: &GrainSpec) -> Entity {
+    let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == FluidKind::Les);
+    let two_way = les.is_some_and(|s| s.coupling == saltus_scene::case::CouplingKind::TwoWay);
+    let bed_is_wall = les.is_some_and(|s| s.bed_is_wall());
+    let forces = &case.forces;
+    let periodic = *world.resource::<Periodic>();
+    let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };
+    let mut e = world.spawn((
+        ParticleId(id),
+        sphere,
+        Position(periodic.wrap(vec3(g.position))),
+        Velocity(vec3(g.velocity)),
+        Spin(vec3(g.spin)),
+        Force::default(),
+        Torque::default(),
+    ));
+    if g.fixed {
+        // A bed grain never moves: it needs the fluid only to return its drag to a
+        // two-way coupled flow, and nothing else (no history, lift, added mass or spin).
+        e.insert(Fixed);
+        if let (true, false, Some(drag)) = (two_way, bed_is_wall, &forces.drag) {
+            e.insert((
+                FluidAtParticle::default(),
+                FluidReaction::default(),
+                Drag { law: drag.law, beta: 0.0 },
+                BedStencils::default(),
+            ));
+        }
+        return e.id();
+    }
+    if registry::needs_fluid_sample(forces) {
+        e.insert(FluidAtParticle::default());
+    }
+    if two_way && registry::returns_reaction(forces) {
+        e.insert(FluidReaction::default());
+    }
+    for m in registry::enabled(forces) {
+        (m.components)(&mut e, case, g);
+    }
+    if registry::holds_forces(case) {
+        e.insert(super::forces::held::HeldForce::default());
+    }
+    e.id()
+}
+
 /// Overlap, as a fraction of the smaller radius, at which a run is stopped as unstable.
 pub const MAX_OVERLAP_RATIO: f64 = 0.5;
 
@@ -133,14 +182,10 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         }
         None => world.insert_resource(Fluid(case.fluid.field())),
     }
-    let two_way = les.is_some_and(|s| s.coupling == saltus_scene::case::CouplingKind::TwoWay);
-    let bed_is_wall = les.is_some_and(|s| s.bed_is_wall());
     for m in registry::enabled(&case.forces) {
         (m.resources)(world, case);
     }
 
-    let forces = &case.forces;
-    let needs_fluid = registry::needs_fluid_sample(forces);
     if let Some(k) = &case.contacts {
         let model = contact_model(case, k);
         let bodies: Vec<_> = grains
@@ -166,42 +211,7 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         world.insert_resource(super::contacts::ContactTally::default());
     }
     for (i, g) in grains.iter().enumerate() {
-        let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };
-        let mut e = world.spawn((
-            ParticleId(i as u32),
-            sphere,
-            Position(periodic.wrap(vec3(g.position))),
-            Velocity(vec3(g.velocity)),
-            Spin(vec3(g.spin)),
-            Force::default(),
-            Torque::default(),
-        ));
-        if g.fixed {
-            // A bed grain never moves: it needs the fluid only to return its drag to a
-            // two-way coupled flow, and nothing else (no history, lift, added mass or spin).
-            e.insert(Fixed);
-            if let (true, false, Some(drag)) = (two_way, bed_is_wall, &forces.drag) {
-                e.insert((
-                    FluidAtParticle::default(),
-                    FluidReaction::default(),
-                    Drag { law: drag.law, beta: 0.0 },
-                    BedStencils::default(),
-                ));
-            }
-            continue;
-        }
-        if needs_fluid {
-            e.insert(FluidAtParticle::default());
-        }
-        if two_way && registry::returns_reaction(forces) {
-            e.insert(FluidReaction::default());
-        }
-        for m in registry::enabled(forces) {
-            (m.components)(&mut e, case, g);
-        }
-        if registry::holds_forces(case) {
-            e.insert(super::forces::held::HeldForce::default());
-        }
+        spawn_grain(world, case, i as u32, g);
     }
     Ok(())
 }

@@ -4,7 +4,7 @@
 //! grains, dry and in a log-law flow with every fluid force (a grain's Basset history and held
 //! forces going with it when it changes rank), stepped on every process grid of N ranks, give
 //! every grain's position, velocity and spin the same to the bit as the whole scene in one
-//! process.
+//! process; every rank but rank 0 holds the entities of its own grains and ghosts only.
 
 mod common;
 use mpi::collective::SystemOperation;
@@ -101,13 +101,25 @@ fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus
         let py = size / px;
         let mut sim = Simulation::new(case, None).expect("the case builds");
         tallied(&mut sim);
-        let mut ranks = Ranks::new(sim.world_mut(), world.duplicate(), px, py).expect("the scene is shared");
+        let mut ranks = Ranks::new(sim.world_mut(), case, world.duplicate(), px, py).expect("the scene is shared");
         for step in 0..steps {
             if let Some(fault) = sim.step_once() {
                 panic!("rank {rank}, {px} x {py}: step {step} faulted: {fault}");
             }
             assert!(!ranks.after_step(sim.world_mut(), false), "a rank faulted");
         }
+        // A rank's entities: every grain's on rank 0 (it gathers the scene), its own and its
+        // ghosts' elsewhere, none left behind by a grain that went away.
+        let entities = sim.world_mut().query::<&saltus::systems::components::ParticleId>().iter(sim.world()).count();
+        let want = if rank == 0 { case.grains().len() } else { ranks.grains_reached() };
+        let mut lean_wrong = u64::from(entities != want || ranks.grains_held() != want);
+        if rank != 0 && want >= case.grains().len() {
+            lean_wrong += 1;
+        }
+        let mut held = [if rank == 0 { 0 } else { entities as u64 }, lean_wrong];
+        let mut most = [0u64; 2];
+        world.all_reduce_into(&held[..], &mut most[..], SystemOperation::max());
+        held = most;
         let mut moved = [ranks.arrivals, ranks.springs_carried];
         let mut total = [0u64; 2];
         world.all_reduce_into(&moved[..], &mut total[..], SystemOperation::sum());
@@ -150,6 +162,16 @@ fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus
             );
             if !same {
                 wrong += 1;
+            }
+            if size > 1 {
+                let verdict =
+                    if held[1] == 0 { "its own grains and ghosts" } else { "NOT its own grains and ghosts only" };
+                println!(
+                    "{scene}, {px} x {py}: rank 0 holds the scene's {} grains, the others at most {}: {verdict}",
+                    case.grains().len(),
+                    held[0]
+                );
+                wrong += held[1];
             }
             if size > 1 && (moved[0] == 0 || moved[1] == 0) {
                 println!("{scene}, {px} x {py}: no grain changed rank mid-contact: the test proves nothing");

@@ -104,7 +104,7 @@ pub fn run(
     if !sim.world().contains_resource::<ContactTally>() {
         sim.world_mut().init_resource::<ContactTally>();
     }
-    let mut ranks = match Ranks::new(sim.world_mut(), world.duplicate(), plan.0, plan.1) {
+    let mut ranks = match Ranks::new(sim.world_mut(), &case, world.duplicate(), plan.0, plan.1) {
         Ok(r) => r,
         Err(e) => {
             say(&format!("error: {e}"));

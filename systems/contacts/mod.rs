@@ -19,7 +19,8 @@ pub use bridge::{RapierScene, detect_contacts, sync_colliders};
 pub use candidates::Candidates;
 pub use cell_list::{CellList, refresh_cell_list};
 pub use hertz_mindlin::{
-    ContactLog, ContactModel, ContactRecord, ContactTally, DashpotRates, MIN_PAIRS_PER_THREAD, hertz_mindlin_system,
+    ContactLog, ContactModel, ContactRecord, ContactTally, DashpotRates, MIN_PAIRS_PER_THREAD, NewGrains,
+    hertz_mindlin_system,
 };
 pub use pair_list::{Candidate, PairKey, PairList};
 pub use periodic::Periodic;

@@ -9,11 +9,18 @@
 //! LAMMPS's neighbour lists, so each owned grain's contacts are all in its rank's list, summed
 //! in the order their keys fix (`contacts/hertz_mindlin`): the same forces, to the bit, as in
 //! one process.
+//!
+//! Every rank builds the whole scene, then every rank but rank 0 despawns the grains it neither
+//! owns nor holds as ghosts, and spawns a grain's entity (from the case, its record written
+//! over it) when the grain comes into its reach: a rank's entities grow with its brick, not
+//! with the scene. Rank 0 keeps the whole scene's, which it gathers for frames and snapshots.
 
 use crate::components::{Fixed, Moving, ParticleId, Position, Sphere, Spin, Velocity};
+use crate::contacts::NewGrains;
 use crate::contacts::{Candidate, Candidates, CellList, ContactTally, DashpotRates, PairKey, Periodic, SurfaceScene};
 use crate::resources::Clock;
 use crate::share::{Role, mark, set_roles};
+use crate::spawn::spawn_grain;
 use crate::statistics::{Saltation, StepSums};
 use crate::workers::Workers;
 use bevy_ecs::prelude::*;
@@ -23,6 +30,8 @@ use mpi::traits::*;
 use saltus_kernels::contact::ghosts::{Bricks, GhostPlan, GrainState, Images};
 use saltus_kernels::contact::migration::{PairHistory, Partner};
 use saltus_kernels::math::Vec3;
+use saltus_scene::bed::GrainSpec;
+use saltus_scene::case::Case;
 
 mod gather;
 pub mod les;
@@ -38,8 +47,15 @@ pub struct Ranks {
     /// Distance from a brick's faces within which grains are sent as ghosts [m]: the largest
     /// contact reach (a diameter) and the list's skin.
     cutoff: f64,
-    /// Each grain's entity, by particle id.
+    /// Each grain's entity, by particle id (`Entity::PLACEHOLDER` where a lean rank holds none).
     entities: Vec<Entity>,
+    /// Whether this rank keeps the entities of its own grains and its ghosts only (every rank
+    /// but 0).
+    lean: bool,
+    /// The case and each grain's sphere (by id), from which a lean rank spawns the grains that
+    /// come into its reach.
+    case: Case,
+    spheres: Vec<Sphere>,
     /// This rank's role of each grain, by particle id.
     roles: Vec<Role>,
     /// The moving grains owned here since the last rebuild, and the ghosts of the last
@@ -108,7 +124,13 @@ impl Ranks {
     /// Shares `world` (the whole scene, as every rank built it) over the ranks of `comm` in
     /// bricks `px x py`: marks each grain's role here and rebuilds the contact list for it.
     /// Collective. Refuses a scene it cannot share, saying why.
-    pub fn new(world: &mut World, comm: SimpleCommunicator, px: usize, py: usize) -> Result<Ranks, String> {
+    pub fn new(
+        world: &mut World,
+        case: &Case,
+        comm: SimpleCommunicator,
+        px: usize,
+        py: usize,
+    ) -> Result<Ranks, String> {
         let (rank, size) = (comm.rank() as usize, comm.size() as usize);
         if px * py != size {
             return Err(format!("{px} x {py} bricks for {size} ranks"));
@@ -161,6 +183,9 @@ impl Ranks {
             }
         }
         let entities = grains.iter().map(|g| g.0).collect();
+        let mut spheres: Vec<(u32, Sphere)> =
+            world.query::<(&ParticleId, &Sphere)>().iter(world).map(|(id, s)| (id.0, *s)).collect();
+        spheres.sort_by_key(|s| s.0);
         let moving = |role: Role| -> Vec<u32> {
             grains.iter().filter(|g| !g.2 && roles[g.1.id as usize] == role).map(|g| g.1.id as u32).collect()
         };
@@ -181,6 +206,9 @@ impl Ranks {
             bricks,
             cutoff,
             entities,
+            lean: rank != 0,
+            case: case.clone(),
+            spheres: spheres.into_iter().map(|s| s.1).collect(),
             roles,
             owned_ids,
             ghosts,
@@ -211,6 +239,7 @@ impl Ranks {
             )?;
             world.insert_non_send(bricks);
         }
+        ranks.despawn_away(world, 0..ranks.roles.len() as u32);
         if let Some(mut stats) = world.get_resource_mut::<Saltation>() {
             stats.shared = true;
             // Rank 0 holds the hops found before (a continuation's), the others only their own.
@@ -225,6 +254,57 @@ impl Ranks {
     /// This rank's number.
     pub fn rank(&self) -> usize {
         self.rank
+    }
+
+    /// The grains whose entities this rank holds, fixed and moving.
+    pub fn grains_held(&self) -> usize {
+        self.entities.iter().filter(|&&e| e != Entity::PLACEHOLDER).count()
+    }
+
+    /// The grains this rank owns or holds as ghosts, fixed and moving: all a lean rank holds.
+    pub fn grains_reached(&self) -> usize {
+        self.roles.iter().filter(|&&r| r != Role::Away).count()
+    }
+
+    /// Despawns, on a lean rank, the entities of grains `ids` that are away from it.
+    fn despawn_away(&mut self, world: &mut World, ids: impl Iterator<Item = u32>) {
+        if !self.lean {
+            return;
+        }
+        for id in ids {
+            let i = id as usize;
+            if self.roles[i] == Role::Away && self.entities[i] != Entity::PLACEHOLDER {
+                world.despawn(std::mem::replace(&mut self.entities[i], Entity::PLACEHOLDER));
+            }
+        }
+    }
+
+    /// Spawns, on a lean rank, the moving grains of `grains` it holds no entity of, at their
+    /// states: the components the case gives a grain, whose record the exchange then writes.
+    fn take_in(&mut self, world: &mut World, grains: &[GrainState]) {
+        if !self.lean {
+            return;
+        }
+        let mut spawned = false;
+        for g in grains {
+            if self.entities[g.id as usize] != Entity::PLACEHOLDER {
+                continue;
+            }
+            let s = self.spheres[g.id as usize];
+            let spec = GrainSpec {
+                diameter: s.diameter,
+                density: s.density,
+                position: g.position,
+                velocity: g.velocity,
+                spin: g.spin,
+                fixed: false,
+            };
+            self.entities[g.id as usize] = spawn_grain(world, &self.case, g.id as u32, &spec);
+            spawned = true;
+        }
+        if spawned {
+            world.insert_resource(NewGrains(true));
+        }
     }
 
     /// This rank's own moving grains, as the exchange sends them.
@@ -311,6 +391,7 @@ impl Ranks {
             owned.iter().filter(|g| self.roles[g.id as usize] != Role::Owned).copied().collect();
         // What else a grain holds goes with it (both lists are in id order).
         let staying: std::collections::HashSet<u64> = owned.iter().map(|g| g.id).collect();
+        self.take_in(world, &arrived);
         let leaving: Vec<(u32, usize)> = before
             .iter()
             .filter(|g| !staying.contains(&g.id))
@@ -328,6 +409,7 @@ impl Ranks {
         self.write_exchanged(world, &arrived);
         let (ghosts, plan) = self.bricks.planned_ghosts(&self.comm, self.rank, &owned, self.cutoff, Images::InBox);
         self.plan = plan;
+        self.take_in(world, &ghosts);
         self.write_exchanged(world, &ghosts);
         let held = owned.iter().chain(&ghosts).map(|g| (g.id as u32, vec3(g.position))).collect();
         let ids = |grains: &[GrainState]| grains.iter().map(|g| g.id as u32).collect();
@@ -360,10 +442,10 @@ impl Ranks {
         }
         let changed: Vec<u32> =
             before.into_iter().filter(|&(i, was)| self.roles[i as usize] != was).map(|(i, _)| i).collect();
-        set_roles(
-            world,
-            changed.iter().map(|&i| (self.entities[i as usize], self.roles[i as usize])).collect::<Vec<_>>(),
-        );
+        // A lean rank despawns the grains gone away instead of marking them.
+        let marked = changed.iter().filter(|&&i| !(self.lean && self.roles[i as usize] == Role::Away));
+        set_roles(world, marked.map(|&i| (self.entities[i as usize], self.roles[i as usize])).collect::<Vec<_>>());
+        self.despawn_away(world, changed.iter().copied());
         self.hold_surface_balls(world, changed.into_iter());
         self.counted = Some(std::mem::replace(&mut self.owned_ids, owned));
         self.ghosts = ghosts;

@@ -58,6 +58,12 @@ pub(super) fn rate_per_dashpot(m_wet: f64, m: f64, r: f64, dt: f64) -> RatePerDa
 #[derive(Resource, Clone, Debug, Default, PartialEq)]
 pub struct DashpotRates(pub Vec<f64>);
 
+/// Set where grains were spawned into a running world (an MPI rank taking in the grains that
+/// come into its reach): the contact law copies their constants (radius, masses, dashpot
+/// rates), which it otherwise copies once, at its first step.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct NewGrains(pub bool);
+
 /// What the system keeps between steps (buffers, rebuilt as needed).
 #[derive(Default)]
 pub struct Scratch {

@@ -32,8 +32,8 @@ mod walk;
 
 pub use super::model::{ContactModel, WallModel, WetDamping, moduli};
 use boundary::*;
-pub use layout::DashpotRates;
 use layout::*;
+pub use layout::{DashpotRates, NewGrains};
 use records::overlap_fault;
 pub use records::{ContactLog, ContactRecord, ContactTally};
 use walk::*;
@@ -138,8 +138,10 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
         (&ParticleId, &Position, &Velocity, &Spin, &Sphere, Option<&AddedMass>, &mut Force, &mut Torque),
         Held,
     >,
-    // Every grain, away ones too, read only when the grains' constants are copied.
-    all: Query<(&ParticleId, &Position, &Sphere, Option<&AddedMass>, Has<Fixed>)>,
+    // Every grain held here (away ones too where a rank keeps them), read only when the
+    // grains' constants are copied.
+    all: Query<(&ParticleId, &Position, Ref<Sphere>, Option<&AddedMass>, Has<Fixed>)>,
+    new_grains: Option<ResMut<NewGrains>>,
 ) {
     let begun = start(&mut times);
     let s = &mut *scratch;
@@ -147,16 +149,24 @@ pub fn hertz_mindlin_system<D: Candidates + Resource + Component<Mutability = Mu
     let n = detector.grain_count();
     carried.0.resize(n, 0.0);
     // Fixed grains never move, and no grain changes its size or mass: those are copied once
-    // (again if the step changes, which the dashpot rates depend on), and only the moving
-    // grains' positions and velocities at every step.
-    if s.bodies.len() != n || s.dt != clock.dt {
+    // (again if the step changes, which the dashpot rates depend on), and those of grains
+    // spawned since (`NewGrains`), and only the moving grains' positions and velocities at
+    // every step.
+    let fresh = s.bodies.len() != n || s.dt != clock.dt;
+    let spawned = new_grains.is_some_and(|mut f| std::mem::take(&mut f.0));
+    if fresh {
         s.bodies.resize(n, Body::default());
         s.rates.resize(n, RatePerDashpot::default());
         s.motion.resize(n, Motion::default());
         s.centres.resize(n, [0.0; 4]);
         s.dt = clock.dt;
         s.sink = (0..n as u32).collect();
+    }
+    if fresh || spawned {
         for (id, x, sph, added, fixed) in &all {
+            if !(fresh || sph.is_added()) {
+                continue;
+            }
             let (i, r) = (id.0 as usize, 0.5 * sph.diameter);
             if fixed {
                 s.bodies[i] = Body { r, m: sph.mass, m_wet: sph.mass, fixed: true };
