@@ -2,7 +2,8 @@
 //! near-bed table, one row per candidate of grid, box and kernel.
 //!
 //! `cargo bench --bench near_bed -- [--end 12] [--from 6] [--only NAME;=NAME] [--perturbation 0.15]
-//! [--fluid-step SECONDS] [--seed N] [--column CASE;CASE --damping none;van_driest;cebeci_chang] [--grain-sample centre|surface_mean]`
+//! [--fluid-step SECONDS] [--seed N] [--column CASE;CASE --damping none;van_driest;cebeci_chang] [--grain-sample centre|surface_mean]
+//! [--bed mobile|hex]`
 //!
 //! With `--column`, the rows are those column cases (`cases/CASE.toml`, a mixing-length column
 //! over the same bed) with every grain fixed and one DEM step per fluid step, each with every
@@ -17,6 +18,10 @@
 //! grains' drag acts (the centroid of the drag the stress profile implies, Jackson 1981), the
 //! bulk velocity over the last quarter against the rough-wall law's, and whether it is
 //! stationary (its trend over the last quarter within twice the trend's standard error).
+//!
+//! With `--bed hex`, the rows are `HEX_CANDIDATES` over `cases/saltation_les_hex_t2.toml`'s
+//! fixed hexagonal bed, its moving grains left out, in that case's own box (30 x 10 mm, 48 x 16
+//! cells; or `tiles` times as wide), compared about its own zero plane (its top less D/4).
 
 use saltus::case::{BottomKind, Case, ClosureKind, DampingKind, FluidFractionKind, InitialKind, LesSpec};
 use saltus::fluid::LogLaw;
@@ -26,10 +31,22 @@ use saltus::systems::les_flow::LesFlow;
 use saltus::systems::run::Simulation;
 
 const CASE: &str = "cases/saltation_les_mobile_t2.toml";
-/// Grain diameter [m], bed top [m] and the zero plane a quarter diameter below it [m].
+const HEX_CASE: &str = "cases/saltation_les_hex_t2.toml";
+/// Grain diameter [m], and the mobile bed's top [m].
 const D: f64 = 5.0e-4;
-const BED_TOP: f64 = 2.492e-3;
-const ZERO_PLANE: f64 = BED_TOP - 0.25 * D;
+const MOBILE_TOP: f64 = 2.492e-3;
+
+/// The compared bed's top [m] (the highest fixed grain's top), set once at the start.
+static BED_TOP: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+
+fn bed_top() -> f64 {
+    *BED_TOP.get().expect("the bed's top is set at the start")
+}
+
+/// The zero plane the rows compare about, a quarter diameter below the bed's top [m].
+fn zero_plane() -> f64 {
+    bed_top() - 0.25 * D
+}
 /// The comparison law's roughness [m].
 const KS: f64 = 2.5 * D;
 
@@ -261,12 +278,35 @@ const CANDIDATES: [Candidate; 31] = [
     },
 ];
 
+/// Over the hex bed, in its case's own box: the case's kernel and grid, trilinear weights, and
+/// the wall model read at 0.1 of the depth above the zero plane (`frozen_hex` sets the height).
+/// `tiles` widens the box (and the bed) to that many times the case's 10 mm span.
+const HEX_CANDIDATES: [Candidate; 5] = [
+    Candidate { name: "hex bed: the case's 3 D cosine kernel, 32 z (stretch 1.2)", kernel: Some(1.5e-3), ..BASE },
+    Candidate { name: "hex bed: trilinear, 32 z (stretch 1.2)", ..BASE },
+    Candidate { name: "hex bed: wall model at 0.1 h, 32 z (uniform)", stretch: 0.0, wall: true, ..BASE },
+    Candidate {
+        name: "hex bed: the case's 3 D cosine kernel, 30 mm span, 32 z (stretch 1.2)",
+        kernel: Some(1.5e-3),
+        tiles: 3,
+        ..BASE
+    },
+    Candidate {
+        name: "hex bed: wall model at 0.1 h, 30 mm span, 32 z (uniform)",
+        tiles: 3,
+        stretch: 0.0,
+        wall: true,
+        ..BASE
+    },
+];
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     let (mut end, mut from, mut only, mut perturbation) = (12.0, 6.0, None::<Vec<String>>, None::<f64>);
     let (mut fluid_step, mut seed) = (None::<f64>, None::<u64>);
     let (mut columns, mut dampings) = (None::<Vec<String>>, None::<Vec<String>>);
     let mut grain_sample = None::<saltus::case::GrainSample>;
+    let mut hex = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let v = it.next().unwrap_or_else(|| panic!("{a} takes a value"));
@@ -288,12 +328,28 @@ fn main() {
                     other => panic!("--grain-sample {other}: centre or surface_mean"),
                 })
             }
+            "--bed" => {
+                hex = match v.as_str() {
+                    "hex" => true,
+                    "mobile" => false,
+                    other => panic!("--bed {other}: mobile or hex"),
+                }
+            }
             other => panic!("unknown argument {other}"),
         }
     }
     std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).expect("repository root");
-    let base = Case::load(std::path::Path::new(CASE)).expect(CASE);
-    println!("zero plane {:.3} mm (bed top - D/4), ks = 2.5 D, profiles from {from} s to {end} s\n", ZERO_PLANE * 1e3);
+    let path = if hex { HEX_CASE } else { CASE };
+    let base = Case::load(std::path::Path::new(path)).expect(path);
+    // The bed's top as its case states it for the saltation statistics (the mobile bed's as
+    // its file was poured).
+    let top = base.statistics.as_ref().map_or(MOBILE_TOP, |s| s.bed_top);
+    assert!(hex || (top - MOBILE_TOP).abs() < 1e-9, "{CASE}: statistics.bed_top {top} m, not the poured bed's");
+    BED_TOP.set(top).expect("set once");
+    println!(
+        "zero plane {:.3} mm (bed top - D/4), ks = 2.5 D, profiles from {from} s to {end} s\n",
+        zero_plane() * 1e3
+    );
     println!(
         "| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | about it: slope / u*, ks / D, rms | U_b [m/s] | rough-wall U_b | stationary | wall s |"
     );
@@ -314,6 +370,10 @@ fn main() {
                     false,
                 ));
             }
+        }
+    } else if hex {
+        for c in HEX_CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| picked(c, n)))) {
+            rows.push((c.name.to_string(), frozen_hex(&base, c, end, from), c.wall));
         }
     } else {
         for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| picked(c, n)))) {
@@ -382,13 +442,13 @@ fn main() {
         // Which part of the stress the fit range's levels carry: resolved, subgrid, viscous,
         // as shares of the total stress rho u*^2 (1 - (z - z0) / (h - z0)) the driving implies.
         let partition: Vec<String> = (1..m.z.len() - 1)
-            .filter(|&k| m.z[k] > ZERO_PLANE + 0.5 * D && m.z[k] < ZERO_PLANE + 0.3 * (h - ZERO_PLANE))
+            .filter(|&k| m.z[k] > zero_plane() + 0.5 * D && m.z[k] < zero_plane() + 0.3 * (h - zero_plane()))
             .map(|k| {
                 let dudz = (m.u[k + 1] - m.u[k - 1]) / (m.z[k + 1] - m.z[k - 1]);
-                let total = u_star * u_star * (1.0 - (m.z[k] - ZERO_PLANE) / (h - ZERO_PLANE));
+                let total = u_star * u_star * (1.0 - (m.z[k] - zero_plane()) / (h - zero_plane()));
                 format!(
                     "{:.2} D: {:.2} / {:.2} / {:.2}",
-                    (m.z[k] - ZERO_PLANE) / D,
+                    (m.z[k] - zero_plane()) / D,
                     -m.uw[k] / total,
                     m.nu_t[k] * dudz / total,
                     nu * dudz / total
@@ -396,15 +456,15 @@ fn main() {
             })
             .collect();
         eprintln!("{}: stress resolved / subgrid / viscous of the total {}", name, partition.join(", "));
-        let range = [D, 0.2 * (h - ZERO_PLANE)];
-        let fit = compare_with_log_law(&m.z, &m.u, ZERO_PLANE, range, u_star, KS, nu).expect("levels in range");
+        let range = [D, 0.2 * (h - zero_plane())];
+        let fit = compare_with_log_law(&m.z, &m.u, zero_plane(), range, u_star, KS, nu).expect("levels in range");
         // Over the wall model no grain's drag is in the flow: the zero plane is the floor's.
         let drag_plane = if wall_floor {
-            ZERO_PLANE
+            zero_plane()
         } else {
             let n = lf.flow.grid.n[2];
             let eps = averaged.map_or((vec![1.0; n], vec![1.0; n + 1]), |e| (e.centres.clone(), e.faces.clone()));
-            drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - ZERO_PLANE), &eps)
+            drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - zero_plane()), &eps)
         };
         let floor = lf.flow.grid.floor();
         // The same fit about the zero plane where the drag acts (Jackson 1981).
@@ -443,10 +503,11 @@ fn frozen_column(column: &Case, damping: &str, end: f64, from: f64) -> Case {
     let les = case.fluid.les.as_mut().expect("a resolved flow");
     // The rows compare about the first poured bed's zero plane and top (the constants above).
     assert!(
-        les.zero_plane.is_some_and(|z| (z - ZERO_PLANE).abs() < 1e-9),
-        "--column {}: its zero plane {:?} m is not the bed's {ZERO_PLANE} m this bench compares about",
+        les.zero_plane.is_some_and(|z| (z - zero_plane()).abs() < 1e-9),
+        "--column {}: its zero plane {:?} m is not the bed's {} m this bench compares about",
         column.name,
-        les.zero_plane
+        les.zero_plane,
+        zero_plane()
     );
     les.damping = match damping {
         "" => les.damping,
@@ -507,11 +568,43 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
         les.fluid_fraction = FluidFractionKind::Resolved;
     }
     les.initial = InitialKind::RoughWall;
-    les.zero_plane = Some(ZERO_PLANE);
+    les.zero_plane = Some(zero_plane());
     les.roughness = Some(KS);
     if c.wall {
         les.bottom = BottomKind::RoughWall;
         les.wall_model_height = c.wall_height;
+    }
+    les.statistics_from = from;
+    les.save = None;
+    les.profiles = None;
+    case
+}
+
+/// The hex-bed candidate's frozen-bed flow case: the case's fixed bed alone, in its own box.
+fn frozen_hex(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
+    assert!(c.tiles_x == 1 && c.refine == 1, "{}: the hex bed in its case's length and cells", c.name);
+    let mut case = base.bed_alone();
+    let span = base.domain.periodic_y.expect("periodic in y")[1] * c.tiles as f64;
+    case.domain.periodic_y = Some([0.0, span]);
+    case.particles.hex_bed.as_mut().expect("a hexagonal bed").extent[1] = span;
+    case.name = "near_bed_hex".into();
+    case.time.step = 2.0e-3;
+    case.time.coupling_substeps = 1;
+    case.time.end = end;
+    let les: &mut LesSpec = case.fluid.les.as_mut().expect("a resolved flow");
+    let h = les.size[2];
+    les.size[1] = span;
+    les.cells[1] *= c.tiles;
+    les.cells[2] = c.z_cells;
+    les.stretch = c.stretch;
+    les.kernel_width = c.kernel;
+    les.closure = c.closure;
+    les.initial = InitialKind::RoughWall;
+    les.zero_plane = Some(zero_plane());
+    les.roughness = Some(KS);
+    if c.wall {
+        les.bottom = BottomKind::RoughWall;
+        les.wall_model_height = Some(0.1 * (h - zero_plane()));
     }
     les.statistics_from = from;
     les.save = None;
@@ -535,7 +628,7 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
     };
     let (mut moment, mut total) = (0.0, 0.0);
     for k in 1..n - 1 {
-        if z[k] > BED_TOP + 1.5 * D {
+        if z[k] > bed_top() + 1.5 * D {
             break;
         }
         let dz = face(k) - face(k - 1);
@@ -549,5 +642,5 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
 /// The rough-wall law's bulk velocity [m/s] over the channel from its floor to `h` (zero in
 /// the bed below the zero plane), as the LES reports it.
 fn rough_wall_bulk(u_star: f64, nu: f64, floor: f64, h: f64) -> f64 {
-    LogLaw::rough_wall(u_star, KS, ZERO_PLANE, nu).mean_over(floor - ZERO_PLANE, h - ZERO_PLANE)
+    LogLaw::rough_wall(u_star, KS, zero_plane(), nu).mean_over(floor - zero_plane(), h - zero_plane())
 }

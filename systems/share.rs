@@ -1,10 +1,11 @@
 //! What one MPI rank holds of the scene's grains: every rank builds the whole scene from the
 //! case (the same grains, the same ids), then owns the grains whose centres lie in its brick,
-//! holds as ghosts the others' grains near it, and passes the rest by. Markers on the entities
-//! ([`Ghost`], [`Away`]) keep the integrators and forces to the owned grains; the contact list
-//! pairs an owned grain with any grain held here, and never two grains of another rank
-//! (`contacts/cell_list.rs`). The exchange that keeps the ghosts current and moves grains
-//! between ranks is `ranks.rs` (feature `mpi`).
+//! holds as ghosts the others' grains near it, and passes the rest by: rank 0, which gathers
+//! the scene, keeps their entities marked away, the other ranks despawn them. Markers on the
+//! entities ([`Ghost`], [`Away`]) keep the integrators and forces to the owned grains; the
+//! contact list pairs an owned grain with any grain held here, and never two grains of another
+//! rank (`contacts/cell_list.rs`). The exchange that keeps the ghosts current, moves grains
+//! between ranks and spawns and despawns them is `ranks/` (feature `mpi`).
 
 use crate::components::{Away, Ghost, ParticleId};
 use bevy_ecs::prelude::*;

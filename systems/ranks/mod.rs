@@ -52,8 +52,8 @@ pub struct Ranks {
     /// Whether this rank keeps the entities of its own grains and its ghosts only (every rank
     /// but 0).
     lean: bool,
-    /// The case and each grain's sphere (by id), from which a lean rank spawns the grains that
-    /// come into its reach.
+    /// The case (its grain lists left out) and each grain's sphere (by id), from which a lean
+    /// rank spawns the grains that come into its reach.
     case: Case,
     spheres: Vec<Sphere>,
     /// This rank's role of each grain, by particle id.
@@ -207,7 +207,14 @@ impl Ranks {
             cutoff,
             entities,
             lean: rank != 0,
-            case: case.clone(),
+            case: {
+                // What a spawn reads of the case is its forces and fluid; its grain lists, a
+                // copy of the scene, are left out.
+                let mut kit = case.clone();
+                kit.particles.grains.clear();
+                kit.particles.loaded_bed.clear();
+                kit
+            },
             spheres: spheres.into_iter().map(|s| s.1).collect(),
             roles,
             owned_ids,
