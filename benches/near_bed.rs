@@ -36,7 +36,8 @@ const HEX_CASE: &str = "cases/saltation_les_hex_t2.toml";
 const D: f64 = 5.0e-4;
 const MOBILE_TOP: f64 = 2.492e-3;
 
-/// The compared bed's top [m] (the highest fixed grain's top), set once at the start.
+/// The compared bed's top [m] (its case's `statistics.bed_top`: the top layer's tops), set once at
+/// the start.
 static BED_TOP: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
 
 fn bed_top() -> f64 {
