@@ -36,17 +36,17 @@ const HEX_CASE: &str = "cases/saltation_les_hex_t2.toml";
 const D: f64 = 5.0e-4;
 const MOBILE_TOP: f64 = 2.492e-3;
 
-/// The compared bed's top [m] (its case's `statistics.bed_top`: the top layer's tops), set once at
-/// the start.
-static BED_TOP: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
-
-fn bed_top() -> f64 {
-    *BED_TOP.get().expect("the bed's top is set at the start")
+/// The compared bed: its top [m] (its case's `statistics.bed_top`: the top layer's tops).
+#[derive(Clone, Copy)]
+struct Bed {
+    top: f64,
 }
 
-/// The zero plane the rows compare about, a quarter diameter below the bed's top [m].
-fn zero_plane() -> f64 {
-    bed_top() - 0.25 * D
+impl Bed {
+    /// The zero plane the rows compare about, a quarter diameter below the bed's top [m].
+    fn zero_plane(self) -> f64 {
+        self.top - 0.25 * D
+    }
 }
 /// The comparison law's roughness [m].
 const KS: f64 = 2.5 * D;
@@ -346,10 +346,10 @@ fn main() {
     // its file was poured).
     let top = base.statistics.as_ref().map_or(MOBILE_TOP, |s| s.bed_top);
     assert!(hex || (top - MOBILE_TOP).abs() < 1e-9, "{CASE}: statistics.bed_top {top} m, not the poured bed's");
-    BED_TOP.set(top).expect("set once");
+    let bed = Bed { top };
     println!(
         "zero plane {:.3} mm (bed top - D/4), ks = 2.5 D, profiles from {from} s to {end} s\n",
-        zero_plane() * 1e3
+        bed.zero_plane() * 1e3
     );
     println!(
         "| candidate | levels | slope / u* | fitted ks / D | rms vs ks = 2.5 D | drag's zero plane [mm] | about it: slope / u*, ks / D, rms | U_b [m/s] | rough-wall U_b | stationary | wall s |"
@@ -364,7 +364,7 @@ fn main() {
             let column = Case::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{path}: {e}"));
             let own = vec![String::new()];
             for d in dampings.as_ref().unwrap_or(&own) {
-                let case = frozen_column(&column, d, end, from);
+                let case = frozen_column(&column, bed, d, end, from);
                 rows.push((
                     format!("{name}{}", if d.is_empty() { String::new() } else { format!(", {d}") }),
                     case,
@@ -374,11 +374,11 @@ fn main() {
         }
     } else if hex {
         for c in HEX_CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| picked(c, n)))) {
-            rows.push((c.name.to_string(), frozen_hex(&base, c, end, from), c.wall));
+            rows.push((c.name.to_string(), frozen_hex(&base, bed, c, end, from), c.wall));
         }
     } else {
         for c in CANDIDATES.iter().filter(|c| only.as_ref().is_none_or(|o| o.iter().any(|n| picked(c, n)))) {
-            rows.push((c.name.to_string(), frozen(&base, c, end, from), c.wall));
+            rows.push((c.name.to_string(), frozen(&base, bed, c, end, from), c.wall));
         }
     }
     for (name, mut case, wall_floor) in rows {
@@ -443,13 +443,15 @@ fn main() {
         // Which part of the stress the fit range's levels carry: resolved, subgrid, viscous,
         // as shares of the total stress rho u*^2 (1 - (z - z0) / (h - z0)) the driving implies.
         let partition: Vec<String> = (1..m.z.len() - 1)
-            .filter(|&k| m.z[k] > zero_plane() + 0.5 * D && m.z[k] < zero_plane() + 0.3 * (h - zero_plane()))
+            .filter(|&k| {
+                m.z[k] > bed.zero_plane() + 0.5 * D && m.z[k] < bed.zero_plane() + 0.3 * (h - bed.zero_plane())
+            })
             .map(|k| {
                 let dudz = (m.u[k + 1] - m.u[k - 1]) / (m.z[k + 1] - m.z[k - 1]);
-                let total = u_star * u_star * (1.0 - (m.z[k] - zero_plane()) / (h - zero_plane()));
+                let total = u_star * u_star * (1.0 - (m.z[k] - bed.zero_plane()) / (h - bed.zero_plane()));
                 format!(
                     "{:.2} D: {:.2} / {:.2} / {:.2}",
-                    (m.z[k] - zero_plane()) / D,
+                    (m.z[k] - bed.zero_plane()) / D,
                     -m.uw[k] / total,
                     m.nu_t[k] * dudz / total,
                     nu * dudz / total
@@ -457,15 +459,15 @@ fn main() {
             })
             .collect();
         eprintln!("{}: stress resolved / subgrid / viscous of the total {}", name, partition.join(", "));
-        let range = [D, 0.2 * (h - zero_plane())];
-        let fit = compare_with_log_law(&m.z, &m.u, zero_plane(), range, u_star, KS, nu).expect("levels in range");
+        let range = [D, 0.2 * (h - bed.zero_plane())];
+        let fit = compare_with_log_law(&m.z, &m.u, bed.zero_plane(), range, u_star, KS, nu).expect("levels in range");
         // Over the wall model no grain's drag is in the flow: the zero plane is the floor's.
         let drag_plane = if wall_floor {
-            zero_plane()
+            bed.zero_plane()
         } else {
             let n = lf.flow.grid.n[2];
             let eps = averaged.map_or((vec![1.0; n], vec![1.0; n + 1]), |e| (e.centres.clone(), e.faces.clone()));
-            drag_centroid(&m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - zero_plane()), &eps)
+            drag_centroid(bed, &m.z, &m.u, &m.uw, &m.nu_t, nu, u_star * u_star / (h - bed.zero_plane()), &eps)
         };
         let floor = lf.flow.grid.floor();
         // The same fit about the zero plane where the drag acts (Jackson 1981).
@@ -486,7 +488,7 @@ fn main() {
             own.fitted_friction_velocity / u_star,
             own.fitted_roughness / D,
             100.0 * own.rms_deviation,
-            rough_wall_bulk(u_star, nu, floor, h),
+            rough_wall_bulk(bed, u_star, nu, floor, h),
             if t.stationary() { "yes" } else { "no" },
             trend,
             trend_se,
@@ -496,7 +498,7 @@ fn main() {
 
 /// The column case with every grain fixed, one DEM step per fluid step (nothing moves to
 /// resolve), and the damping `damping` (empty: its own).
-fn frozen_column(column: &Case, damping: &str, end: f64, from: f64) -> Case {
+fn frozen_column(column: &Case, bed: Bed, damping: &str, end: f64, from: f64) -> Case {
     let mut case = column.bed_alone();
     case.time.coupling_substeps = 1;
     case.time.end = end;
@@ -504,11 +506,11 @@ fn frozen_column(column: &Case, damping: &str, end: f64, from: f64) -> Case {
     let les = case.fluid.les.as_mut().expect("a resolved flow");
     // The rows compare about the first poured bed's zero plane and top (the constants above).
     assert!(
-        les.zero_plane.is_some_and(|z| (z - zero_plane()).abs() < 1e-9),
+        les.zero_plane.is_some_and(|z| (z - bed.zero_plane()).abs() < 1e-9),
         "--column {}: its zero plane {:?} m is not the bed's {} m this bench compares about",
         column.name,
         les.zero_plane,
-        zero_plane()
+        bed.zero_plane()
     );
     les.damping = match damping {
         "" => les.damping,
@@ -524,16 +526,16 @@ fn frozen_column(column: &Case, damping: &str, end: f64, from: f64) -> Case {
 }
 
 /// The candidate's frozen-bed flow case.
-fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
+fn frozen(base: &Case, bed: Bed, c: &Candidate, end: f64, from: f64) -> Case {
     let mut case = base.clone();
     case.name = format!("near_bed_{}", c.tiles);
     case.statistics = None;
     let span = base.domain.periodic_y.expect("periodic in y")[1];
     let length = base.domain.periodic_x.expect("periodic in x")[1];
-    let bed = std::mem::take(&mut case.particles.loaded_bed);
+    let poured = std::mem::take(&mut case.particles.loaded_bed);
     for tx in 0..c.tiles_x {
         for t in 0..c.tiles {
-            for g in &bed {
+            for g in &poured {
                 let mut g = g.clone();
                 g.position[0] += tx as f64 * length;
                 g.position[1] += t as f64 * span;
@@ -569,7 +571,7 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
         les.fluid_fraction = FluidFractionKind::Resolved;
     }
     les.initial = InitialKind::RoughWall;
-    les.zero_plane = Some(zero_plane());
+    les.zero_plane = Some(bed.zero_plane());
     les.roughness = Some(KS);
     if c.wall {
         les.bottom = BottomKind::RoughWall;
@@ -582,7 +584,7 @@ fn frozen(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
 }
 
 /// The hex-bed candidate's frozen-bed flow case: the case's fixed bed alone, in its own box.
-fn frozen_hex(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
+fn frozen_hex(base: &Case, bed: Bed, c: &Candidate, end: f64, from: f64) -> Case {
     assert!(c.tiles_x == 1 && c.refine == 1, "{}: the hex bed in its case's length and cells", c.name);
     let mut case = base.bed_alone();
     let span = base.domain.periodic_y.expect("periodic in y")[1] * c.tiles as f64;
@@ -601,11 +603,11 @@ fn frozen_hex(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
     les.kernel_width = c.kernel;
     les.closure = c.closure;
     les.initial = InitialKind::RoughWall;
-    les.zero_plane = Some(zero_plane());
+    les.zero_plane = Some(bed.zero_plane());
     les.roughness = Some(KS);
     if c.wall {
         les.bottom = BottomKind::RoughWall;
-        les.wall_model_height = Some(0.1 * (h - zero_plane()));
+        les.wall_model_height = Some(0.1 * (h - bed.zero_plane()));
     }
     les.statistics_from = from;
     les.save = None;
@@ -618,7 +620,17 @@ fn frozen_hex(base: &Case, c: &Candidate, end: f64, from: f64) -> Case {
 /// dU/dz`, `G` the driving [m/s^2] and `eps` the fluid fraction at the levels and faces (`eps.0`,
 /// `eps.1`; ones without one), over the levels below 1.5 D above the bed top (where the stress
 /// has reached its outer value).
-fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64, eps: &(Vec<f64>, Vec<f64>)) -> f64 {
+#[allow(clippy::too_many_arguments)]
+fn drag_centroid(
+    bed: Bed,
+    z: &[f64],
+    u: &[f64],
+    uw: &[f64],
+    nu_t: &[f64],
+    nu: f64,
+    g: f64,
+    eps: &(Vec<f64>, Vec<f64>),
+) -> f64 {
     let n = z.len();
     let face = |k: usize| 0.5 * (z[k] + z[k + 1]);
     // Between levels k and k + 1 lies the grid's face k + 1.
@@ -629,7 +641,7 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
     };
     let (mut moment, mut total) = (0.0, 0.0);
     for k in 1..n - 1 {
-        if z[k] > bed_top() + 1.5 * D {
+        if z[k] > bed.top + 1.5 * D {
             break;
         }
         let dz = face(k) - face(k - 1);
@@ -642,6 +654,6 @@ fn drag_centroid(z: &[f64], u: &[f64], uw: &[f64], nu_t: &[f64], nu: f64, g: f64
 
 /// The rough-wall law's bulk velocity [m/s] over the channel from its floor to `h` (zero in
 /// the bed below the zero plane), as the LES reports it.
-fn rough_wall_bulk(u_star: f64, nu: f64, floor: f64, h: f64) -> f64 {
-    LogLaw::rough_wall(u_star, KS, zero_plane(), nu).mean_over(floor - zero_plane(), h - zero_plane())
+fn rough_wall_bulk(bed: Bed, u_star: f64, nu: f64, floor: f64, h: f64) -> f64 {
+    LogLaw::rough_wall(u_star, KS, bed.zero_plane(), nu).mean_over(floor - bed.zero_plane(), h - bed.zero_plane())
 }

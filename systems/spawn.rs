@@ -77,13 +77,36 @@ fn surface_scene(
     SurfaceScene::new(&shapes, models, &moving, periodic)
 }
 
+/// What the case's forces and coupling ask of every grain's components, worked out once for
+/// all the grains a world spawns.
+#[derive(Clone, Copy, Debug)]
+pub struct GrainKit {
+    two_way: bool,
+    bed_is_wall: bool,
+    needs_fluid: bool,
+    returns_reaction: bool,
+    holds_forces: bool,
+}
+
+impl GrainKit {
+    pub fn of(case: &Case) -> GrainKit {
+        let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == FluidKind::Les);
+        let two_way = les.is_some_and(|s| s.coupling == saltus_scene::case::CouplingKind::TwoWay);
+        GrainKit {
+            two_way,
+            bed_is_wall: les.is_some_and(|s| s.bed_is_wall()),
+            needs_fluid: registry::needs_fluid_sample(&case.forces),
+            returns_reaction: two_way && registry::returns_reaction(&case.forces),
+            holds_forces: registry::holds_forces(case),
+        }
+    }
+}
+
 /// Spawns grain `id` of `case` as `g` gives it, with the components the case's forces and
-/// coupling need and nothing else; the world's resources must be in place (`populate`). An MPI
-/// rank spawns so the grains that come into its reach during a run, then writes their records.
-pub fn spawn_grain(world: &mut World, case: &Case, id: u32, g: &GrainSpec) -> Entity {
-    let les = case.fluid.les.as_ref().filter(|_| case.fluid.kind == FluidKind::Les);
-    let two_way = les.is_some_and(|s| s.coupling == saltus_scene::case::CouplingKind::TwoWay);
-    let bed_is_wall = les.is_some_and(|s| s.bed_is_wall());
+/// coupling need (`kit`, of the same case) and nothing else; the world's resources must be in
+/// place (`populate`). An MPI rank spawns so the grains that come into its reach during a run,
+/// then writes their records.
+pub fn spawn_grain(world: &mut World, case: &Case, kit: &GrainKit, id: u32, g: &GrainSpec) -> Entity {
     let forces = &case.forces;
     let periodic = *world.resource::<Periodic>();
     let sphere = Sphere { diameter: g.diameter, density: g.density, mass: g.density * sphere_volume(g.diameter) };
@@ -100,7 +123,7 @@ pub fn spawn_grain(world: &mut World, case: &Case, id: u32, g: &GrainSpec) -> En
         // A bed grain never moves: it needs the fluid only to return its drag to a
         // two-way coupled flow, and nothing else (no history, lift, added mass or spin).
         e.insert(Fixed);
-        if let (true, false, Some(drag)) = (two_way, bed_is_wall, &forces.drag) {
+        if let (true, false, Some(drag)) = (kit.two_way, kit.bed_is_wall, &forces.drag) {
             e.insert((
                 FluidAtParticle::default(),
                 FluidReaction::default(),
@@ -110,16 +133,16 @@ pub fn spawn_grain(world: &mut World, case: &Case, id: u32, g: &GrainSpec) -> En
         }
         return e.id();
     }
-    if registry::needs_fluid_sample(forces) {
+    if kit.needs_fluid {
         e.insert(FluidAtParticle::default());
     }
-    if two_way && registry::returns_reaction(forces) {
+    if kit.returns_reaction {
         e.insert(FluidReaction::default());
     }
     for m in registry::enabled(forces) {
         (m.components)(&mut e, case, g);
     }
-    if registry::holds_forces(case) {
+    if kit.holds_forces {
         e.insert(super::forces::held::HeldForce::default());
     }
     e.id()
@@ -210,8 +233,9 @@ pub fn populate(world: &mut World, case: &Case) -> Result<(), String> {
         world.insert_resource(stats);
         world.insert_resource(super::contacts::ContactTally::default());
     }
+    let kit = GrainKit::of(case);
     for (i, g) in grains.iter().enumerate() {
-        spawn_grain(world, case, i as u32, g);
+        spawn_grain(world, case, &kit, i as u32, g);
     }
     Ok(())
 }

@@ -111,9 +111,10 @@ fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus
         // A rank's entities: every grain's on rank 0 (it gathers the scene), its own and its
         // ghosts' elsewhere, none left behind by a grain that went away.
         let entities = sim.world_mut().query::<&saltus::systems::components::ParticleId>().iter(sim.world()).count();
-        let want = if rank == 0 { case.grains().len() } else { ranks.grains_reached() };
+        let grains = case.grains().len();
+        let want = if rank == 0 { grains } else { ranks.grains_reached() };
         let mut lean_wrong = u64::from(entities != want || ranks.grains_held() != want);
-        if rank != 0 && want >= case.grains().len() {
+        if rank != 0 && want >= grains {
             lean_wrong += 1;
         }
         let mut held = [if rank == 0 { 0 } else { entities as u64 }, lean_wrong];
@@ -167,8 +168,7 @@ fn compare(world: &mpi::topology::SimpleCommunicator, scene: &str, case: &saltus
                 let verdict =
                     if held[1] == 0 { "its own grains and ghosts" } else { "NOT its own grains and ghosts only" };
                 println!(
-                    "{scene}, {px} x {py}: rank 0 holds the scene's {} grains, the others at most {}: {verdict}",
-                    case.grains().len(),
+                    "{scene}, {px} x {py}: rank 0 holds the scene's {grains} grains, the others at most {}: {verdict}",
                     held[0]
                 );
                 wrong += held[1];

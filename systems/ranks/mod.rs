@@ -20,7 +20,7 @@ use crate::contacts::NewGrains;
 use crate::contacts::{Candidate, Candidates, CellList, ContactTally, DashpotRates, PairKey, Periodic, SurfaceScene};
 use crate::resources::Clock;
 use crate::share::{Role, mark, set_roles};
-use crate::spawn::spawn_grain;
+use crate::spawn::{GrainKit, spawn_grain};
 use crate::statistics::{Saltation, StepSums};
 use crate::workers::Workers;
 use bevy_ecs::prelude::*;
@@ -55,6 +55,7 @@ pub struct Ranks {
     /// The case (its grain lists left out) and each grain's sphere (by id), from which a lean
     /// rank spawns the grains that come into its reach.
     case: Case,
+    kit: GrainKit,
     spheres: Vec<Sphere>,
     /// This rank's role of each grain, by particle id.
     roles: Vec<Role>,
@@ -149,8 +150,8 @@ impl Ranks {
         let cells = world.get_resource::<crate::les_flow::LesFlow>().map(|l| [l.flow.grid.n[0], l.flow.grid.n[1]]);
         let bricks = Bricks { origin: [x.0, y.0], length: [x.1 - x.0, y.1 - y.0], px, py, cells };
         let mut q = world.query::<(Entity, &ParticleId, &Position, &Velocity, &Spin, &Sphere, Has<Fixed>)>();
-        let mut grains: Vec<(Entity, GrainState, bool)> =
-            q.iter(world).map(|(e, id, x, u, w, s, fixed)| (e, state(id, x, u, w, s, &[]), fixed)).collect();
+        let mut grains: Vec<(Entity, GrainState, bool, Sphere)> =
+            q.iter(world).map(|(e, id, x, u, w, s, fixed)| (e, state(id, x, u, w, s, &[]), fixed, *s)).collect();
         grains.sort_by_key(|g| g.1.id);
         let d_max = grains.iter().map(|g| 2.0 * g.1.radius).fold(0.0, f64::max);
         let cutoff = d_max + skin;
@@ -183,9 +184,7 @@ impl Ranks {
             }
         }
         let entities = grains.iter().map(|g| g.0).collect();
-        let mut spheres: Vec<(u32, Sphere)> =
-            world.query::<(&ParticleId, &Sphere)>().iter(world).map(|(id, s)| (id.0, *s)).collect();
-        spheres.sort_by_key(|s| s.0);
+        let spheres = grains.iter().map(|g| g.3).collect();
         let moving = |role: Role| -> Vec<u32> {
             grains.iter().filter(|g| !g.2 && roles[g.1.id as usize] == role).map(|g| g.1.id as u32).collect()
         };
@@ -210,12 +209,13 @@ impl Ranks {
             case: {
                 // What a spawn reads of the case is its forces and fluid; its grain lists, a
                 // copy of the scene, are left out.
-                let mut kit = case.clone();
-                kit.particles.grains.clear();
-                kit.particles.loaded_bed.clear();
-                kit
+                let mut trimmed = case.clone();
+                trimmed.particles.grains.clear();
+                trimmed.particles.loaded_bed.clear();
+                trimmed
             },
-            spheres: spheres.into_iter().map(|s| s.1).collect(),
+            kit: GrainKit::of(case),
+            spheres,
             roles,
             owned_ids,
             ghosts,
@@ -306,7 +306,7 @@ impl Ranks {
                 spin: g.spin,
                 fixed: false,
             };
-            self.entities[g.id as usize] = spawn_grain(world, &self.case, g.id as u32, &spec);
+            self.entities[g.id as usize] = spawn_grain(world, &self.case, &self.kit, g.id as u32, &spec);
             spawned = true;
         }
         if spawned {
